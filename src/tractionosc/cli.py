@@ -1,0 +1,283 @@
+"""The ``tractionosc`` command. It parses arguments, calls the Python API and prints; no work of its own.
+
+Every user error (bad file, key, value or argument) ends as one line on stderr,
+``tractionosc: error: ...``, and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any, List, Optional
+
+import typer
+from typer.exceptions import TyperException
+
+from .errors import UserInputError
+
+app = typer.Typer(name="tractionosc", no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
+                  rich_markup_mode=None,
+                  help="Predict, simulate, detect and suppress friction-induced auto-oscillations in per-wheel "
+                       "electric traction drives (reference vehicle: an 18 t electric city bus).")
+params_app = typer.Typer(no_args_is_help=True, help="Parameter presets and files.")
+laws_app = typer.Typer(no_args_is_help=True, help="Friction and tyre laws of SPEC §2.")
+tire_app = typer.Typer(no_args_is_help=True, help="Magic Formula tyres from .tir files.")
+app.add_typer(params_app, name="params")
+app.add_typer(laws_app, name="laws")
+app.add_typer(tire_app, name="tire")
+
+JSON_HELP = "Print machine-readable JSON on stdout."
+
+
+def _print_json(data: Any) -> None:
+    typer.echo(json.dumps(data, indent=2, allow_nan=False))
+
+
+def _version_callback(value: bool) -> None:
+    if value:
+        from . import __version__
+
+        typer.echo(f"tractionosc {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(version: bool = typer.Option(False, "--version", callback=_version_callback, is_eager=True,
+                                       help="Print the version and exit.")) -> None:
+    """tractionosc command line."""
+
+
+def _key_values(items: List[str], option: str) -> dict[str, Any]:
+    """``["a=1", "b=2 m/s"]`` → ``{"a": 1.0, "b": "2 m/s"}`` (numbers parsed, other text kept)."""
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        key, value = key.strip(), value.strip()
+        if not sep or not key:
+            raise UserInputError(f"expected KEY=VALUE, got {item!r}", field=option)
+        lowered = value.lower()
+        if lowered in ("true", "false"):
+            out[key] = lowered == "true"
+            continue
+        try:
+            out[key] = int(value) if value.lstrip("+-").isdigit() else float(value)
+        except ValueError:
+            out[key] = value.strip("'\"")
+    return out
+
+
+def _grid(text: Optional[str], option: str) -> list[float]:
+    """``START:STOP:COUNT`` → COUNT evenly spaced values (both ends included); ``None`` → [0]."""
+    import numpy as np
+
+    if text is None:
+        return [0.0]
+    parts = text.split(":")
+    try:
+        if len(parts) == 1:
+            return [float(parts[0])]
+        if len(parts) != 3:
+            raise ValueError
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise UserInputError(f"cannot read {text!r}", field=option,
+                             allowed="START:STOP:COUNT with numbers and an integer COUNT >= 1, or one number") from None
+    if count < 1 or count > 100000 or not (np.isfinite(start) and np.isfinite(stop)):
+        raise UserInputError(f"bad range {text!r}", field=option, allowed="finite START, STOP and 1 <= COUNT <= 100000")
+    return [float(x) for x in np.linspace(start, stop, count)]
+
+
+# ---- reproduce ------------------------------------------------------------------------------------
+@app.command()
+def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of the report."),
+              progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar."),
+              as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Run the main job on the shipped defaults and write figures and summary.md into the report folder."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from .reproduce import run_reproduce
+
+    if progress and not as_json:
+        with Progress(TextColumn("{task.description:<40}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                      TimeElapsedColumn(), transient=False) as bar:
+            task = bar.add_task("reproduce", total=None)
+
+            def report(label: str, done: int, total: int) -> None:
+                bar.update(task, description=label, completed=done, total=total)
+
+            result = run_reproduce(out, progress=report)
+    else:
+        result = run_reproduce(out)
+    if as_json:
+        _print_json({"outdir": str(result.outdir), "summary": str(result.summary),
+                     "figures": [str(p) for p in result.figures], "seconds": result.seconds})
+    else:
+        typer.echo(f"report: {result.summary} ({len(result.figures)} figures, {result.seconds:.1f} s)")
+
+
+# ---- params ---------------------------------------------------------------------------------------
+@params_app.command("show")
+def params_show(name: str = typer.Argument(..., help="Preset name (e.g. ebus-18t) or path of a parameter TOML file."),
+                set_: List[str] = typer.Option([], "--set", help="Override KEY=VALUE (units allowed), repeatable."),
+                as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Print a parameter set with units and sources."""
+    from .params import load_parameters
+
+    pset = load_parameters(name, _key_values(set_, "--set"))
+    if as_json:
+        _print_json(pset.to_dict())
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table(title=f"{pset.values.name}: {pset.values.description}", show_lines=False)
+    for col in ("key", "value", "unit", "source"):
+        table.add_column(col, overflow="fold")
+    for row in pset.rows():
+        value = row["value"]
+        text = f"{value:.6g}" if isinstance(value, float) else str(value)
+        table.add_row(row["key"], text, row["unit"], row["source"])
+    Console(width=160).print(table)
+
+
+# ---- laws -----------------------------------------------------------------------------------------
+@laws_app.command("list")
+def laws_list(as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """List the law families with their formulas and parameters."""
+    import dataclasses
+
+    from .laws import LAWS
+
+    rows = [{"family": name, "summary": cls.summary, "variables": list(cls.variables),
+             "parameters": [f.name for f in dataclasses.fields(cls) if f.init and f.name != "source"],
+             "example": cls.example} for name, cls in sorted(LAWS.items())]
+    if as_json:
+        _print_json(rows)
+        return
+    for row in rows:
+        typer.echo(f"{row['family']:<14} {row['summary']}")
+        typer.echo(f"{'':<14} parameters: {', '.join(row['parameters'])}")
+
+
+@laws_app.command("plot")
+def laws_plot(family: str = typer.Argument(..., help="Law family (see `tractionosc laws list`)."),
+              param: List[str] = typer.Option([], "--param", "-p",
+                                              help="Parameter KEY=VALUE, units allowed (e.g. V21='0.5 m/s'); "
+                                                   "for the expression law also parameters.NAME=VALUE. "
+                                                   "Missing parameters take the family's example values."),
+              range_: Optional[tuple[float, float]] = typer.Option(None, "--range", help="Variable range LOW HIGH."),
+              out: Optional[Path] = typer.Option(None, "--out", help="PNG file (default law-FAMILY.png).")) -> None:
+    """Draw a law's curve as a PNG figure."""
+    from .laws import LAWS, make_law
+    from .report.figures import plot_law
+
+    if family not in LAWS:
+        raise UserInputError(f"unknown law {family!r}", field="FAMILY", allowed=", ".join(sorted(LAWS)))
+    given = _key_values(param, "--param")
+    nested: dict[str, Any] = {}
+    for key, value in given.items():
+        if key.startswith("parameters."):
+            nested.setdefault("parameters", {})[key.split(".", 1)[1]] = value
+        else:
+            nested[key] = value
+    values = {**LAWS[family].example, **nested} if not (family == "expression" and "kinetic" in nested) else nested
+    law = make_law(family, values, prefix="--param")
+    if range_ is not None and not range_[0] < range_[1]:
+        raise UserInputError(f"LOW must be below HIGH, got {range_[0]} {range_[1]}", field="--range")
+    low, high = range_ if range_ else (None, None)
+    path = plot_law(law, out or Path(f"law-{family}.png"), low, high)
+    typer.echo(str(path))
+
+
+# ---- tire -----------------------------------------------------------------------------------------
+MU_HELP = ("Road peak friction coefficient at the nominal load: LMUX and LMUY are rescaled so that "
+           "|PDX1*LMUX| and |PDY1*LMUY| become MU. Default: the file as it is.")
+
+
+def _tire(file: str, mu_road: Optional[float]):
+    from .data import tire_path
+    from .laws import MagicFormulaTire
+
+    return MagicFormulaTire(tire_path(file), mu_road=mu_road)
+
+
+@tire_app.command("show")
+def tire_show(file: str = typer.Argument(..., help="A .tir file (or the name of a shipped one)."),
+              mu_road: Optional[float] = typer.Option(None, "--mu-road", help=MU_HELP),
+              as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Nominal load, peak μx and μy, slip stiffnesses, radius and relaxation lengths of a tyre."""
+    summary = _tire(file, mu_road).summary()
+    if as_json:
+        _print_json(summary)
+        return
+    for key, value in summary.items():
+        typer.echo(f"{key:<32} {value:.6g}" if isinstance(value, float) else f"{key:<32} {value}")
+
+
+@tire_app.command("eval")
+def tire_eval(file: str = typer.Argument(..., help="A .tir file (or the name of a shipped one)."),
+              fz: float = typer.Option(..., "--fz", help="Vertical load in N."),
+              kappa: Optional[str] = typer.Option(None, "--kappa", help="Longitudinal slip START:STOP:COUNT (default 0)."),
+              alpha: Optional[str] = typer.Option(None, "--alpha", help="Slip angle in rad START:STOP:COUNT (default 0)."),
+              gamma: float = typer.Option(0.0, "--gamma", help="Camber angle in rad."),
+              mu_road: Optional[float] = typer.Option(None, "--mu-road", help=MU_HELP),
+              as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Steady-state Fx and Fy (N) on a κ × α grid (κ outer, α inner), ISO signs, TYRESIDE as in the file."""
+    import math
+
+    if not (math.isfinite(fz) and fz >= 0):
+        raise UserInputError(f"load must be a finite number >= 0, got {fz}", field="--fz")
+    if not math.isfinite(gamma):
+        raise UserInputError("camber must be finite", field="--gamma")
+    rows = _tire(file, mu_road).grid(fz, _grid(kappa, "--kappa"), _grid(alpha, "--alpha"), gamma)
+    if as_json:
+        _print_json(rows)
+        return
+    typer.echo(f"{'fz':>10} {'kappa':>10} {'alpha':>10} {'fx':>12} {'fy':>12}")
+    for r in rows:
+        typer.echo(f"{r['fz']:10.1f} {r['kappa']:10.4f} {r['alpha']:10.4f} {r['fx']:12.2f} {r['fy']:12.2f}")
+
+
+@tire_app.command("plot")
+def tire_plot(file: str = typer.Argument(..., help="A .tir file (or the name of a shipped one)."),
+              load: List[float] = typer.Option([], "--load", help="Vertical load in N, repeatable "
+                                                                   "(default 0.5, 1, 1.5 × FNOMIN)."),
+              mu_road: Optional[float] = typer.Option(None, "--mu-road", help=MU_HELP),
+              out: Optional[Path] = typer.Option(None, "--out", help="PNG file (default tire-NAME.png).")) -> None:
+    """Draw Fx–κ and Fy–α curves at several loads."""
+    from .report.figures import plot_tire
+
+    if any(not l > 0 for l in load):
+        raise UserInputError("loads must be > 0", field="--load")
+    tire = _tire(file, mu_road)
+    path = plot_tire(tire, out or Path(f"tire-{Path(file).stem}.png"), load or None)
+    typer.echo(str(path))
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    """Entry point: run the app and turn user errors into one line and exit status 2."""
+    try:
+        result = app(args=argv, prog_name="tractionosc", standalone_mode=False)
+        return int(result) if isinstance(result, int) else 0
+    except typer.Exit as exc:
+        return exc.exit_code
+    except typer.Abort:
+        typer.echo("tractionosc: aborted", err=True)
+        return 130
+    except TyperException as exc:  # usage errors: unknown option, bad value, missing argument
+        if type(exc).__name__ == "NoArgsIsHelpError":  # a group called bare: show its help (typer tests by name too)
+            typer.echo(exc.format_message())
+            return 0
+        typer.echo(f"tractionosc: error: {' '.join(exc.format_message().split())}", err=True)
+        return 2
+    except UserInputError as exc:
+        typer.echo(f"tractionosc: error: {exc.one_line()}", err=True)
+        return 2
+    except KeyboardInterrupt:
+        typer.echo("tractionosc: interrupted", err=True)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,45 @@
+"""Errors a user can cause, carrying where the bad input came from.
+
+Every error raised because of something a user wrote (a file, a key, a CLI value) is a
+:class:`UserInputError`. The CLI turns it into one line on stderr and exit status 2; the API lets
+it propagate so that callers can catch it. Anything else is a bug and keeps its traceback.
+"""
+
+from __future__ import annotations
+
+
+class TractionoscError(Exception):
+    """Base of every error raised on purpose by tractionosc."""
+
+
+class UserInputError(TractionoscError, ValueError):
+    """Bad input: names the source (file, key or argument) and what is allowed.
+
+    ``source`` is a file path or argument name, ``field`` the dotted key or column, ``allowed`` a
+    short statement of the allowed values or range.
+    """
+
+    def __init__(self, message: str, *, source: str | None = None, field: str | None = None,
+                 allowed: str | None = None) -> None:
+        self.message = message
+        self.source = source
+        self.field = field
+        self.allowed = allowed
+        super().__init__(self.one_line())
+
+    def one_line(self) -> str:
+        where = ""
+        if self.source and self.field:
+            where = f"{self.source}: {self.field}: "
+        elif self.source:
+            where = f"{self.source}: "
+        elif self.field:
+            where = f"{self.field}: "
+        text = f"{where}{self.message}"
+        if self.allowed:
+            text += f" (allowed: {self.allowed})"
+        return " ".join(text.split())
+
+
+class LawDomainError(UserInputError):
+    """A law's parameters violate its validity condition (e.g. V21 < V22 < sqrt(5) V21)."""

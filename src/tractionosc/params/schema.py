@@ -1,0 +1,173 @@
+"""Typed, frozen schemas of the bus parameter file (SPEC §6, §10). All values SI.
+
+Each section is a pydantic model with ``extra="forbid"`` (unknown keys are errors), constraints on
+every number (physically impossible values are refused when the object is built) and, through
+:func:`~tractionosc.params.fields.quantity`, the unit kind used to read ``"275 mm"``-style input.
+Where a value is the paper's, its source says "Klimov 2023 Table 2"; every other value is an
+engineering estimate whose reasoning is stored beside it in the preset file.
+"""
+
+from __future__ import annotations
+
+import re
+
+from pydantic import BaseModel, Field, field_validator, model_validator
+
+from .fields import FROZEN, quantity
+
+G = 9.80665  # m/s², standard gravity (the axle loads of Table 2 are masses in kg)
+
+
+class Vehicle(BaseModel):
+    model_config = FROZEN
+    mass: float = quantity("mass", "gross vehicle mass", gt=0)
+    front_axle_load: float = quantity("mass", "static front axle load (as mass)", gt=0)
+    rear_axle_load: float = quantity("mass", "static rear axle load (as mass)", gt=0)
+    length: float = quantity("length", "overall length", gt=0)
+    width: float = quantity("length", "overall width", gt=0)
+    height: float = quantity("length", "overall height", gt=0)
+    wheelbase: float = quantity("length", "wheelbase", gt=0)
+    front_track: float = quantity("length", "front track", gt=0)
+    rear_track: float = quantity("length", "rear track (between dual-tyre centres)", gt=0)
+    cg_height: float = quantity("length", "height of the centre of gravity above ground", gt=0)
+    yaw_inertia: float = quantity("inertia", "sprung-mass yaw moment of inertia", gt=0)
+    pitch_inertia: float = quantity("inertia", "sprung-mass pitch moment of inertia", gt=0)
+    roll_inertia: float = quantity("inertia", "sprung-mass roll moment of inertia", gt=0)
+    frontal_area: float = quantity("area", "frontal area", gt=0)
+    drag_coefficient: float = quantity("dimensionless", "aerodynamic drag coefficient", gt=0, lt=2)
+
+    @model_validator(mode="after")
+    def _axle_loads_add_up(self) -> "Vehicle":
+        total = self.front_axle_load + self.rear_axle_load
+        if abs(total - self.mass) > 0.005 * self.mass:
+            raise ValueError(f"front_axle_load + rear_axle_load = {total:g} kg differs from mass = "
+                             f"{self.mass:g} kg by more than 0.5 %")
+        if self.wheelbase >= self.length:
+            raise ValueError(f"wheelbase {self.wheelbase:g} m is not shorter than the length {self.length:g} m")
+        if max(self.front_track, self.rear_track) > self.width:
+            raise ValueError("a track is wider than the vehicle")
+        return self
+
+    @property
+    def front_axle_distance(self) -> float:
+        """Distance CG → front axle (m), from the static axle loads: a = L · m_r / m."""
+        return self.wheelbase * self.rear_axle_load / (self.front_axle_load + self.rear_axle_load)
+
+
+class Suspension(BaseModel):
+    model_config = FROZEN
+    front_type: str = Field(description="front suspension type")
+    rear_type: str = Field(description="rear suspension type")
+    front_stiffness: float = quantity("stiffness", "front air-spring rate per wheel", gt=0)
+    front_damping: float = quantity("damping", "front damper rate per wheel", ge=0)
+    rear_stiffness: float = quantity("stiffness", "rear air-spring rate per side of the beam axle", gt=0)
+    rear_damping: float = quantity("damping", "rear damper rate per side", ge=0)
+    front_unsprung_mass: float = quantity("mass", "unsprung mass per front wheel", gt=0)
+    rear_axle_mass: float = quantity("mass", "rear beam axle with motors and wheels", gt=0)
+
+
+class Tire(BaseModel):
+    model_config = FROZEN
+    size: str = Field(description="tyre size designation")
+    tir_file: str = Field(description="Magic Formula property file (package data or a path)")
+    tir_scaling: str = Field(description="how the .tir file is adapted to the size")
+    rear_dual: bool = Field(description="dual tyres on the rear axle")
+    unloaded_radius: float = quantity("length", "unloaded radius", gt=0)
+    rolling_radius: float = quantity("length", "effective rolling radius", gt=0)
+    vertical_stiffness: float = quantity("stiffness", "radial stiffness per tyre", gt=0)
+    vertical_damping: float = quantity("damping", "radial damping per tyre", ge=0)
+    longitudinal_stiffness: float = quantity("stiffness", "paper's c: longitudinal compliance per tyre", gt=0)
+    front_wheel_inertia: float = quantity("inertia", "spin inertia of one front wheel with tyre", gt=0)
+    rear_wheel_inertia: float = quantity("inertia", "spin inertia of one rear (dual) wheel set", gt=0)
+
+    @field_validator("size")
+    @classmethod
+    def _size_format(cls, value: str) -> str:
+        if not re.fullmatch(r"\d{3}/\d{2} ?R ?\d{2}(\.\d)?", value.strip()):
+            raise ValueError(f"size {value!r} is not of the form 275/70 R22.5")
+        return value
+
+    @model_validator(mode="after")
+    def _radii(self) -> "Tire":
+        if not self.rolling_radius <= self.unloaded_radius:
+            raise ValueError("rolling_radius must not exceed unloaded_radius")
+        return self
+
+
+class Drive(BaseModel):
+    model_config = FROZEN
+    gear_ratio: float = quantity("dimensionless", "wheel reducer ratio (rotor / wheel speed)", gt=1)
+    rotor_inertia: float = quantity("inertia", "rotor inertia at the rotor", gt=0)
+    shaft_stiffness: float = quantity("torsional_stiffness", "c_m between rotor and wheel, at the wheel", gt=0)
+    shaft_damping: float = quantity("torsional_damping", "damping between rotor and wheel, at the wheel", ge=0)
+    gear_efficiency: float = quantity("dimensionless", "reducer efficiency", gt=0, le=1)
+
+
+class Motor(BaseModel):
+    model_config = FROZEN
+    count: int = Field(description="number of traction motors (one per rear wheel)", ge=1)
+    motor_type: str = Field(description="machine type")
+    peak_torque: float = quantity("torque", "peak torque at the rotor", gt=0)
+    peak_power: float = quantity("power", "peak mechanical power", gt=0)
+    max_speed: float = quantity("angular_speed", "maximum rotor speed", gt=0)
+    regen_torque: float = quantity("torque", "peak regenerative torque at the rotor", gt=0)
+    regen_power: float = quantity("power", "peak regenerative power", gt=0)
+    current_loop_time_constant: float = quantity("time", "first-order lag of the torque (current) loop", gt=0)
+    torque_constant: float = quantity("torque_per_current", "torque per phase current (rms)", gt=0)
+
+    @property
+    def base_speed(self) -> float:
+        """Rotor speed where the constant-torque and constant-power limits meet (rad/s)."""
+        return self.peak_power / self.peak_torque
+
+    @model_validator(mode="after")
+    def _envelope(self) -> "Motor":
+        if self.base_speed >= self.max_speed:
+            raise ValueError(f"base speed peak_power/peak_torque = {self.base_speed:.1f} rad/s is not below "
+                             f"max_speed = {self.max_speed:.1f} rad/s")
+        return self
+
+
+class Brake(BaseModel):
+    model_config = FROZEN
+    front_max_torque: float = quantity("torque", "maximum brake torque per front wheel", gt=0)
+    rear_max_torque: float = quantity("torque", "maximum brake torque per rear wheel", gt=0)
+    actuator_time_constant: float = quantity("time", "first-order lag of the brake actuator", gt=0)
+
+
+class Road(BaseModel):
+    model_config = FROZEN
+    mu: float = quantity("dimensionless", "peak tyre-road friction coefficient", gt=0, le=1.5)
+    iso8608_class: str = Field(description="ISO 8608 road class A–H")
+    seed: int = Field(description="seed of the random road profile", ge=0)
+
+    @field_validator("iso8608_class")
+    @classmethod
+    def _road_class(cls, value: str) -> str:
+        value = value.strip().upper()
+        if value not in tuple("ABCDEFGH"):
+            raise ValueError(f"road class {value!r} is not one of A, B, C, D, E, F, G, H")
+        return value
+
+
+class TractionControl(BaseModel):
+    model_config = FROZEN
+    enabled: bool = Field(description="slip-based torque reduction on")
+    slip_threshold: float = quantity("dimensionless", "κ above which torque is reduced", gt=0, lt=1)
+    gain: float = quantity("dimensionless", "torque reduction per unit κ above threshold (fraction)", gt=0)
+
+
+class BusParameters(BaseModel):
+    """The whole parameter file of the bus digital twin."""
+
+    model_config = FROZEN
+    name: str = Field(description="preset name")
+    description: str = Field(description="one line on what the preset is")
+    vehicle: Vehicle
+    suspension: Suspension
+    tire: Tire
+    drive: Drive
+    motor: Motor
+    brake: Brake
+    road: Road
+    traction_control: TractionControl

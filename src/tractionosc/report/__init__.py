@@ -1,0 +1,1 @@
+"""Views of results: figures and the Markdown report written by ``tractionosc reproduce``."""

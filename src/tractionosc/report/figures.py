@@ -1,0 +1,107 @@
+"""Figures of laws and tyres (matplotlib, Agg backend), written atomically as PNG."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..io_utils import atomic_path
+from ..laws import Coulomb, Law, LuGre, MagicFormulaTire
+
+_LABELS = {"v": "sliding velocity v [m/s]", "s": "slip s [-]", "kappa": "longitudinal slip κ [-]",
+           "omega": "wheel speed ω [rad/s]"}
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format="png", bbox_inches="tight")
+    _pyplot().close(fig)
+    return Path(path)
+
+
+def law_curve(law: Law, low: float, high: float, n: int = 801) -> tuple[np.ndarray, np.ndarray]:
+    """Sample the law's curve: the force for one-variable laws, the steady state for LuGre."""
+    x = np.linspace(low, high, n)
+    if isinstance(law, LuGre):
+        return x, law.steady_state(x)
+    return x, np.asarray(law(x), dtype=float)
+
+
+def plot_law(law: Law, path: str | Path, low: float | None = None, high: float | None = None,
+             title: str | None = None) -> Path:
+    """Draw one law over [low, high] (default: the family's example range) and save it."""
+    plt = _pyplot()
+    lo, hi = law.example_range if low is None or high is None else (low, high)
+    x, y = law_curve(law, lo, hi)
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    name, kind = law.output
+    if isinstance(law, Coulomb):
+        ax.plot(x, y, label=f"regularised ({law.regularisation}, ε = {law.eps:g} m/s)")
+        xs = np.concatenate([x[x < 0], [0, 0], x[x > 0]])
+        ys = np.concatenate([law.sliding_force(x[x < 0]), [-law.static, law.static], law.sliding_force(x[x > 0])])
+        ax.plot(xs, ys, "k--", lw=1, label="exact: |F| ≤ R1 sticking, R2 sgn(v) sliding")
+    elif isinstance(law, LuGre):
+        ax.plot(x, y, label="steady state sgn(v) g(v) + σ2 v")
+        t, v, f = lugre_loop(law, amplitude=0.8 * hi, frequency=1.0)
+        ax.plot(v, f, lw=0.8, label="dynamic, v = A sin(2π t), 1 Hz")
+    else:
+        ax.plot(x, y, label=law.summary)
+    ax.axhline(0, color="0.7", lw=0.5)
+    ax.axvline(0, color="0.7", lw=0.5)
+    ax.set_xlabel(_LABELS.get(law.variables[0], law.variables[0]))
+    ax.set_ylabel(f"{name} [{'N·m' if kind == 'torque' else 'N'}]")
+    ax.set_title(title or law.family)
+    ax.legend(fontsize=7, loc="best")
+    ax.grid(alpha=0.3)
+    return save_figure(fig, path)
+
+
+def lugre_loop(law: LuGre, amplitude: float, frequency: float, periods: float = 2.0):
+    """Force of LuGre under an imposed ``v = A sin(2π f t)``, integrated with SciPy's Radau (stiff)."""
+    from scipy.integrate import solve_ivp
+
+    w = 2 * np.pi * frequency
+    rate = law.compiled_bristle_rate
+
+    def rhs(t: float, z: np.ndarray) -> list[float]:
+        return [rate(amplitude * np.sin(w * t), z[0])]
+
+    t = np.linspace(0.0, periods / frequency, 2001)
+    sol = solve_ivp(rhs, (t[0], t[-1]), [0.0], method="Radau", t_eval=t, rtol=1e-8, atol=1e-12)
+    v = amplitude * np.sin(w * sol.t)
+    return sol.t, v, law(v, sol.y[0])
+
+
+def plot_tire(tire: MagicFormulaTire, path: str | Path, loads: Sequence[float] | None = None) -> Path:
+    """Fx–κ and Fy–α curves of a Magic Formula tyre at several loads, pure slip."""
+    plt = _pyplot()
+    fz0 = tire.nominal_load
+    loads = list(loads) if loads else [0.5 * fz0, fz0, 1.5 * fz0]
+    kappa = np.linspace(-1.0, 1.0, 801)
+    alpha = np.radians(np.linspace(-20, 20, 801))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.5, 4.2))
+    for fz in loads:
+        ax1.plot(kappa, tire.fx(kappa, 0.0, 0.0, fz) / 1e3, label=f"Fz = {fz / 1e3:.1f} kN")
+        ax2.plot(np.degrees(alpha), tire.fy(alpha, 0.0, 0.0, fz) / 1e3, label=f"Fz = {fz / 1e3:.1f} kN")
+    ax1.set_xlabel("longitudinal slip κ [-]")
+    ax1.set_ylabel("Fx [kN]")
+    ax2.set_xlabel("slip angle α [deg]")
+    ax2.set_ylabel("Fy [kN]")
+    road = f", μ_road = {tire.mu_road:g}" if tire.mu_road else ""
+    fig.suptitle(f"{Path(tire.tir.path).name} ({tire.tir.format_label}{road})", fontsize=10)
+    for ax in (ax1, ax2):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+        ax.axhline(0, color="0.7", lw=0.5)
+    return save_figure(fig, path)
