@@ -8,6 +8,7 @@ expected dimension, or refused with a message naming the field and the expected 
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 from typing import Any
 
@@ -42,6 +43,8 @@ SI_UNITS: dict[str, str] = {
 }
 
 _MAX_TEXT = 100
+# what a quantity may contain before pint sees it: numbers, unit names, * / ** ^ ( ) and spaces
+_QUANTITY_TEXT = re.compile(r"[0-9A-Za-zµ°%_.,+\-*/^() ]+")
 
 
 @lru_cache(maxsize=1)
@@ -90,13 +93,17 @@ def _parse_quantity(text: str, kind: str, *, field: str | None, source: str | No
         return float(text)
     except ValueError:
         pass
+    if not _QUANTITY_TEXT.fullmatch(text) or "__" in text:
+        raise UserInputError(f"cannot read quantity {text!r}", source=source, field=field,
+                             allowed=f"a number followed by a unit of {kind}, e.g. \"1 {SI_UNITS[kind]}\"")
     import pint
 
     ureg = _registry()
     target = SI_UNITS[kind]
     try:
         quantity = ureg.Quantity(text)
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError) as exc:
+    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError,
+            KeyError, IndexError) as exc:
         raise UserInputError(f"cannot read quantity {text!r} ({exc})", source=source, field=field,
                              allowed=f"a number followed by a unit of {kind}, e.g. \"1 {target}\"") from None
     if not isinstance(quantity, ureg.Quantity):
@@ -107,5 +114,5 @@ def _parse_quantity(text: str, kind: str, *, field: str | None, source: str | No
         raise UserInputError(
             f"{text!r} is not a {kind.replace('_', ' ')}", source=source, field=field,
             allowed=f"units convertible to {unit_label(kind)}") from None
-    # 12 significant digits: "2550 mm" is 2.55 m, not 2.5500000000000003
-    return float(f"{float(converted.magnitude):.12g}")
+    # 15 significant digits: "2550 mm" is 2.55 m, not 2.5500000000000003 (still exact to 1e-15)
+    return float(f"{float(converted.magnitude):.15g}")

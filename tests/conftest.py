@@ -1,0 +1,43 @@
+"""Shared fixtures: shipped tyre files and an in-process CLI runner."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from tractionosc.cli import main
+from tractionosc.data import shipped_tires, tire_path
+
+TIRES = [tire_path(n) for n in shipped_tires()]
+
+
+@dataclass
+class CliResult:
+    code: int
+    out: str
+    err: str
+
+
+@pytest.fixture
+def cli(capsys):
+    def run(*args: str) -> CliResult:
+        code = main([str(a) for a in args])
+        captured = capsys.readouterr()
+        return CliResult(code, captured.out, captured.err)
+
+    return run
+
+
+@pytest.fixture(params=TIRES, ids=[p.name for p in TIRES])
+def tir_path(request) -> Path:
+    return request.param
+
+
+def assert_one_line_error(result: CliResult) -> None:
+    assert result.code == 2, (result.code, result.out, result.err)
+    lines = [l for l in result.err.splitlines() if l.strip()]
+    assert len(lines) == 1, result.err
+    assert lines[0].startswith("tractionosc: error: ")
+    assert "Traceback" not in result.err

@@ -1,0 +1,14 @@
+"""The main job writes its figures and a summary whose measured checks are right."""
+
+from tractionosc.reproduce import run_reproduce
+
+
+def test_reproduce_writes_report(tmp_path):
+    calls = []
+    result = run_reproduce(tmp_path / "report", progress=lambda *a: calls.append(a))
+    text = result.summary.read_text()
+    assert len(result.figures) == 11 and all(p.stat().st_size > 1000 for p in result.figures)
+    assert "local max at V = 1.00000" in text and "local min at V = 2.00000" in text
+    assert "numerical peak μ = 0.800000 at s = 0.10000" in text
+    assert calls[-1][1] == calls[-1][2]  # progress reached its total
+    assert not list((tmp_path / "report").rglob("*.part*"))  # nothing half-written left behind
