@@ -116,6 +116,23 @@ def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of 
         typer.echo(f"report: {result.summary} ({len(result.figures)} figures, {result.seconds:.1f} s)")
 
 
+# ---- simulate -------------------------------------------------------------------------------------
+@app.command()
+def simulate(config: Path = typer.Argument(..., help="Run file (TOML): [model], [friction], [initial], [run]."),
+             out: Path = typer.Option(..., "--out", help="netCDF file to write (written atomically)."),
+             t_end: Optional[float] = typer.Option(None, "--t-end", help="Override run.t_end (s)."),
+             as_json: bool = typer.Option(False, "--json", help="Print a JSON summary of the run.")) -> None:
+    """Simulate an oscillator run file (belt oscillator, traction, braking, complex, locked wheel)."""
+    from .simulate.api import simulate_file
+
+    summary = simulate_file(config, out, t_end=t_end)
+    if as_json:
+        _print_json(summary)
+    else:
+        typer.echo(f"{summary['out']}: {summary['samples']} samples of {', '.join(summary['states'])} "
+                   f"({summary['solver']}, {summary['steps']} steps, {summary['wall_seconds']:.2f} s)")
+
+
 # ---- params ---------------------------------------------------------------------------------------
 @params_app.command("show")
 def params_show(name: str = typer.Argument(..., help="Preset name (e.g. ebus-18t) or path of a parameter TOML file."),
@@ -256,8 +273,10 @@ def tire_plot(file: str = typer.Argument(..., help="A .tir file (or the name of 
 
 
 def main(argv: Optional[list[str]] = None) -> int:
-    """Entry point: run the app and turn user errors into one line and exit status 2."""
-    try:
+    """Entry point: run the app; user errors become one line and exit status 2, solver failures exit 1."""
+    from .simulate.solvers import SolverError
+
+    try:  # noqa: SIM105
         result = app(args=argv, prog_name="tractionosc", standalone_mode=False)
         return int(result) if isinstance(result, int) else 0
     except typer.Exit as exc:
@@ -274,6 +293,9 @@ def main(argv: Optional[list[str]] = None) -> int:
     except UserInputError as exc:
         typer.echo(f"tractionosc: error: {exc.one_line()}", err=True)
         return 2
+    except SolverError as exc:
+        typer.echo(f"tractionosc: solver failed: {' '.join(str(exc).split())}", err=True)
+        return 1
     except KeyboardInterrupt:
         typer.echo("tractionosc: interrupted", err=True)
         return 130

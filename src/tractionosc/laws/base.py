@@ -86,6 +86,11 @@ class Law:
         """Numeric parameter values used by :meth:`formula` (override to add derived ones)."""
         return {n: float(getattr(self, n)) for n in self.parameter_names()}
 
+    def parameter_kinds(self) -> dict[str, str]:
+        """Unit kind of each entry of :meth:`parameters` (the field's kind where the names match)."""
+        kinds = {f.name: f.metadata.get("kind", "") for f in dataclasses.fields(self)}
+        return {n: kinds.get(n, "") for n in self.parameters()}
+
     def variable_symbols(self) -> dict[str, sp.Symbol]:
         return {n: sp.Symbol(n, real=True) for n in self.variables}
 

@@ -58,6 +58,9 @@ class Coulomb(Law):
         return {"R1": self.static, "R2": self.kinetic, "eps": self.eps,
                 "atan": 1.0 if self.regularisation == "atan" else 0.0}
 
+    def parameter_kinds(self) -> dict[str, str]:
+        return {"R1": "force", "R2": "force", "eps": "speed", "atan": ""}
+
     @staticmethod
     def formula(x: Mapping[str, Any], p: Mapping[str, Any], xp: Any) -> Any:
         v = x["v"]

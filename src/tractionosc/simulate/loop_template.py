@@ -1,0 +1,303 @@
+"""The integration loop, compiled inside each generated model module (see :mod:`.kernels`).
+
+``rhs``, ``jac`` and ``events`` are not defined here: they are the generated model functions of the
+module this text is appended to. Do not import this module directly.
+"""
+# ruff: noqa: F821
+import math
+
+import numba as nb
+import numpy as np
+
+from tractionosc.simulate.kernels import (A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65,
+                                          A71, A73, A74, A75, A76, BETA, C2, C3, C4, C5, D1, D3, D4, D5, D6, D7, E1,
+                                          E3, E4, E5, E6, E7, FAC_MAX, FAC_MIN, GAMMA_ROS2, SAFETY, _interp,
+                                          _lu_solve_inplace, _rms_norm, _write_samples)
+
+
+@nb.njit(cache=True)
+def _initial_step(t0, y0, f0, p, rtol, atol, order, h_max, direction_span):
+    n = y0.shape[0]
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(n):
+        sc = atol + rtol * abs(y0[i])
+        d0 += (y0[i] / sc) ** 2
+        d1 += (f0[i] / sc) ** 2
+    d0 = math.sqrt(d0 / n)
+    d1 = math.sqrt(d1 / n)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, h_max, direction_span)
+    y1 = y0 + h0 * f0
+    f1 = np.empty(n)
+    rhs(t0 + h0, y1, p, f1)
+    d2 = 0.0
+    for i in range(n):
+        sc = atol + rtol * abs(y0[i])
+        d2 += ((f1[i] - f0[i]) / sc) ** 2
+    d2 = math.sqrt(d2 / n) / h0
+    if max(d1, d2) <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1.0))
+    return min(100.0 * h0, h1, h_max, direction_span)
+
+
+@nb.njit(cache=True)
+def _events_in_step(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir):
+    """Earliest event root in (t, t + h]: returns (index or -1, t_event)."""
+    n_ev = g_old.shape[0]
+    best = -1
+    best_t = t + h
+    ytmp = np.empty(y0.shape[0])
+    gtmp = np.empty(n_ev)
+    for i in range(n_ev):
+        a = g_old[i]
+        b = g_new[i]
+        rising = a < 0.0 and b >= 0.0
+        falling = a > 0.0 and b <= 0.0
+        if not ((rising and ev_dir[i] >= 0) or (falling and ev_dir[i] <= 0)):
+            continue
+        lo, hi = t, t + h
+        glo, ghi = a, b
+        side = 0
+        tol = 1e-13 * max(1.0, abs(t))
+        for _ in range(200):
+            if hi - lo <= tol:
+                break
+            tm = (lo * ghi - hi * glo) / (ghi - glo)  # regula falsi
+            if not (lo < tm < hi):
+                tm = 0.5 * (lo + hi)
+            _interp(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, tm, ytmp)
+            events(tm, ytmp, p, gtmp)
+            gm = gtmp[i]
+            if (gm < 0.0) == (glo < 0.0) and gm != 0.0:
+                lo, glo = tm, gm
+                if side == -1:
+                    ghi *= 0.5  # Illinois modification
+                side = -1
+            else:
+                hi, ghi = tm, gm
+                if side == 1:
+                    glo *= 0.5
+                side = 1
+        if hi < best_t or best < 0:
+            best = i
+            best_t = hi
+    return best, best_t
+
+
+@nb.njit(cache=True)
+def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
+              ev_dir, ev_term, out_t, out_y, sample_t0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps):
+    """The shared loop; ``method`` 0 = DP5(4), 1 = RK4 (fixed step), 2 = ROS2. See module docstring."""
+    n = y0.shape[0]
+    n_ev = ev_dir.shape[0]
+    y = y0.copy()
+    t = t0
+    f0 = np.empty(n)
+    rhs(t, y, p, f0)
+    nfev = 1
+    naccept = 0
+    nreject = 0
+    njac = 0
+    order = 5.0 if method == 0 else (4.0 if method == 1 else 2.0)
+    span = t_end - t0
+    if fixed_h > 0.0:
+        h = fixed_h
+    elif h_init > 0.0:
+        h = min(h_init, h_max, span)
+    else:
+        h = _initial_step(t, y, f0, p, rtol, atol, order, h_max, span)
+        nfev += 1
+    k1 = f0.copy()
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    k6 = np.empty(n)
+    k7 = np.empty(n)
+    ytmp = np.empty(n)
+    y1 = np.empty(n)
+    err = np.empty(n)
+    r1 = np.empty(n)
+    r2 = np.empty(n)
+    r3 = np.empty(n)
+    r4 = np.empty(n)
+    r5 = np.empty(n)
+    J = np.empty((n, n))
+    W = np.empty((n, n))
+    g_old = np.empty(n_ev)
+    g_new = np.empty(n_ev)
+    if n_ev > 0:
+        events(t, y, p, g_old)
+    k = k0
+    # the first sample (t0 itself) when it is due
+    while k < out_t.shape[0] and sample_t0 + k * sample_dt <= t + 1e-12 * max(1.0, abs(t)):
+        out_t[k] = sample_t0 + k * sample_dt
+        for i in range(n):
+            out_y[k, i] = y[i]
+        k += 1
+    n_events = 0
+    err_old = 1e-4
+    last_rejected = False
+    status = 0
+    steps = 0
+    kind = 0 if method == 0 else 1
+    while t < t_end:
+        if steps >= max_steps:
+            status = -2
+            break
+        steps += 1
+        if t + h > t_end:
+            h = t_end - t
+        if fixed_h <= 0.0 and h < 1e-14 * max(1.0, abs(t)):
+            status = -1
+            break
+        # ---- one trial step -------------------------------------------------------------
+        if method == 0:
+            for i in range(n):
+                ytmp[i] = y[i] + h * A21 * k1[i]
+            rhs(t + C2 * h, ytmp, p, k2)
+            for i in range(n):
+                ytmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
+            rhs(t + C3 * h, ytmp, p, k3)
+            for i in range(n):
+                ytmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
+            rhs(t + C4 * h, ytmp, p, k4)
+            for i in range(n):
+                ytmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
+            rhs(t + C5 * h, ytmp, p, k5)
+            for i in range(n):
+                ytmp[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
+            rhs(t + h, ytmp, p, k6)
+            for i in range(n):
+                y1[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
+            rhs(t + h, y1, p, k7)
+            nfev += 6
+            for i in range(n):
+                err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+        elif method == 1:
+            for i in range(n):
+                ytmp[i] = y[i] + 0.5 * h * k1[i]
+            rhs(t + 0.5 * h, ytmp, p, k2)
+            for i in range(n):
+                ytmp[i] = y[i] + 0.5 * h * k2[i]
+            rhs(t + 0.5 * h, ytmp, p, k3)
+            for i in range(n):
+                ytmp[i] = y[i] + h * k3[i]
+            rhs(t + h, ytmp, p, k4)
+            for i in range(n):
+                y1[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                err[i] = 0.0
+            rhs(t + h, y1, p, k7)
+            nfev += 4
+        else:
+            jac(t, y, p, J)
+            njac += 1
+            for a in range(n):
+                for b in range(n):
+                    W[a, b] = -GAMMA_ROS2 * h * J[a, b]
+                W[a, a] += 1.0
+            for i in range(n):
+                k2[i] = k1[i]
+            ok = _lu_solve_inplace(W.copy(), k2)  # K1 = W^-1 f(y)
+            for i in range(n):
+                ytmp[i] = y[i] + h * k2[i]
+            rhs(t + h, ytmp, p, k3)
+            for i in range(n):
+                k3[i] = k3[i] - 2.0 * k2[i]
+            ok2 = _lu_solve_inplace(W.copy(), k3)  # K2 = W^-1 (f(y + h K1) - 2 K1)
+            nfev += 1
+            if not (ok and ok2):
+                status = -1
+                break
+            for i in range(n):
+                y1[i] = y[i] + 1.5 * h * k2[i] + 0.5 * h * k3[i]
+                err[i] = 0.5 * h * (k2[i] + k3[i])
+            rhs(t + h, y1, p, k7)
+            nfev += 1
+        finite = True
+        for i in range(n):
+            if not math.isfinite(y1[i]):
+                finite = False
+        if fixed_h > 0.0:
+            enorm = 0.0
+            if not finite:
+                status = -3
+                break
+        else:
+            enorm = _rms_norm(err, y, y1, rtol, atol) if finite else 1e10
+        if enorm > 1.0:
+            nreject += 1
+            fac = max(FAC_MIN, SAFETY * enorm ** (-1.0 / order))
+            h = h * fac
+            last_rejected = True
+            continue
+        # ---- accepted: dense output coefficients, events, samples -----------------------
+        naccept += 1
+        if method == 0:
+            for i in range(n):
+                r1[i] = y[i]
+                r2[i] = y1[i] - y[i]
+                r3[i] = h * k1[i] - r2[i]
+                r4[i] = r2[i] - h * k7[i] - r3[i]
+                r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
+        t_new = t + h
+        stop = False
+        if n_ev > 0:
+            events(t_new, y1, p, g_new)
+            idx, te = _events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir)
+            while idx >= 0:
+                _interp(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, te, ytmp)
+                if n_events < ev_t.shape[0]:
+                    ev_t[n_events] = te
+                    ev_i[n_events] = idx
+                    for i in range(n):
+                        ev_y[n_events, i] = ytmp[i]
+                n_events += 1
+                if ev_term[idx]:
+                    k = _write_samples(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, te, sample_t0, sample_dt,
+                                       k, out_t, out_y)
+                    t = te
+                    for i in range(n):
+                        y[i] = ytmp[i]
+                    stop = True
+                    break
+                # non-terminal: mark it consumed and look for a later root of another event in this step
+                g_old[idx] = g_new[idx]
+                idx2, te2 = _events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old,
+                                            g_new, ev_dir)
+                if idx2 >= 0 and te2 >= te:
+                    idx, te = idx2, te2
+                else:
+                    idx = -1
+        if stop:
+            status = 1
+            break
+        k = _write_samples(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, t_new, sample_t0, sample_dt, k,
+                           out_t, out_y)
+        t = t_new
+        for i in range(n):
+            y[i] = y1[i]
+            k1[i] = k7[i]
+        for i in range(n_ev):
+            g_old[i] = g_new[i]
+        if not finite:
+            status = -3
+            break
+        # ---- next step size (PI control, Hairer II.4) ------------------------------------
+        if fixed_h <= 0.0:
+            e = max(enorm, 1e-10)
+            if method == 0:
+                fac = SAFETY * e ** (-(0.2 - 0.75 * BETA)) * err_old ** BETA
+            else:
+                fac = SAFETY * e ** (-1.0 / order)
+            fac = min(FAC_MAX, max(FAC_MIN, fac))
+            if last_rejected:
+                fac = min(fac, 1.0)
+            h = min(h * fac, h_max)
+            err_old = max(enorm, 1e-4)
+            last_rejected = False
+    stats = np.array([nfev, naccept, nreject, njac], dtype=np.int64)
+    return status, t, y, k, n_events, stats

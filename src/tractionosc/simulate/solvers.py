@@ -1,0 +1,127 @@
+"""The solvers the engine offers, by name, and one call that runs a compiled model segment.
+
+========  =====  ===========================================  ==================================
+name      order  kind                                         use
+========  =====  ===========================================  ==================================
+dopri5    5(4)   explicit, adaptive, dense output (Hairer)    default for non-stiff models
+rk4       4      explicit, fixed step ``step``                reference, real-time-like loops
+ros2      2(1)   linearly implicit (Rosenbrock-W), L-stable   stiff: LuGre, small-ε regularisation
+radau     5      SciPy ``Radau`` with the compiled RHS and     cross-check of ``ros2``
+                 Jacobian (Python loop)
+========  =====  ===========================================  ==================================
+
+``auto`` picks ``ros2`` for stiff models (a LuGre state, or a regularised stiction law) and
+``dopri5`` otherwise. The choice among candidates is measured in ``docs/decisions.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import TractionoscError, UserInputError
+
+METHODS = {"dopri5": 0, "rk4": 1, "ros2": 2}
+SOLVERS = ("auto", "dopri5", "rk4", "ros2", "radau")
+ORDERS = {"dopri5": 5, "rk4": 4, "ros2": 2, "radau": 5}
+
+
+class SolverError(TractionoscError):
+    """The integration failed; the message says where and why."""
+
+
+@dataclass(frozen=True)
+class SegmentResult:
+    status: int
+    t: float
+    y: np.ndarray
+    k: int
+    event_times: np.ndarray
+    event_index: np.ndarray
+    event_states: np.ndarray
+    stats: np.ndarray
+
+
+def run_segment(compiled, method: str, t0: float, t_end: float, y0: np.ndarray, p: np.ndarray, *, rtol: float,
+                atol: float, max_step: float, fixed_step: float, out_t: np.ndarray, out_y: np.ndarray,
+                sample_dt: float, k0: int, max_steps: int = 50_000_000, max_events: int = 100_000) -> SegmentResult:
+    """Integrate ``compiled`` from t0 to t_end (or a terminal event) writing samples from index k0."""
+    n = y0.shape[0]
+    ev_t = np.empty(max_events)
+    ev_i = np.empty(max_events, dtype=np.int64)
+    ev_y = np.empty((max_events, n))
+    if method == "radau":
+        return _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, sample_dt, k0)
+    status, t, y, k, n_ev, stats = compiled.integrate(
+        METHODS[method], t0, t_end, y0.astype(float), p, rtol, atol,
+        0.0, max_step, fixed_step, compiled.event_direction, compiled.event_terminal, out_t, out_y,
+        0.0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps)
+    n_ev = min(n_ev, max_events)
+    return SegmentResult(status, t, y, k, ev_t[:n_ev].copy(), ev_i[:n_ev].copy(), ev_y[:n_ev].copy(), stats)
+
+
+def _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, sample_dt, k0) -> SegmentResult:
+    from scipy.integrate import solve_ivp
+
+    n = y0.shape[0]
+    dy = np.empty(n)
+    J = np.empty((n, n))
+    g = np.empty(len(compiled.event_names))
+
+    def f(t, y):
+        compiled.rhs(t, y, p, dy)
+        return dy.copy()
+
+    def jac(t, y):
+        compiled.jac(t, y, p, J)
+        return J.copy()
+
+    def make_event(i):
+        def ev(t, y):
+            compiled.events(t, y, p, g)
+            return g[i]
+
+        ev.terminal = bool(compiled.event_terminal[i])
+        ev.direction = float(compiled.event_direction[i])
+        return ev
+
+    events = [make_event(i) for i in range(len(g))]
+    sol = solve_ivp(f, (t0, t_end), y0, method="Radau", rtol=rtol, atol=atol, jac=jac, dense_output=True,
+                    events=events or None, max_step=max_step)
+    t_last = float(sol.t[-1])
+    k = k0
+    while k < out_t.shape[0] and k * sample_dt <= t_last + 1e-12 * max(1.0, abs(t_last)):
+        ts = max(k * sample_dt, t0)
+        out_t[k] = ts
+        out_y[k] = sol.sol(ts)
+        k += 1
+    times, index, states = [], [], []
+    for i, (te, ye) in enumerate(zip(sol.t_events or [], sol.y_events or [])):
+        for tt, yy in zip(te, ye):
+            times.append(tt)
+            index.append(i)
+            states.append(yy)
+    order = np.argsort(times)
+    status = 1 if sol.status == 1 else (0 if sol.status == 0 else -1)
+    if status < 0:
+        raise SolverError(f"SciPy Radau failed at t = {t_last:.6g} s: {sol.message}")
+    stats = np.array([sol.nfev, len(sol.t) - 1, 0, sol.njev], dtype=np.int64)
+    return SegmentResult(status, t_last, sol.y[:, -1].copy(), k, np.array(times)[order],
+                         np.array(index, dtype=np.int64)[order], np.array(states).reshape(-1, n)[order], stats)
+
+
+def check_solver(name: str, source: str | None = None) -> str:
+    if name not in SOLVERS:
+        raise UserInputError(f"unknown solver {name!r}", source=source, field="run.solver", allowed=", ".join(SOLVERS))
+    return name
+
+
+def failure_message(status: int, t: float, y: np.ndarray, state_names, method: str) -> str:
+    values = ", ".join(f"{n} = {v:.6g}" for n, v in zip(state_names, y))
+    if status == -1:
+        return f"{method}: step size underflow at t = {t:.9g} s, in state [{values}]"
+    if status == -2:
+        return f"{method}: too many steps before t = {t:.9g} s (raise run.max_steps or loosen rtol)"
+    bad = [n for n, v in zip(state_names, y) if not np.isfinite(v)]
+    return f"{method}: state {', '.join(bad) or '?'} became non-finite at t = {t:.9g} s"
