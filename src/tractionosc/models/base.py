@@ -181,7 +181,7 @@ class SymbolicModel:
         slope = sp.diff(dw, c.force)
         if slope == 0 or sp.diff(slope, c.force) != 0:
             raise ValueError(f"{self.name}: dw/dt is not affine in the friction force")
-        self.__dict__["_f_req"] = sp.simplify(-(dw - slope * c.force) / slope)
+        self.__dict__["_f_req"] = sp.simplify(-dw.xreplace({c.force: 0}) / slope)
         return self.__dict__["_f_req"]
 
     def jacobian(self, variant: str = "smooth", substitute: bool = False) -> sp.Matrix:

@@ -35,6 +35,13 @@ class _Printer(PythonCodePrinter):
         a = self._print(expr.args[0])
         return f"(0.0 if {a} == 0 else math.copysign(1.0, {a}))"
 
+    def _print_DiracDelta(self, expr):  # derivative of sign(): zero except on a null set
+        return "0.0"
+
+    def _print_Heaviside(self, expr):  # derivative of Max/Abs: a step (1/2 at 0, SymPy's default)
+        a = self._print(expr.args[0])
+        return f"(1.0 if {a} > 0 else (0.5 if {a} == 0 else 0.0))"
+
 
 def cache_dir() -> Path:
     base = os.environ.get("TRACTIONOSC_CACHE") or os.path.join(
