@@ -133,6 +133,34 @@ def simulate(config: Path = typer.Argument(..., help="Run file (TOML): [model], 
                    f"({summary['solver']}, {summary['steps']} steps, {summary['wall_seconds']:.2f} s)")
 
 
+@app.command()
+def sweep(file: Path = typer.Argument(..., help="Sweep file (TOML): base run file, [grid] or [[cases]], [sweep]."),
+          out: Path = typer.Option(..., "--out", help="Summary table (.nc, or .parquet with the io extra)."),
+          workers: Optional[int] = typer.Option(None, "--workers", help="Processes (default: the file's, or all cores)."),
+          progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar."),
+          as_json: bool = typer.Option(False, "--json", help="Print the summary table as JSON.")) -> None:
+    """Run a grid or list of variations of a run file in parallel processes; write one summary table."""
+    from .simulate.sweep import load_sweep, run_sweep
+
+    if workers is not None and workers < 1:
+        raise UserInputError(f"must be >= 1, got {workers}", field="--workers")
+    plan = load_sweep(file)
+    if progress and not as_json:
+        from rich.progress import Progress
+
+        with Progress() as bar:
+            task = bar.add_task(f"{len(plan.cases)} cases", total=len(plan.cases))
+            path = run_sweep(plan, out, workers=workers, progress=lambda d, n: bar.update(task, completed=d))
+    else:
+        path = run_sweep(plan, out, workers=workers)
+    if as_json:
+        from .simulate.sweep import read_summary
+
+        _print_json(read_summary(path))
+    else:
+        typer.echo(f"{path}: {len(plan.cases)} cases")
+
+
 # ---- params ---------------------------------------------------------------------------------------
 @params_app.command("show")
 def params_show(name: str = typer.Argument(..., help="Preset name (e.g. ebus-18t) or path of a parameter TOML file."),

@@ -66,7 +66,7 @@ def _function(name: str, args: str, exprs: Sequence[sp.Expr], target: str, matri
     subs[t_sym] = sp.Symbol("t")
     exprs = [sp.sympify(e).xreplace(subs) for e in exprs]
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("c_"), optimizations="basic")
-    lines = [f"@numba.njit(cache=True, fastmath=False, error_model='numpy')", f"def {name}({args}):"]
+    lines = ["@numba.njit(cache=True, fastmath=False, error_model='numpy')", f"def {name}({args}):"]
     used = set().union(*(e.free_symbols for e in reduced)) if reduced else set()
     used |= set().union(*(e.free_symbols for _, e in replacements)) if replacements else set()
     names = {s.name for s in used}
@@ -102,10 +102,16 @@ def generate_source(rhs: Sequence[sp.Expr], jacobian: sp.Matrix, outputs: Sequen
 
 
 def loop_template() -> str:
-    """The integration loop's source, compiled inside each generated module (see simulate.kernels)."""
+    """The integration loop's source, compiled inside each generated module (see simulate.kernels).
+
+    A hash of ``kernels.py`` (whose helpers the loop calls) is stamped into the text: numba's cache
+    of a generated module does not notice changes in the modules it imports, so a changed kernel
+    must give the generated module a new name."""
     from importlib import resources
 
-    return resources.files("tractionosc.simulate").joinpath("loop_template.py").read_text(encoding="utf-8")
+    package = resources.files("tractionosc.simulate")
+    kernels = hashlib.sha256(package.joinpath("kernels.py").read_bytes()).hexdigest()[:16]
+    return f"# kernels.py {kernels}\n" + package.joinpath("loop_template.py").read_text(encoding="utf-8")
 
 
 def load_generated(source: str, stem: str) -> ModuleType:

@@ -90,18 +90,31 @@ def _interp(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, tq, out):
 
 @nb.njit(cache=True)
 def _write_samples(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, t_stop, t0s, dt, k, out_t, out_y):
+    """Write every due sample in [t, t_stop] straight into out_y (the interpolants inlined: this loop
+    runs once per output sample and dominates the cost of long, densely sampled runs)."""
     n_out = out_t.shape[0]
-    ytmp = np.empty(y0.shape[0])
+    n = y0.shape[0]
+    limit = t_stop + 1e-12 * max(1.0, abs(t_stop))
+    inv_h = 1.0 / h
     while k < n_out:
         ts = t0s + k * dt
-        if ts > t_stop + 1e-12 * max(1.0, abs(t_stop)):
+        if ts > limit:
             break
         if ts < t:
             ts = t
-        _interp(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, ts, ytmp)
+        th = (ts - t) * inv_h
+        t1 = 1.0 - th
         out_t[k] = ts
-        for i in range(y0.shape[0]):
-            out_y[k, i] = ytmp[i]
+        if kind == 0:
+            for i in range(n):
+                out_y[k, i] = r1[i] + th * (r2[i] + t1 * (r3[i] + th * (r4[i] + t1 * r5[i])))
+        else:
+            h00 = (1.0 + 2.0 * th) * t1 * t1
+            h10 = th * t1 * t1
+            h01 = th * th * (3.0 - 2.0 * th)
+            h11 = th * th * (th - 1.0)
+            for i in range(n):
+                out_y[k, i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
         k += 1
     return k
 
