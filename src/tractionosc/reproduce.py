@@ -1,9 +1,10 @@
 """``tractionosc reproduce``: the main job. Runs the analyses and writes ``report/``.
 
-At this stage it draws every friction law of SPEC §2 with its example parameters, checks each
-law's defining property numerically (the values go in the summary, measured, not copied), and
-draws the Fx–κ / Fy–α curves of every shipped tyre with its closed-form characteristics.
-Later stages add the oscillator runs, the conclusions table and the bus scenarios.
+It draws every friction law of SPEC §2 with its example parameters, checks each law's defining
+property numerically (the values go in the summary, measured, not copied), draws the Fx–κ / Fy–α
+curves of every shipped tyre with its closed-form characteristics, and runs the oscillators of
+§3 on the engine: the stick-slip period table (simulated, exact, paper), the Stribeck belt
+oscillator's limit cycles and a sweep of their amplitude over belt speed, and the traction model.
 """
 
 from __future__ import annotations
@@ -80,7 +81,7 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     result = ReproduceResult(outdir=outdir)
     families = sorted(LAWS)
     tires = shipped_tires()
-    total = len(families) + len(tires) + 1
+    total = len(families) + len(tires) + 2
     done = 0
 
     def tick(label: str) -> None:
@@ -127,6 +128,13 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
                      f"{s['relaxation_length_y_m']:.3f} |")
         tick(f"tyre {name}")
     lines += [""] + [f"![{Path(p).stem}](figures/{Path(p).name})" for p in result.figures if "tire-" in p.name]
+    lines.append("")
+    from .report.engine_section import engine_section
+
+    engine_lines, engine_figures = engine_section(figdir)
+    lines += engine_lines
+    result.figures += engine_figures
+    tick("simulation engine")
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
     result.summary = write_text_atomic(outdir / "summary.md", "\n".join(lines))

@@ -1,0 +1,144 @@
+"""The simulation-engine part of the report: stick-slip periods, belt oscillator runs, traction run."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from ..analysis.stickslip import simulated_period
+from ..laws import make_law
+from ..models import belt_oscillator, drive_model
+from ..simulate import RunSettings, simulate
+from .figures import _pyplot, save_figure
+
+PERIOD_CASES = [(1.0, 0.6, 1.0, 1.0, 0.05), (1.0, 0.6, 1.0, 1.0, 0.2), (1.0, 0.6, 1.0, 1.0, 1.0),
+                (2.0, 1.0, 0.5, 3.0, 0.5), (1.5, 1.4, 2.0, 1.0, 1.0)]
+STRIBECK = {"k": 3.0, "V21": 1.0, "V22": 2.0}
+
+
+def period_table() -> list[str]:
+    lines = ["| R1 [N] | R2 [N] | m [kg] | c [N/m] | v_b [m/s] | simulated τ [s] | exact τ [s] | paper τ [s] | "
+             "sim. vs exact | paper vs exact | T_ст [s] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for case in PERIOD_CASES:
+        r = simulated_period(*case)
+        lines.append(f"| {r.static:g} | {r.kinetic:g} | {r.mass:g} | {r.stiffness:g} | {r.belt_speed:g} | "
+                     f"{r.simulated:.9f} | {r.exact:.9f} | {r.paper:.6f} | {r.relative_error:.1e} | "
+                     f"{100 * r.paper_error:.1f} % | {r.conservative:.4f} |")
+    return lines
+
+
+def coulomb_figure(path: Path) -> Path:
+    plt = _pyplot()
+    model = belt_oscillator(make_law("coulomb", {"static": 1.0, "kinetic": 0.6}), mass=1.0, stiffness=1.0,
+                            damping=0.0, belt_speed=0.2)
+    ds = simulate(model, {"x": 0.0, "v": 0.0}, RunSettings(t_end=40.0, sample_rate=200.0))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.8))
+    t = ds.time.values
+    a1.plot(t, ds.x.values, label="x [m]")
+    a1.plot(t, ds.v.values, label="v [m/s]")
+    a1.fill_between(t, -0.6, 1.3, where=ds.stuck.values.astype(bool), color="0.85", label="stuck")
+    a1.set_xlabel("t [s]")
+    a1.legend(fontsize=7)
+    a1.set_title("Coulomb belt oscillator, exact stick-slip (R1 = 1, R2 = 0.6, v_b = 0.2)", fontsize=9)
+    a2.plot(ds.x.values, ds.v.values, lw=0.8)
+    a2.set_xlabel("x [m]")
+    a2.set_ylabel("v [m/s]")
+    a2.set_title("phase portrait from rest: onto the stick-slip cycle", fontsize=9)
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+    return save_figure(fig, path)
+
+
+def stribeck_figure(path: Path) -> tuple[Path, list[str]]:
+    """Phase portraits at several belt speeds and the settled amplitude against belt speed (a sweep)."""
+    from ..simulate.sweep import SweepPlan, read_summary, run_sweep
+
+    plt = _pyplot()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.0))
+    law = make_law("stribeck-poly", STRIBECK)
+    for vb in (1.2, 1.5, 1.8):
+        model = belt_oscillator(law, mass=1.0, stiffness=1.0, damping=0.0, belt_speed=vb)
+        x_eq = float(law(vb))
+        ds = simulate(model, {"x": x_eq + 0.05, "v": 0.0}, RunSettings(t_end=150.0, sample_rate=50.0))
+        a1.plot(ds.x.values, ds.v.values, lw=0.7, label=f"v_b = {vb} m/s")
+    a1.set_xlabel("x [m]")
+    a1.set_ylabel("v [m/s]")
+    a1.set_title("Stribeck belt oscillator: growth onto limit cycles", fontsize=9)
+    a1.legend(fontsize=7)
+    speeds = [round(v, 3) for v in np.linspace(0.7, 2.4, 18)]
+    base = {"model": {"type": "belt-oscillator", "mass": 1.0, "stiffness": 1.0, "damping": 0.0, "belt_speed": 1.0},
+            "friction": {"law": "stribeck-poly", **STRIBECK}, "initial": {"v": 0.05},
+            "run": {"t_end": 300.0, "sample_rate": 20.0}}
+    cases = [{"model.belt_speed": v, "initial.x": float(law(v))} for v in speeds]
+    plan = SweepPlan("report", base, "report", cases, workers=2, save_runs=False, settle=0.6)
+    out = Path(tempfile.mkdtemp()) / "sweep.nc"
+    rows = read_summary(run_sweep(plan, out))
+    amp = [r["v_ptp"] / 2 for r in rows]
+    a2.plot(speeds, amp, "o-")
+    a2.axvspan(STRIBECK["V21"], STRIBECK["V22"], color="orange", alpha=0.15, label="F' < 0 (V21 < v_b < V22)")
+    a2.set_xlabel("belt speed v_b [m/s]")
+    a2.set_ylabel("settled velocity amplitude [m/s]")
+    a2.set_title("sweep over belt speed (tractionosc sweep, 2 workers)", fontsize=9)
+    a2.legend(fontsize=7)
+    for ax in (a1, a2):
+        ax.grid(alpha=0.3)
+    table = ["| v_b [m/s] | " + " | ".join(f"{v:g}" for v in speeds) + " |",
+             "|---" * (len(speeds) + 1) + "|",
+             "| amplitude of v [m/s] | " + " | ".join(f"{a:.3f}" for a in amp) + " |"]
+    return save_figure(fig, path), table
+
+
+def traction_figure(path: Path) -> Path:
+    """Two runs of the traction model: steady slip on the rising branch, and past the hump."""
+    plt = _pyplot()
+    law = make_law("stribeck-poly", {"k": 40000.0, "V21": 0.5, "V22": 0.9})
+    fig, axes = plt.subplots(3, 1, figsize=(9, 6.5), sharex=True)
+    for torque in (3000.0, 5500.0):
+        model = drive_model(law, mode="traction", sprung_mass=4000.0, wheel_mass=400.0, stiffness=1.0e6,
+                            damping=2000.0, wheel_inertia=30.0, rotor_inertia=70.0, shaft_stiffness=1.2e5,
+                            shaft_damping=50.0, radius=0.47, motor_torque=torque)
+        ds = simulate(model, {"V1": 5.0, "V2": 5.0, "omega_k": 5.6 / 0.47, "omega_m": 5.6 / 0.47},
+                      RunSettings(t_end=5.0, sample_rate=1000.0))
+        t = ds.time.values
+        label = f"M_t = {torque / 1e3:g} kN·m"
+        axes[0].plot(t, -ds.sliding_velocity.values, label=label)
+        axes[1].plot(t, ds.omega_m.values - ds.omega_k.values, label=label, lw=0.8)
+        axes[2].plot(t, ds.shaft_torque.values, label=label)
+    axes[0].axhspan(0.5, 0.9, color="orange", alpha=0.15, label="falling branch V21 < w < V22")
+    axes[0].set_ylabel("w = ω_k r − V2 [m/s]")
+    axes[1].set_ylabel("ω_m − ω_k [rad/s]")
+    axes[2].set_ylabel("shaft torque [N·m]")
+    axes[2].set_xlabel("t [s]")
+    axes[0].set_title("traction model, eq. (11) corrected, Stribeck polynomial: 3 kN·m settles on the rising "
+                      "branch; 5.5 kN·m runs past the hump to the viscous branch", fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    return save_figure(fig, path)
+
+
+def engine_section(figdir: Path) -> tuple[list[str], list[Path]]:
+    figs = [coulomb_figure(figdir / "engine-coulomb-belt.png")]
+    stribeck, amp_table = stribeck_figure(figdir / "engine-stribeck-belt.png")
+    figs.append(stribeck)
+    figs.append(traction_figure(figdir / "engine-traction.png"))
+    lines = ["## Simulation engine (SPEC §3, §5)", "",
+             "### Stick-slip period of the Coulomb belt oscillator (erratum 7)", "",
+             "Simulated with the exact stick-slip switch (events located on the dense output, rtol 1e-10); "
+             "exact τ = [π + 2·atan(v/(ωa))]/ω + 2a/v; the paper's τ = π/ω + 2(R1 − R2)/(c v) is its v → 0 limit.",
+             "", *period_table(), "",
+             f"![Coulomb belt](figures/{figs[0].name})", "",
+             "### Stribeck belt oscillator (eq. 8, corrected eq. 9)", "",
+             "Steady sliding is unstable where the friction curve falls (V21 < v_b < V22): the motion grows "
+             "onto a limit cycle; outside it decays.", "", *amp_table, "",
+             f"![Stribeck belt](figures/{figs[1].name})", "",
+             "### Traction model, eq. (11) corrected", "",
+             "With the Stribeck polynomial the steady slip velocity w solves F(w) = traction force. At 3 kN·m it "
+             "lies on the rising branch and the drive settles after a damped shaft oscillation; at 5.5 kN·m the "
+             "solution on the falling branch is unstable and the slip runs past V22 to the viscous branch "
+             "instead of oscillating (the analysis issue examines when a cycle exists).", "",
+             f"![traction](figures/{figs[2].name})", ""]
+    return lines, figs
