@@ -255,3 +255,16 @@ def test_slip_laws_refused_where_there_is_no_slip():
         belt_oscillator(make_law("rational", LAWS["rational"]), mass=1.0, stiffness=1.0, belt_speed=0.1)
     with pytest.raises(UserInputError, match="longitudinal slip"):
         locked_wheel(make_law("pacejka", LAWS["pacejka"]), sprung_mass=1.0, wheel_mass=1.0, stiffness=1.0)
+
+
+def test_braking_stops_at_wheel_lock():
+    law = make_law("rational", {"mu_p": 0.8, "s_p": 0.1, "fz": 30000.0})
+    drive = dict(problems.DRIVE, motor_torque=-9000.0)
+    model = drive_model(law, mode="braking", **drive)
+    ds = simulate(model, {"V1": 5.0, "V2": 5.0, "omega_k": 5.0 / 0.47, "omega_m": 5.0 / 0.47},
+                  RunSettings(t_end=10.0, sample_rate=1000.0, rtol=1e-8, atol=1e-10))
+    assert ds.attrs["terminated_by"] in ("wheel_lock", "standstill")
+    assert ds.attrs["t_final"] < 10.0
+    final = json.loads(ds.attrs["final_state"])
+    if ds.attrs["terminated_by"] == "wheel_lock":
+        assert abs(final["omega_k"]) < 1e-9 and final["V2"] > 0  # locked while still moving

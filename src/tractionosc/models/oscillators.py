@@ -15,7 +15,9 @@ systems; simulation compiles them, analysis differentiates them.
   (shaft) default to 0, i.e. the paper's equations.
   F is the road's longitudinal force on the wheel (forward positive); the sliding velocity of the
   contact is V₂sk = V₂ − ω_k r_k, so the law argument is ``w = −V₂sk``. Partial sliding with the
-  rational law uses slip (6) in traction and (5) in braking; full sliding uses V₂sk.
+  rational law uses slip (6) in traction and (5) in braking; full sliding uses V₂sk. Braking runs
+  stop at the terminal events ``wheel_lock`` (ω_k falls to 0; the locked-wheel model takes over)
+  and ``standstill`` (V₂ falls to 0).
 * :func:`locked_wheel` — eq. (24): the wheel does not turn, ``V̇₂ = (F + c(x₁ − x₂))/m`` with
   ``w = v_road − V₂`` (v_road = 0: the road at rest).
 """
@@ -28,7 +30,7 @@ from ..errors import UserInputError
 from ..laws import Law
 from ..laws.stribeck import BrakeTorque
 from ..slip import V_LOW
-from .base import OutputSpec, StateSpec, SymbolicModel
+from .base import EventSpec, OutputSpec, StateSpec, SymbolicModel
 from .contact import DEFAULT_EPS_SMOOTH, build_contact
 
 
@@ -146,10 +148,13 @@ def drive_model(law: Law, *, mode: str = "traction", sprung_mass: float, wheel_m
         OutputSpec("shaft_torque", shaft, "N*m", "torque of the shaft c_m between rotor and wheel"),
         OutputSpec("brake_torque", brake_torque, "N*m", "brake torque M_k(omega_k), eq. (20)"),
     )
+    # braking ends where the analytic model ends: the wheel locks (continue with locked_wheel, eq. 24)
+    # or the wheel centre comes to rest
+    events = (EventSpec("wheel_lock", wk, -1, True), EventSpec("standstill", V2, -1, True)) if mode != "traction" else ()
     return SymbolicModel(
         name=mode, description=f"{mode} model: eq. (11) corrected" + (", eq. (19)/(20)" if mode != "traction" else ""),
         states=tuple(states), parameters={**params, **parts.parameters}, parameter_units={**units, **parts.units},
-        symbols=symbols, rhs=rhs, outputs=outputs, contact=parts.contact,
+        symbols=symbols, rhs=rhs, outputs=outputs, events=events, contact=parts.contact,
         metadata={"law": law.family, "law_summary": law.summary, "mode": mode})
 
 

@@ -70,6 +70,7 @@ class RunRecord:
     stats: np.ndarray = field(default_factory=lambda: np.zeros(4, dtype=np.int64))
     wall_seconds: float = 0.0
     t_final: float = 0.0
+    y_final: np.ndarray | None = None
     terminated_by: str | None = None
 
 
@@ -115,6 +116,7 @@ def run(model: SymbolicModel, y0: np.ndarray, p: np.ndarray, settings: RunSettin
         record.events = [(float(t), compiled.event_names[i]) for t, i in zip(seg.event_times, seg.event_index)]
         record.stats = seg.stats
         record.t_final = seg.t
+        record.y_final = seg.y.copy()
         if seg.status == 1:
             record.terminated_by = record.events[-1][1] if record.events else "event"
         record.wall_seconds = time.perf_counter() - start
@@ -157,6 +159,7 @@ def run(model: SymbolicModel, y0: np.ndarray, p: np.ndarray, settings: RunSettin
             mode = "slip"
             record.switches.append((t, f"slip{'+' if direction > 0 else '-'}"))
     record.t_final = t
+    record.y_final = y.copy()
     record.wall_seconds = time.perf_counter() - start
     return k, out_t, out_y, record, stuck_flags
 

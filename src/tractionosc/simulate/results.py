@@ -67,6 +67,8 @@ def to_dataset(model: SymbolicModel, p: np.ndarray, t: np.ndarray, y: np.ndarray
         "n_steps_rejected": int(record.stats[2]), "n_jacobian_evaluations": int(record.stats[3]),
         "wall_seconds": float(record.wall_seconds), "t_final": float(record.t_final),
         "terminated_by": record.terminated_by or "",
+        "final_state": json.dumps({n: float(v) for n, v in zip(model.state_names, record.y_final)}
+                                  if record.y_final is not None else {}),
         "switch_times": np.array([s[0] for s in record.switches], dtype=float),
         "switch_kinds": json.dumps([s[1] for s in record.switches]),
         "event_times": np.array([e[0] for e in record.events], dtype=float),
