@@ -147,38 +147,38 @@ def follow_equilibria(model: SymbolicModel, param: str, low: float, high: float,
           np.zeros(deriv.n) if guess is None else np.asarray(guess, float))
     x = solve_equilibrium(deriv, p, x0)
     span = high - low
-    ds = step or span / 200.0
+    # pseudo-arclength in scaled coordinates ẑ = z / scale: states by max(|x|, 1e-3·|x|max, 1e-6),
+    # the parameter by the range, so that one step moves at most ~ds of either
+    sx = np.maximum(np.abs(x), max(1e-3 * float(np.max(np.abs(x))), 1e-6))
+    scale = np.concatenate([sx, [span]])
+    ds = step or 1.0 / 200.0
+    ds_min, ds_max = 1e-7, 0.02
     values, states, eigs, folds = [low], [x.copy()], [np.linalg.eigvals(deriv.jac(x, p))], []
     tangent = None
     alpha = low
     for _ in range(max_points):
         p[j] = alpha
-        J = deriv.jac(x, p)
-        Fa = deriv.dalpha(x, p)
-        # tangent: null vector of [J | Fa], oriented to continue in the same direction
-        M = np.hstack([J, Fa[:, None]])
-        _, _, vt = np.linalg.svd(M)
-        t = vt[-1]
-        t = t / np.linalg.norm(t)
+        M = np.hstack([deriv.jac(x, p), deriv.dalpha(x, p)[:, None]]) * scale[None, :]
+        t = np.linalg.svd(M)[2][-1]  # unit null vector in scaled coordinates
         if tangent is None:
             t = t if t[-1] > 0 else -t
         elif np.dot(t, tangent) < 0:
             t = -t
-        scale = np.concatenate([np.maximum(np.abs(x), 1.0), [max(abs(span), 1e-12)]])
+        z = np.concatenate([x, [alpha]])
         h = ds
-        for _attempt in range(12):
-            z = np.concatenate([x, [alpha]]) + h * t * scale / np.linalg.norm(t * scale)
-            ok, z = _correct(deriv, p, j, z, t)
-            if ok:
+        while True:
+            ok, z_new, iterations = _correct(deriv, p, j, z + h * t * scale, t / scale, scale)
+            if ok and np.linalg.norm((z_new - z) / scale) < 2.5 * h:
                 break
             h *= 0.5
-        else:
-            break
-        x_new, a_new = z[:-1], z[-1]
-        if tangent is not None and np.sign(t[-1]) != np.sign(tangent[-1]) and abs(tangent[-1]) > 0:
+            if h < ds_min:
+                return Branch(param, np.array(values), np.array(states), np.array(eigs), folds)
+        ds = min(ds_max, h * (1.3 if iterations <= 3 else 1.0))
+        if tangent is not None and np.sign(t[-1]) != np.sign(tangent[-1]):
             folds.append(float(alpha))
         tangent = t
-        x, alpha = x_new, a_new
+        x, alpha = z_new[:-1], z_new[-1]
+        scale[:-1] = np.maximum(scale[:-1], np.abs(x))  # the states' scale follows the branch
         if alpha > high or alpha < low - 1e-9 * abs(span):
             break
         p[j] = alpha
@@ -188,26 +188,25 @@ def follow_equilibria(model: SymbolicModel, param: str, low: float, high: float,
     return Branch(param, np.array(values), np.array(states), np.array(eigs), folds)
 
 
-def _correct(deriv, p, j, z, t, tol=1e-11, max_iter=30):
+def _correct(deriv, p, j, z, t, scale, tol=1e-11, max_iter=12):
+    """Newton on (f(x, α), t·(z − z_pred)) = 0; returns (converged, z, iterations)."""
     z = z.copy()
     z0 = z.copy()
-    for _ in range(max_iter):
+    for it in range(max_iter):
         p[j] = z[-1]
         fx = deriv.f(z[:-1], p)
         g = np.concatenate([fx, [np.dot(t, z - z0)]])
-        if np.linalg.norm(g) < tol * (1 + np.linalg.norm(z)):
-            return True, z
-        J = deriv.jac(z[:-1], p)
-        Fa = deriv.dalpha(z[:-1], p)
-        M = np.vstack([np.hstack([J, Fa[:, None]]), t[None, :]])
+        if np.linalg.norm(fx) < tol * (1 + np.linalg.norm(z[:-1])) and abs(g[-1]) < 1e-9:
+            return True, z, it
+        M = np.vstack([np.hstack([deriv.jac(z[:-1], p), deriv.dalpha(z[:-1], p)[:, None]]), t[None, :]])
         try:
             dz = np.linalg.solve(M, -g)
         except np.linalg.LinAlgError:
-            return False, z
+            return False, z, it
         z = z + dz
         if not np.all(np.isfinite(z)):
-            return False, z
-    return np.linalg.norm(g) < 1e-7 * (1 + np.linalg.norm(z)), z
+            return False, z, it
+    return False, z, max_iter
 
 
 @dataclass
@@ -365,6 +364,11 @@ def find_hopf(model: SymbolicModel, param: str, low: float, high: float, *,
         alpha0 = 0.5 * (a_lo + a_hi)
         p[j] = alpha0
         x0 = solve_equilibrium(deriv, p, x_mid)
+        lam = np.linalg.eigvals(deriv.jac(x0, p))
+        pair = lam[lam.imag > 1e-7 * scale]
+        # a complex pair that merely became real in the bracket is no Hopf point
+        if pair.size == 0 or np.min(np.abs(pair.real)) > 1e-6 * max(1.0, float(np.max(np.abs(lam)))):
+            continue
         l1, omega, q, pv, c1 = first_lyapunov(deriv, x0, p)
         h = 1e-6 * max(1.0, abs(alpha0))
         mu_p, _ = re_at(alpha0 + h, x0)

@@ -14,7 +14,7 @@ from .results import write_netcdf
 
 def simulate_file(config: str | Path, out: str | Path, *, t_end: float | None = None) -> dict[str, Any]:
     """Run ``config`` and write ``out`` (netCDF); return a summary. Nothing is written on failure."""
-    cfg = load_simulation(config)
+    cfg = load_simulation(config, t_end=t_end)
     settings = cfg.settings
     if t_end is not None:
         if not t_end > 0:

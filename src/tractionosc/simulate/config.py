@@ -83,11 +83,32 @@ def _read_keys(section: Mapping[str, Any], spec: Mapping[str, tuple[str | None, 
     return out
 
 
-def load_simulation(path: str | Path) -> SimulationConfig:
+def load_simulation(path: str | Path, *, t_end: float | None = None) -> SimulationConfig:
+    """Read a run file (oscillator sections) or a system file ([system] ...); ``t_end`` overrides run.t_end."""
     source = str(path)
     data = read_toml(path)
     text = Path(path).read_text(encoding="utf-8")
+    if t_end is not None and isinstance(data.get("run", {}), dict):
+        data = dict(data, run={**data.get("run", {}), "t_end": t_end})
+    if "system" in data:  # a user system file (model type "system"), as read by `hopf` and `cycles`
+        return build_system_simulation(data, source=source, text=text)
     return build_simulation(data, source=source, text=text)
+
+
+def build_system_simulation(data: Mapping[str, Any], *, source: str, text: str = "") -> SimulationConfig:
+    from ..models.system import build_system, initial_of
+
+    model = build_system(data, source=source)
+    run_values = _read_keys(_section(data, "run", source, required=False) or {"t_end": None}, RUN_KEYS, "run", source)
+    run_values.pop("eps_smooth")
+    if run_values["t_end"] is None:
+        raise UserInputError("missing key (or give --t-end)", source=source, field="run.t_end")
+    try:
+        settings = RunSettings(**run_values)
+    except UserInputError as exc:
+        raise UserInputError(exc.message, source=source, field=exc.field, allowed=exc.allowed) from None
+    return SimulationConfig(model=model, initial=initial_of(data, model, source), settings=settings, source=source,
+                            text=text)
 
 
 def build_simulation(data: Mapping[str, Any], *, source: str, text: str = "") -> SimulationConfig:
