@@ -19,7 +19,7 @@ import numpy as np
 
 from ..models.base import SymbolicModel
 from ..simulate.solvers import run_segment
-from .hopf import AnalysisError, HopfPoint, SymbolicDerivatives
+from .hopf import AnalysisError, HopfPoint, SymbolicDerivatives, fold_value
 
 RTOL, ATOL = 1e-11, 1e-13
 
@@ -172,6 +172,7 @@ def continue_cycles(model: SymbolicModel, hopf: HopfPoint, low: float, high: flo
     tangent = None
     ds = step or 0.02
     ds_max = 0.25
+    arc = [0.0]
     for _ in range(max_points):
         p[flow.j] = z[-1]
         x, T = z[:-2], z[-2]
@@ -208,11 +209,13 @@ def continue_cycles(model: SymbolicModel, hopf: HopfPoint, low: float, high: flo
             branch.stop_reason = "left the parameter range"
             break
         ds = min(ds_max, h * (1.5 if iterations <= 4 else 1.0))
-        if tangent is not None and np.sign(t[-1]) != np.sign(tangent[-1]):
-            branch.folds.append(float(z[-1]))
+        turned = tangent is not None and np.sign(t[-1]) != np.sign(tangent[-1])
         tangent = t
+        arc.append(arc[-1] + float(np.linalg.norm((z_new - z) / scale)))
         z = z_new
         branch.cycles.append(cand)
+        if turned and len(branch.cycles) >= 3:
+            branch.folds.append(fold_value(arc[-3:], [c.value for c in branch.cycles[-3:]]))
         scale[:-2] = max(max(cand.amplitude.values()), 1e-6)
         scale[-2] = cand.period
         if max(cand.amplitude.values()) < 1e-3 * max(max(c.amplitude.values()) for c in branch.cycles):

@@ -92,6 +92,18 @@ def _pvec(model: SymbolicModel, overrides: Mapping[str, float] | None = None) ->
     return model.parameter_vector(overrides)
 
 
+def fold_value(arclength: Sequence[float], values: Sequence[float]) -> float:
+    """Turning point of the parameter along a branch: the extremum of the parabola through the last
+    three (arclength, parameter) points around the turn."""
+    s3, a3 = np.asarray(arclength[-3:], float), np.asarray(values[-3:], float)
+    if len(s3) < 3:
+        return float(a3[-1])
+    a, b, c = np.polyfit(s3 - s3[1], a3, 2)
+    if a == 0:
+        return float(a3[1])
+    return float(c - b * b / (4 * a))
+
+
 def solve_equilibrium(deriv: SymbolicDerivatives, p: np.ndarray, guess: np.ndarray, tol: float = 1e-12,
                       max_iter: int = 60) -> np.ndarray:
     """Newton's method with the exact Jacobian and a backtracking line search."""
@@ -154,6 +166,7 @@ def follow_equilibria(model: SymbolicModel, param: str, low: float, high: float,
     ds = step or 1.0 / 200.0
     ds_min, ds_max = 1e-7, 0.02
     values, states, eigs, folds = [low], [x.copy()], [np.linalg.eigvals(deriv.jac(x, p))], []
+    arc = [0.0]
     tangent = None
     alpha = low
     for _ in range(max_points):
@@ -174,10 +187,12 @@ def follow_equilibria(model: SymbolicModel, param: str, low: float, high: float,
             if h < ds_min:
                 return Branch(param, np.array(values), np.array(states), np.array(eigs), folds)
         ds = min(ds_max, h * (1.3 if iterations <= 3 else 1.0))
-        if tangent is not None and np.sign(t[-1]) != np.sign(tangent[-1]):
-            folds.append(float(alpha))
+        turned = tangent is not None and np.sign(t[-1]) != np.sign(tangent[-1])
         tangent = t
+        arc.append(arc[-1] + float(np.linalg.norm((z_new - z) / scale)))
         x, alpha = z_new[:-1], z_new[-1]
+        if turned:
+            folds.append(fold_value(arc[-3:], [*values[-2:], alpha]))
         scale[:-1] = np.maximum(scale[:-1], np.abs(x))  # the states' scale follows the branch
         if alpha > high or alpha < low - 1e-9 * abs(span):
             break
