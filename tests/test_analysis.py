@@ -210,3 +210,13 @@ def test_conclusions_table():
     for r in rows:
         assert r["agrees"] == (r["paper_excitation"] == r["excitation"])
         assert r["why"].startswith("agrees" if r["agrees"] else "differs")
+
+
+def test_every_slice_of_the_models():
+    from tractionosc.analysis.bendixson import slices
+
+    law = make_law("stribeck-poly", {"k": 1.0, "V21": 0.5, "V22": 0.9})
+    drive = drive_model(law, sprung_mass=1.0, wheel_mass=1.0, stiffness=1.0, wheel_inertia=1.0, rotor_inertia=1.0,
+                        shaft_stiffness=1.0, radius=0.5, motor_torque=0.0)
+    assert slices(drive) == [("x1", "V1"), ("x2", "V2"), ("phi_k", "omega_k"), ("phi_m", "omega_m")]
+    assert slices(belt_oscillator(law, mass=1.0, stiffness=1.0, belt_speed=0.1)) == [("x", "v")]

@@ -9,7 +9,8 @@ import pytest
 from .conftest import TIRES, assert_one_line_error
 
 VERBS = [[], ["reproduce"], ["params"], ["params", "show"], ["laws"], ["laws", "list"], ["laws", "plot"],
-         ["tire"], ["tire", "show"], ["tire", "eval"], ["tire", "plot"]]
+         ["tire"], ["tire", "show"], ["tire", "eval"], ["tire", "plot"], ["simulate"], ["sweep"], ["analyze"],
+         ["hopf"], ["cycles"]]
 
 
 @pytest.mark.parametrize("verb", VERBS, ids=lambda v: " ".join(v) or "root")

@@ -4,7 +4,9 @@ It draws every friction law of SPEC §2 with its example parameters, checks each
 property numerically (the values go in the summary, measured, not copied), draws the Fx–κ / Fy–α
 curves of every shipped tyre with its closed-form characteristics, and runs the oscillators of
 §3 on the engine: the stick-slip period table (simulated, exact, paper), the Stribeck belt
-oscillator's limit cycles and a sweep of their amplitude over belt speed, and the traction model.
+oscillator's limit cycles and a sweep of their amplitude over belt speed, and the traction model;
+then the analysis of §4: the paper's ten conclusions computed beside the rigorous answers, and the
+stability chart of the belt oscillator with its Hopf points and cycle amplitudes.
 """
 
 from __future__ import annotations
@@ -81,7 +83,7 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     result = ReproduceResult(outdir=outdir)
     families = sorted(LAWS)
     tires = shipped_tires()
-    total = len(families) + len(tires) + 2
+    total = len(families) + len(tires) + 3
     done = 0
 
     def tick(label: str) -> None:
@@ -135,6 +137,12 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     lines += engine_lines
     result.figures += engine_figures
     tick("simulation engine")
+    from .report.analysis_section import analysis_section
+
+    analysis_lines, analysis_figures = analysis_section(figdir)
+    lines += analysis_lines
+    result.figures += analysis_figures
+    tick("auto-oscillation analysis")
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
     result.summary = write_text_atomic(outdir / "summary.md", "\n".join(lines))

@@ -52,6 +52,17 @@ class SliceResult:
         return ", ".join(f"{variable} = {sp.sstr(r)}" for r in self.locus)
 
 
+def slices(model: SymbolicModel) -> list[tuple[str, str]]:
+    """Every (position, velocity) pair of a model: states whose derivative is another state."""
+    out = []
+    for name in model.state_names:
+        rhs = model.rhs[name]
+        for other in model.state_names:
+            if other != name and rhs == model.symbols[other]:
+                out.append((name, other))
+    return out
+
+
 def paper_field(model: SymbolicModel) -> sp.Matrix:
     field = model.vector_field("smooth").xreplace({T: 0})
     zero = {model.symbols[n]: 0 for n in PAPER_ZERO if n in model.symbols}
@@ -71,7 +82,7 @@ def slice_divergence(model: SymbolicModel, position: str, velocity: str, *, slid
     idx = {n: i for i, n in enumerate(model.state_names)}
     y1, y2 = model.symbols[position], model.symbols[velocity]
     f1, f2 = field[idx[position]], field[idx[velocity]]
-    Q = sp.simplify(sp.diff(f1, y1) + sp.diff(f2, y2))
+    Q = sp.factor(sp.cancel(sp.diff(f1, y1) + sp.diff(f2, y2)))
     zero = Q == 0
     sign, method = "0", "symbolic"
     if zero:
@@ -109,7 +120,6 @@ def slice_divergence(model: SymbolicModel, position: str, velocity: str, *, slid
     omega2 = -sp.diff(f2, y1)
     omega = sp.sqrt(omega2) if omega2 != 0 else sp.Integer(1)
     L = sp.diff(f2, y2, 3) / 16 + sp.diff(f2, y2, 2) / (16 * omega)
-    L = sp.simplify(L)
     L_sign = _sampled_sign(model, L, region, values)[1] if L != 0 else "0"
     return SliceResult(position, velocity, Q, classification, sign, method, locus, discriminant, L, L_sign)
 
@@ -150,7 +160,7 @@ def _in_sliding(model: SymbolicModel, Q: sp.Expr, sliding: sp.Expr, s: sp.Symbol
     for sym in sorted(sliding.free_symbols & set(model.state_symbols()), key=lambda x: x.name, reverse=True):
         solved = sp.solve(sp.Eq(s, sliding), sym)
         if solved:
-            candidate = sp.factor(sp.simplify(Q.xreplace({sym: solved[0]})))
+            candidate = sp.factor(sp.cancel(Q.xreplace({sym: solved[0]})))
             if not (candidate.free_symbols & set(model.state_symbols())):
                 return candidate
             best = best or candidate

@@ -34,7 +34,8 @@ def reduce_drive(model: SymbolicModel) -> SymbolicModel:
     back = {s["omega_k"]: (speed + w) / r, s["V2"]: speed}
 
     def rel(expr):
-        return sp.simplify(expr.xreplace(subs).xreplace(back))
+        # no simplification needed: x1 − x2 → e and φ_m − φ_k → θ cancel exactly on substitution
+        return expr.xreplace(subs).xreplace(back)
 
     rhs = {"e": de, "de": rel(f["V1"] - f["V2"]), "th": dth, "dth": rel(f["omega_m"] - f["omega_k"]),
            "w": rel(r * f["omega_k"] - f["V2"])}
@@ -65,7 +66,7 @@ def reduce_locked(model: SymbolicModel) -> SymbolicModel:
     speed = sp.Symbol("speed", real=True)
     M, m = s["sprung_mass"], s["wheel_mass"]
     subs = {s["x1"]: e + s["x2"], s["V1"]: speed + m * de / (M + m), s["V2"]: speed - M * de / (M + m)}
-    rhs = {"e": de, "de": sp.simplify((f["V1"] - f["V2"]).xreplace(subs))}
+    rhs = {"e": de, "de": (f["V1"] - f["V2"]).xreplace(subs)}
     params = dict(model.parameters)
     params["speed"] = 1.0
     symbols = {"e": e, "de": de, **{k: s[k] for k in model.parameters}, "speed": speed}
