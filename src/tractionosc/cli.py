@@ -253,6 +253,112 @@ def cycles(file: Path = typer.Argument(..., help="System file (TOML), as for hop
                        f"{'stable' if c['stable'] else 'unstable'}")
 
 
+# ---- recordings -----------------------------------------------------------------------------------
+CHANNEL_HELP = "Channel to use (repeatable; default: all). With --map, the mapped roles, e.g. wheel_speed.RL."
+DBC_HELP = "DBC file decoding raw CAN frames (MDF4 bus logs, BLF, ASC)."
+MAP_HELP = "Channel map (TOML): which channel is which quantity, unit and scale."
+
+
+def _band(band: Optional[tuple[float, float]]):
+    if band is not None and not (0 <= band[0] < band[1]):
+        raise UserInputError(f"need 0 <= LOW < HIGH, got {band[0]} {band[1]}", field="--band")
+    return band
+
+
+@app.command()
+def psd(file: Path = typer.Argument(..., help="Recording: CSV, Parquet, MDF 3/4, BLF/ASC."),
+        channel: List[str] = typer.Option([], "--channel", help=CHANNEL_HELP),
+        dbc: Optional[Path] = typer.Option(None, "--dbc", help=DBC_HELP),
+        channel_map: Optional[Path] = typer.Option(None, "--map", help=MAP_HELP),
+        band: Optional[tuple[float, float]] = typer.Option(None, "--band", help="LOW HIGH (Hz) for the peak."),
+        df: float = typer.Option(0.25, "--df", help="Target frequency resolution (Hz) of the Welch segments."),
+        fs: Optional[float] = typer.Option(None, "--fs", help="Resampling rate (Hz); default 1/median step."),
+        resample_method: str = typer.Option("linear", "--resample", help="Resampling: linear or hold."),
+        nans: str = typer.Option("error", "--nans", help="NaN values: error, drop or interpolate."),
+        max_gap: Optional[float] = typer.Option(None, "--max-gap", help="Longest gap (s) resampling may bridge "
+                                                                       "(default 10 median steps)."),
+        time_column: Optional[str] = typer.Option(None, "--time-column", help="CSV/Parquet time column (s)."),
+        plot: Optional[Path] = typer.Option(None, "--plot", help="Write the spectra to this PNG."),
+        as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Welch PSD per channel with window, overlap, Δf, averages and the dominant frequency ± uncertainty."""
+    from .signals.api import psd_file
+
+    if not df > 0:
+        raise UserInputError(f"must be > 0, got {df}", field="--df")
+    rows = psd_file(file, channels=channel, dbc=dbc, channel_map=channel_map, band=_band(band), df=df, fs=fs,
+                    method=resample_method, nans=nans, max_gap=max_gap, time_column=time_column, plot=plot)
+    if as_json:
+        _print_json(rows)
+        return
+    for r in rows:
+        typer.echo(f"{r['channel']}: peak {r['peak_hz']:.4f} ± {r['peak_hz_uncertainty']:.4f} Hz "
+                   f"(fs {r['fs']:.6g} Hz, Δf {r['df']:.4g} Hz, {r['window']}, {r['averages']} averages)")
+
+
+@app.command()
+def detect(file: Path = typer.Argument(..., help="Recording: CSV, Parquet, MDF 3/4, BLF/ASC."),
+           channel: List[str] = typer.Option([], "--channel", help=CHANNEL_HELP),
+           dbc: Optional[Path] = typer.Option(None, "--dbc", help=DBC_HELP),
+           channel_map: Optional[Path] = typer.Option(None, "--map", help=MAP_HELP),
+           band: tuple[float, float] = typer.Option((3.0, 12.0), "--band", help="Band (Hz) watched for oscillation."),
+           threshold: float = typer.Option(6.0, "--threshold", help="Confirmation level, times the noise floor."),
+           fs: Optional[float] = typer.Option(None, "--fs", help="Resampling rate (Hz); default 1/median step."),
+           nans: str = typer.Option("error", "--nans", help="NaN values: error, drop or interpolate."),
+           max_gap: Optional[float] = typer.Option(None, "--max-gap", help="Longest gap (s) resampling may bridge."),
+           time_column: Optional[str] = typer.Option(None, "--time-column", help="CSV/Parquet time column (s)."),
+           as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Find auto-oscillation zones (sustained or growing, not decaying transients): start, end, frequency."""
+    from .signals.api import detect_file
+    from .signals.detect import DetectorSettings
+
+    settings = DetectorSettings(band=_band(band), threshold=threshold, low=min(2.5, 0.5 * threshold))
+    result = detect_file(file, channels=channel, dbc=dbc, channel_map=channel_map, settings=settings, fs=fs,
+                         nans=nans, max_gap=max_gap, time_column=time_column)
+    if as_json:
+        _print_json({"zones": result["zones"]})
+        return
+    if not result["zones"]:
+        typer.echo("no oscillation zone")
+    for z in result["zones"]:
+        typer.echo(f"{z['channel']}: {z['start']:.3f}–{z['end']:.3f} s, {z['frequency_hz']:.3g} Hz, amplitude "
+                   f"{z['amplitude']:.4g}, confirmed at {z['confirmed_at']:.3f} s")
+
+
+@app.command()
+def compare(recording: Path = typer.Argument(..., help="Recording: CSV, Parquet, MDF 3/4, BLF/ASC."),
+            simulation: Path = typer.Argument(..., help="Simulation result (netCDF from simulate)."),
+            pair: List[str] = typer.Option([], "--pair", help="RECORDING_CHANNEL=SIMULATION_VARIABLE (repeatable; "
+                                                            "a variable per wheel as name.WHEEL)."),
+            dbc: Optional[Path] = typer.Option(None, "--dbc", help=DBC_HELP),
+            channel_map: Optional[Path] = typer.Option(None, "--map", help=MAP_HELP),
+            band: tuple[float, float] = typer.Option((3.0, 12.0), "--band", help="Band (Hz) compared."),
+            df: float = typer.Option(0.25, "--df", help="Frequency resolution (Hz)."),
+            plot: Optional[Path] = typer.Option(None, "--plot", help="Write the overlaid spectra to this PNG."),
+            as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Overlay spectra of a recording and a simulation; peak-frequency difference and spectral similarity."""
+    from .signals.api import compare_files
+
+    pairs = []
+    for item in pair:
+        a, sep, b = item.partition("=")
+        if not sep or not a.strip() or not b.strip():
+            raise UserInputError(f"expected RECORDING_CHANNEL=SIMULATION_VARIABLE, got {item!r}", field="--pair")
+        pairs.append((a.strip(), b.strip()))
+    if not pairs and channel_map is not None:
+        from .signals.channelmap import load_map
+
+        pairs = [(e.name, f"{e.role}.{e.wheel}" if e.wheel else e.role) for e in load_map(channel_map)]
+    rows = compare_files(recording, simulation, pairs=pairs, dbc=dbc, channel_map=channel_map, band=_band(band),
+                         df=df, plot=plot)
+    if as_json:
+        _print_json(rows)
+        return
+    for r in rows:
+        typer.echo(f"{r['recording_channel']} vs {r['simulation_variable']}: peaks {r['peak_recording_hz']:.3f} / "
+                   f"{r['peak_simulation_hz']:.3f} Hz (difference {r['peak_difference_hz']:+.3f} Hz), similarity "
+                   f"{r['spectral_similarity']:.3f}, band RMS ratio {r['band_rms_ratio']:.3g}")
+
+
 # ---- params ---------------------------------------------------------------------------------------
 @params_app.command("show")
 def params_show(name: str = typer.Argument(..., help="Preset name (e.g. ebus-18t) or path of a parameter TOML file."),

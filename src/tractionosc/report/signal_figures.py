@@ -1,0 +1,37 @@
+"""Figures of spectra and detected zones."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .figures import _pyplot, save_figure
+
+
+def plot_psds(curves, path, *, band=None, title="", normalise=False):
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    for name, p in curves:
+        y = p.p / np.max(p.p) if normalise else p.p
+        ax.semilogy(p.f, y, label=f"{name} (Δf = {p.df:.3g} Hz, K = {p.averages}, {p.window})")
+    if band:
+        ax.axvspan(band[0], band[1], color="orange", alpha=0.12, label="band")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("PSD (normalised)" if normalise else "PSD [unit²/Hz]")
+    ax.set_title(title, fontsize=9)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    return save_figure(fig, path)
+
+
+def plot_zones(t, x, zones, path, *, title="", ylabel=""):
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(9, 3.4))
+    ax.plot(t, x, lw=0.6)
+    for z in zones:
+        ax.axvspan(z.start, z.end, color="red", alpha=0.15)
+        ax.axvline(z.confirmed_at, color="red", lw=0.8, ls="--")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title + f" — {len(zones)} zone(s); dashed: confirmed_at", fontsize=9)
+    ax.grid(alpha=0.3)
+    return save_figure(fig, path)
