@@ -63,7 +63,7 @@ def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=Detec
         zones += [z.to_dict() for z in detect(x, rate, t0=float(t[0]), channel=name, settings=settings)]
     return {"zones": zones, "settings": {"band": list(settings.band), "threshold": settings.threshold,
                                          "low": settings.low, "decay_ratio": settings.decay_ratio,
-                                         "periods": settings.periods, "baseline_s": settings.baseline}}
+                                         "periods": settings.periods, "baseline_s": settings.baseline_seconds}}
 
 
 def compare_files(recording, simulation, *, pairs: Sequence[tuple[str, str]], dbc=None, channel_map=None,

@@ -6,8 +6,10 @@ loop, or over a whole file chunk by chunk, with constant memory):
 1. band-pass: 2nd-order Butterworth band-pass (4th-order response) as two biquads, ``band`` in Hz;
 2. envelope: amplitude a(t) = √(2·m(t)), m an exponential mean of the band-passed square with the
    time constant of one period at the band centre;
-3. noise floor: a slow exponential mean of the same square (``baseline`` seconds), frozen while a
-   candidate or zone is open, seeded by the first ``baseline`` seconds;
+3. noise floor: a slow exponential mean of the same square (``baseline`` seconds, by default 50
+   periods of the band's low edge), frozen while a candidate or zone is open, seeded by the first
+   ``baseline`` seconds; each update is clipped at 4× the floor so that an onset cannot lift it (an
+   oscillation growing more slowly than the baseline still becomes the new floor);
 4. candidate: a rises above ``low`` × floor — its time is the estimated **start**;
 5. confirmation: a stays above ``threshold`` × floor, and does not decay: a(t) ≥ ``decay_ratio`` ×
    a(t − T) (T one period at the band's low edge, held in a ring buffer; counted only once t − T lies
@@ -39,8 +41,12 @@ class DetectorSettings:
     threshold: float = 6.0
     low: float = 2.5
     decay_ratio: float = 0.85
-    periods: float = 2.0
-    baseline: float = 10.0
+    periods: float = 1.5
+    baseline: float | None = None  # s; default 50 periods of the band's low edge
+
+    @property
+    def baseline_seconds(self) -> float:
+        return self.baseline if self.baseline is not None else 50.0 / self.band[0]
 
     def check(self, fs: float) -> None:
         lo, hi = self.band
@@ -49,7 +55,7 @@ class DetectorSettings:
                                  allowed=f"0 < LOW < HIGH < Nyquist ({fs / 2:g} Hz)")
         if not self.threshold > self.low > 1:
             raise UserInputError("need threshold > low > 1", field="--threshold")
-        if not 0 < self.decay_ratio <= 1 or not self.periods > 0 or not self.baseline > 0:
+        if not 0 < self.decay_ratio <= 1 or not self.periods > 0 or not self.baseline_seconds > 0:
             raise UserInputError("decay_ratio in (0, 1], periods > 0, baseline > 0", field="detector")
 
 
@@ -110,7 +116,8 @@ def _kernel(x, t0, fs, sos, state, z1, ring, alpha_env, alpha_base, n_seed, thr,
             continue
         floor = math.sqrt(2.0 * max(state[1], 1e-300))
         if mode == 0.0:
-            state[1] += alpha_base * (v * v - state[1])
+            # clipped at 4× the floor, so that an onset cannot lift the floor it is measured against
+            state[1] += alpha_base * (min(v * v, 4.0 * state[1]) - state[1])
             if amp > low * floor:
                 state[3] = 1.0
                 state[4] = t
@@ -177,8 +184,8 @@ class StreamingDetector:
         self.z1 = np.zeros((self.sos.shape[0], 2))
         centre = math.sqrt(lo * hi)
         self.alpha_env = 1.0 - math.exp(-centre / fs)  # time constant: one period at the band centre
-        self.alpha_base = 1.0 - math.exp(-1.0 / (settings.baseline * fs))
-        self.n_seed = float(max(1, int(settings.baseline * fs)))
+        self.alpha_base = 1.0 - math.exp(-1.0 / (settings.baseline_seconds * fs))
+        self.n_seed = float(max(1, int(settings.baseline_seconds * fs)))
         self.n_period = max(2, int(round(fs / lo)))
         self.ring = np.zeros(self.n_period)
         self.n_conf = float(max(1, int(round(settings.periods * fs / centre))))
