@@ -6,7 +6,9 @@ curves of every shipped tyre with its closed-form characteristics, and runs the 
 §3 on the engine: the stick-slip period table (simulated, exact, paper), the Stribeck belt
 oscillator's limit cycles and a sweep of their amplitude over belt speed, and the traction model;
 then the analysis of §4: the paper's ten conclusions computed beside the rigorous answers, and the
-stability chart of the belt oscillator with its Hopf points and cycle amplitudes.
+stability chart of the belt oscillator with its Hopf points and cycle amplitudes; then the spectra
+of a simulated run, the detector's zones on a simulated onset and a worked example on the shipped
+recordings.
 """
 
 from __future__ import annotations
@@ -83,7 +85,7 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     result = ReproduceResult(outdir=outdir)
     families = sorted(LAWS)
     tires = shipped_tires()
-    total = len(families) + len(tires) + 3
+    total = len(families) + len(tires) + 4
     done = 0
 
     def tick(label: str) -> None:
@@ -143,6 +145,12 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     lines += analysis_lines
     result.figures += analysis_figures
     tick("auto-oscillation analysis")
+    from .report.signals_section import signals_section
+
+    signal_lines, signal_figures = signals_section(figdir)
+    lines += signal_lines
+    result.figures += signal_figures
+    tick("recordings and detection")
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
     result.summary = write_text_atomic(outdir / "summary.md", "\n".join(lines))

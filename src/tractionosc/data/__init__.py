@@ -1,4 +1,5 @@
-"""Data shipped with the package: tyre property files (Project Chrono, BSD-3, see tires/LICENSE-chrono)."""
+"""Data shipped with the package: tyre property files (Project Chrono, BSD-3, tires/LICENSE-chrono) and two
+real recordings (comma2k19 and CSS Electronics, MIT, recordings/README.md)."""
 
 from __future__ import annotations
 
@@ -21,3 +22,11 @@ def tire_path(name: str | Path) -> Path:
         return Path(str(resources.files(__name__).joinpath("tires", path.name)))
     raise UserInputError("file not found", source=str(name),
                          allowed="a path to a .tir file or a shipped one: " + ", ".join(shipped_tires()))
+
+
+def recording_path(name: str) -> Path:
+    """Path of a shipped recording (``wheel_speeds.csv``, ``FCBF0606-00000001.MF4``, the DBC)."""
+    path = Path(str(resources.files(__name__).joinpath("recordings", name)))
+    if not path.exists():
+        raise UserInputError(f"no shipped recording {name!r}")
+    return path

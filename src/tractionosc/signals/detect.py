@@ -87,7 +87,7 @@ def _kernel(x, t0, fs, sos, state, z1, ring, alpha_env, alpha_base, n_seed, thr,
     dt = 1.0 / fs
     for i in range(x.shape[0]):
         k = state[13]
-        t = t0 + i * dt
+        t = t0 + k * dt  # from the global sample index: chunking cannot change a time
         # band-pass: cascaded biquads, direct form II transposed
         v = x[i]
         for s in range(sos.shape[0]):
@@ -190,6 +190,7 @@ class StreamingDetector:
         self.ring = np.zeros(self.n_period)
         self.n_conf = float(max(1, int(round(settings.periods * fs / centre))))
         self.n_end = float(self.n_period)
+        self.t_start = float(t0)
         self.t = float(t0)
         self.max_zones = max_zones
         self._buffer = np.zeros((max_zones, _FIELDS))
@@ -198,10 +199,10 @@ class StreamingDetector:
     def process(self, x) -> list[Zone]:
         """Feed samples (uniformly spaced, continuing the previous call); returns zones closed in them."""
         x = np.ascontiguousarray(x, dtype=float)
-        n = _kernel(x, self.t, self.fs, self.sos, self.state, self.z1, self.ring, self.alpha_env, self.alpha_base,
+        n = _kernel(x, self.t_start, self.fs, self.sos, self.state, self.z1, self.ring, self.alpha_env, self.alpha_base,
                     self.n_seed, self.settings.threshold, self.settings.low, self.settings.decay_ratio, self.n_conf,
                     float(self.n_period), self.n_end, self._buffer, self.max_zones)
-        self.t += x.size / self.fs
+        self.t = self.t_start + self.state[13] / self.fs
         new = [Zone(self.channel, *map(float, (self._buffer[j, 0], self._buffer[j, 1])),
                     frequency_hz=float(self._buffer[j, 3]), amplitude=float(self._buffer[j, 4]),
                     confirmed_at=float(self._buffer[j, 2])) for j in range(min(n, self.max_zones))]

@@ -1,0 +1,114 @@
+"""The recordings part of the report: spectra of simulated runs, detector zones, a worked example."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..data import recording_path
+from ..laws import make_law
+from ..models import drive_model
+from ..signals import read_recording
+from ..signals.detect import detect
+from ..signals.evaluation import simulated_onset
+from ..signals.spectra import coherence, dominant_frequency, esd, welch
+from ..signals.timebase import inspect, resample
+from ..simulate import RunSettings, simulate
+from .figures import _pyplot, save_figure
+from .signal_figures import plot_zones
+
+
+def simulated_spectra(path: Path) -> tuple[Path, list[str]]:
+    """ESD of shaft torque, wheel speed and tyre (longitudinal) deflection of the traction model's
+    transient: the paper's Fig. 17 form. Radial tyre deflection needs the bus twin (not in this model)."""
+    plt = _pyplot()
+    law = make_law("stribeck-poly", {"k": 40000.0, "V21": 0.5, "V22": 0.9})
+    model = drive_model(law, mode="traction", sprung_mass=4000.0, wheel_mass=400.0, stiffness=1.0e6, damping=2000.0,
+                        wheel_inertia=30.0, rotor_inertia=70.0, shaft_stiffness=1.2e5, shaft_damping=50.0,
+                        radius=0.47, motor_torque=3000.0)
+    ds = simulate(model, {"V1": 5.0, "V2": 5.0, "omega_k": 5.6 / 0.47, "omega_m": 5.6 / 0.47},
+                  RunSettings(t_end=4.0, sample_rate=1000.0))
+    fs = 1000.0
+    series = {"shaft torque [N·m]": ds.shaft_torque.values, "wheel speed ω_k [rad/s]": ds.omega_k.values,
+              "tyre longitudinal deflection x1 − x2 [m]": ds.x1.values - ds.x2.values}
+    fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
+    lines = ["| signal | ESD peak [Hz] | second peak [Hz] |", "|---|---|---|"]
+    for ax, (name, x) in zip(axes, series.items()):
+        y = x - np.polyval(np.polyfit(ds.time.values, x, 1), ds.time.values)  # remove the acceleration trend
+        f, e = esd(y, fs)
+        sel = (f > 0.5) & (f < 30)
+        ax.semilogy(f[sel], e[sel])
+        ax.set_ylabel("ESD")
+        ax.set_title(name, fontsize=8)
+        ax.grid(alpha=0.3, which="both")
+        order = np.argsort(e[sel])[::-1]
+        fsel = f[sel]
+        first = fsel[order[0]]
+        second = next((fsel[k] for k in order if abs(fsel[k] - first) > 1.0), np.nan)
+        lines.append(f"| {name} | {first:.2f} | {second:.2f} |")
+    axes[-1].set_xlabel("frequency [Hz]")
+    fig.suptitle("traction model, eq. (11) corrected, 3 kN·m: energy spectral densities of the start transient",
+                 fontsize=9)
+    return save_figure(fig, path), lines
+
+
+def zones_figure(path: Path) -> tuple[Path, list[str]]:
+    zones, t_switch, period = simulated_onset()
+    from ..laws import make_law as _ml  # noqa: F401  (the run is rebuilt by simulated_onset)
+    from ..models import belt_oscillator
+
+    law = make_law("stribeck-poly", {"k": 3.0, "V21": 1.0, "V22": 2.0})
+    model = belt_oscillator(law, mass=1.0, stiffness=1.0, damping=0.0, belt_speed=0.9)
+    first = simulate(model, {"x": float(law(0.9)) + 0.01}, RunSettings(t_end=t_switch, sample_rate=50.0))
+    y0 = np.array([float(first.x[-1]), float(first.v[-1])])
+    second = simulate(model, y0, RunSettings(t_end=150.0 - t_switch, sample_rate=50.0), parameters={"belt_speed": 1.2})
+    t = np.concatenate([first.time.values[:-1], second.time.values + t_switch])
+    v = np.concatenate([first.v.values[:-1], second.v.values])
+    out = plot_zones(t, v, zones, path, title=f"belt oscillator switched into the falling branch at {t_switch:g} s",
+                     ylabel="v [m/s]")
+    lines = [f"- simulated onset (belt oscillator, v_b 0.9 → 1.2 m/s at {t_switch:g} s): " + "; ".join(
+        f"zone {z.start:.2f}–{z.end:.2f} s, start {(z.start - t_switch) / period:.2f} periods after the switch, "
+        f"confirmed at {z.confirmed_at:.2f} s, {z.frequency_hz:.3f} Hz" for z in zones)]
+    return out, lines
+
+
+def worked_example(path: Path) -> tuple[Path, list[str]]:
+    car = read_recording(recording_path("wheel_speeds.csv"))
+    rep = inspect(car.channel("FL"))
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4))
+    lines = [f"Car recording (comma2k19 RAV4, 60 s, four wheel speeds in m/s): {rep.samples} samples, median step "
+             f"{rep.median_step * 1e3:.1f} ms, steps {rep.min_step * 1e3:.2f}–{rep.max_step * 1e3:.1f} ms, jitter "
+             f"{rep.jitter:.2f}, no duplicates, gaps or NaNs; resampled linearly onto {1 / rep.median_step:.2f} Hz.", "",
+             "| wheel | Welch Δf [Hz] | averages | dominant 1–20 Hz [Hz] | detector zones |", "|---|---|---|---|---|"]
+    for name in car.names:
+        t, x, fs = resample(car.channel(name))
+        p = welch(x, fs)
+        peak = dominant_frequency(x, fs, (1.0, 20.0), psd=p)
+        zones = detect(x, fs, t0=t[0], channel=name)
+        ax.semilogy(p.f, p.p, lw=0.8, label=name)
+        lines.append(f"| {name} | {p.df:.3f} | {p.averages} | {peak.frequency:.2f} ± {peak.uncertainty:.2f} | {len(zones)} |")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("PSD [(m/s)²/Hz]")
+    ax.set_title("comma2k19 RAV4 wheel speeds: Welch PSD (Hann, 50 %, resampled linearly)", fontsize=9)
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=7)
+    truck = read_recording(recording_path("FCBF0606-00000001.MF4"), dbc=recording_path("CSS-Electronics-SAE-J1939-DEMO.dbc"))
+    desc = ", ".join(f"{n} ({len(c)} samples, {c.unit}, range {np.ptp(c.values):g})" for n, c in truck.channels.items())
+    lines += ["", f"Truck J1939 log (MDF 4.11 raw CAN, decoded with the DBC through asammdf): {desc} — the vehicle "
+              "stands, so both signals are constant and `psd`/`detect` refuse them with one clear line."]
+    return save_figure(fig, path), lines
+
+
+def signals_section(figdir: Path) -> tuple[list[str], list[Path]]:
+    spec, spec_lines = simulated_spectra(figdir / "signals-simulated-esd.png")
+    zon, zone_lines = zones_figure(figdir / "signals-zones.png")
+    ex, ex_lines = worked_example(figdir / "signals-car-psd.png")
+    lines = ["## Recordings, spectra and onset detection (SPEC §7)", "",
+             "### Spectra of a simulated run (the paper's Fig. 17 form)", "",
+             "The three signals share the drive's modes; the radial tyre deflection of the paper needs the bus twin.",
+             "", *spec_lines, "", f"![esd](figures/{spec.name})", "",
+             "### Detector zones on time histories", "", *zone_lines, "", f"![zones](figures/{zon.name})", "",
+             "### Worked example on the shipped recordings", "", *ex_lines, "", f"![car](figures/{ex.name})", ""]
+    return lines, [spec, zon, ex]
