@@ -279,3 +279,26 @@ def test_cli_compare(cli, tmp_path):
 def test_split_unit():
     assert split_unit("torque[N*m]") == ("torque", "N*m") and split_unit("time [s]") == ("time", "s")
     assert split_unit("plain") == ("plain", "")
+
+
+@pytest.mark.parametrize("suffix", [".asc", ".blf"])
+def test_can_log_round_trip(tmp_path, suffix):
+    """A CAN log written by python-can from frames encoded with the shipped DBC decodes back exactly."""
+    can = pytest.importorskip("can")
+    cantools = pytest.importorskip("cantools")
+    db = cantools.database.load_file(str(DBC))
+    eec1 = db.get_message_by_name("EEC1")
+    path = tmp_path / f"log{suffix}"
+    writer = can.Logger(str(path))
+    speeds = [800.0 + 10 * k for k in range(50)]
+    for k, rpm in enumerate(speeds):
+        data = eec1.encode({s.name: (rpm if s.name == "EngineSpeed" else 0) for s in eec1.signals})
+        writer.on_message_received(can.Message(timestamp=1000.0 + 0.1 * k, arbitration_id=eec1.frame_id & 0x1FFFFFFF,
+                                               is_extended_id=True, data=data))
+    writer.stop()
+    rec = read_recording(path, dbc=DBC, channels=["EngineSpeed"])
+    ch = rec.channel("EngineSpeed")
+    assert ch.values == pytest.approx(speeds) and ch.unit == "rpm"
+    assert np.diff(ch.time) == pytest.approx(0.1)
+    with pytest.raises(UserInputError, match="needs a DBC"):
+        read_recording(path)

@@ -38,6 +38,14 @@ def _sym(name: str, positive: bool = False) -> sp.Symbol:
     return sp.Symbol(name, positive=True) if positive else sp.Symbol(name, real=True)
 
 
+def _add_extra_states(parts, states: list, rhs: dict, symbols: dict) -> None:
+    """States a law brings with it (the LuGre bristle z) join the model's."""
+    for spec, sym, expr in parts.extra_states:
+        states.append(spec)
+        rhs[spec.name] = expr
+        symbols[spec.name] = sym
+
+
 def _check_positive(values: dict[str, float], names: tuple[str, ...], model: str) -> None:
     for n in names:
         if not values[n] > 0:
@@ -59,10 +67,7 @@ def belt_oscillator(law: Law, *, mass: float, stiffness: float, damping: float =
     states = [StateSpec("x", "m", "position of the mass"), StateSpec("v", "m/s", "velocity of the mass")]
     rhs = {"x": v, "v": (-c * x - d * v + F) / m}
     symbols = {"x": x, "v": v, "mass": m, "stiffness": c, "damping": d, "belt_speed": vb, **parts.symbols}
-    for spec, sym, expr in parts.extra_states:
-        states.append(spec)
-        rhs[spec.name] = expr
-        symbols[spec.name] = sym
+    _add_extra_states(parts, states, rhs, symbols)
     outputs = (
         OutputSpec("friction_force", F, "N", "friction force on the mass"),
         OutputSpec("relative_velocity", vb - v, "m/s", "belt speed minus mass speed"),
@@ -138,10 +143,7 @@ def drive_model(law: Law, *, mode: str = "traction", sprung_mass: float, wheel_m
               StateSpec("x2", "m", "wheel centre position"), StateSpec("V2", "m/s", "wheel centre velocity"),
               StateSpec("phi_k", "rad", "wheel angle"), StateSpec("omega_k", "rad/s", "wheel speed"),
               StateSpec("phi_m", "rad", "rotor angle"), StateSpec("omega_m", "rad/s", "rotor speed")]
-    for spec, sym, expr in parts.extra_states:
-        states.append(spec)
-        rhs[spec.name] = expr
-        symbols[spec.name] = sym
+    _add_extra_states(parts, states, rhs, symbols)
     outputs = (
         OutputSpec("friction_force", F, "N", "road force on the wheel (forward positive)"),
         OutputSpec("sliding_velocity", v2sk, "m/s", "V2sk = V2 - omega_k r (paper's notation)"),
@@ -179,10 +181,7 @@ def locked_wheel(law: Law, *, sprung_mass: float, wheel_mass: float, stiffness: 
     symbols = {n: s for n, s in zip(names, (x1, V1, x2, V2))}
     symbols.update({"sprung_mass": M, "wheel_mass": m, "stiffness": c, "damping": d, "road_speed": vr,
                     **parts.symbols})
-    for spec, sym, expr in parts.extra_states:
-        states.append(spec)
-        rhs[spec.name] = expr
-        symbols[spec.name] = sym
+    _add_extra_states(parts, states, rhs, symbols)
     outputs = (OutputSpec("friction_force", F, "N", "road force on the wheel"),
                OutputSpec("sliding_velocity", V2 - vr, "m/s", "V2sk = V2 - v_road"))
     return SymbolicModel(

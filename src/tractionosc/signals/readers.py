@@ -78,6 +78,29 @@ def _time_index(headers: list[str], time_column: str | None, src: str) -> int:
                                  + ", ".join(headers[:20]))
 
 
+def _select_columns(headers: list[str], ti: int, wanted, src: str) -> list[int]:
+    """Indices of the channel columns to keep (all but time, or the wanted ones, checked to exist)."""
+    cols = [i for i in range(len(headers)) if i != ti]
+    if not wanted:
+        return cols
+    by_name = {split_unit(headers[i])[0]: i for i in cols}
+    missing = [w for w in wanted if w not in by_name]
+    if missing:
+        raise UserInputError(f"no channel {missing[0]!r}", source=src, allowed=", ".join(by_name))
+    return [by_name[w] for w in wanted]
+
+
+def _tabular(src: str, fmt: str, headers: list[str], cols: list[int], parts_t: list, parts: dict) -> Recording:
+    if not parts_t:
+        raise UserInputError("no data rows", source=src)
+    t = np.concatenate(parts_t)
+    rec = Recording(src, fmt)
+    for i in cols:
+        name, unit = split_unit(headers[i])
+        rec.channels[name] = Channel(name, t, np.concatenate(parts[i]), unit, src)
+    return rec
+
+
 def _read_csv(path: Path, wanted, time_column, chunk_rows) -> Recording:
     import pandas as pd
 
@@ -91,38 +114,20 @@ def _read_csv(path: Path, wanted, time_column, chunk_rows) -> Recording:
     if len(headers) < 2:
         raise UserInputError("expected a header with a time column and at least one channel", source=src)
     ti = _time_index(headers, time_column, src)
-    names_units = [split_unit(h) for h in headers]
-    channel_cols = [i for i in range(len(headers)) if i != ti]
-    if wanted:
-        by_name = {names_units[i][0]: i for i in channel_cols}
-        missing = [w for w in wanted if w not in by_name]
-        if missing:
-            raise UserInputError(f"no channel {missing[0]!r}", source=src,
-                                 allowed=", ".join(names_units[i][0] for i in channel_cols))
-        channel_cols = [by_name[w] for w in wanted]
+    channel_cols = _select_columns(headers, ti, wanted, src)
     usecols = [ti, *channel_cols]
     parts_t, parts = [], {i: [] for i in channel_cols}
     try:
         reader = pd.read_csv(path, usecols=usecols, chunksize=chunk_rows, dtype=float, engine="c")
-        row = 1
         for chunk in reader:
-            arr_t = chunk.iloc[:, usecols.index(ti)].to_numpy(float)
-            parts_t.append(arr_t)
+            parts_t.append(chunk.iloc[:, usecols.index(ti)].to_numpy(float))
             for i in channel_cols:
                 parts[i].append(chunk.iloc[:, usecols.index(i)].to_numpy(float))
-            row += len(chunk)
     except ValueError as exc:
         raise UserInputError(f"non-numeric or malformed data ({str(exc).splitlines()[0][:120]})", source=src) from None
     except pd.errors.ParserError as exc:
         raise UserInputError(f"malformed CSV ({str(exc).splitlines()[0][:120]})", source=src) from None
-    if not parts_t:
-        raise UserInputError("no data rows", source=src)
-    t = np.concatenate(parts_t)
-    rec = Recording(src, "csv")
-    for i in channel_cols:
-        name, unit = names_units[i]
-        rec.channels[name] = Channel(name, t, np.concatenate(parts[i]), unit, src)
-    return rec
+    return _tabular(src, "csv", headers, channel_cols, parts_t, parts)
 
 
 def _read_parquet(path: Path, wanted, time_column) -> Recording:
@@ -135,27 +140,16 @@ def _read_parquet(path: Path, wanted, time_column) -> Recording:
         pf = pq.ParquetFile(path)
     except Exception as exc:  # pyarrow raises several types for foreign or truncated files
         raise UserInputError(f"not a readable Parquet file ({type(exc).__name__})", source=src) from None
-    headers = pf.schema_arrow.names
+    headers = list(pf.schema_arrow.names)
     ti = _time_index(headers, time_column, src)
-    cols = [h for i, h in enumerate(headers) if i != ti]
-    if wanted:
-        names = {split_unit(h)[0]: h for h in cols}
-        missing = [w for w in wanted if w not in names]
-        if missing:
-            raise UserInputError(f"no channel {missing[0]!r}", source=src, allowed=", ".join(names))
-        cols = [names[w] for w in wanted]
-    parts_t, parts = [], {c: [] for c in cols}
+    cols = _select_columns(headers, ti, wanted, src)
+    parts_t, parts = [], {i: [] for i in cols}
     for g in range(pf.num_row_groups):
-        table = pf.read_row_group(g, columns=[headers[ti], *cols])
+        table = pf.read_row_group(g, columns=[headers[ti], *(headers[i] for i in cols)])
         parts_t.append(table.column(0).to_numpy().astype(float))
-        for c in cols:
-            parts[c].append(table.column(c).to_numpy().astype(float))
-    t = np.concatenate(parts_t) if parts_t else np.empty(0)
-    rec = Recording(src, "parquet")
-    for c in cols:
-        name, unit = split_unit(c)
-        rec.channels[name] = Channel(name, t, np.concatenate(parts[c]), unit, src)
-    return rec
+        for k, i in enumerate(cols):
+            parts[i].append(table.column(k + 1).to_numpy().astype(float))
+    return _tabular(src, "parquet", headers, cols, parts_t, parts)
 
 
 def _read_mdf(path: Path, wanted, dbc) -> Recording:
