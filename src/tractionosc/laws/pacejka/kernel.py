@@ -1,0 +1,60 @@
+"""The Magic Formula as compiled scalar functions of a coefficient *vector* (for the bus twin).
+
+:attr:`MagicFormulaTire.compiled` bakes a file's coefficients into the machine code; the bus twin
+needs one compiled function for every file and road friction, so here the same equations of
+:mod:`.formulas` are taken with every coefficient as a SymPy symbol, printed by
+:mod:`tractionosc.models.codegen` as numba functions reading ``c[j]`` (the order of
+:data:`COEFFICIENT_ORDER`) and compiled once (cached on disk by the hash of the source).
+
+Functions of the generated module (all ``njit``; ``y = (kappa, alpha, gamma, fz)``; ``out`` length 2):
+
+``mf_combined(y, c, out)``  combined-slip ``(Fx, Fy)`` (4.E50–4.E67)
+``mf_pure(y, c, out)``      pure-slip ``(Fx0, Fy0)`` (4.E9–4.E30)
+``mf_relax(y, c, out)``     relaxation lengths ``(σκ, σα)`` in m
+
+They assume ``fz > 0`` and the file's own side (TYRESIDE); callers handle ``fz <= 0`` and mirroring.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from types import ModuleType
+from typing import Mapping
+
+import numpy as np
+import sympy as sp
+
+from ...symbolic.namespaces import SYMPY
+from . import formulas as mf
+
+COEFFICIENT_ORDER: tuple[str, ...] = tuple(mf.SCALING) + tuple(mf.COEFFICIENTS)
+_VARS = tuple(sp.Symbol(n, real=True) for n in ("kappa", "alpha", "gamma", "fz"))
+
+
+def coefficient_vector(c: Mapping[str, float]) -> np.ndarray:
+    """The coefficient mapping of :func:`.formulas.coefficient_set` as the vector the kernel reads."""
+    return np.array([float(c[name]) for name in COEFFICIENT_ORDER])
+
+
+def kernel_source() -> str:
+    from ...models.codegen import _HEADER, _function
+
+    c = {name: sp.Symbol(f"c_{name}", real=True) for name in COEFFICIENT_ORDER}
+    c_syms = [c[name] for name in COEFFICIENT_ORDER]
+    kappa, alpha, gamma, fz = _VARS
+    dummy_t = sp.Symbol("t_unused")
+    combined = [mf.fx_combined(kappa, alpha, fz, gamma, c, SYMPY), mf.fy_combined(kappa, alpha, fz, gamma, c, SYMPY)]
+    pure = [mf.fx_pure(kappa, fz, gamma, c, SYMPY), mf.fy_pure(alpha, fz, gamma, c, SYMPY)]
+    relax = [mf.relaxation_length_x(fz, c, SYMPY), mf.relaxation_length_y(fz, gamma, c, SYMPY)]
+    parts = [_HEADER.replace("model's SymPy definition", "Magic Formula equations of laws/pacejka/formulas.py")]
+    for name, exprs in (("mf_combined", combined), ("mf_pure", pure), ("mf_relax", relax)):
+        parts.append(_function(name, "y, p, out", exprs, "out", None, _VARS, c_syms, dummy_t))
+    return "".join(parts)
+
+
+@lru_cache(maxsize=1)
+def kernel() -> ModuleType:
+    """The compiled module (generated on first use, then loaded from the on-disk cache)."""
+    from ...models.codegen import load_generated
+
+    return load_generated(kernel_source(), "magic_formula")
