@@ -40,6 +40,7 @@ SI_UNITS: dict[str, str] = {
     "torque_per_current": "N*m/A",
     "road_roughness": "m**3",
     "per_length": "1/m",
+    "inverse_speed": "s/m",
 }
 
 _MAX_TEXT = 100

@@ -64,6 +64,13 @@ class Suspension(BaseModel):
     rear_damping: float = quantity("damping", "rear damper rate per side", ge=0)
     front_unsprung_mass: float = quantity("mass", "unsprung mass per front wheel", gt=0)
     rear_axle_mass: float = quantity("mass", "rear beam axle with motors and wheels", gt=0)
+    rear_axle_roll_inertia: float = quantity("inertia", "roll inertia of the rear beam axle", gt=0)
+    front_spring_track: float = quantity("length", "lateral distance between the front air springs", gt=0)
+    rear_spring_track: float = quantity("length", "lateral distance between the rear air springs", gt=0)
+    front_antiroll_stiffness: float = quantity("torsional_stiffness", "front anti-roll bar, body roll", ge=0)
+    rear_antiroll_stiffness: float = quantity("torsional_stiffness", "rear anti-roll bar, body roll", ge=0)
+    longitudinal_damping: float = quantity("damping", "damping of the wheel-centre longitudinal compliance, "
+                                           "per tyre", ge=0)
 
 
 class Tire(BaseModel):
@@ -77,6 +84,7 @@ class Tire(BaseModel):
     vertical_stiffness: float = quantity("stiffness", "radial stiffness per tyre", gt=0)
     vertical_damping: float = quantity("damping", "radial damping per tyre", ge=0)
     longitudinal_stiffness: float = quantity("stiffness", "paper's c: longitudinal compliance per tyre", gt=0)
+    rolling_resistance: float = quantity("dimensionless", "rolling resistance coefficient", ge=0, lt=0.05)
     front_wheel_inertia: float = quantity("inertia", "spin inertia of one front wheel with tyre", gt=0)
     rear_wheel_inertia: float = quantity("inertia", "spin inertia of one rear (dual) wheel set", gt=0)
 
@@ -114,6 +122,7 @@ class Motor(BaseModel):
     regen_power: float = quantity("power", "peak regenerative power", gt=0)
     current_loop_time_constant: float = quantity("time", "first-order lag of the torque (current) loop", gt=0)
     torque_constant: float = quantity("torque_per_current", "torque per phase current (rms)", gt=0)
+    regen_fade_speed: float = quantity("angular_speed", "rotor speed below which regeneration fades to 0", gt=0)
 
     @property
     def base_speed(self) -> float:
@@ -157,6 +166,16 @@ class TractionControl(BaseModel):
     gain: float = quantity("dimensionless", "torque reduction per unit κ above threshold (fraction)", gt=0)
 
 
+class Driver(BaseModel):
+    model_config = FROZEN
+    speed_kp: float = quantity("inverse_speed", "speed-following PI: pedal per m/s of speed error", gt=0)
+    speed_ki: float = quantity("per_length", "speed-following PI: pedal per m of integrated error", ge=0)
+    steer_time_constant: float = quantity("time", "first-order lag of the steering", gt=0)
+    max_steer: float = quantity("angle", "largest road-wheel steer angle", gt=0, lt=1.2)
+    lookahead_min: float = quantity("length", "pure-pursuit look-ahead at low speed", gt=0)
+    lookahead_time: float = quantity("time", "pure-pursuit look-ahead time (look-ahead = time x speed)", ge=0)
+
+
 class BusParameters(BaseModel):
     """The whole parameter file of the bus digital twin."""
 
@@ -171,3 +190,4 @@ class BusParameters(BaseModel):
     brake: Brake
     road: Road
     traction_control: TractionControl
+    driver: Driver

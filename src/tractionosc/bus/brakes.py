@@ -1,0 +1,50 @@
+"""Brakes and their blending with regeneration (SPEC §6).
+
+The brake pedal ``b`` asks each wheel for ``b · T_max`` (front and rear maxima of the preset).
+Modes (scenario ``driver.brake_mode``): ``blended`` — the rear motors regenerate as much of the rear
+demand as their limit allows, friction brakes supply the rest, the front is friction only;
+``regen`` — the pedal commands regenerative torque only (``b`` × the regen limit), no friction
+brakes (Table 1 #3 of Klimov 2023); ``mechanical`` — friction brakes only. Friction torque builds
+with the actuator lag ``τ_b`` and acts as ``−T_b sat(ω/ω_ε)``: a continuous Coulomb torque whose
+holding region ``|ω| < ω_ε`` keeps the locked wheel an ordinary ODE.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+
+from .drive import regen_limit
+from .layout import P
+
+BLENDED = 0
+REGEN = 1
+MECHANICAL = 2
+
+
+@nb.njit(cache=False)
+def sat(x):
+    return -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)
+
+
+@nb.njit(cache=False)
+def demands(p, brake_pedal, w, omega_m):
+    """``(friction torque command, regenerative rotor torque command)`` of wheel ``w`` (magnitudes ≥ 0).
+
+    ``omega_m`` is the rotor speed (rear wheels; ignored for the front)."""
+    mode = int(p[P.BRAKE_MODE])
+    demand = brake_pedal * p[P.TB_MAX + w]
+    if w < 2:
+        return (0.0 if mode == REGEN else demand), 0.0
+    if mode == MECHANICAL:
+        return demand, 0.0
+    available = regen_limit(p, omega_m)  # at the rotor
+    if mode == REGEN:
+        return 0.0, brake_pedal * available
+    regen_at_wheel = min(demand, available * p[P.RATIO])
+    return demand - regen_at_wheel, regen_at_wheel / p[P.RATIO]
+
+
+@nb.njit(cache=False)
+def friction_torque(p, brake, omega):
+    """Brake torque on the wheel (sign opposite to the spin)."""
+    return -brake * sat(omega / p[P.OMEGA_EPS])

@@ -1,0 +1,177 @@
+"""Parameters → the twin's parameter vector and initial state (the only place geometry is derived).
+
+From :class:`~tractionosc.params.schema.BusParameters` (SI) and a scenario: wheel positions from
+the total CG (``a = L m_r/m``), suspension points from the sprung CG (sprung axle shares = axle
+loads minus unsprung masses), static spring preloads and tyre loads (so the static tyre loads are
+the Table 2 axle loads), the Magic Formula coefficients scaled to the road μ, the road profile,
+the driver table and the path. Model constants that are numerical rather than physical are named
+here: ``OMEGA_EPS`` (holding band of the Coulomb brake torque), ``SIGMA_MIN`` (floor of the
+relaxation lengths), ``KAPPA_LIM``/``TANALPHA_LIM`` (transient-slip windup limits), ``V_LOW`` (the
+speed floor of the slip definition of §1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..laws.pacejka.formulas import coefficient_set
+from ..laws.pacejka.kernel import coefficient_vector
+from ..laws.pacejka.tir import read_tir
+from ..data import tire_path
+from ..params.schema import G, BusParameters
+from . import road as road_mod
+from .layout import BRAKE_MODES, DRIVER_MODES, PROFILE_COLS, P, S
+
+OMEGA_EPS = 1.0  # rad/s
+SIGMA_MIN = 0.05  # m
+KAPPA_LIM = 1.5
+TANALPHA_LIM = 3.0
+V_LOW = 0.5  # m/s
+RHO_AIR = 1.2  # kg/m³
+
+
+@dataclass(frozen=True)
+class Geometry:
+    a: float  # CG → front axle (m)
+    b: float  # CG → rear axle
+    a_s: float  # sprung CG → front axle
+    b_s: float
+    sprung_mass: float
+    h_sprung: float
+    sprung_front: float  # sprung mass carried by the front axle (kg)
+    sprung_rear: float
+
+
+def geometry(bp: BusParameters) -> Geometry:
+    v, s, t = bp.vehicle, bp.suspension, bp.tire
+    L = v.wheelbase
+    a = v.front_axle_distance
+    uf = 2 * s.front_unsprung_mass
+    ms_f = v.front_axle_load - uf
+    ms_r = v.rear_axle_load - s.rear_axle_mass
+    if ms_f <= 0 or ms_r <= 0:
+        raise ValueError("unsprung masses exceed an axle load")
+    ms = ms_f + ms_r
+    a_s = L * ms_r / ms
+    # sprung CG height from the total: unsprung masses sit at the wheel centres
+    h_s = (v.mass * v.cg_height - (uf + s.rear_axle_mass) * t.unloaded_radius) / ms
+    return Geometry(a, L - a, a_s, L - a_s, ms, h_s, ms_f, ms_r)
+
+
+@dataclass(frozen=True)
+class Tables:
+    road: road_mod.RoadProfile
+    path_xy: np.ndarray  # (n, 2), uniform arc length spacing path_ds, rear axle starts at (0, 0)
+    path_ds: float
+    profile: np.ndarray  # (n, 4): t, pedal, brake, target speed
+    mf: np.ndarray
+
+
+def tire_coefficients(bp: BusParameters, mu: float) -> tuple[np.ndarray, bool]:
+    tir = read_tir(tire_path(bp.tire.tir_file))
+    flat = dict(tir.coefficients())
+    flat["UNLOADED_RADIUS"] = bp.tire.unloaded_radius
+    c = coefficient_set(flat, mu_road=mu)
+    combined = int(abs(tir.get("MODEL", "USE_MODE", 4.0))) % 10 >= 4
+    return coefficient_vector(c), combined
+
+
+def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driver_mode: str, steer: bool,
+                     stop_at_standstill: bool, mf_combined: bool) -> np.ndarray:
+    v, s, t, d, m, br, tc, dr = (bp.vehicle, bp.suspension, bp.tire, bp.drive, bp.motor, bp.brake,
+                                 bp.traction_control, bp.driver)
+    geo = geometry(bp)
+    p = np.zeros(P.SIZE)
+    p[P.G] = G
+    n_rear = 2.0 if t.rear_dual else 1.0
+    hub_m = np.array([s.front_unsprung_mass, s.front_unsprung_mass, s.rear_axle_mass / 2, s.rear_axle_mass / 2])
+    p[P.MASS] = v.mass
+    p[P.MASS_BODY] = v.mass - hub_m.sum()
+    p[P.SPRUNG_MASS] = geo.sprung_mass
+    p[P.IZ], p[P.IY], p[P.IX] = v.yaw_inertia, v.pitch_inertia, v.roll_inertia
+    p[P.H_SPRUNG] = geo.h_sprung
+    p[P.RHO_CDA] = 0.5 * RHO_AIR * v.drag_coefficient * v.frontal_area
+    half_f, half_r = v.front_track / 2, v.rear_track / 2
+    p[P.WX:P.WX + 4] = [geo.a, geo.a, -geo.b, -geo.b]
+    p[P.WY:P.WY + 4] = [half_f, -half_f, half_r, -half_r]
+    p[P.SX:P.SX + 4] = [geo.a_s, geo.a_s, -geo.b_s, -geo.b_s]
+    p[P.SY:P.SY + 4] = [s.front_spring_track / 2, -s.front_spring_track / 2, s.rear_spring_track / 2,
+                        -s.rear_spring_track / 2]
+    p[P.K_SUSP:P.K_SUSP + 4] = [s.front_stiffness] * 2 + [s.rear_stiffness] * 2
+    p[P.C_SUSP:P.C_SUSP + 4] = [s.front_damping] * 2 + [s.rear_damping] * 2
+    fs0 = np.array([geo.sprung_front / 2] * 2 + [geo.sprung_rear / 2] * 2) * G
+    p[P.FS0:P.FS0 + 4] = fs0
+    p[P.ARB_F], p[P.ARB_R] = s.front_antiroll_stiffness, s.rear_antiroll_stiffness
+    p[P.TRACK_F], p[P.TRACK_R] = v.front_track, v.rear_track
+    p[P.M_UF], p[P.M_AXLE], p[P.I_AXLE] = s.front_unsprung_mass, s.rear_axle_mass, s.rear_axle_roll_inertia
+    n_tires = np.array([1.0, 1.0, n_rear, n_rear])
+    p[P.N_TIRES:P.N_TIRES + 4] = n_tires
+    p[P.KT:P.KT + 4] = t.vertical_stiffness * n_tires
+    p[P.CT:P.CT + 4] = t.vertical_damping * n_tires
+    p[P.FZ0:P.FZ0 + 4] = fs0 + np.array([s.front_unsprung_mass] * 2 + [s.rear_axle_mass / 2] * 2) * G
+    p[P.HUB_M:P.HUB_M + 4] = hub_m
+    p[P.HUB_K:P.HUB_K + 4] = t.longitudinal_stiffness * n_tires
+    p[P.HUB_C:P.HUB_C + 4] = s.longitudinal_damping * n_tires
+    p[P.J_WHEEL:P.J_WHEEL + 4] = [t.front_wheel_inertia] * 2 + [t.rear_wheel_inertia] * 2
+    p[P.R_ROLL] = t.rolling_radius
+    p[P.F_RR] = t.rolling_resistance
+    p[P.OMEGA_EPS] = OMEGA_EPS
+    p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if _file_side(bp) == "LEFT" else [1.0, 0.0, 1.0, 0.0]
+    p[P.SIGMA_MIN], p[P.KAPPA_LIM], p[P.TANALPHA_LIM] = SIGMA_MIN, KAPPA_LIM, TANALPHA_LIM
+    p[P.RATIO], p[P.J_ROTOR] = d.gear_ratio, d.rotor_inertia
+    p[P.C_SHAFT], p[P.D_SHAFT] = d.shaft_stiffness, d.shaft_damping
+    p[P.T_PEAK], p[P.P_PEAK], p[P.W_MAX] = m.peak_torque, m.peak_power, m.max_speed
+    p[P.T_REGEN], p[P.P_REGEN], p[P.W_FADE] = m.regen_torque, m.regen_power, m.regen_fade_speed
+    p[P.TAU_I], p[P.KT_MOTOR] = m.current_loop_time_constant, m.torque_constant
+    p[P.TB_MAX:P.TB_MAX + 4] = [br.front_max_torque] * 2 + [br.rear_max_torque] * 2
+    p[P.TAU_B] = br.actuator_time_constant
+    p[P.BRAKE_MODE] = BRAKE_MODES[brake_mode]
+    p[P.TCS_ON] = 1.0 if tc.enabled else 0.0
+    p[P.TCS_THRESHOLD], p[P.TCS_GAIN], p[P.V_LOW] = tc.slip_threshold, tc.gain, V_LOW
+    p[P.DRIVER_MODE] = DRIVER_MODES[driver_mode]
+    p[P.KP_SPEED], p[P.KI_SPEED] = dr.speed_kp, dr.speed_ki
+    p[P.TAU_STEER], p[P.STEER_MAX] = dr.steer_time_constant, dr.max_steer
+    p[P.LOOKAHEAD_MIN], p[P.LOOKAHEAD_TIME] = dr.lookahead_min, dr.lookahead_time
+    p[P.WHEELBASE] = v.wheelbase
+    p[P.STEER_ON] = 1.0 if steer else 0.0
+    p[P.V_STOP], p[P.STOP_ON] = 0.05, 1.0 if stop_at_standstill else 0.0
+    p[P.MF_COMBINED] = 1.0 if mf_combined else 0.0
+    blocks = []
+    offset = P.SIZE
+    rd = tables.road
+    p[P.ROAD_OFF], p[P.ROAD_N], p[P.ROAD_S0], p[P.ROAD_DX] = offset, rd.z.shape[1], rd.s0, rd.dx
+    for track in range(2):
+        blocks += [rd.z[track], rd.dz[track]]
+    offset += 4 * rd.z.shape[1]
+    p[P.PATH_OFF], p[P.PATH_N], p[P.PATH_DS] = offset, tables.path_xy.shape[0], tables.path_ds
+    blocks.append(tables.path_xy.ravel())
+    offset += tables.path_xy.size
+    if tables.profile.shape[1] != PROFILE_COLS:
+        raise ValueError("driver table needs 4 columns")
+    p[P.PROFILE_OFF], p[P.PROFILE_N] = offset, tables.profile.shape[0]
+    blocks.append(tables.profile.ravel())
+    offset += tables.profile.size
+    p[P.MF_OFF] = offset
+    blocks.append(tables.mf)
+    return np.concatenate([p] + [np.asarray(b, float) for b in blocks])
+
+
+def _file_side(bp: BusParameters) -> str:
+    tir = read_tir(tire_path(bp.tire.tir_file))
+    return str(tir.get("MODEL", "TYRESIDE", "LEFT")).strip("'\" ").upper()
+
+
+def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0) -> np.ndarray:
+    """Rest in static equilibrium (or rolling freely at ``speed``), rear axle at the path start."""
+    geo = geometry(bp)
+    y = np.zeros(S.SIZE)
+    y[S.X] = geo.b * np.cos(yaw)
+    y[S.Y] = geo.b * np.sin(yaw)
+    y[S.YAW] = yaw
+    y[S.VX] = speed
+    omega = speed / bp.tire.rolling_radius
+    y[S.OMEGA:S.OMEGA + 4] = omega
+    y[S.ROTOR:S.ROTOR + 2] = omega * bp.drive.gear_ratio
+    return y

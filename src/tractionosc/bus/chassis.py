@@ -1,0 +1,71 @@
+"""Chassis: planar motion of the whole bus, longitudinal wheel-centre compliance, and body ride.
+
+Planar (body frame, ISO 8855; SPEC §6), with ``m = m_b + Σ m_h`` (body and the four wheel-centre
+masses that move longitudinally on the paper's compliance ``c``, Fig. 1 of Klimov 2023)::
+
+    m_b (v̇x − r vy)            = Σ F_hub,i − F_aero
+    m_h,i (v̇x − r vy + ξ̈_i)    = F_xb,i − F_hub,i,        F_hub,i = c ξ_i + d ξ̇_i
+    m v̇y + r (m vx + Σ m_h ξ̇_i) = Σ F_yb,i
+    I_z ṙ                      = Σ (x_i F_yb,i − y_i F_xb,i)
+
+so the kinetic energy ``½ m_b vx² + Σ ½ m_h (vx + ξ̇)² + ½ m vy² + ½ I_z r²`` changes exactly by
+the power of the tyre forces at the contact velocities minus drag and hub-damper losses (the
+power-balance test relies on this). Ride of the sprung mass (heave h, pitch θ nose down, roll φ
+left side up) on the suspension forces ``F_s,i`` at points ``(x_i, y_i)`` from the sprung CG, with
+pitch and roll centres at the ground (all load transfer passes through the suspension)::
+
+    m_s ḧ = Σ F_s,i − m_s g
+    I_y θ̈ = −Σ x_i F_s,i − m_s h_s a_x + m_s g h_s θ
+    I_x φ̈ =  Σ y_i F_s,i + M_arb + m_s h_s a_y + m_s g h_s φ
+"""
+
+from __future__ import annotations
+
+import numba as nb
+
+from .layout import P
+
+
+@nb.njit(cache=False)
+def planar(p, vx, vy, r, fxb, fyb, fhub, hub_v):
+    """``(v̇x, v̇y, ṙ, a_x, a_y)`` from body-frame tyre forces and hub forces (arrays of 4)."""
+    m = p[P.MASS]
+    m_b = p[P.MASS_BODY]
+    drag = p[P.RHO_CDA] * vx * abs(vx)
+    sum_hub = 0.0
+    sum_fy = 0.0
+    yaw_moment = 0.0
+    hub_momentum = 0.0
+    for w in range(4):
+        sum_hub += fhub[w]
+        sum_fy += fyb[w]
+        yaw_moment += p[P.WX + w] * fyb[w] - p[P.WY + w] * fxb[w]
+        hub_momentum += p[P.HUB_M + w] * hub_v[w]
+    ax = (sum_hub - drag) / m_b
+    dvx = ax + r * vy
+    dvy = (sum_fy - r * (m * vx + hub_momentum)) / m
+    dr = yaw_moment / p[P.IZ]
+    ay = dvy + r * vx
+    return dvx, dvy, dr, ax, ay
+
+
+@nb.njit(cache=False)
+def hub_acceleration(p, w, fxb, fhub, ax):
+    """ξ̈ of wheel centre ``w`` relative to the body."""
+    return (fxb - fhub) / p[P.HUB_M + w] - ax
+
+
+@nb.njit(cache=False)
+def ride(p, fs, m_arb, pitch, roll, ax, ay):
+    """``(ḧ, θ̈, φ̈)`` of the sprung mass from corner spring forces ``fs`` (4) and the anti-roll moment."""
+    ms = p[P.SPRUNG_MASS]
+    hs = p[P.H_SPRUNG]
+    g = p[P.G]
+    heave_f = -ms * g
+    pitch_m = -ms * hs * ax + ms * g * hs * pitch
+    roll_m = m_arb + ms * hs * ay + ms * g * hs * roll
+    for w in range(4):
+        heave_f += fs[w]
+        pitch_m -= p[P.SX + w] * fs[w]
+        roll_m += p[P.SY + w] * fs[w]
+    return heave_f / ms, pitch_m / p[P.IY], roll_m / p[P.IX]

@@ -1,0 +1,247 @@
+"""The bus twin's right-hand side: the subsystems of this package assembled (SPEC §6).
+
+``rhs(t, y, p, dy)``, ``outputs(t, y, p, out)``, ``events(t, y, p, g)`` and ``jac(t, y, p, J)``
+have the signatures the integration loop of :mod:`tractionosc.simulate.loop_template` calls;
+:mod:`.compiled` appends that loop to them. States, parameters and outputs are addressed through
+:mod:`.layout`. Two states accumulate energy: ``WORK`` (motor shaft power, work of the road
+profile on the tyres, and the power of the ride model's inertial coupling terms) and
+``DISSIPATED`` (tyre slip, brakes, rolling resistance, drag, all dampers), so the power balance
+``ΔE = W − D`` is checked to the solver's tolerance (:func:`energy`).
+
+Flow inside one evaluation: driver → wheel loads (suspension, road, radial tyre) → contact
+kinematics and transient slip → tyre forces → motors, brakes, drive lines, wheel spin → chassis.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+from . import brakes, chassis, controls, drive, suspension, tire
+from .layout import N_OUTPUTS, O, P, S
+from .road_kernel import road_height
+
+
+@nb.njit(cache=False)
+def _core(t, y, p, dy, out):
+    g = p[P.G]
+    vx = y[S.VX]
+    vy = y[S.VY]
+    r = y[S.YAW_RATE]
+    mf_in = np.empty(4)
+    mf_out = np.empty(2)
+    mf_off = int(p[P.MF_OFF])
+    coeffs = p[mf_off:]
+    fxb = np.empty(4)
+    fyb = np.empty(4)
+    fhub = np.empty(4)
+    hub_v = np.empty(4)
+    fz = np.empty(4)
+    fs = np.empty(4)
+    wheel_torque = np.empty(4)
+    work = 0.0
+    diss = 0.0
+
+    # ---- driver, steering ---------------------------------------------------------------
+    pedal, brake_pedal, d_int = controls.pedals(p, t, y)
+    delta = y[S.STEER]
+    d_fl, d_fr = controls.ackermann(p, delta)
+
+    # ---- suspension, anti-roll, radial tyres -------------------------------------------------
+    m_arb, f_arb_fl, f_arb_fr, m_arb_axle = suspension.antiroll(p, y)
+    for w in range(4):
+        f, d, dd = suspension.spring_force(p, y, w)
+        fs[w] = f
+        diss += p[P.C_SUSP + w] * dd * dd
+    for w in range(4):
+        track = w % 2
+        s_road = y[S.DIST] + (p[P.WHEELBASE] if w < 2 else 0.0)
+        zr, slope = road_height(p, track, s_road)
+        dzr = slope * vx
+        zw, vw = suspension.unsprung_at_tire(p, y, w)
+        e = zr - zw
+        de = dzr - vw
+        f_total, f_spring = tire.vertical(p, w, e, de)
+        fz[w] = f_total
+        work += f_total * dzr
+        diss += (f_total - f_spring) * de
+        out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
+
+    # ---- drives: commands ------------------------------------------------------------------
+    torque_cmd = np.empty(2)
+    brake_cmd = np.empty(4)
+    for w in range(4):
+        omega_m = y[S.ROTOR + w - 2] if w >= 2 else 0.0
+        fric, regen = brakes.demands(p, brake_pedal, w, omega_m)
+        brake_cmd[w] = fric
+        if w >= 2:
+            j = w - 2
+            traction = pedal * drive.traction_limit(p, omega_m) * controls.traction_factor(p, y, w)
+            sgn = 1.0 if omega_m >= 0.0 else -1.0
+            torque_cmd[j] = traction - sgn * regen
+
+    # ---- tyres, wheels, drive lines -------------------------------------------------------
+    r_e = p[P.R_ROLL]
+    for w in range(4):
+        delta_w = d_fl if w == 0 else (d_fr if w == 1 else 0.0)
+        vxw, vyw = tire.contact_velocity(p, y, w, delta_w)
+        n_t = p[P.N_TIRES + w]
+        sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs)
+        u = y[S.TIRE_U + w]
+        v = y[S.TIRE_V + w]
+        omega = y[S.OMEGA + w]
+        slip_v = omega * r_e - vxw
+        du, dv = tire.slip_rates(p, u, v, sk, sa, slip_v, vxw, vyw)
+        dy[S.TIRE_U + w] = du
+        dy[S.TIRE_V + w] = dv
+        kappa_t = u / sk
+        alpha_t = math.atan(v / sa)
+        fx, fy = tire.forces(p, w, kappa_t, alpha_t, fz[w], mf_in, mf_out, coeffs)
+        diss += fx * slip_v - fy * vyw
+        c = math.cos(delta_w)
+        s = math.sin(delta_w)
+        fxb[w] = fx * c - fy * s
+        fyb[w] = fx * s + fy * c
+        # wheel spin
+        t_shaft = 0.0
+        if w >= 2:
+            j = w - 2
+            dtw, dom, dtq, t_shaft = drive.rates(p, y[S.TWIST + j], y[S.ROTOR + j], y[S.TORQUE + j], omega,
+                                                 torque_cmd[j])
+            dy[S.TWIST + j] = dtw
+            dy[S.ROTOR + j] = dom
+            dy[S.TORQUE + j] = dtq
+            work += y[S.TORQUE + j] * y[S.ROTOR + j]
+            rel = y[S.ROTOR + j] / p[P.RATIO] - omega
+            diss += p[P.D_SHAFT] * rel * rel
+            out[O.MOTOR_TORQUE + j] = y[S.TORQUE + j]
+            out[O.MOTOR_TORQUE_AT_WHEEL + j] = y[S.TORQUE + j] * p[P.RATIO]
+            out[O.PHASE_CURRENT + j] = y[S.TORQUE + j] / p[P.KT_MOTOR]
+        t_brake = brakes.friction_torque(p, y[S.BRAKE + w], omega)
+        t_roll = -p[P.F_RR] * fz[w] * r_e * brakes.sat(omega / p[P.OMEGA_EPS])
+        diss -= (t_brake + t_roll) * omega
+        dy[S.OMEGA + w] = (t_shaft + t_brake + t_roll - r_e * fx) / p[P.J_WHEEL + w]
+        dy[S.BRAKE + w] = (brake_cmd[w] - y[S.BRAKE + w]) / p[P.TAU_B]
+        wheel_torque[w] = t_shaft + t_brake
+        # wheel-centre compliance
+        hub_v[w] = y[S.HUB_V + w]
+        fhub[w] = p[P.HUB_K + w] * y[S.HUB_X + w] + p[P.HUB_C + w] * hub_v[w]
+        diss += p[P.HUB_C + w] * hub_v[w] * hub_v[w]
+        out[O.WHEEL_TORQUE + w] = wheel_torque[w]
+        out[O.FX + w] = fx
+        out[O.FY + w] = fy
+        out[O.FZ + w] = fz[w]
+        out[O.SLIP + w] = slip_v / max(abs(vxw), p[P.V_LOW])
+        out[O.SLIP_ANGLE + w] = math.atan2(vyw, max(abs(vxw), p[P.V_LOW]))
+        out[O.SLIDING_VELOCITY + w] = -slip_v
+
+    # ---- chassis ------------------------------------------------------------------------------
+    dvx, dvy, dr, ax, ay = chassis.planar(p, vx, vy, r, fxb, fyb, fhub, hub_v)
+    drag = p[P.RHO_CDA] * vx * abs(vx)
+    diss += drag * vx
+    for w in range(4):
+        dy[S.HUB_X + w] = hub_v[w]
+        dy[S.HUB_V + w] = chassis.hub_acceleration(p, w, fxb[w], fhub[w], ax)
+    ddh, ddth, ddphi = chassis.ride(p, fs, m_arb, y[S.PITCH], y[S.ROLL], ax, ay)
+    ms_h = p[P.SPRUNG_MASS] * p[P.H_SPRUNG]
+    work += -ms_h * ax * y[S.PITCH_RATE] + ms_h * ay * y[S.ROLL_RATE]
+    psi = y[S.YAW]
+    dy[S.X] = vx * math.cos(psi) - vy * math.sin(psi)
+    dy[S.Y] = vx * math.sin(psi) + vy * math.cos(psi)
+    dy[S.YAW] = r
+    dy[S.VX] = dvx
+    dy[S.VY] = dvy
+    dy[S.YAW_RATE] = dr
+    dy[S.HEAVE] = y[S.HEAVE_RATE]
+    dy[S.HEAVE_RATE] = ddh
+    dy[S.PITCH] = y[S.PITCH_RATE]
+    dy[S.PITCH_RATE] = ddth
+    dy[S.ROLL] = y[S.ROLL_RATE]
+    dy[S.ROLL_RATE] = ddphi
+    dy[S.ZU_F] = y[S.WU_F]
+    dy[S.ZU_F + 1] = y[S.WU_F + 1]
+    dy[S.WU_F] = suspension.front_corner_acceleration(p, 0, fz[0], fs[0], f_arb_fl)
+    dy[S.WU_F + 1] = suspension.front_corner_acceleration(p, 1, fz[1], fs[1], f_arb_fr)
+    ddz_r, ddphi_r = suspension.rear_axle_accelerations(p, fz, fs, m_arb_axle)
+    dy[S.ZU_R] = y[S.WU_R]
+    dy[S.WU_R] = ddz_r
+    dy[S.PHI_R] = y[S.PHI_R_RATE]
+    dy[S.PHI_R_RATE] = ddphi_r
+    dy[S.STEER] = (controls.steer_command(p, y) - delta) / p[P.TAU_STEER]
+    dy[S.SPEED_INT] = d_int
+    dy[S.DIST] = vx
+    dy[S.WORK] = work
+    dy[S.DISSIPATED] = diss
+    out[O.SIDESLIP] = math.atan2(vy, max(abs(vx), p[P.V_LOW]))
+    out[O.PEDAL] = pedal
+    out[O.BRAKE_PEDAL] = brake_pedal
+    out[O.STEER_ANGLE] = delta
+
+
+@nb.njit(cache=False)
+def rhs(t, y, p, dy):
+    out = np.empty(N_OUTPUTS)
+    _core(t, y, p, dy, out)
+
+
+@nb.njit(cache=False)
+def outputs(t, y, p, out):
+    dy = np.empty(y.shape[0])
+    _core(t, y, p, dy, out)
+
+
+@nb.njit(cache=False)
+def events(t, y, p, g):
+    """Event 0: the bus comes to rest (``vx`` falls through ``V_STOP``), when the scenario asks."""
+    g[0] = y[S.VX] - p[P.V_STOP] if p[P.STOP_ON] > 0.5 else 1.0
+
+
+@nb.njit(cache=False)
+def jac(t, y, p, J):
+    """Central finite-difference Jacobian (for the stiff solver and the modal analysis)."""
+    n = y.shape[0]
+    f1 = np.empty(n)
+    f2 = np.empty(n)
+    yp = y.copy()
+    for j in range(n):
+        h = 1e-7 * max(1.0, abs(y[j]))
+        yp[j] = y[j] + h
+        rhs(t, yp, p, f1)
+        yp[j] = y[j] - h
+        rhs(t, yp, p, f2)
+        yp[j] = y[j]
+        for i in range(n):
+            J[i, j] = (f1[i] - f2[i]) / (2.0 * h)
+
+
+@nb.njit(cache=False)
+def energy(y, p):
+    """Mechanical energy of the twin (J), zero at rest in static equilibrium on a flat road.
+
+    Planar kinetic (body, wheel centres, yaw), spin (wheels, rotors), ride kinetic, gravity,
+    suspension springs with preload, anti-roll bars, radial tyre springs, hub and drive-line springs.
+    The ride coupling's destabilising gravity terms ``−½ m_s g h_s (θ² + φ²)`` are included."""
+    g = p[P.G]
+    vx = y[S.VX]
+    e = 0.5 * p[P.MASS_BODY] * vx * vx + 0.5 * p[P.MASS] * y[S.VY] ** 2 + 0.5 * p[P.IZ] * y[S.YAW_RATE] ** 2
+    for w in range(4):
+        e += 0.5 * p[P.HUB_M + w] * (vx + y[S.HUB_V + w]) ** 2 + 0.5 * p[P.HUB_K + w] * y[S.HUB_X + w] ** 2
+        e += 0.5 * p[P.J_WHEEL + w] * y[S.OMEGA + w] ** 2
+    for j in range(2):
+        e += 0.5 * p[P.J_ROTOR] * y[S.ROTOR + j] ** 2 + 0.5 * p[P.C_SHAFT] * y[S.TWIST + j] ** 2
+    ms = p[P.SPRUNG_MASS]
+    e += 0.5 * ms * y[S.HEAVE_RATE] ** 2 + 0.5 * p[P.IY] * y[S.PITCH_RATE] ** 2 + 0.5 * p[P.IX] * y[S.ROLL_RATE] ** 2
+    e += ms * g * y[S.HEAVE] - 0.5 * ms * g * p[P.H_SPRUNG] * (y[S.PITCH] ** 2 + y[S.ROLL] ** 2)
+    e += 0.5 * p[P.M_UF] * (y[S.WU_F] ** 2 + y[S.WU_F + 1] ** 2) + p[P.M_UF] * g * (y[S.ZU_F] + y[S.ZU_F + 1])
+    e += 0.5 * p[P.M_AXLE] * y[S.WU_R] ** 2 + 0.5 * p[P.I_AXLE] * y[S.PHI_R_RATE] ** 2 + p[P.M_AXLE] * g * y[S.ZU_R]
+    for w in range(4):
+        f, d, dd = suspension.spring_force(p, y, w)
+        e += 0.5 * p[P.K_SUSP + w] * d * d - p[P.FS0 + w] * d
+        s_road = y[S.DIST] + (p[P.WHEELBASE] if w < 2 else 0.0)
+        zr, slope = road_height(p, w % 2, s_road)
+        zw, vw = suspension.unsprung_at_tire(p, y, w)
+        e += tire.radial_energy(p, w, zr - zw)
+    e += suspension.antiroll_energy(p, y)
+    return e

@@ -1,0 +1,234 @@
+"""Scenario files of the twin (SPEC §6.1): manoeuvre, surface, driver, path, run settings.
+
+A scenario is a TOML file::
+
+    [scenario]
+    id = "turn-accel-dry"                 # the name ``tractionosc scenarios list`` shows
+    title = "..."; paper = "..."          # what it reproduces
+    t_end = "20 s"; initial_speed = "10 km/h"; sample_rate = "200 Hz"
+    road_profile = "iso8608"              # or "flat"
+    stop_at_standstill = false
+    [parameters]                          # overrides of the parameter preset, as --set
+    "road.mu" = 0.8
+    [driver]
+    mode = "profile"                      # table rows [time, pedal, brake]; "speed": rows [time, speed]
+    brake_mode = "blended"                # "regen", "mechanical"
+    table = [["0 s", 1.0, 0.0]]
+    [path]                                # omitted: straight ahead
+    segments = [{ straight = "10 m" }, { radius = "30 m", angle = "180 deg" }]   # radius > 0: left
+
+Every key is checked; errors name the file and the key. Command-line ``--set`` overrides are
+applied after the file's ``[parameters]``.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..errors import UserInputError
+from ..units import to_si
+from .layout import BRAKE_MODES, DRIVER_MODES
+
+SCENARIO_PACKAGE = "tractionosc.bus.scenarios"
+_SCENARIO_KEYS = {"id", "title", "paper", "description", "t_end", "initial_speed", "sample_rate", "road_profile",
+                  "stop_at_standstill", "rtol", "max_step", "preset"}
+_DRIVER_KEYS = {"mode", "brake_mode", "table"}
+_PATH_KEYS = {"segments"}
+PATH_DS = 0.25  # m, spacing of the path polyline
+
+
+@dataclass(frozen=True)
+class Scenario:
+    id: str
+    title: str
+    paper: str
+    description: str
+    source: str
+    text: str
+    t_end: float
+    initial_speed: float
+    sample_rate: float
+    road_profile: str
+    stop_at_standstill: bool
+    rtol: float
+    max_step: float
+    preset: str
+    overrides: Mapping[str, Any]
+    driver_mode: str
+    brake_mode: str
+    table: np.ndarray  # (n, 4): t, pedal, brake, target speed
+    segments: tuple[tuple[str, float, float], ...] = field(default_factory=tuple)  # (kind, length/radius, angle)
+
+    @property
+    def steer(self) -> bool:
+        return bool(self.segments)
+
+
+def scenario_ids() -> list[str]:
+    return sorted(p.name[:-5] for p in resources.files(SCENARIO_PACKAGE).iterdir() if p.name.endswith(".toml"))
+
+
+def load_scenario(id_or_path: str | Path) -> Scenario:
+    name = str(id_or_path)
+    if name in scenario_ids() and not Path(name).exists():
+        text = (resources.files(SCENARIO_PACKAGE) / f"{name}.toml").read_text(encoding="utf-8")
+        source = f"scenario {name}"
+    else:
+        path = Path(name)
+        if not path.exists():
+            raise UserInputError(f"no scenario or file named {name!r}", allowed=", ".join(scenario_ids()))
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise UserInputError(f"cannot read the file ({exc.__class__.__name__})", source=name) from None
+        source = name
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise UserInputError(f"not valid TOML: {exc}", source=source) from None
+    return parse_scenario(raw, source=source, text=text)
+
+
+def _unknown(section: str, given: Mapping[str, Any], allowed: set[str], source: str) -> None:
+    extra = sorted(set(given) - allowed)
+    if extra:
+        raise UserInputError("unknown key", source=source, field=f"{section}.{extra[0]}" if section else extra[0],
+                             allowed=", ".join(sorted(allowed)))
+
+
+def _positive(value: Any, kind: str, source: str, key: str) -> float:
+    x = to_si(value, kind, field=key, source=source)
+    if not x > 0:
+        raise UserInputError(f"must be > 0, got {value!r}", source=source, field=key)
+    return x
+
+
+def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Scenario:
+    _unknown("", raw, {"scenario", "parameters", "driver", "path"}, source)
+    sc = raw.get("scenario")
+    if not isinstance(sc, dict):
+        raise UserInputError("missing [scenario] table", source=source, field="scenario")
+    _unknown("scenario", sc, _SCENARIO_KEYS, source)
+    for key in ("id", "t_end"):
+        if key not in sc:
+            raise UserInputError("missing key", source=source, field=f"scenario.{key}")
+    t_end = _positive(sc["t_end"], "time", source, "scenario.t_end")
+    speed = to_si(sc.get("initial_speed", 0.0), "speed", field="scenario.initial_speed", source=source)
+    if not (np.isfinite(speed) and 0 <= speed <= 40):
+        raise UserInputError(f"out of range: {sc.get('initial_speed')!r}", source=source,
+                             field="scenario.initial_speed", allowed="0 to 144 km/h")
+    rate = _positive(sc.get("sample_rate", 200.0), "frequency", source, "scenario.sample_rate")
+    road_profile = str(sc.get("road_profile", "iso8608"))
+    if road_profile not in ("iso8608", "flat"):
+        raise UserInputError(f"unknown road profile {road_profile!r}", source=source, field="scenario.road_profile",
+                             allowed="iso8608, flat")
+    stop = sc.get("stop_at_standstill", False)
+    if not isinstance(stop, bool):
+        raise UserInputError("expected true or false", source=source, field="scenario.stop_at_standstill")
+    rtol = float(sc.get("rtol", 1e-5))
+    if not 1e-10 <= rtol <= 1e-2:
+        raise UserInputError(f"out of range: {rtol}", source=source, field="scenario.rtol", allowed="1e-10 to 1e-2")
+    max_step = _positive(sc.get("max_step", 0.005), "time", source, "scenario.max_step")
+    overrides = raw.get("parameters", {})
+    if not isinstance(overrides, dict):
+        raise UserInputError("expected a table of KEY = VALUE", source=source, field="parameters")
+    drv = raw.get("driver", {})
+    _unknown("driver", drv, _DRIVER_KEYS, source)
+    mode = str(drv.get("mode", "profile"))
+    if mode not in DRIVER_MODES:
+        raise UserInputError(f"unknown driver mode {mode!r}", source=source, field="driver.mode",
+                             allowed=", ".join(DRIVER_MODES))
+    brake_mode = str(drv.get("brake_mode", "blended"))
+    if brake_mode not in BRAKE_MODES:
+        raise UserInputError(f"unknown brake mode {brake_mode!r}", source=source, field="driver.brake_mode",
+                             allowed=", ".join(BRAKE_MODES))
+    table = _driver_table(drv.get("table", [[0.0, 0.0, 0.0]] if mode == "profile" else [[0.0, speed]]),
+                          mode, source)
+    path = raw.get("path", {})
+    _unknown("path", path, _PATH_KEYS, source)
+    segments = _segments(path.get("segments", []), source)
+    return Scenario(id=str(sc["id"]), title=str(sc.get("title", sc["id"])), paper=str(sc.get("paper", "")),
+                    description=str(sc.get("description", "")), source=source, text=text, t_end=t_end,
+                    initial_speed=speed, sample_rate=rate, road_profile=road_profile, stop_at_standstill=stop,
+                    rtol=rtol, max_step=max_step, preset=str(sc.get("preset", "ebus-18t")),
+                    overrides=dict(overrides), driver_mode=mode, brake_mode=brake_mode, table=table,
+                    segments=segments)
+
+
+def _driver_table(rows: Any, mode: str, source: str) -> np.ndarray:
+    width = 3 if mode == "profile" else 2
+    header = "[time, pedal, brake]" if mode == "profile" else "[time, speed]"
+    if not isinstance(rows, list) or not rows:
+        raise UserInputError(f"expected a list of rows {header}", source=source, field="driver.table")
+    out = np.zeros((len(rows), 4))
+    for i, row in enumerate(rows):
+        key = f"driver.table[{i}]"
+        if not isinstance(row, list) or len(row) != width:
+            raise UserInputError(f"expected a row {header}", source=source, field=key)
+        out[i, 0] = to_si(row[0], "time", field=key, source=source)
+        if mode == "profile":
+            for j in (1, 2):
+                x = to_si(row[j], "dimensionless", field=key, source=source)
+                if not 0.0 <= x <= 1.0:
+                    raise UserInputError(f"pedal value {row[j]!r} outside 0..1", source=source, field=key)
+                out[i, j] = x
+        else:
+            v = to_si(row[1], "speed", field=key, source=source)
+            if not (np.isfinite(v) and 0 <= v <= 40):
+                raise UserInputError(f"speed {row[1]!r} out of range", source=source, field=key,
+                                     allowed="0 to 144 km/h")
+            out[i, 3] = v
+    if np.any(np.diff(out[:, 0]) <= 0) or out[0, 0] < 0:
+        raise UserInputError("times must start at >= 0 and increase strictly", source=source, field="driver.table")
+    return out
+
+
+def _segments(items: Any, source: str) -> tuple[tuple[str, float, float], ...]:
+    if not isinstance(items, list):
+        raise UserInputError("expected a list of segments", source=source, field="path.segments")
+    out = []
+    for i, item in enumerate(items):
+        key = f"path.segments[{i}]"
+        if not isinstance(item, dict):
+            raise UserInputError("expected a table", source=source, field=key)
+        if set(item) == {"straight"}:
+            out.append(("straight", _positive(item["straight"], "length", source, key), 0.0))
+        elif set(item) == {"radius", "angle"}:
+            radius = to_si(item["radius"], "length", field=key, source=source)
+            angle = _positive(item["angle"], "angle", source, key)
+            if not (np.isfinite(radius) and abs(radius) >= 5.0):
+                raise UserInputError(f"radius {item['radius']!r} too small", source=source, field=key,
+                                     allowed="|radius| >= 5 m (positive: left turn)")
+            out.append(("arc", radius, angle))
+        else:
+            raise UserInputError(f"unknown segment keys {sorted(item)}", source=source, field=key,
+                                 allowed="{straight = L} or {radius = R, angle = A}")
+    return tuple(out)
+
+
+def path_polyline(segments, extra_straight: float, ds: float = PATH_DS) -> np.ndarray:
+    """Points every ``ds`` of arc length from (0, 0) heading +x, then ``extra_straight`` m straight on."""
+    pts = [np.zeros(2)]
+    heading = 0.0
+    pos = np.zeros(2)
+    pieces = list(segments) + [("straight", extra_straight, 0.0)]
+    for kind, a, b in pieces:
+        length = a if kind == "straight" else abs(a) * b
+        n = max(1, int(round(length / ds)))
+        step = length / n
+        for _ in range(n):
+            if kind == "straight":
+                pos = pos + step * np.array([np.cos(heading), np.sin(heading)])
+            else:
+                dpsi = step / a  # signed: left for a > 0
+                chord = 2 * abs(a) * np.sin(abs(dpsi) / 2)
+                pos = pos + chord * np.array([np.cos(heading + dpsi / 2), np.sin(heading + dpsi / 2)])
+                heading += dpsi
+            pts.append(pos.copy())
+    return np.array(pts)

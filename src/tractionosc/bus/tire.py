@@ -1,0 +1,111 @@
+"""Tyres: contact kinematics, transient slip (relaxation), Magic Formula forces, radial spring.
+
+Contact-point velocity in the body frame ``(vx − r y_i + ξ̇_i, vy + r x_i)``, turned into the wheel
+frame by the steer angle. Transient slip (Pacejka 2006, §7.2.2, the "contact deflection" form that
+never divides by the speed, SPEC §1)::
+
+    u̇ = (ω r_e − v_x) − |v_x| u / σκ,   κ' = u / σκ
+    v̇ = v_y − |v_x| v / σα,             α' = atan(v / σα)
+
+in steady state ``κ' = (ω r_e − v_x)/|v_x|`` (ISO κ) and ``tan α' = v_y/|v_x|`` (the ISO slip angle
+of the ``.tir`` convention: a negative PKY1 gives ``F_y < 0`` for ``α > 0``). At standstill the
+deflections hold (a braked bus stays put). σκ, σα are the file's load-dependent relaxation lengths
+(PTX, PTY), floored at ``SIGMA_MIN``; κ' and tan α' are held inside ``KAPPA_LIM``/``TANALPHA_LIM``
+(deep in full sliding, where the force no longer depends on them) so a spinning wheel at zero
+speed cannot wind the deflection up without bound. A position with ``N_TIRES = 2`` (dual rear
+tyres) carries twice the force of one tyre at half the load. Right-side tyres use the file
+mirrored (``Fy(α) → −Fy(−α)``). Radial: ``F_z = max(0, F_z0 + k_t e + c_t ė)`` with
+``e = z_road − z_wheel`` while the spring part is positive, 0 after loss of contact.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+
+from ..laws.pacejka.kernel import kernel
+from .layout import P, S
+
+_MF = kernel()
+mf_combined = _MF.mf_combined
+mf_pure = _MF.mf_pure
+mf_relax = _MF.mf_relax
+
+
+@nb.njit(cache=False)
+def contact_velocity(p, y, w, delta):
+    """``(v_x, v_y)`` of wheel ``w``'s contact point in the wheel frame."""
+    r = y[S.YAW_RATE]
+    vxc = y[S.VX] - r * p[P.WY + w] + y[S.HUB_V + w]
+    vyc = y[S.VY] + r * p[P.WX + w]
+    c = math.cos(delta)
+    s = math.sin(delta)
+    return vxc * c + vyc * s, -vxc * s + vyc * c
+
+
+@nb.njit(cache=False)
+def relaxation(p, fz, mf_in, mf_out, c):
+    """``(σκ, σα)`` at the wheel load ``fz`` (per tyre of the position), floored."""
+    smin = p[P.SIGMA_MIN]
+    if fz <= 0.0:
+        return smin, smin
+    mf_in[0] = 0.0
+    mf_in[1] = 0.0
+    mf_in[2] = 0.0
+    mf_in[3] = fz
+    mf_relax(mf_in, c, mf_out)
+    sk = mf_out[0] if mf_out[0] > smin else smin
+    sa = mf_out[1] if mf_out[1] > smin else smin
+    return sk, sa
+
+
+@nb.njit(cache=False)
+def slip_rates(p, u, v, sk, sa, slip_velocity, vxw, vyw):
+    """``(u̇, v̇)`` of the transient-slip deflections, with the windup limits."""
+    du = slip_velocity - abs(vxw) * u / sk
+    dv = vyw - abs(vxw) * v / sa
+    if abs(u) >= p[P.KAPPA_LIM] * sk and du * u > 0.0:
+        du = 0.0
+    if abs(v) >= p[P.TANALPHA_LIM] * sa and dv * v > 0.0:
+        dv = 0.0
+    return du, dv
+
+
+@nb.njit(cache=False)
+def forces(p, w, kappa, alpha, fz, mf_in, mf_out, c):
+    """``(F_x, F_y)`` in the wheel frame of position ``w`` (all its tyres) at transient slips."""
+    if fz <= 0.0:
+        return 0.0, 0.0
+    n = p[P.N_TIRES + w]
+    mirror = p[P.MIRROR + w] > 0.5
+    mf_in[0] = kappa
+    mf_in[1] = -alpha if mirror else alpha
+    mf_in[2] = 0.0
+    mf_in[3] = fz / n
+    if p[P.MF_COMBINED] > 0.5:
+        mf_combined(mf_in, c, mf_out)
+    else:
+        mf_pure(mf_in, c, mf_out)
+    fy = -mf_out[1] if mirror else mf_out[1]
+    return n * mf_out[0], n * fy
+
+
+@nb.njit(cache=False)
+def vertical(p, w, e, de):
+    """``(F_z, F_spring)`` of position ``w``: total radial force and its spring part (N)."""
+    fk = p[P.FZ0 + w] + p[P.KT + w] * e
+    if fk <= 0.0:
+        return 0.0, 0.0
+    fz = fk + p[P.CT + w] * de
+    return (fz if fz > 0.0 else 0.0), fk
+
+
+@nb.njit(cache=False)
+def radial_energy(p, w, e):
+    """Potential of the one-sided radial spring, zero at the static deflection."""
+    k = p[P.KT + w]
+    f0 = p[P.FZ0 + w]
+    if f0 + k * e <= 0.0:
+        return -f0 * f0 / (2.0 * k)
+    return f0 * e + 0.5 * k * e * e

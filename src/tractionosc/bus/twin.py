@@ -1,0 +1,175 @@
+"""The bus digital twin as one object: parameters + scenario → compiled run → §9.1 dataset.
+
+>>> twin = BusTwin.from_scenario("straight-accel-dry", overrides={"road.mu": 0.7})
+>>> ds = twin.run()            # xarray.Dataset, schema of SPEC §9.1
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from ..errors import UserInputError
+from ..params import load_parameters
+from ..params.loader import ParameterSet
+from ..simulate.solvers import SolverError, failure_message, run_segment
+from . import road as road_mod
+from .build import Tables, initial_state, parameter_vector, tire_coefficients
+from .layout import O, OUTPUT_BLOCKS, MOTORS, S, STATE_BLOCKS, WHEELS, state_names
+from .scenario import PATH_DS, Scenario, load_scenario, path_polyline
+
+SCHEMA_VERSION = 1
+
+
+@dataclass
+class BusTwin:
+    params: ParameterSet
+    scenario: Scenario
+    p: np.ndarray
+    y0: np.ndarray
+    road: road_mod.RoadProfile
+
+    @classmethod
+    def from_scenario(cls, scenario: str | Scenario, *, overrides: Mapping[str, Any] | None = None,
+                      preset: str | None = None, t_end: float | None = None) -> "BusTwin":
+        sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+        if t_end is not None:
+            if not (np.isfinite(t_end) and t_end > 0):
+                raise UserInputError(f"must be > 0, got {t_end}", field="--t-end")
+            sc = _replace(sc, t_end=float(t_end))
+        merged = dict(sc.overrides)
+        merged.update(overrides or {})
+        params = load_parameters(preset or sc.preset, merged)
+        bp = params.values
+        v_cap = max(sc.initial_speed, float(sc.table[:, 3].max()), 25.0)
+        length = v_cap * sc.t_end + 60.0
+        road_class = bp.road.iso8608_class if sc.road_profile == "iso8608" else None
+        road = road_mod.generate(road_class, length, bp.road.seed, fade_in=(bp.vehicle.wheelbase + 1.0, 10.0))
+        path = path_polyline(sc.segments, extra_straight=length)
+        mf, combined = tire_coefficients(bp, bp.road.mu)
+        tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=mf)
+        p = parameter_vector(bp, tables, brake_mode=sc.brake_mode, driver_mode=sc.driver_mode, steer=sc.steer,
+                             stop_at_standstill=sc.stop_at_standstill, mf_combined=combined)
+        return cls(params, sc, p, initial_state(bp, sc.initial_speed), road)
+
+    # ---- running ---------------------------------------------------------------------------
+    def integrate(self, *, t_end: float | None = None, y0: np.ndarray | None = None, rtol: float | None = None,
+                  max_step: float | None = None, sample_rate: float | None = None,
+                  progress: Callable[[float], None] | None = None):
+        """Run the compiled twin; returns ``(t, y, stats, status, wall_seconds)`` (samples at the rate)."""
+        from .compiled import compiled
+
+        cm = compiled()
+        t_end = self.scenario.t_end if t_end is None else t_end
+        rate = sample_rate or self.scenario.sample_rate
+        dt = 1.0 / rate
+        n = int(np.floor(t_end * rate + 1e-9)) + 1
+        out_t = np.zeros(n)
+        out_y = np.zeros((n, S.SIZE))
+        y = (self.y0 if y0 is None else y0).astype(float).copy()
+        rtol = rtol or self.scenario.rtol
+        max_step = max_step or self.scenario.max_step
+        t = 0.0
+        k = 0
+        stats = np.zeros(4, dtype=np.int64)
+        start = time.perf_counter()
+        status = 0
+        chunk = max(1.0, t_end / 50.0)  # progress granularity; the loop itself is compiled
+        while t < t_end - 1e-12:
+            t_next = min(t_end, t + chunk)
+            seg = run_segment(cm, "dopri5", t, t_next, y, self.p, rtol=rtol, atol=rtol * 1e-2, max_step=max_step,
+                              fixed_step=0.0, out_t=out_t, out_y=out_y, sample_dt=dt, k0=k, max_events=8)
+            stats += seg.stats
+            k, t, y = seg.k, seg.t, seg.y
+            status = seg.status
+            if status < 0:
+                raise SolverError(failure_message(status, t, y, state_names(), "dopri5"))
+            if progress is not None:
+                progress(t)
+            if status == 1:
+                break
+        wall = time.perf_counter() - start
+        return out_t[:k], out_y[:k], stats, status, wall
+
+    def outputs(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        from .compiled import compiled
+
+        cm = compiled()
+        out = np.empty((len(t), O.SIZE))
+        buf = np.empty(O.SIZE)
+        for i in range(len(t)):
+            cm.outputs(t[i], y[i], self.p, buf)
+            out[i] = buf
+        if not np.all(np.isfinite(out)):
+            bad = int(np.argwhere(~np.isfinite(out))[0, 0])
+            raise SolverError(f"non-finite output at t = {t[bad]:.6g} s")
+        return out
+
+    def energy(self, y: np.ndarray) -> np.ndarray:
+        from .compiled import compiled
+
+        e = compiled().energy
+        return np.array([e(row, self.p) for row in y])
+
+    def run(self, *, t_end: float | None = None, progress: Callable[[float], None] | None = None):
+        """Simulate the scenario and return the §9.1 dataset."""
+        t, y, stats, status, wall = self.integrate(t_end=t_end, progress=progress)
+        return self.dataset(t, y, stats, status, wall)
+
+    # ---- results -------------------------------------------------------------------------------
+    def dataset(self, t, y, stats, status, wall):
+        import xarray as xr
+
+        from .. import __version__
+
+        out = self.outputs(t, y)
+        idx = {n: i for i, n in enumerate(state_names())}
+        units = {n: u for n, u in zip(state_names(), [u for _, c, u, _ in STATE_BLOCKS for _ in range(c)])}
+        data: dict[str, Any] = {}
+
+        def scalar(name, values, unit, long):
+            data[name] = ("time", np.asarray(values, float), {"units": unit, "long_name": long})
+
+        planar = {"vx": "vx", "vy": "vy", "yaw_rate": "yaw_rate", "X": "x", "Y": "y", "yaw": "yaw"}
+        for name, key in planar.items():
+            desc = next(d for n, c, u, d in STATE_BLOCKS if n.lower() == key)
+            scalar(name, y[:, idx[key]], units[key], desc)
+        oi = 0
+        for name, count, unit, desc in OUTPUT_BLOCKS:
+            block = out[:, oi:oi + count]
+            oi += count
+            if count == 1:
+                scalar(name, block[:, 0], unit, desc)
+            elif count == 4:
+                data[name] = (("time", "wheel"), block.copy(), {"units": unit, "long_name": desc})
+            else:
+                data[name] = (("time", "motor"), block.copy(), {"units": unit, "long_name": desc})
+        data["wheel_speed"] = (("time", "wheel"), y[:, S.OMEGA:S.OMEGA + 4].copy(),
+                               {"units": "rad/s", "long_name": "wheel spin speed"})
+        data["rotor_speed"] = (("time", "motor"), y[:, S.ROTOR:S.ROTOR + 2].copy(),
+                               {"units": "rad/s", "long_name": "rotor speed"})
+        coords = {"time": ("time", t.copy(), {"units": "s", "long_name": "time"}),
+                  "wheel": ("wheel", list(WHEELS), {"long_name": "wheel position (SPEC §1 order)"}),
+                  "motor": ("motor", list(MOTORS), {"long_name": "traction motor (rear wheels)"})}
+        sc = self.scenario
+        attrs = {
+            "schema_version": SCHEMA_VERSION, "model": "ebus-twin", "scenario": sc.id, "scenario_title": sc.title,
+            "scenario_file": sc.text, "parameters": self.params.to_toml(), "tractionosc_version": __version__,
+            "solver": "dopri5", "rtol": sc.rtol, "atol": sc.rtol * 1e-2, "max_step": sc.max_step,
+            "sample_rate": sc.sample_rate, "n_rhs_evaluations": int(stats[0]), "n_steps_accepted": int(stats[1]),
+            "n_steps_rejected": int(stats[2]), "wall_seconds": float(wall), "t_final": float(t[-1]) if len(t) else 0.0,
+            "terminated_by": "standstill" if status == 1 else "",
+            "road_class": self.road.road_class,
+            "work_J": float(y[-1, S.WORK] - y[0, S.WORK]),
+            "dissipated_J": float(y[-1, S.DISSIPATED] - y[0, S.DISSIPATED]),
+        }
+        return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _replace(sc: Scenario, **changes) -> Scenario:
+    import dataclasses
+
+    return dataclasses.replace(sc, **changes)
