@@ -26,7 +26,9 @@ laws_app = typer.Typer(no_args_is_help=True, help="Friction and tyre laws of SPE
 tire_app = typer.Typer(no_args_is_help=True, help="Magic Formula tyres from .tir files.")
 app.add_typer(params_app, name="params")
 app.add_typer(laws_app, name="laws")
+scenarios_app = typer.Typer(no_args_is_help=True, help="Scenarios of the bus digital twin (SPEC §6.1).")
 app.add_typer(tire_app, name="tire")
+app.add_typer(scenarios_app, name="scenarios")
 
 JSON_HELP = "Print machine-readable JSON on stdout."
 
@@ -119,19 +121,85 @@ def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of 
 
 # ---- simulate -------------------------------------------------------------------------------------
 @app.command()
-def simulate(config: Path = typer.Argument(..., help="Run file (TOML): [model], [friction], [initial], [run]."),
+def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tractionosc scenarios list`, or a "
+                                                     "scenario TOML file with [scenario]) or an oscillator run file "
+                                                     "(TOML with [model], [friction], [initial], [run])."),
              out: Path = typer.Option(..., "--out", help="netCDF file to write (written atomically)."),
-             t_end: Optional[float] = typer.Option(None, "--t-end", help="Override run.t_end (s)."),
+             set_: List[str] = typer.Option([], "--set", help="Bus scenarios: override a parameter KEY=VALUE "
+                                                              "(units allowed, e.g. vehicle.mass=\"19 t\"), repeatable."),
+             t_end: Optional[float] = typer.Option(None, "--t-end", help="Override the end time (s)."),
+             progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar (bus runs)."),
              as_json: bool = typer.Option(False, "--json", help="Print a JSON summary of the run.")) -> None:
-    """Simulate an oscillator run file (belt oscillator, traction, braking, complex, locked wheel)."""
+    """Simulate a bus scenario (SPEC §6.1, results in the §9.1 schema) or an oscillator run file."""
+    from .bus.api import is_scenario, simulate_scenario
     from .simulate.api import simulate_file
 
-    summary = simulate_file(config, out, t_end=t_end)
+    if is_scenario(config):
+        overrides = _key_values(set_, "--set")
+        if progress and not as_json:
+            from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+            with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.1f}/{task.total:.1f} s"),
+                          TimeElapsedColumn(), transient=True) as bar:
+                task = bar.add_task(f"simulate {config}", total=1.0)
+                summary = simulate_scenario(config, out, overrides=overrides, t_end=t_end,
+                                            progress=lambda t, total: bar.update(task, completed=t, total=total))
+        else:
+            summary = simulate_scenario(config, out, overrides=overrides, t_end=t_end)
+        if as_json:
+            _print_json(summary)
+        else:
+            typer.echo(f"{summary['out']}: {summary['scenario']}, {summary['samples']} samples to "
+                       f"t = {summary['t_final']:.2f} s ({summary['steps']} steps, {summary['wall_seconds']:.2f} s)")
+        return
+    if not Path(config).exists():
+        from .bus.scenario import scenario_ids
+
+        raise UserInputError(f"no scenario or file named {config!r}", allowed="a run file or a scenario: "
+                             + ", ".join(scenario_ids()))
+    if set_:
+        raise UserInputError("--set applies to bus scenarios only; edit the run file instead", field="--set")
+    summary = simulate_file(Path(config), out, t_end=t_end)
     if as_json:
         _print_json(summary)
     else:
         typer.echo(f"{summary['out']}: {summary['samples']} samples of {', '.join(summary['states'])} "
                    f"({summary['solver']}, {summary['steps']} steps, {summary['wall_seconds']:.2f} s)")
+
+
+@scenarios_app.command("list")
+def scenarios_list(as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """List the shipped bus scenarios (SPEC §6.1)."""
+    from .bus.api import list_scenarios
+
+    rows = list_scenarios()
+    if as_json:
+        _print_json(rows)
+        return
+    for row in rows:
+        typer.echo(f"{row['id']:<22} {row['title']}  [{row['t_end_s']:g} s, from {row['initial_speed_kmh']:g} km/h, "
+                   f"mu {row['road_mu']}]")
+
+
+@app.command()
+def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario TOML file."),
+          at: float = typer.Option(0.0, "--at", help="Time (s) of the operating point; the scenario is run up to it."),
+          set_: List[str] = typer.Option([], "--set", help="Override a parameter KEY=VALUE (units allowed), repeatable."),
+          oscillatory: bool = typer.Option(False, "--oscillatory", help="Only modes with a non-zero frequency."),
+          as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Linearise the bus twin at an operating point and print its modes (frequency, damping, dominant states)."""
+    from .bus.api import scenario_modes
+
+    if not math.isfinite(at):
+        raise UserInputError(f"--at must be a finite time, got {at}", field="--at")
+    rows = scenario_modes(scenario, at=at, overrides=_key_values(set_, "--set"))
+    if oscillatory:
+        rows = [r for r in rows if r["frequency_hz"] > 0]
+    if as_json:
+        _print_json([{k: r[k] for k in ("frequency_hz", "damping_ratio", "dominant_states")} for r in rows])
+        return
+    for r in rows:
+        typer.echo(f"{r['frequency_hz']:8.3f} Hz  damping {r['damping_ratio']:+7.3f}  {', '.join(r['dominant_states'])}")
 
 
 @app.command()

@@ -152,6 +152,8 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
         if t + h > t_end:
             h = t_end - t
         if fixed_h <= 0.0 and h < 1e-14 * max(1.0, abs(t)):
+            if t_end - t <= 1e-13 * max(1.0, abs(t)):
+                break  # what is left of the span is rounding of t_end - t0, not a step the solver failed
             status = -1
             break
         # ---- one trial step -------------------------------------------------------------

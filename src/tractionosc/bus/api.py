@@ -1,0 +1,63 @@
+"""File-level entry points of the bus twin used by the CLI: list scenarios, simulate, modes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+from ..errors import UserInputError
+from ..simulate.results import write_netcdf
+from .scenario import load_scenario, scenario_ids
+
+
+def list_scenarios() -> list[dict[str, Any]]:
+    rows = []
+    for sid in scenario_ids():
+        sc = load_scenario(sid)
+        mu = sc.overrides.get("road.mu")
+        rows.append({"id": sc.id, "title": sc.title, "paper": sc.paper, "t_end_s": sc.t_end,
+                     "initial_speed_kmh": round(sc.initial_speed * 3.6, 3), "road_mu": mu,
+                     "driver": sc.driver_mode, "brake_mode": sc.brake_mode, "turn": sc.steer})
+    return rows
+
+
+def is_scenario(id_or_path: str | Path) -> bool:
+    """Whether the argument names a shipped scenario or a TOML file with a ``[scenario]`` table."""
+    import tomllib
+
+    name = str(id_or_path)
+    if name in scenario_ids():
+        return True
+    path = Path(name)
+    if path.suffix == ".toml" and path.exists():
+        try:
+            return "scenario" in tomllib.loads(path.read_text(encoding="utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError, OSError):
+            return False
+    return False
+
+
+def simulate_scenario(id_or_path: str | Path, out: str | Path, *, overrides: Mapping[str, Any] | None = None,
+                      t_end: float | None = None, progress: Callable[[float, float], None] | None = None) -> dict:
+    """Run a scenario and write the §9.1 netCDF file ``out``; nothing is written on failure."""
+    from .twin import BusTwin
+
+    out = Path(out)
+    if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
+        raise UserInputError(f"output must be a netCDF file (.nc), got {out.name!r}", field="--out")
+    twin = BusTwin.from_scenario(id_or_path, overrides=overrides, t_end=t_end)
+    total = twin.scenario.t_end
+    ds = twin.run(progress=(lambda t: progress(t, total)) if progress else None)
+    write_netcdf(ds, out)
+    return {"out": str(out), "scenario": twin.scenario.id, "samples": int(ds.sizes["time"]),
+            "t_final": ds.attrs["t_final"], "terminated_by": ds.attrs["terminated_by"],
+            "steps": ds.attrs["n_steps_accepted"], "wall_seconds": ds.attrs["wall_seconds"],
+            "final_speed_kmh": float(ds["vx"].values[-1] * 3.6)}
+
+
+def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mapping[str, Any] | None = None) -> list:
+    from .modes import modes
+    from .twin import BusTwin
+
+    twin = BusTwin.from_scenario(id_or_path, overrides=overrides)
+    return [m.as_dict() for m in modes(twin, at)]

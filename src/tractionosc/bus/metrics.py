@@ -1,0 +1,98 @@
+"""Oscillation metric and zones of a twin run (SPEC §6.2), with the band taken from the modal table.
+
+Band: the drive-line modes of the twin (modes in which the rotor and drive-line torsion states
+hold at least a quarter of the participation) span ``[f_lo, f_hi]``; the metric band is
+``[0.6 f_lo, 1.6 f_hi]`` so that the frequency shift with sliding that the paper describes (its
+§3.2, from ``2π/sqrt(c_m/J_m)`` towards the stick-slip period) stays inside. Signals are band-passed
+with a 4th-order Butterworth filter run forwards and backwards (no phase lag, so zones line up
+with the time axis). Per wheel, over a sliding window of ``window`` s (default 1 s, 5-8 periods):
+band-limited RMS and peak-to-peak of the wheel torque (N·m) and of the wheel speed (rad/s).
+A *zone* is a maximal interval, at least ``min_duration`` long, where the torque RMS exceeds
+``torque_threshold`` (default 300 N·m at the wheel: 3 % of the 11 kN·m peak drive torque).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import maximum_filter1d, minimum_filter1d, uniform_filter1d
+from scipy.signal import butter, sosfiltfilt
+
+from .layout import WHEELS
+
+TORQUE_THRESHOLD = 300.0  # N·m
+SPEED_THRESHOLD = 0.1  # rad/s
+DRIVE_STATES = ("rotor", "twist")
+
+
+def drive_band(mode_list) -> tuple[float, float]:
+    """``(f_lo, f_hi)`` of the metric from the twin's modes (see module docstring)."""
+    freqs = []
+    for m in mode_list:
+        share = sum(p for s, p in zip(m.dominant_states, m.participation) if s.startswith(DRIVE_STATES))
+        if m.frequency_hz > 0 and share >= 0.25:
+            freqs.append(m.frequency_hz)
+    if not freqs:
+        raise ValueError("no drive-line mode in the modal table")
+    return 0.6 * min(freqs), 1.6 * max(freqs)
+
+
+@dataclass(frozen=True)
+class Zone:
+    wheel: str
+    start: float
+    end: float
+    peak_rms: float
+    peak_to_peak: float
+
+    def as_dict(self) -> dict:
+        return {"wheel": self.wheel, "start_s": self.start, "end_s": self.end, "peak_torque_rms_Nm": self.peak_rms,
+                "peak_to_peak_Nm": self.peak_to_peak}
+
+
+@dataclass(frozen=True)
+class OscillationMetric:
+    time: np.ndarray
+    band: tuple[float, float]
+    torque_rms: np.ndarray  # (n, 4)
+    torque_p2p: np.ndarray
+    speed_rms: np.ndarray
+    speed_p2p: np.ndarray
+    zones: list[Zone]
+
+    def summary(self) -> dict:
+        return {"band_hz": list(self.band),
+                "max_torque_rms_Nm": dict(zip(WHEELS, map(float, self.torque_rms.max(axis=0)))),
+                "max_torque_p2p_Nm": dict(zip(WHEELS, map(float, self.torque_p2p.max(axis=0)))),
+                "max_speed_rms_rad_s": dict(zip(WHEELS, map(float, self.speed_rms.max(axis=0)))),
+                "zones": [z.as_dict() for z in self.zones]}
+
+
+def _band_pass(x: np.ndarray, band, fs: float) -> np.ndarray:
+    sos = butter(4, [band[0], min(band[1], 0.45 * fs)], btype="band", fs=fs, output="sos")
+    return sosfiltfilt(sos, x - x.mean(axis=0), axis=0)
+
+
+def oscillation_metric(ds, band: tuple[float, float], *, window: float = 1.0, settle: float = 1.0,
+                       torque_threshold: float = TORQUE_THRESHOLD, min_duration: float = 0.5) -> OscillationMetric:
+    """The metric of a §9.1 dataset ``ds``; the first ``settle`` s (filter start-up) are not zoned."""
+    t = ds["time"].values
+    fs = 1.0 / float(np.median(np.diff(t)))
+    n_win = max(3, int(round(window * fs)))
+    torque = _band_pass(ds["wheel_torque"].values, band, fs)
+    speed = _band_pass(ds["wheel_speed"].values, band, fs)
+    t_rms = np.sqrt(uniform_filter1d(torque**2, n_win, axis=0, mode="nearest"))
+    s_rms = np.sqrt(uniform_filter1d(speed**2, n_win, axis=0, mode="nearest"))
+    t_p2p = maximum_filter1d(torque, n_win, axis=0) - minimum_filter1d(torque, n_win, axis=0)
+    s_p2p = maximum_filter1d(speed, n_win, axis=0) - minimum_filter1d(speed, n_win, axis=0)
+    zones = []
+    live = t >= t[0] + settle
+    for w, name in enumerate(WHEELS):
+        above = (t_rms[:, w] > torque_threshold) & live
+        edges = np.flatnonzero(np.diff(np.r_[0, above.astype(int), 0]))
+        for a, b in zip(edges[::2], edges[1::2]):
+            if t[b - 1] - t[a] >= min_duration:
+                zones.append(Zone(name, float(t[a]), float(t[b - 1]), float(t_rms[a:b, w].max()),
+                                  float(t_p2p[a:b, w].max())))
+    return OscillationMetric(t, band, t_rms, t_p2p, s_rms, s_p2p, zones)

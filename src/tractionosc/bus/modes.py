@@ -1,0 +1,82 @@
+"""Modal analysis of the twin: linearisation at an operating point, modes with their dominant states.
+
+The Jacobian ``A = ∂f/∂y`` (central differences of the compiled right-hand side, :func:`.model.jac`)
+is taken at the state the scenario reaches at time ``T`` with the inputs of that instant held.
+Positions (X, Y, yaw, distance), the driver's states (steering, speed integral) and the energy
+accumulators do not feed back into the vehicle with the driver held, so they are left out: the
+eigenproblem is that of the remaining states. For each eigenvalue ``λ = σ ± iω_d`` a mode is
+reported with ``frequency_hz = |ω_d| / 2π`` (the damped frequency), ``damping_ratio = −σ/|λ|``
+(negative: the operating point is unstable in that mode — the linear signature of a
+self-excited oscillation) and its dominant states by participation factor
+``p_ki = |l_k r_ki| / Σ_j |l_j r_ji|`` (right and left eigenvectors, Pérez-Arriaga et al. 1982),
+which does not depend on the units of the states.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from .layout import S, state_names
+from .twin import BusTwin
+
+EXCLUDED = ("x", "y", "yaw", "dist", "steer", "speed_int", "work", "dissipated")
+
+
+@dataclass(frozen=True)
+class Mode:
+    frequency_hz: float
+    damping_ratio: float
+    eigenvalue: complex
+    dominant_states: list[str]
+    participation: list[float]
+
+    def as_dict(self) -> dict:
+        return {"frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio,
+                "eigenvalue_real": self.eigenvalue.real, "eigenvalue_imag": self.eigenvalue.imag,
+                "dominant_states": self.dominant_states, "participation": self.participation}
+
+
+def operating_point(twin: BusTwin, at: float) -> np.ndarray:
+    if at < 0 or at > twin.scenario.t_end:
+        from ..errors import UserInputError
+
+        raise UserInputError(f"--at {at} s is outside the scenario (0 to {twin.scenario.t_end:g} s)", field="--at")
+    if at == 0:
+        return twin.y0.copy()
+    t, y, *_ = twin.integrate(t_end=at)
+    return y[-1]
+
+
+def jacobian(twin: BusTwin, t: float, y: np.ndarray) -> np.ndarray:
+    from .compiled import compiled
+
+    J = np.empty((S.SIZE, S.SIZE))
+    compiled().jac(t, y, twin.p, J)
+    return J
+
+
+def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3) -> list[Mode]:
+    """Modes of the linearised twin at time ``at``, oscillatory ones first by frequency, then real ones."""
+    y = operating_point(twin, at)
+    names = state_names()
+    keep = [i for i, n in enumerate(names) if n not in EXCLUDED]
+    A = jacobian(twin, at, y)[np.ix_(keep, keep)]
+    lam, vl, vr = scipy.linalg.eig(A, left=True, right=True)
+    kept_names = [names[i] for i in keep]
+    result = []
+    for k in range(len(lam)):
+        if lam[k].imag < -1e-9:
+            continue  # one of each conjugate pair
+        part = np.abs(vl[:, k].conj() * vr[:, k])
+        part = part / part.sum() if part.sum() > 0 else part
+        order = np.argsort(part)[::-1][:top]
+        mag = abs(lam[k])
+        result.append(Mode(frequency_hz=float(abs(lam[k].imag) / (2 * np.pi)),
+                           damping_ratio=float(-lam[k].real / mag) if mag > 0 else 0.0,
+                           eigenvalue=complex(lam[k]), dominant_states=[kept_names[i] for i in order],
+                           participation=[float(part[i]) for i in order]))
+    result.sort(key=lambda m: (m.frequency_hz == 0.0, m.frequency_hz))
+    return result
