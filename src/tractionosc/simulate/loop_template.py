@@ -36,7 +36,7 @@ def _initial_step(t0, y0, f0, p, rtol, atol, order, h_max, direction_span):
         sc = atol + rtol * abs(y0[i])
         d2 += ((f1[i] - f0[i]) / sc) ** 2
     d2 = math.sqrt(d2 / n) / h0
-    if max(d1, d2) <= 1e-15:
+    if not max(d1, d2) > 1e-15:  # also when a norm is NaN: the loop then stops on the non-finite state
         h1 = max(1e-6, h0 * 1e-3)
     else:
         h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1.0))
@@ -98,6 +98,9 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
     f0 = np.empty(n)
     rhs(t, y, p, f0)
     nfev = 1
+    for i in range(n):
+        if not (math.isfinite(y[i]) and math.isfinite(f0[i])):
+            return -3, t, y, k0, 0, np.array([nfev, 0, 0, 0], dtype=np.int64)
     naccept = 0
     nreject = 0
     njac = 0

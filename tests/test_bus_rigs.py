@@ -1,0 +1,234 @@
+"""Each subsystem of the bus twin alone, on a rig, against a known answer (SPEC §6).
+
+The compiled subsystem functions are called directly and integrated with SciPy, so a wrong sign or
+factor inside one of them shows here rather than somewhere in a 55-state vehicle.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
+from scipy.signal import find_peaks
+
+from tractionosc.bus import brakes, chassis, controls, drive, suspension, tire
+from tractionosc.bus.layout import P, S
+from tractionosc.bus.twin import BusTwin
+from tractionosc.laws.pacejka.magic_formula import MagicFormulaTire
+
+G = 9.80665
+
+
+@pytest.fixture(scope="module")
+def twin():
+    return BusTwin.from_scenario("straight-accel-dry", overrides={"road.mu": 0.8})
+
+
+@pytest.fixture(scope="module")
+def p(twin):
+    return twin.p
+
+
+def _coeffs(p):
+    return p[int(p[P.MF_OFF]):]
+
+
+# ---- drive line on a locked wheel ------------------------------------------------------------
+def test_drive_line_free_vibration_on_a_locked_wheel(p):
+    """θ̇ = ω_m/i, J_m ω̇_m = −T_shaft/i: a damped oscillator with ω_n² = c_m/(J_m i²)."""
+    def f(t, s):
+        d_twist, d_omega, _, _ = drive.rates(p, s[0], s[1], 0.0, 0.0, 0.0)
+        return [d_twist, d_omega]
+
+    sol = solve_ivp(f, (0, 2.0), [0.01, 0.0], rtol=1e-10, atol=1e-12, dense_output=True, max_step=1e-3)
+    t = np.linspace(0, 2.0, 200001)
+    twist = sol.sol(t)[0]
+    peaks, _ = find_peaks(twist)
+    period = np.diff(t[peaks]).mean()
+    j_eq = p[P.J_ROTOR] * p[P.RATIO] ** 2
+    wn = math.sqrt(p[P.C_SHAFT] / j_eq)
+    zeta = p[P.D_SHAFT] / (2 * math.sqrt(p[P.C_SHAFT] * j_eq))
+    assert 2 * math.pi / period == pytest.approx(wn * math.sqrt(1 - zeta**2), rel=1e-4)
+    decrement = np.log(twist[peaks[0]] / twist[peaks[1]])
+    assert decrement == pytest.approx(2 * math.pi * zeta / math.sqrt(1 - zeta**2), rel=1e-3)
+
+
+def test_motor_envelope_and_regeneration_limits(p):
+    base = p[P.P_PEAK] / p[P.T_PEAK]
+    assert drive.traction_limit(p, 0.0) == p[P.T_PEAK]
+    assert drive.traction_limit(p, base) == pytest.approx(p[P.T_PEAK])
+    for w in (1.2 * base, 2 * base, 0.99 * p[P.W_MAX]):
+        assert drive.traction_limit(p, w) * w == pytest.approx(p[P.P_PEAK])
+    assert drive.traction_limit(p, 1.06 * p[P.W_MAX]) == 0.0
+    assert drive.regen_limit(p, 0.0) == 0.0  # no regeneration at standstill
+    assert drive.regen_limit(p, 0.5 * p[P.W_FADE]) == pytest.approx(0.5 * p[P.T_REGEN])
+    assert drive.regen_limit(p, 3 * base) * 3 * base == pytest.approx(p[P.P_REGEN])
+
+
+# ---- wheel on a drum ----------------------------------------------------------------------------
+def test_wheel_on_a_drum_reaches_the_magic_formula_slip(p, twin):
+    """A driven rear wheel on a drum at V: steady state r Fx(κ) = T, with κ the MF root of the file."""
+    w, V, fz, torque = 2, 10.0, 50_000.0, 6_000.0
+    coeffs = _coeffs(p)
+    mf_in, mf_out = np.empty(4), np.empty(2)
+    r = p[P.R_ROLL]
+    n = p[P.N_TIRES + w]
+    sk, sa = tire.relaxation(p, fz / n, mf_in, mf_out, coeffs)
+
+    def f(t, s):
+        omega, u = s
+        du, _ = tire.slip_rates(p, u, 0.0, sk, sa, omega * r - V, V, 0.0)
+        fx, _ = tire.forces(p, w, u / sk, 0.0, fz, mf_in, mf_out, coeffs)
+        return [(torque - r * fx) / p[P.J_WHEEL + w], du]
+
+    sol = solve_ivp(f, (0, 5.0), [V / r, 0.0], method="LSODA", rtol=1e-9, atol=1e-12)
+    kappa = sol.y[1, -1] / sk
+    mf = MagicFormulaTire(twin.params.values.tire.tir_file, mu_road=0.8)
+    expected = brentq(lambda k: n * float(mf.fx(k, 0.0, 0.0, fz / n)) - torque / r, 0.0, 0.3)
+    assert kappa == pytest.approx(expected, rel=1e-6)
+    # and the wheel turns at ω r = V (1 + κ): the transient slip is the ISO slip in steady state
+    assert sol.y[0, -1] * r == pytest.approx(V * (1 + expected), rel=1e-6)
+
+
+def test_contact_deflection_relaxes_over_the_relaxation_length(p):
+    """u̇ = v_s − |V| u/σ with a constant slip velocity: u reaches 1 − 1/e of σ v_s/V after σ/V."""
+    sk, V, vs = 0.6, 12.0, 0.3
+    sol = solve_ivp(lambda t, s: [tire.slip_rates(p, s[0], 0.0, sk, 0.5, vs, V, 0.0)[0]], (0, sk / V), [0.0],
+                    rtol=1e-11, atol=1e-14)
+    assert sol.y[0, -1] == pytest.approx(sk * vs / V * (1 - math.exp(-1)), rel=1e-7)
+    # at standstill the deflection holds: a braked wheel keeps its force
+    assert tire.slip_rates(p, 0.01, 0.002, sk, 0.5, 0.0, 0.0, 0.0) == (0.0, 0.0)
+
+
+def test_right_side_tyres_mirror_the_lateral_force(p):
+    coeffs = _coeffs(p)
+    mf_in, mf_out = np.empty(4), np.empty(2)
+    fx_l, fy_l = tire.forces(p, 0, 0.05, 0.04, 30_000.0, mf_in, mf_out, coeffs)
+    fx_r, fy_r = tire.forces(p, 1, 0.05, -0.04, 30_000.0, mf_in, mf_out, coeffs)
+    assert fx_r == pytest.approx(fx_l)
+    assert fy_r == pytest.approx(-fy_l)
+    assert fy_l < 0  # ISO: a positive slip angle (contact moving left) gives a force to the right
+    assert tire.forces(p, 0, 0.1, 0.0, 0.0, mf_in, mf_out, coeffs) == (0.0, 0.0)  # no load, no force
+
+
+# ---- quarter car on a road ---------------------------------------------------------------------
+def _quarter_car(p, road, rate):
+    """Front-left corner: body share m_b = F_s0/g on the air spring, unsprung mass on the tyre."""
+    w = 0
+    mb = p[P.FS0 + w] / G
+    mu = p[P.M_UF]
+
+    def f(t, s):
+        y = np.zeros(S.SIZE)
+        y[S.HEAVE], y[S.HEAVE_RATE], y[S.ZU_F], y[S.WU_F] = s
+        fs, _, _ = suspension.spring_force(p, y, w)
+        fz, _ = tire.vertical(p, w, road(t) - s[2], rate(t) - s[3])
+        return [s[1], (fs - mb * G) / mb, s[3], (fz - fs - mu * G) / mu]
+
+    return f, mb, mu
+
+
+@pytest.mark.parametrize("freq", [1.0, 7.0])
+def test_quarter_car_transmissibility_matches_the_linear_transfer_function(p, freq):
+    amp, w = 1e-3, 2 * math.pi * freq
+    f, mb, mu = _quarter_car(p, lambda t: amp * math.sin(w * t), lambda t: amp * w * math.cos(w * t))
+    t_end = 12.0
+    sol = solve_ivp(f, (0, t_end), [0, 0, 0, 0], rtol=1e-9, atol=1e-12, dense_output=True, max_step=0.002)
+    t = np.linspace(t_end - 4.0, t_end, 40001)
+    body = sol.sol(t)[0]
+    ks, cs, kt, ct = p[P.K_SUSP], p[P.C_SUSP], p[P.KT], p[P.CT]
+    M = np.diag([mb, mu])
+    K = np.array([[ks, -ks], [-ks, ks + kt]])
+    C = np.array([[cs, -cs], [-cs, cs + ct]])
+    x = np.linalg.solve(-w**2 * M + 1j * w * C + K, np.array([0, kt + 1j * w * ct]))
+    assert (body.max() - body.min()) / 2 == pytest.approx(abs(x[0]) * amp, rel=0.01)
+
+
+def test_quarter_car_loses_contact_without_pulling(p):
+    """A 5 cm road wave at the wheel-hop frequency lifts the tyre: F_z reaches zero, never below."""
+    amp, w = 0.05, 2 * math.pi * 7.5
+    f, _, _ = _quarter_car(p, lambda t: amp * math.sin(w * t), lambda t: amp * w * math.cos(w * t))
+    sol = solve_ivp(f, (0, 3.0), [0, 0, 0, 0], rtol=1e-8, atol=1e-11, max_step=5e-4)
+    fz = np.array([tire.vertical(p, 0, amp * math.sin(w * t) - s[2], amp * w * math.cos(w * t) - s[3])[0]
+                   for t, s in zip(sol.t, sol.y.T)])
+    assert np.all(np.isfinite(sol.y)) and fz.min() == 0.0 and np.mean(fz == 0.0) > 0.05
+
+
+# ---- chassis under given forces --------------------------------------------------------------------
+def test_chassis_steady_turn_and_newton(p):
+    m, a, b = p[P.MASS], p[P.WX], -p[P.WX + 2]
+    vx, R = 10.0, 50.0
+    r = vx / R
+    f_total = m * vx * r
+    f_front, f_rear = f_total * b / (a + b), f_total * a / (a + b)
+    fyb = np.array([f_front / 2, f_front / 2, f_rear / 2, f_rear / 2])
+    drag = p[P.RHO_CDA] * vx * vx
+    fxb = np.full(4, drag / 4)
+    dvx, dvy, dr, ax, ay = chassis.planar(p, vx, 0.0, r, fxb, fyb, fxb.copy(), np.zeros(4))
+    assert (dvx, dvy, dr) == pytest.approx((0.0, 0.0, 0.0), abs=1e-12)
+    assert ay == pytest.approx(vx * r)
+    # a longitudinal push with the wheel centres carried along: the whole mass accelerates at ΣF/m
+    fxb = np.full(4, 2000.0)
+    ax = np.sum(fxb) / m
+    fhub = fxb - p[P.HUB_M:P.HUB_M + 4] * ax
+    dvx, *_ = chassis.planar(p, 0.0, 0.0, 0.0, fxb, np.zeros(4), fhub, np.zeros(4))
+    assert dvx == pytest.approx(ax)
+    assert chassis.hub_acceleration(p, 2, fxb[2], fhub[2], dvx) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_body_rolls_out_of_a_left_turn_to_the_static_roll_angle(p):
+    """With unsprung parts held: (Σ k_i y_i² + K_f + K_r − m_s g h_s) φ = m_s h_s a_y, φ > 0 (left side up)."""
+    ay = 2.0
+    ms, hs = p[P.SPRUNG_MASS], p[P.H_SPRUNG]
+    k_roll = sum(p[P.K_SUSP + w] * p[P.SY + w] ** 2 for w in range(4)) + p[P.ARB_F] + p[P.ARB_R]
+    phi = ms * hs * ay / (k_roll - ms * G * hs)
+    y = np.zeros(S.SIZE)
+    y[S.ROLL] = phi
+    fs = np.array([suspension.spring_force(p, y, w)[0] for w in range(4)])
+    m_arb, *_ = suspension.antiroll(p, y)
+    ddh, ddth, ddphi = chassis.ride(p, fs, m_arb, 0.0, phi, 0.0, ay)
+    assert phi > 0 and (ddh, ddth, ddphi) == pytest.approx((0, 0, 0), abs=1e-9)
+    # the left springs extend: their force on the body drops, the inner wheels unload
+    assert fs[0] < p[P.FS0] and fs[2] < p[P.FS0 + 2]
+
+
+# ---- brakes, regeneration, traction control, driver ------------------------------------------------
+def test_blending_splits_the_rear_demand_between_motor_and_friction(p):
+    q = p.copy()
+    q[P.BRAKE_MODE] = brakes.BLENDED
+    omega_m = 200.0
+    for pedal in (0.05, 0.5, 1.0):
+        fric, regen = brakes.demands(q, pedal, 2, omega_m)
+        assert fric + regen * q[P.RATIO] == pytest.approx(pedal * q[P.TB_MAX + 2])
+        assert regen <= drive.regen_limit(q, omega_m) + 1e-9
+    assert brakes.demands(q, 0.5, 0, omega_m) == (0.5 * q[P.TB_MAX], 0.0)
+    q[P.BRAKE_MODE] = brakes.REGEN
+    assert brakes.demands(q, 0.5, 2, omega_m) == (0.0, pytest.approx(0.5 * drive.regen_limit(q, omega_m)))
+    assert brakes.demands(q, 0.5, 0, omega_m) == (0.0, 0.0)
+    q[P.BRAKE_MODE] = brakes.MECHANICAL
+    assert brakes.demands(q, 0.5, 3, omega_m) == (0.5 * q[P.TB_MAX + 3], 0.0)
+    # friction torque opposes the spin and is continuous through zero
+    assert brakes.friction_torque(q, 1000.0, 5.0) == -1000.0
+    assert brakes.friction_torque(q, 1000.0, 0.0) == 0.0
+    assert brakes.friction_torque(q, 1000.0, -0.5 * q[P.OMEGA_EPS]) == pytest.approx(500.0)
+
+
+def test_traction_control_cuts_torque_above_the_slip_threshold(p):
+    q = p.copy()
+    q[P.TCS_ON] = 1.0
+    y = np.zeros(S.SIZE)
+    y[S.OMEGA:S.OMEGA + 4] = 20.0
+    assert controls.traction_factor(q, y, 2) == 1.0
+    y[S.OMEGA + 2] = 20.0 * (1 + q[P.TCS_THRESHOLD] + 0.1)
+    assert controls.traction_factor(q, y, 2) == pytest.approx(1 - q[P.TCS_GAIN] * 0.1)
+    q[P.TCS_ON] = 0.0
+    assert controls.traction_factor(q, y, 2) == 1.0
+
+
+def test_ackermann_turns_the_inner_wheel_more(p):
+    d_fl, d_fr = controls.ackermann(p, 0.1)
+    L, track = p[P.WHEELBASE], p[P.WY] - p[P.WY + 1]
+    assert d_fl > 0.1 > d_fr > 0
+    # both wheels aim at the same turn centre on the rear axle line
+    assert L / math.tan(d_fl) + track / 2 == pytest.approx(L / math.tan(d_fr) - track / 2)

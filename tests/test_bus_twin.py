@@ -1,0 +1,179 @@
+"""The assembled bus twin: physics checks of SPEC §6 / issue 5 item 6 and the §9.1 schema."""
+
+import math
+
+import numpy as np
+import pytest
+
+from tractionosc.bus.layout import S, WHEELS
+from tractionosc.bus.modes import modes
+from tractionosc.bus.scenario import parse_scenario, scenario_ids
+from tractionosc.bus.twin import BusTwin
+from tractionosc.laws.pacejka.magic_formula import MagicFormulaTire
+from tractionosc.simulate.solvers import SolverError
+
+G = 9.80665
+
+
+def _scenario(**parts):
+    raw = {"scenario": {"id": "test", "t_end": "5 s", "road_profile": "flat"}}
+    for key, value in parts.items():
+        raw.setdefault(key, {}).update(value)
+    return parse_scenario(raw, source="test")
+
+
+def _energy_residual(twin, y):
+    e = twin.energy(y)
+    work = y[:, S.WORK] - y[0, S.WORK]
+    diss = y[:, S.DISSIPATED] - y[0, S.DISSIPATED]
+    throughput = np.abs(np.diff(y[:, S.WORK])).sum() + diss[-1]
+    return np.abs((e - e[0]) - (work - diss)).max() / throughput
+
+
+@pytest.mark.parametrize("sid", scenario_ids())
+def test_power_balance_closes_over_every_scenario(sid):
+    """Motor, road and coupling work = Δ(kinetic + potential) + dissipation, to far better than 1 %."""
+    twin = BusTwin.from_scenario(sid)
+    t, y, stats, status, wall = twin.integrate()
+    assert np.all(np.isfinite(y))
+    assert _energy_residual(twin, y) < 1e-3
+
+
+def test_static_equilibrium_gives_the_table_2_axle_loads():
+    twin = BusTwin.from_scenario(_scenario(scenario={"t_end": "20 s"}))
+    y0 = twin.y0.copy()
+    y0[S.HEAVE] = 0.02  # released from 2 cm above equilibrium, body pitched and rolled
+    y0[S.PITCH] = 0.005
+    y0[S.ROLL] = -0.004
+    t, y, *_ = twin.integrate(y0=y0)
+    out = twin.dataset(t, y, np.zeros(4, int), 0, 0.0)
+    fz = out["fz"].values[-1]
+    vehicle = twin.params.values.vehicle
+    assert fz[0] + fz[1] == pytest.approx(vehicle.front_axle_load * G, rel=1e-4)
+    assert fz[2] + fz[3] == pytest.approx(vehicle.rear_axle_load * G, rel=1e-4)
+    assert fz[0] == pytest.approx(fz[1], rel=1e-4) and fz[2] == pytest.approx(fz[3], rel=1e-4)
+    assert abs(y[-1, S.HEAVE]) < 1e-4 and abs(y[-1, S.VX]) < 1e-4  # at rest, up to a µm/s tyre-carcass sway
+
+
+def test_steady_cornering_matches_the_single_track_reference():
+    """30 km/h on a 100 m circle (a_y 0.69 m/s²): δ = L/R + (m_f/C_f − m_r/C_r) a_y, β = b/R − m_r a_y/C_r."""
+    sc = _scenario(scenario={"t_end": "40 s", "initial_speed": "30 km/h"},
+                   driver={"mode": "speed", "table": [["0 s", "30 km/h"], ["40 s", "30 km/h"]]},
+                   path={"segments": [{"straight": "5 m"}, {"radius": "100 m", "angle": "400 deg"}]},
+                   parameters={"traction_control.enabled": False})
+    twin = BusTwin.from_scenario(sc)
+    ds = twin.run()
+    late = ds["time"].values > 30
+    v = ds["vx"].values[late].mean()
+    r = ds["yaw_rate"].values[late].mean()
+    radius = v / r
+    assert radius == pytest.approx(100.0, rel=0.01)  # the driver holds the path
+    bp = twin.params.values
+    tire = MagicFormulaTire(bp.tire.tir_file, mu_road=bp.road.mu)
+    c_front = 2 * abs(tire.slip_stiffness(bp.vehicle.front_axle_load * G / 2)[1])
+    c_rear = 4 * abs(tire.slip_stiffness(bp.vehicle.rear_axle_load * G / 4)[1])
+    ay = v * r
+    L = bp.vehicle.wheelbase
+    b = L * bp.vehicle.front_axle_load / bp.vehicle.mass
+    delta_ref = L / radius + (bp.vehicle.front_axle_load / c_front - bp.vehicle.rear_axle_load / c_rear) * ay
+    beta_ref = b / radius - bp.vehicle.rear_axle_load * ay / c_rear
+    assert ds["steer_angle"].values[late].mean() == pytest.approx(delta_ref, rel=0.02)
+    assert ds["sideslip"].values[late].mean() == pytest.approx(beta_ref, abs=0.1 * abs(beta_ref) + 5e-4)
+
+
+def test_standstill_start_and_stop_run_clean():
+    sc = _scenario(scenario={"t_end": "12 s", "stop_at_standstill": True, "road_profile": "iso8608"},
+                   driver={"table": [["0 s", 1.0, 0.0], ["4 s", 1.0, 0.0], ["4.2 s", 0.0, 0.6], ["12 s", 0.0, 0.6]]})
+    twin = BusTwin.from_scenario(sc)
+    t, y, stats, status, wall = twin.integrate()
+    assert status == 1 and np.all(np.isfinite(y))  # came to rest: the standstill event ended the run
+    assert y[:, S.VX].max() > 3.0 and abs(y[-1, S.VX]) < 0.06
+
+
+def test_regenerative_braking_on_ice_locks_the_inner_rear_wheel_first():
+    """Klimov 2023 Figs. 13-15: in a left turn on ice the inner (left) rear wheel locks before the outer."""
+    ds = BusTwin.from_scenario("turn-regen-ice").run()
+    slip = ds["slip"].values
+    t = ds["time"].values
+    locked = slip < -0.8
+    t_rl = t[np.argmax(locked[:, 2])] if locked[:, 2].any() else np.inf
+    t_rr = t[np.argmax(locked[:, 3])] if locked[:, 3].any() else np.inf
+    assert np.isfinite(t_rl) and t_rl < t_rr
+    assert np.all(np.isfinite(ds["wheel_speed"].values)) and ds["wheel_speed"].values.min() > -0.5
+
+
+def test_loss_of_contact_on_a_class_h_road_runs_without_nan():
+    sc = _scenario(scenario={"t_end": "4 s", "initial_speed": "40 km/h", "road_profile": "iso8608"},
+                   parameters={"road.iso8608_class": "H"}, driver={"table": [["0 s", 0.2, 0.0]]})
+    ds = BusTwin.from_scenario(sc).run()
+    assert ds["fz"].values.min() == 0.0  # some wheel left the road
+    for name in ("fz", "wheel_speed", "wheel_torque", "tire_deflection"):
+        assert np.all(np.isfinite(ds[name].values))
+
+
+def test_reversing_and_braking_to_rest_backwards():
+    sc = _scenario(scenario={"t_end": "6 s"},
+                   driver={"brake_mode": "mechanical", "table": [["0 s", 0.0, 0.0], ["2 s", 0.0, 0.0],
+                                                               ["2.5 s", 0.0, 0.3], ["6 s", 0.0, 0.3]]})
+    twin = BusTwin.from_scenario(sc)
+    y0 = twin.y0.copy()
+    y0[S.VX] = -3.0
+    y0[S.OMEGA:S.OMEGA + 4] = -3.0 / twin.params.values.tire.rolling_radius
+    y0[S.ROTOR:S.ROTOR + 2] = y0[S.OMEGA + 2] * twin.params.values.drive.gear_ratio
+    t, y, *_ = twin.integrate(y0=y0)
+    assert np.all(np.isfinite(y))
+    assert y[t < 2, S.VX].max() < -2.5 and abs(y[-1, S.VX]) < 0.05 and y[-1, S.X] < y0[S.X] - 5
+
+
+def test_a_non_finite_state_is_a_solver_error_not_silent_nan():
+    twin = BusTwin.from_scenario(_scenario())
+    y0 = twin.y0.copy()
+    y0[S.TIRE_U + 2] = math.nan
+    with pytest.raises(SolverError, match="t = "):
+        twin.integrate(y0=y0)
+
+
+def test_results_follow_the_schema_9_1():
+    ds = BusTwin.from_scenario("tcs-slip", t_end=2.0).run()
+    assert list(ds["wheel"].values) == list(WHEELS) and list(ds["motor"].values) == ["RL", "RR"]
+    assert ds.sizes["time"] == 401 and ds["time"].values[-1] == pytest.approx(2.0)
+    scalars = ["vx", "vy", "yaw_rate", "X", "Y", "yaw", "sideslip", "pedal", "brake_pedal", "steer_angle"]
+    per_wheel = ["wheel_speed", "wheel_torque", "fx", "fy", "fz", "slip", "slip_angle", "sliding_velocity",
+                 "tire_deflection"]
+    per_motor = ["motor_torque", "motor_torque_at_wheel", "rotor_speed", "phase_current"]
+    assert set(ds.data_vars) == set(scalars + per_wheel + per_motor)
+    for name in scalars:
+        assert ds[name].dims == ("time",)
+    for name in per_wheel:
+        assert ds[name].dims == ("time", "wheel")
+    for name in per_motor:
+        assert ds[name].dims == ("time", "motor")
+    for name in ds.data_vars:
+        assert ds[name].attrs["units"]
+    for key in ("scenario", "parameters", "tractionosc_version", "n_steps_accepted", "n_rhs_evaluations", "solver"):
+        assert key in ds.attrs
+    assert "[vehicle]" in ds.attrs["parameters"] and ds.attrs["scenario"] == "tcs-slip"
+    # consistency of the outputs with each other
+    np.testing.assert_allclose(ds["motor_torque_at_wheel"].values,
+                               ds["motor_torque"].values * float(ds.attrs["parameters"].split("gear_ratio = ")[1]
+                                                                 .split("\n")[0]), rtol=1e-12)
+    sliding = ds["sliding_velocity"].values
+    assert np.all(np.isfinite(sliding))
+
+
+def test_modal_table_names_the_rear_axle_hop():
+    """The beam-axle heave on 4 tyres and 2 springs: f_d = sqrt(k/m)(1 − ζ²)^½ / 2π, body held nearly still."""
+    twin = BusTwin.from_scenario("straight-accel-dry")
+    bp = twin.params.values
+    k = 4 * bp.tire.vertical_stiffness + 2 * bp.suspension.rear_stiffness
+    c = 4 * bp.tire.vertical_damping + 2 * bp.suspension.rear_damping
+    m = bp.suspension.rear_axle_mass
+    wn = math.sqrt(k / m)
+    zeta = c / (2 * math.sqrt(k * m))
+    table = modes(twin, 0.0)
+    hop = [md for md in table if md.dominant_states[0] in ("zu_r", "wu_r")]
+    assert len(hop) == 1
+    assert hop[0].frequency_hz == pytest.approx(wn * math.sqrt(1 - zeta**2) / (2 * math.pi), rel=0.03)
+    assert hop[0].damping_ratio == pytest.approx(zeta, rel=0.05)
+    # every mode of the vehicle at rest-like rolling is damped
+    assert all(md.damping_ratio > -1e-6 for md in table)
