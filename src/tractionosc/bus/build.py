@@ -7,7 +7,7 @@ the Table 2 axle loads), the Magic Formula coefficients scaled to the road μ, t
 the driver table and the path. Model constants that are numerical rather than physical are named
 here: ``OMEGA_EPS`` (holding band of the Coulomb brake torque), ``SIGMA_MIN`` (floor of the
 relaxation lengths), ``KAPPA_LIM``/``TANALPHA_LIM`` (transient-slip windup limits), ``V_LOW`` (the
-speed floor of the slip definition of §1).
+speed floor of the slip definition of §1), ``V_DAMP`` (window of the low-speed carcass damping).
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ SIGMA_MIN = 0.05  # m
 KAPPA_LIM = 1.5
 TANALPHA_LIM = 3.0
 V_LOW = 0.5  # m/s
+V_DAMP = 2.0  # m/s, below this the carcass low-speed damper fades in
 RHO_AIR = 1.2  # kg/m³
 
 
@@ -120,6 +121,8 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.OMEGA_EPS] = OMEGA_EPS
     p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if _file_side(bp) == "LEFT" else [1.0, 0.0, 1.0, 0.0]
     p[P.SIGMA_MIN], p[P.KAPPA_LIM], p[P.TANALPHA_LIM] = SIGMA_MIN, KAPPA_LIM, TANALPHA_LIM
+    p[P.C_LOWSPEED:P.C_LOWSPEED + 4] = t.low_speed_damping * n_tires
+    p[P.V_DAMP] = V_DAMP
     p[P.RATIO], p[P.J_ROTOR] = d.gear_ratio, d.rotor_inertia
     p[P.C_SHAFT], p[P.D_SHAFT] = d.shaft_stiffness, d.shaft_damping
     p[P.T_PEAK], p[P.P_PEAK], p[P.W_MAX] = m.peak_torque, m.peak_power, m.max_speed

@@ -99,6 +99,10 @@ def _core(t, y, p, dy, out):
         kappa_t = u / sk
         alpha_t = math.atan(v / sa)
         fx, fy = tire.forces(p, w, kappa_t, alpha_t, fz[w], mf_in, mf_out, coeffs)
+        if fz[w] > 0.0:
+            dfx, dfy = tire.low_speed_damping(p, w, vxw, du, dv)
+            fx += dfx
+            fy += dfy
         diss += fx * slip_v - fy * vyw
         c = math.cos(delta_w)
         s = math.sin(delta_w)

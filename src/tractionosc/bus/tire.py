@@ -14,7 +14,7 @@ deflections hold (a braked bus stays put). σκ, σα are the file's load-depend
 (deep in full sliding, where the force no longer depends on them) so a spinning wheel at zero
 speed cannot wind the deflection up without bound. A position with ``N_TIRES = 2`` (dual rear
 tyres) carries twice the force of one tyre at half the load. Right-side tyres use the file
-mirrored (``Fy(α) → −Fy(−α)``). Radial: ``F_z = max(0, F_z0 + k_t e + c_t ė)`` with
+mirrored (``Fy(α) → −Fy(−α)``). Below ``V_DAMP`` a carcass damper is added (:func:`low_speed_damping`). Radial: ``F_z = max(0, F_z0 + k_t e + c_t ė)`` with
 ``e = z_road − z_wheel`` while the spring part is positive, 0 after loss of contact.
 """
 
@@ -70,6 +70,20 @@ def slip_rates(p, u, v, sk, sa, slip_velocity, vxw, vyw):
     if abs(v) >= p[P.TANALPHA_LIM] * sa and dv * v > 0.0:
         dv = 0.0
     return du, dv
+
+
+@nb.njit(cache=False)
+def low_speed_damping(p, w, vxw, du, dv):
+    """Carcass damping force ``(F_x, F_y)`` added below ``V_DAMP``: ``c w(v) (u̇, −v̇)`` with the cosine
+    window ``w = ½(1 + cos(π|v|/V_DAMP))``; the signs follow the forces' own dependence on the
+    deflections (``F_x`` grows with ``u``, ``F_y`` falls with ``v``: negative PKY1), so the damper dissipates. Without it the relaxation model is undamped at standstill
+    (its damping rate ``|v|/σ`` vanishes) and a launch rings the carcass (Pacejka 2006, §8.6.2)."""
+    a = abs(vxw)
+    vd = p[P.V_DAMP]
+    if a >= vd:
+        return 0.0, 0.0
+    c = p[P.C_LOWSPEED + w] * 0.5 * (1.0 + math.cos(math.pi * a / vd))
+    return c * du, -c * dv
 
 
 @nb.njit(cache=False)

@@ -85,6 +85,8 @@ class Tire(BaseModel):
     vertical_damping: float = quantity("damping", "radial damping per tyre", ge=0)
     longitudinal_stiffness: float = quantity("stiffness", "paper's c: longitudinal compliance per tyre", gt=0)
     rolling_resistance: float = quantity("dimensionless", "rolling resistance coefficient", ge=0, lt=0.05)
+    low_speed_damping: float = quantity("damping", "carcass damping of the contact deflection below 2 m/s, per tyre",
+                                        ge=0)
     front_wheel_inertia: float = quantity("inertia", "spin inertia of one front wheel with tyre", gt=0)
     rear_wheel_inertia: float = quantity("inertia", "spin inertia of one rear (dual) wheel set", gt=0)
 

@@ -1,0 +1,87 @@
+"""CLI of the bus twin: scenarios list, simulate SCENARIO, modes; bad input is one line and exit 2."""
+
+import json
+
+import pytest
+import xarray as xr
+
+from tractionosc.bus.scenario import scenario_ids
+
+
+def test_scenarios_list_names_every_spec_scenario(cli):
+    res = cli("scenarios", "list", "--json")
+    assert res.code == 0
+    ids = {row["id"] for row in json.loads(res.out)}
+    assert ids == {"turn-accel-dry", "turn-accel-ice", "turn-regen-ice", "straight-accel-dry", "constant-pedal",
+                   "accel-complex-brake", "max-accel-slip", "tcs-slip", "urban-route"}
+    assert set(scenario_ids()) == ids
+    assert cli("scenarios", "list").code == 0
+
+
+def test_simulate_a_scenario_with_overrides(cli, tmp_path):
+    out = tmp_path / "run.nc"
+    res = cli("simulate", "turn-accel-dry", "--out", out, "--t-end", "2", "--set", "vehicle.mass=17 t",
+              "--set", "road.mu=0.7", "--set", "tire.vertical_stiffness=800 kN/m", "--set", "drive.shaft_stiffness=1.5e5",
+              "--set", "road.iso8608_class=B", "--set", "road.seed=4", "--no-progress", "--json")
+    assert res.code == 0, res.err
+    summary = json.loads(res.out)
+    assert summary["t_final"] == pytest.approx(2.0)
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["scenario"] == "turn-accel-dry"
+        assert "mass = 17000.0" in ds.attrs["parameters"] and "mu = 0.7" in ds.attrs["parameters"]
+        assert "vertical_stiffness = 800000.0" in ds.attrs["parameters"]
+        assert ds.attrs["road_class"] == "B"
+        assert ds["wheel_torque"].attrs["units"] == "N*m"
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--set", "road.mu=-1"], "road.mu"),
+    (["--set", "vehicle.mass=12 m"], "vehicle.mass"),
+    (["--set", "road.iso8608_class=Q"], "road.iso8608_class"),
+    (["--set", "drive.nope=1"], "drive.nope"),
+    (["--t-end", "-3"], "--t-end"),
+])
+def test_simulate_bad_input_is_one_line_and_writes_nothing(cli, tmp_path, args, needle):
+    out = tmp_path / "run.nc"
+    res = cli("simulate", "straight-accel-dry", "--out", out, "--no-progress", *args)
+    assert res.code == 2
+    assert needle in res.err and len(res.err.strip().splitlines()) == 1 and "Traceback" not in res.err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("body, needle", [
+    ('[scenario]\nid = "x"\nt_end = "5 s"\nspeed = 3\n', "scenario.speed"),
+    ('[scenario]\nid = "x"\nt_end = "5 kg"\n', "scenario.t_end"),
+    ('[scenario]\nid = "x"\nt_end = "5 s"\n[driver]\ntable = [["0 s", 2.0, 0.0]]\n', "driver.table[0]"),
+    ('[scenario]\nid = "x"\nt_end = "5 s"\n[driver]\ntable = [["1 s", 1.0, 0.0], ["1 s", 1.0, 0.0]]\n', "driver.table"),
+    ('[scenario]\nid = "x"\nt_end = "5 s"\n[path]\nsegments = [{ radius = "2 m", angle = "1 rad" }]\n',
+     "path.segments[0]"),
+    ('[scenario]\nid = "x"\nt_end = "5 s"\n[driver]\nbrake_mode = "magic"\n', "driver.brake_mode"),
+    ('[scenario]\nid = "x"\nt_end = "5 s"\n[parameters]\n"tire.nope" = 1\n', "tire.nope"),
+    ('[scenario\nid = "x"\n', "TOML"),
+])
+def test_bad_scenario_files(cli, tmp_path, body, needle):
+    path = tmp_path / "bad.toml"
+    path.write_text(body)
+    out = tmp_path / "run.nc"
+    res = cli("simulate", path, "--out", out, "--no-progress")
+    if needle == "TOML":  # not parseable: not recognised as a scenario either; the run-file reader names it
+        assert res.code == 2 and "bad.toml" in res.err
+    else:
+        assert res.code == 2 and needle in res.err and "Traceback" not in res.err
+    assert not out.exists()
+
+
+def test_modes_json(cli):
+    res = cli("modes", "straight-accel-dry", "--json", "--oscillatory")
+    assert res.code == 0
+    rows = json.loads(res.out)
+    assert rows and all(set(r) == {"frequency_hz", "damping_ratio", "dominant_states"} for r in rows)
+    assert any("rotor_RL" in r["dominant_states"] for r in rows)
+    assert cli("modes", "straight-accel-dry", "--at", "99").code == 2
+    assert cli("modes", "nope").code == 2
+
+
+def test_help_on_new_verbs(cli):
+    for args in (["scenarios", "--help"], ["scenarios", "list", "--help"], ["modes", "--help"], ["simulate", "--help"]):
+        assert cli(*args).code == 0
