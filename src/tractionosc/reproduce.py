@@ -8,7 +8,8 @@ oscillator's limit cycles and a sweep of their amplitude over belt speed, and th
 then the analysis of §4: the paper's ten conclusions computed beside the rigorous answers, and the
 stability chart of the belt oscillator with its Hopf points and cycle amplitudes; then the spectra
 of a simulated run, the detector's zones on a simulated onset and a worked example on the shipped
-recordings.
+recordings; finally every bus scenario of §6.1 on the digital twin with its figures and the §6.2
+table of what the paper says beside what the twin shows.
 """
 
 from __future__ import annotations
@@ -85,7 +86,9 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     result = ReproduceResult(outdir=outdir)
     families = sorted(LAWS)
     tires = shipped_tires()
-    total = len(families) + len(tires) + 4
+    from .bus.scenario import scenario_ids
+
+    total = len(families) + len(tires) + 4 + len(scenario_ids())
     done = 0
 
     def tick(label: str) -> None:
@@ -151,6 +154,11 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     lines += signal_lines
     result.figures += signal_figures
     tick("recordings and detection")
+    from .report.bus_section import bus_section
+
+    bus_lines, bus_figures = bus_section(figdir, progress=lambda sid: tick(f"bus {sid}"))
+    lines += bus_lines
+    result.figures += bus_figures
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
     result.summary = write_text_atomic(outdir / "summary.md", "\n".join(lines))

@@ -69,7 +69,8 @@ class OscillationMetric:
                 "zones": [z.as_dict() for z in self.zones]}
 
 
-def _band_pass(x: np.ndarray, band, fs: float) -> np.ndarray:
+def band_pass(x: np.ndarray, band, fs: float) -> np.ndarray:
+    """The metric's zero-phase band-pass (4th-order Butterworth, forwards and backwards), along axis 0."""
     sos = butter(4, [band[0], min(band[1], 0.45 * fs)], btype="band", fs=fs, output="sos")
     return sosfiltfilt(sos, x - x.mean(axis=0), axis=0)
 
@@ -80,10 +81,10 @@ def oscillation_metric(ds, band: tuple[float, float], *, window: float = 1.0, se
     t = ds["time"].values
     fs = 1.0 / float(np.median(np.diff(t)))
     n_win = max(3, int(round(window * fs)))
-    torque = _band_pass(ds["wheel_torque"].values, band, fs)
-    speed = _band_pass(ds["wheel_speed"].values, band, fs)
-    t_rms = np.sqrt(uniform_filter1d(torque**2, n_win, axis=0, mode="nearest"))
-    s_rms = np.sqrt(uniform_filter1d(speed**2, n_win, axis=0, mode="nearest"))
+    torque = band_pass(ds["wheel_torque"].values, band, fs)
+    speed = band_pass(ds["wheel_speed"].values, band, fs)
+    t_rms = np.sqrt(np.maximum(uniform_filter1d(torque**2, n_win, axis=0, mode="nearest"), 0.0))
+    s_rms = np.sqrt(np.maximum(uniform_filter1d(speed**2, n_win, axis=0, mode="nearest"), 0.0))
     t_p2p = maximum_filter1d(torque, n_win, axis=0) - minimum_filter1d(torque, n_win, axis=0)
     s_p2p = maximum_filter1d(speed, n_win, axis=0) - minimum_filter1d(speed, n_win, axis=0)
     zones = []

@@ -21,7 +21,7 @@ from .signal_figures import plot_zones
 
 def simulated_spectra(path: Path) -> tuple[Path, list[str]]:
     """ESD of shaft torque, wheel speed and tyre (longitudinal) deflection of the traction model's
-    transient: the paper's Fig. 17 form. Radial tyre deflection needs the bus twin (not in this model)."""
+    transient: the paper's Fig. 17 form. The radial tyre deflection is in the bus section (it needs the twin)."""
     plt = _pyplot()
     law = make_law("stribeck-poly", {"k": 40000.0, "V21": 0.5, "V22": 0.9})
     model = drive_model(law, mode="traction", sprung_mass=4000.0, wheel_mass=400.0, stiffness=1.0e6, damping=2000.0,
@@ -107,7 +107,7 @@ def signals_section(figdir: Path) -> tuple[list[str], list[Path]]:
     ex, ex_lines = worked_example(figdir / "signals-car-psd.png")
     lines = ["## Recordings, spectra and onset detection (SPEC §7)", "",
              "### Spectra of a simulated run (the paper's Fig. 17 form)", "",
-             "The three signals share the drive's modes; the radial tyre deflection of the paper needs the bus twin.",
+             "The three signals share the drive's modes; the radial tyre deflection of the paper is in the bus section below.",
              "", *spec_lines, "", f"![esd](figures/{spec.name})", "",
              "### Detector zones on time histories", "", *zone_lines, "", f"![zones](figures/{zon.name})", "",
              "### Worked example on the shipped recordings", "", *ex_lines, "", f"![car](figures/{ex.name})", ""]

@@ -1,0 +1,226 @@
+"""The paper's §6.2 statements, each measured on the twin's run of its scenario.
+
+Every :class:`Claim` says what Klimov et al. (2023) report, what the twin shows, the metric value
+behind it and a verdict (``reproduced`` / ``partly`` / ``differs``) computed from thresholds stated
+in the code, never typed in. Runs are shared: :func:`run_all` simulates each §6.1 scenario once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..signals.spectra import coherence, dominant_frequency, welch
+from .metrics import OscillationMetric, band_pass, drive_band, oscillation_metric
+from .modes import modes
+from .scenario import scenario_ids
+from .twin import BusTwin
+
+RL, RR = 2, 3
+
+
+@dataclass
+class Run:
+    twin: BusTwin
+    ds: object
+    metric: OscillationMetric
+    modal: list
+
+
+@dataclass(frozen=True)
+class Claim:
+    scenario: str
+    paper: str
+    twin: str
+    metric: str
+    verdict: str
+    numbers: dict = field(default_factory=dict)
+
+
+def run_all(ids=None, progress: Callable[[str], None] | None = None) -> dict[str, Run]:
+    runs = {}
+    for sid in ids or scenario_ids():
+        twin = BusTwin.from_scenario(sid)
+        modal = modes(twin, 0.0)
+        ds = twin.run()
+        runs[sid] = Run(twin, ds, oscillation_metric(ds, drive_band(modal)), modal)
+        if progress:
+            progress(sid)
+    return runs
+
+
+def _zones(metric, wheel):
+    return [z for z in metric.zones if z.wheel == wheel]
+
+
+def _lock_time(ds, w, threshold=-0.8):
+    slip = ds["slip"].values[:, w]
+    idx = np.flatnonzero(slip < threshold)
+    return float(ds["time"].values[idx[0]]) if idx.size else float("inf")
+
+
+def _in_turn(run: Run, steer: float = 0.05) -> np.ndarray:
+    """Samples in the turn (road-wheel angle above ``steer`` rad), after the launch transient."""
+    ds = run.ds
+    return (np.abs(ds["steer_angle"].values) > steer) & (ds["time"].values > 1.5)
+
+
+def turn_accel_dry(run: Run) -> Claim:
+    m = run.metric
+    turn = _in_turn(run)
+    rms = m.torque_rms[turn].max(axis=0)
+    p2p = m.torque_p2p[turn].max(axis=0)
+    inner, outer = _zones(m, "RL"), _zones(m, "RR")
+    ok = bool(inner) and not outer and rms[RL] >= 3 * rms[RR]
+    return Claim("turn-accel-dry",
+                 "inner (left) rear wheel, unloaded by the turn, oscillates in torque and speed; the outer does "
+                 "not; torque oscillation ~500 N·m, peaks of several kN·m",
+                 f"inner RL: {len(inner)} zone(s) from {inner[0].start:.1f} s" if inner else "inner RL: no zone",
+                 f"in the turn: band RMS max RL {rms[RL]:.0f} / RR {rms[RR]:.0f} N·m; peak-to-peak RL {p2p[RL]:.0f} / RR "
+                 f"{p2p[RR]:.0f} N·m; min F_z RL {run.ds['fz'].values[turn, RL].min() / 1e3:.1f} kN, RR "
+                 f"{run.ds['fz'].values[turn, RR].min() / 1e3:.1f} kN",
+                 "reproduced" if ok else "differs",
+                 {"rms_RL": float(rms[RL]), "rms_RR": float(rms[RR]), "p2p_RL": float(p2p[RL]), "p2p_RR": float(p2p[RR])})
+
+
+def turn_accel_ice(run: Run) -> Claim:
+    m = run.metric
+    turn = _in_turn(run)
+    p2p = m.torque_p2p[turn].max(axis=0)
+    both = bool(_zones(m, "RL")) and bool(_zones(m, "RR"))
+    big = min(p2p[RL], p2p[RR]) >= 4000
+    alpha_f = np.abs(run.ds["slip_angle"].values[turn, :2]).max()
+    alpha_r = np.abs(run.ds["slip_angle"].values[turn, 2:]).max()
+    rear_slip = np.abs(run.ds["slip"].values[turn, 2:]).max(axis=0)
+    verdict = "reproduced" if both and big else ("partly" if _zones(m, "RL") or _zones(m, "RR") else "differs")
+    return Claim("turn-accel-ice", "rear axle skids; intense oscillations of both rear wheels, torque amplitudes "
+                 "4,000–6,000 N·m",
+                 f"zones RL {len(_zones(m, 'RL'))}, RR {len(_zones(m, 'RR'))}; max slip angle front "
+                 f"{alpha_f:.2f} rad, rear {alpha_r:.2f} rad; max rear slip RL {rear_slip[0]:.2f}, RR {rear_slip[1]:.2f}",
+                 f"peak-to-peak RL {p2p[RL]:.0f} / RR {p2p[RR]:.0f} N·m", verdict,
+                 {"p2p_RL": float(p2p[RL]), "p2p_RR": float(p2p[RR]), "alpha_front": float(alpha_f),
+                  "alpha_rear": float(alpha_r)})
+
+
+def turn_regen_ice(run: Run) -> Claim:
+    m = run.metric
+    t_rl, t_rr = _lock_time(run.ds, RL), _lock_time(run.ds, RR)
+    torque_zones = len(m.zones)
+    speed_rms = m.speed_rms.max(axis=0)[2:].max()
+    first = t_rl < t_rr
+    ok = first and torque_zones > 0
+    return Claim("turn-regen-ice", "rear axle skids; the inner rear wheel locks before the outer; wheel speeds show "
+                 "no auto-oscillation, regenerative torques show zones of it",
+                 f"RL locks (κ < −0.8) at {t_rl:.2f} s, RR at {t_rr:.2f} s; {torque_zones} torque zone(s)",
+                 f"max band RMS of rear wheel speed {speed_rms:.3f} rad/s (metric threshold 0.1)",
+                 "reproduced" if ok and speed_rms < 0.1 else ("partly" if first else "differs"),
+                 {"lock_RL": t_rl, "lock_RR": t_rr, "speed_rms": float(speed_rms), "torque_zones": torque_zones})
+
+
+def straight_accel_dry(run: Run) -> Claim:
+    ds = run.ds
+    t = ds["time"].values
+    fs = 1.0 / float(np.median(np.diff(t)))
+    keep = t > 2.0
+    band = (2.0, 25.0)
+    torque = ds["motor_torque"].values[keep, 0]
+    speed = ds["wheel_speed"].values[keep, RL]
+    defl = ds["tire_deflection"].values[keep, RL]
+    peaks = {name: dominant_frequency(x, fs, band, df=0.25).frequency
+             for name, x in (("torque", torque), ("speed", speed), ("deflection", defl))}
+    f, c, *_ = coherence(defl, torque, fs, df=0.5)
+    k = int(np.argmin(np.abs(f - peaks["torque"])))
+    spread = max(peaks.values()) - min(peaks.values())
+    hop = [md.frequency_hz for md in run.modal if md.dominant_states[0] in ("zu_r", "wu_r")]
+    drive = [md.frequency_hz for md in run.modal if md.frequency_hz > 0 and md.dominant_states[0].startswith("rotor")]
+    return Claim("straight-accel-dry", "PSDs of motor torque, wheel speed and tyre radial deflection peak at the same "
+                 "frequency, 6–7 Hz; the tyre's vertical oscillation drives the torque oscillation",
+                 f"PSD peaks: torque {peaks['torque']:.2f} Hz, wheel speed {peaks['speed']:.2f} Hz, deflection "
+                 f"{peaks['deflection']:.2f} Hz; modes: drive line {', '.join(f'{x:.2f}' for x in drive)} Hz, rear axle "
+                 f"hop {', '.join(f'{x:.2f}' for x in hop)} Hz",
+                 f"coherence deflection→torque at the torque peak {c[k]:.2f}",
+                 "reproduced" if spread < 0.5 and c[k] > 0.8 else ("partly" if min(peaks.values()) < 7.5 else "differs"),
+                 {"f_torque": peaks["torque"], "f_speed": peaks["speed"], "f_deflection": peaks["deflection"],
+                  "coherence": float(c[k])})
+
+
+def accel_complex_brake(run: Run) -> Claim:
+    ds = run.ds
+    t = ds["time"].values
+    regen = ds["motor_torque"].values.min(axis=1) < -50.0
+    t_regen = float(t[np.argmax(regen)]) if regen.any() else float("inf")
+    starts = [z.start for z in run.metric.zones]
+    first = min(starts) if starts else float("inf")
+    ok = abs(first - t_regen) <= 0.6
+    return Claim("accel-complex-brake", "oscillations start when the regenerative torque appears",
+                 f"regenerative torque from {t_regen:.2f} s; first oscillation zone from {first:.2f} s",
+                 f"zones: {', '.join(f'{z.wheel} {z.start:.1f}–{z.end:.1f} s ({z.peak_rms:.0f} N·m)' for z in run.metric.zones)}",
+                 "reproduced" if ok else "differs", {"t_regen": t_regen, "t_zone": first})
+
+
+def slip_and_frequency(runs: dict[str, Run]) -> list[Claim]:
+    """'Amplitudes grow with slip; frequency varies with sliding', over every run: binned statistics."""
+    bins = np.array([0.0, 0.03, 0.08, 0.2, 0.5, 10.0])
+    rms_by_bin = [[] for _ in range(len(bins) - 1)]
+    freq_slide = []
+    for run in runs.values():
+        slip = np.abs(run.ds["slip"].values[:, 2:])
+        rms = run.metric.torque_rms[:, 2:]
+        idx = np.digitize(slip, bins) - 1
+        for b in range(len(bins) - 1):
+            rms_by_bin[b].extend(rms[idx == b].tolist())
+        t = run.ds["time"].values
+        fs = 1.0 / float(np.median(np.diff(t)))
+        torque_band = band_pass(run.ds["wheel_torque"].values, run.metric.band, fs)
+        for z in run.metric.zones:
+            w = 2 if z.wheel == "RL" else 3
+            sel = (t >= z.start) & (t <= z.end)
+            if z.end - z.start < 0.8:
+                continue
+            x = torque_band[sel, w]
+            crossings = np.count_nonzero(np.diff(np.signbit(x)))
+            f0 = crossings / (2.0 * (z.end - z.start))  # zero-crossing frequency of the band-limited torque
+            slide = float(np.median(np.abs(run.ds["sliding_velocity"].values[sel, w])))
+            freq_slide.append((slide, f0))
+    medians = [float(np.median(v)) if v else float("nan") for v in rms_by_bin]
+    labels = [f"{bins[i]:g}–{bins[i + 1]:g}" for i in range(len(bins) - 1)]
+    grows = all(np.diff([m for m in medians[:3] if np.isfinite(m)]) > 0)
+    full = medians[-1] < max(medians[:-1]) if np.isfinite(medians[-1]) else False
+    claims = [Claim("all", "oscillation amplitudes grow with slip",
+                    "median band RMS of rear wheel torque by |κ| bin: "
+                    + ", ".join(f"{lab}: {m:.0f} N·m" for lab, m in zip(labels, medians)),
+                    "all §6.1 runs, rear wheels, every sample",
+                    "partly" if grows and full else ("reproduced" if grows else "differs"),
+                    {"bins": labels, "median_rms": medians})]
+    if len(freq_slide) >= 2:
+        slides, freqs = np.array(freq_slide).T
+        r = float(np.corrcoef(slides, freqs)[0, 1])
+        text = ", ".join(f"{f:.2f} Hz at {s:.2f} m/s" for s, f in sorted(freq_slide))
+        claims.append(Claim("all", "oscillation frequency varies with sliding",
+                            f"zero-crossing frequency of the band-limited torque in zones ≥ 0.8 s: {text}",
+                            f"correlation(sliding velocity, frequency) = {r:+.2f}",
+                            "reproduced" if np.ptp(freqs) > 0.5 else "differs", {"pairs": freq_slide, "r": r}))
+    return claims
+
+
+CHECKS = {"turn-accel-dry": turn_accel_dry, "turn-accel-ice": turn_accel_ice, "turn-regen-ice": turn_regen_ice,
+          "straight-accel-dry": straight_accel_dry, "accel-complex-brake": accel_complex_brake}
+
+
+def claims(runs: dict[str, Run]) -> list[Claim]:
+    out = [CHECKS[sid](runs[sid]) for sid in CHECKS if sid in runs]
+    return out + slip_and_frequency(runs)
+
+
+def welch_curves(run: Run, keep_after: float = 2.0):
+    """PSDs of motor torque, rear-left wheel speed and tyre deflection (Fig. 17 of the paper)."""
+    ds = run.ds
+    t = ds["time"].values
+    fs = 1.0 / float(np.median(np.diff(t)))
+    keep = t > keep_after
+    return [(name, welch(x, fs, df=0.25, name=name)) for name, x in
+            (("motor torque RL", ds["motor_torque"].values[keep, 0]),
+             ("wheel speed RL", ds["wheel_speed"].values[keep, RL]),
+             ("tyre deflection RL", ds["tire_deflection"].values[keep, RL]))]

@@ -1,0 +1,110 @@
+"""Report section of the bus twin: every §6.1 scenario with its figures and the §6.2 table."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .figures import _pyplot, save_figure
+from .signal_figures import plot_psds
+
+
+def scenario_figure(sid: str, run, path: Path) -> Path:
+    """Trajectory, speed, wheel speeds, wheel torques, oscillation metric and tyre deflection (Figs. 4–15)."""
+    plt = _pyplot()
+    ds, m = run.ds, run.metric
+    t = ds["time"].values
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7))
+    ax = axes[0, 0]
+    ax.plot(ds["X"].values, ds["Y"].values, lw=1)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("X [m]")
+    ax.set_ylabel("Y [m]")
+    ax.set_title("trajectory (CG)", fontsize=9)
+    axes[0, 1].plot(t, ds["vx"].values * 3.6, lw=1)
+    axes[0, 1].set_ylabel("vx [km/h]")
+    axes[0, 1].set_title("speed", fontsize=9)
+    labels = {2: "1 — left rear (RL)", 3: "2 — right rear (RR)"}
+    for w, lab in labels.items():
+        axes[0, 2].plot(t, ds["wheel_speed"].values[:, w], lw=0.7, label=lab)
+        axes[1, 0].plot(t, ds["wheel_torque"].values[:, w], lw=0.6, label=lab)
+        axes[1, 1].plot(t, m.torque_rms[:, w], lw=0.9, label=lab)
+        axes[1, 2].plot(t, ds["tire_deflection"].values[:, w] * 1e3, lw=0.6, label=lab)
+    axes[0, 2].set_ylabel("ω [rad/s]")
+    axes[0, 2].set_title("driving wheel speeds", fontsize=9)
+    axes[1, 0].set_ylabel("T [N·m]")
+    axes[1, 0].set_title("torque on the driving wheels", fontsize=9)
+    axes[1, 1].axhline(300.0, color="k", lw=0.6, ls="--", label="zone threshold")
+    for z in m.zones:
+        axes[1, 1].axvspan(z.start, z.end, color="red" if z.wheel == "RL" else "orange", alpha=0.12)
+    axes[1, 1].set_ylabel("band RMS [N·m]")
+    axes[1, 1].set_title(f"oscillation metric, {m.band[0]:.1f}–{m.band[1]:.1f} Hz, zones shaded", fontsize=9)
+    axes[1, 2].set_ylabel("radial deflection [mm]")
+    axes[1, 2].set_title("rear tyre deflection", fontsize=9)
+    for a in axes.ravel()[1:]:
+        a.set_xlabel("t [s]")
+        a.grid(alpha=0.3)
+    axes[0, 0].grid(alpha=0.3)
+    for a in (axes[0, 2], axes[1, 0], axes[1, 1], axes[1, 2]):
+        a.legend(fontsize=7)
+    fig.suptitle(f"{sid}: {run.twin.scenario.title}", fontsize=11)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def fragments_figure(run, path: Path, t0: float = 8.0, span: float = 3.0) -> Path:
+    """Motor torque, wheel speed and tyre deflection over a 3 s fragment (the paper's Fig. 16)."""
+    plt = _pyplot()
+    ds = run.ds
+    t = ds["time"].values
+    sel = (t >= t0) & (t <= t0 + span)
+    fig, axes = plt.subplots(3, 1, figsize=(9, 6.5), sharex=True)
+    for ax, (name, x, unit) in zip(axes, (("motor torque RL", ds["motor_torque"].values[:, 0], "N·m"),
+                                          ("wheel speed RL", ds["wheel_speed"].values[:, 2], "rad/s"),
+                                          ("tyre radial deflection RL", ds["tire_deflection"].values[:, 2] * 1e3,
+                                           "mm"))):
+        ax.plot(t[sel], x[sel], lw=0.8)
+        ax.set_ylabel(unit)
+        ax.set_title(name, fontsize=9)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t [s]")
+    return save_figure(fig, path)
+
+
+def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
+    from ..bus.paper import claims, run_all, welch_curves
+
+    runs = run_all(progress=progress)
+    figures: list[Path] = []
+    lines = ["## The electric bus digital twin (SPEC §6)", "",
+             "Every §6.1 scenario simulated on the compiled twin (55 states, Magic Formula tyres from the "
+             "shipped `.tir`, ISO 8608 road of the preset's class). The metric band comes from the modal table "
+             "at the start of each run (drive-line modes × 0.6…1.6); zones: band RMS of the wheel torque above "
+             "300 N·m for at least 0.5 s.", "",
+             "| scenario | simulated | wall [s] | steps | final speed [km/h] | zones |", "|---|---|---|---|---|---|"]
+    for sid, run in runs.items():
+        ds = run.ds
+        zones = ", ".join(f"{z.wheel} {z.start:.1f}–{z.end:.1f} s" for z in run.metric.zones) or "none"
+        lines.append(f"| `{sid}` | {ds.attrs['t_final']:.1f} s | {ds.attrs['wall_seconds']:.2f} | "
+                     f"{ds.attrs['n_steps_accepted']} | {ds['vx'].values[-1] * 3.6:.1f} | {zones} |")
+        figures.append(scenario_figure(sid, run, figdir / f"bus-{sid}.png"))
+    lines += ["", "### What the paper says and what the twin shows (SPEC §6.2)", "",
+              "| scenario | paper says | twin shows | metric value | verdict |", "|---|---|---|---|---|"]
+    for c in claims(runs):
+        lines.append(f"| `{c.scenario}` | {c.paper} | {c.twin} | {c.metric} | **{c.verdict}** |")
+    lines.append("")
+    if "straight-accel-dry" in runs:
+        run = runs["straight-accel-dry"]
+        figures.append(fragments_figure(run, figdir / "bus-straight-accel-dry-fragments.png"))
+        figures.append(plot_psds(welch_curves(run), figdir / "bus-straight-accel-dry-psd.png", band=run.metric.band,
+                                 title="straight-accel-dry: PSDs of motor torque, wheel speed, tyre deflection "
+                                       "(the paper's Fig. 17)", normalise=True))
+        table = [m for m in run.modal if m.frequency_hz > 0]
+        lines += ["Modal table of `straight-accel-dry` at t = 0 (oscillatory modes):", "",
+                  "| f [Hz] | damping ratio | dominant states |", "|---|---|---|"]
+        lines += [f"| {m.frequency_hz:.2f} | {m.damping_ratio:+.3f} | {', '.join(m.dominant_states)} |" for m in table]
+        lines.append("")
+    lines += [f"![{p.stem}](figures/{p.name})" for p in figures]
+    lines.append("")
+    return lines, figures
