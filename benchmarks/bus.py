@@ -1,0 +1,125 @@
+"""Bus twin benchmark (issue 5 item 7): compiled twin vs real time, cold start, and the uncompiled RHS.
+
+* **warm**: ``straight-accel-dry`` and ``turn-accel-ice`` run in this process after a warm-up run;
+  wall time per simulated second (median of ``--repeat`` runs; the run includes sampling at 200 Hz
+  and the computation of the §9.1 outputs is *not* included: it is timed separately).
+* **cold start**: a fresh interpreter with empty tractionosc and numba caches (the first run after an
+  install) builds the twin, compiles it and simulates ``straight-accel-dry``; its wall time.
+* **uncompiled baseline**: the same right-hand side (``tractionosc.bus.model.rhs``) as plain Python
+  (``NUMBA_DISABLE_JIT=1``) under ``scipy.integrate.solve_ivp(method="RK45")`` — the same
+  Dormand–Prince pair, same rtol/atol and max step — over the first ``--baseline-seconds`` of each
+  scenario, in a subprocess; its wall time per simulated second.
+
+Targets (issue 5): ≥ 100× faster than real time after warm-up on one core, cold start < 60 s,
+≥ 50× faster than the uncompiled baseline. The last lines print the ratios.
+
+Run: ``python benchmarks/bus.py [--repeat N] [--baseline-seconds S]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import textwrap
+import time
+
+import numpy as np
+
+SCENARIOS = ("straight-accel-dry", "turn-accel-ice")
+
+_COLD = """
+import time, json
+t0 = time.perf_counter()
+from tractionosc.bus.twin import BusTwin
+twin = BusTwin.from_scenario("straight-accel-dry")
+ds = twin.run()
+print(json.dumps({"wall": time.perf_counter() - t0, "t_final": ds.attrs["t_final"]}))
+"""
+
+_BASELINE = """
+import json, sys, time
+import numpy as np
+from scipy.integrate import solve_ivp
+from tractionosc.bus.twin import BusTwin
+from tractionosc.bus import model
+sid, span = sys.argv[1], float(sys.argv[2])
+twin = BusTwin.from_scenario(sid)
+p = twin.p
+n = twin.y0.size
+def f(t, y):
+    dy = np.empty(n)
+    model.rhs(t, y, p, dy)
+    return dy
+rtol = twin.scenario.rtol
+t0 = time.perf_counter()
+sol = solve_ivp(f, (0.0, span), twin.y0, method="RK45", rtol=rtol, atol=rtol * 1e-2, max_step=twin.scenario.max_step,
+                t_eval=np.arange(0.0, span + 1e-9, 1.0 / twin.scenario.sample_rate))
+wall = time.perf_counter() - t0
+print(json.dumps({"wall": wall, "span": span, "nfev": int(sol.nfev), "status": int(sol.status),
+                  "y_end": sol.y[:, -1].tolist()}))
+"""
+
+
+def _python(code: str, *args: str, env: dict | None = None) -> dict:
+    out = subprocess.run([sys.executable, "-c", textwrap.dedent(code), *args], capture_output=True, text=True,
+                         env={**os.environ, **(env or {})}, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def warm(sid: str, repeat: int):
+    from tractionosc.bus.twin import BusTwin
+
+    twin = BusTwin.from_scenario(sid)
+    twin.integrate()  # warm-up: compilation or cache load
+    times = []
+    for _ in range(repeat):
+        t, y, stats, status, wall = twin.integrate()
+        times.append(wall)
+    twin.outputs(t[:2], y[:2])  # compile the output function before timing it
+    t0 = time.perf_counter()
+    twin.outputs(t, y)
+    outputs_wall = time.perf_counter() - t0
+    return statistics.median(times) / twin.scenario.t_end, twin, y, stats, outputs_wall / twin.scenario.t_end
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--baseline-seconds", type=float, default=1.0)
+    args = ap.parse_args()
+
+    print("cold start (fresh interpreter, empty caches) ...", flush=True)
+    with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as numba_cache:
+        cold = _python(_COLD, env={"TRACTIONOSC_CACHE": cache, "NUMBA_CACHE_DIR": numba_cache})
+    print(f"  straight-accel-dry: {cold['wall']:.1f} s for {cold['t_final']:.0f} s simulated, compilation included")
+
+    rows = []
+    for sid in SCENARIOS:
+        per_s, twin, y, stats, out_per_s = warm(sid, args.repeat)
+        base = _python(_BASELINE, sid, str(args.baseline_seconds), env={"NUMBA_DISABLE_JIT": "1"})
+        base_per_s = base["wall"] / base["span"]
+        # same trajectory? compare the compiled state at the baseline's end time
+        t_c, y_c, *_ = twin.integrate(t_end=args.baseline_seconds)
+        diff = np.abs(np.array(base["y_end"]) - y_c[-1])
+        scale = np.maximum(np.abs(y_c[-1]), 1.0)
+        rows.append((sid, per_s, out_per_s, base_per_s, stats, float((diff / scale).max())))
+        print(f"  {sid}: compiled {per_s * 1e3:.2f} ms per simulated s ({stats[1]} steps, {stats[0]} RHS "
+              f"evaluations per run of {twin.scenario.t_end:g} s), outputs {out_per_s * 1e3:.2f} ms/s; "
+              f"uncompiled SciPy {base_per_s:.2f} s per simulated s ({base['nfev']} RHS evaluations over "
+              f"{base['span']:g} s); max relative state difference at {base['span']:g} s: {rows[-1][5]:.1e}")
+
+    print()
+    print("ratios:")
+    for sid, per_s, out_per_s, base_per_s, stats, _ in rows:
+        print(f"  {sid}: {1.0 / per_s:.0f}x faster than real time (target >= 100), "
+              f"{base_per_s / per_s:.0f}x faster than the uncompiled baseline (target >= 50)")
+    print(f"  cold start {cold['wall']:.1f} s (target < 60 s)")
+
+
+if __name__ == "__main__":
+    main()
