@@ -135,15 +135,21 @@ def straight_accel_dry(run: Run) -> Claim:
     spread = max(peaks.values()) - min(peaks.values())
     hop = [md.frequency_hz for md in run.modal if md.dominant_states[0] in ("zu_r", "wu_r")]
     drive = [md.frequency_hz for md in run.modal if md.frequency_hz > 0 and md.dominant_states[0].startswith("rotor")]
+    # how much of the axle's vertical motion is in the drive-line modes (participation factors)
+    full = modes(run.twin, 0.0, top=len(run.twin.y0))
+    vertical = ("zu_r", "wu_r", "phi_r", "phi_r_rate")
+    shares = [sum(p for s_, p in zip(md.dominant_states, md.participation) if s_ in vertical)
+              for md in full if md.frequency_hz > 0 and md.dominant_states[0].startswith("rotor")]
     return Claim("straight-accel-dry", "PSDs of motor torque, wheel speed and tyre radial deflection peak at the same "
                  "frequency, 6–7 Hz; the tyre's vertical oscillation drives the torque oscillation",
                  f"PSD peaks: torque {peaks['torque']:.2f} Hz, wheel speed {peaks['speed']:.2f} Hz, deflection "
                  f"{peaks['deflection']:.2f} Hz; modes: drive line {', '.join(f'{x:.2f}' for x in drive)} Hz, rear axle "
                  f"hop {', '.join(f'{x:.2f}' for x in hop)} Hz",
-                 f"coherence deflection→torque at the torque peak {c[k]:.2f}",
-                 "reproduced" if spread < 0.5 and c[k] > 0.8 else ("partly" if min(peaks.values()) < 7.5 else "differs"),
+                 f"coherence deflection→torque at the torque peak {c[k]:.2f}; share of the axle's vertical "
+                 f"states in the drive-line modes {max(shares) if shares else float('nan'):.1e}",
+                 "reproduced" if spread < 0.5 and c[k] > 0.8 else ("partly" if spread < 0.5 or c[k] > 0.8 else "differs"),
                  {"f_torque": peaks["torque"], "f_speed": peaks["speed"], "f_deflection": peaks["deflection"],
-                  "coherence": float(c[k])})
+                  "coherence": float(c[k]), "vertical_share": float(max(shares)) if shares else float("nan")})
 
 
 def accel_complex_brake(run: Run) -> Claim:
@@ -189,7 +195,7 @@ def slip_and_frequency(runs: dict[str, Run]) -> list[Claim]:
     grows = all(np.diff([m for m in medians[:3] if np.isfinite(m)]) > 0)
     full = medians[-1] < max(medians[:-1]) if np.isfinite(medians[-1]) else False
     claims = [Claim("all", "oscillation amplitudes grow with slip",
-                    "median band RMS of rear wheel torque by |κ| bin: "
+                    "median band RMS of rear wheel torque by bin of abs(κ): "
                     + ", ".join(f"{lab}: {m:.0f} N·m" for lab, m in zip(labels, medians)),
                     "all §6.1 runs, rear wheels, every sample",
                     "partly" if grows and full else ("reproduced" if grows else "differs"),
