@@ -232,3 +232,64 @@ def test_ackermann_turns_the_inner_wheel_more(p):
     assert d_fl > 0.1 > d_fr > 0
     # both wheels aim at the same turn centre on the rear axle line
     assert L / math.tan(d_fl) + track / 2 == pytest.approx(L / math.tan(d_fr) - track / 2)
+
+
+# ---- a §2 law in place of the .tir file ----------------------------------------------------------
+def test_wheel_on_a_drum_with_a_section_2_law():
+    """rational law (eq. 7 corrected) as the tyre: steady state r (F_z/F_z0) F_law(κ) = T."""
+    from tractionosc.bus.scenario import parse_scenario
+    from tractionosc.laws import make_law
+
+    sc = parse_scenario({"scenario": {"id": "law", "t_end": "1 s", "road_profile": "flat"},
+                         "tire_law": {"law": "rational", "mu_p": 0.6, "s_p": 0.08, "fz": "57 kN"}}, source="test")
+    twin = BusTwin.from_scenario(sc)
+    p = twin.p
+    assert p[P.LAW_ON] == 1.0
+    w, V, fz, torque = 2, 10.0, 50_000.0, 6_000.0
+    coeffs = _coeffs(p)
+    mf_in, mf_out = np.empty(4), np.empty(2)
+    r = p[P.R_ROLL]
+    sk = 0.5
+
+    def f(t, s):
+        omega, u = s
+        du, _ = tire.slip_rates(p, u, 0.0, sk, 0.5, omega * r - V, V, 0.0)
+        fx, _ = tire.forces(p, w, u / sk, 0.0, fz, mf_in, mf_out, coeffs, V)
+        return [(torque - r * fx) / p[P.J_WHEEL + w], du]
+
+    sol = solve_ivp(f, (0, 5.0), [V / r, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
+    law = make_law("rational", {"mu_p": 0.6, "s_p": 0.08, "fz": 57_000.0})
+    scale = fz / p[P.FZ0 + w]
+    expected = brentq(lambda k: scale * float(law(k)) - torque / r, 0.0, 0.08)
+    assert sol.y[1, -1] / sk == pytest.approx(expected, rel=1e-5)
+    # the friction ellipse removes lateral force at the law's peak
+    _, fy_free = tire.forces(p, w, 0.0, 0.05, fz, mf_in, mf_out, coeffs, V)
+    _, fy_peak = tire.forces(p, w, 0.08, 0.05, p[P.FZ0 + w], mf_in, mf_out, coeffs, V)
+    assert abs(fy_free) > 1000 and abs(fy_peak) < 1e-3 * abs(fy_free)
+
+
+def test_a_speed_law_drives_the_whole_twin():
+    from tractionosc.bus.layout import S as St
+    from tractionosc.bus.scenario import parse_scenario
+
+    sc = parse_scenario({"scenario": {"id": "law", "t_end": "4 s", "initial_speed": "10 km/h"},
+                         "driver": {"table": [["0 s", 0.0, 0.0], ["0.5 s", 0.6, 0.0]]},
+                         "tire_law": {"law": "stribeck-poly", "k": 40000.0, "V21": "0.5 m/s", "V22": "0.9 m/s"}},
+                        source="test")
+    twin = BusTwin.from_scenario(sc)
+    t, y, *_ = twin.integrate()
+    assert np.all(np.isfinite(y)) and y[-1, St.VX] > 10 / 3.6
+    e = twin.energy(y)
+    work, diss = y[:, St.WORK] - y[0, St.WORK], y[:, St.DISSIPATED] - y[0, St.DISSIPATED]
+    assert abs((e[-1] - e[0]) - (work[-1] - diss[-1])) < 1e-4 * (np.abs(np.diff(y[:, St.WORK])).sum() + diss[-1])
+
+
+@pytest.mark.parametrize("table, needle", [({"mu_p": 0.6}, "tire_law.law"), ({"law": "brake-poly"}, "tire_law.law"),
+                                           ({"law": "nope"}, "tire_law.law"),
+                                           ({"law": "rational", "mu_p": -1, "s_p": 0.1}, "tire_law")])
+def test_bad_tire_law_tables(table, needle):
+    from tractionosc.bus.scenario import parse_scenario
+    from tractionosc.errors import UserInputError
+
+    with pytest.raises(UserInputError, match=needle.replace(".", r"\.")):
+        parse_scenario({"scenario": {"id": "x", "t_end": "1 s"}, "tire_law": table}, source="f.toml")

@@ -22,6 +22,7 @@ from ..laws.pacejka.tir import read_tir
 from ..data import tire_path
 from ..params.schema import G, BusParameters
 from . import road as road_mod
+from .tire_law import LawTable
 from .layout import BRAKE_MODES, DRIVER_MODES, PROFILE_COLS, P, S
 
 OMEGA_EPS = 1.0  # rad/s
@@ -68,6 +69,7 @@ class Tables:
     path_ds: float
     profile: np.ndarray  # (n, 4): t, pedal, brake, target speed
     mf: np.ndarray
+    law: "LawTable | None" = None
 
 
 def tire_coefficients(bp: BusParameters, mu: float) -> tuple[np.ndarray, bool]:
@@ -156,6 +158,12 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.PROFILE_OFF], p[P.PROFILE_N] = offset, tables.profile.shape[0]
     blocks.append(tables.profile.ravel())
     offset += tables.profile.size
+    if tables.law is not None:
+        law = tables.law
+        p[P.LAW_ON], p[P.LAW_KIND], p[P.LAW_OFF], p[P.LAW_N] = 1.0, law.kind, offset, law.force.size
+        p[P.LAW_X0], p[P.LAW_DX], p[P.LAW_PEAK] = law.x0, law.dx, law.peak
+        blocks.append(law.as_vector())
+        offset += 2 * law.force.size
     p[P.MF_OFF] = offset
     blocks.append(tables.mf)
     return np.concatenate([p] + [np.asarray(b, float) for b in blocks])

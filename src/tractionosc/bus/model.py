@@ -98,7 +98,7 @@ def _core(t, y, p, dy, out):
         dy[S.TIRE_V + w] = dv
         kappa_t = u / sk
         alpha_t = math.atan(v / sa)
-        fx, fy = tire.forces(p, w, kappa_t, alpha_t, fz[w], mf_in, mf_out, coeffs)
+        fx, fy = tire.forces(p, w, kappa_t, alpha_t, fz[w], mf_in, mf_out, coeffs, vxw)
         if fz[w] > 0.0:
             dfx, dfy = tire.low_speed_damping(p, w, vxw, du, dv)
             fx += dfx

@@ -14,6 +14,8 @@ A scenario is a TOML file::
     mode = "profile"                      # table rows [time, pedal, brake]; "speed": rows [time, speed]
     brake_mode = "blended"                # "regen", "mechanical"
     table = [["0 s", 1.0, 0.0]]
+    [tire_law]                            # omitted: the .tir file of the preset (see tire_law.py)
+    law = "rational"; mu_p = 0.8; s_p = 0.1; fz = "28 kN"
     [path]                                # omitted: straight ahead
     segments = [{ straight = "10 m" }, { radius = "30 m", angle = "180 deg" }]   # radius > 0: left
 
@@ -64,6 +66,7 @@ class Scenario:
     brake_mode: str
     table: np.ndarray  # (n, 4): t, pedal, brake, target speed
     segments: tuple[tuple[str, float, float], ...] = field(default_factory=tuple)  # (kind, length/radius, angle)
+    tire_law: Any = None  # a tire_law.LawTable, or None for the .tir file
 
     @property
     def steer(self) -> bool:
@@ -110,7 +113,7 @@ def _positive(value: Any, kind: str, source: str, key: str) -> float:
 
 
 def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Scenario:
-    _unknown("", raw, {"scenario", "parameters", "driver", "path"}, source)
+    _unknown("", raw, {"scenario", "parameters", "driver", "path", "tire_law"}, source)
     sc = raw.get("scenario")
     if not isinstance(sc, dict):
         raise UserInputError("missing [scenario] table", source=source, field="scenario")
@@ -153,12 +156,19 @@ def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Sc
     path = raw.get("path", {})
     _unknown("path", path, _PATH_KEYS, source)
     segments = _segments(path.get("segments", []), source)
+    law = None
+    if "tire_law" in raw:
+        from .tire_law import tabulate
+
+        if not isinstance(raw["tire_law"], dict):
+            raise UserInputError("expected a table", source=source, field="tire_law")
+        law = tabulate(raw["tire_law"], source=source)
     return Scenario(id=str(sc["id"]), title=str(sc.get("title", sc["id"])), paper=str(sc.get("paper", "")),
                     description=str(sc.get("description", "")), source=source, text=text, t_end=t_end,
                     initial_speed=speed, sample_rate=rate, road_profile=road_profile, stop_at_standstill=stop,
                     rtol=rtol, max_step=max_step, preset=str(sc.get("preset", "ebus-18t")),
                     overrides=dict(overrides), driver_mode=mode, brake_mode=brake_mode, table=table,
-                    segments=segments)
+                    segments=segments, tire_law=law)
 
 
 def _driver_table(rows: Any, mode: str, source: str) -> np.ndarray:

@@ -26,6 +26,7 @@ import numba as nb
 
 from ..laws.pacejka.kernel import kernel
 from .layout import P, S
+from .road import hermite
 
 _MF = kernel()
 mf_combined = _MF.mf_combined
@@ -87,10 +88,33 @@ def low_speed_damping(p, w, vxw, du, dv):
 
 
 @nb.njit(cache=False)
-def forces(p, w, kappa, alpha, fz, mf_in, mf_out, c):
+def law_forces(p, w, kappa, alpha, fz, vxw, mf_in, mf_out, c):
+    """``(F_x, F_y)`` with a tabulated §2 law for F_x (see :mod:`.tire_law`)."""
+    off = int(p[P.LAW_OFF])
+    n = int(p[P.LAW_N])
+    x = kappa if p[P.LAW_KIND] < 0.5 else kappa * max(abs(vxw), p[P.V_LOW])
+    f_law, _ = hermite(p[off:off + n], p[off + n:off + 2 * n], p[P.LAW_X0], p[P.LAW_DX], x)
+    scale = fz / p[P.FZ0 + w]
+    fx = scale * f_law
+    n_t = p[P.N_TIRES + w]
+    mirror = p[P.MIRROR + w] > 0.5
+    mf_in[0] = 0.0
+    mf_in[1] = -alpha if mirror else alpha
+    mf_in[2] = 0.0
+    mf_in[3] = fz / n_t
+    mf_pure(mf_in, c, mf_out)
+    fy0 = n_t * (-mf_out[1] if mirror else mf_out[1])
+    ratio = abs(fx) / (scale * p[P.LAW_PEAK]) if p[P.LAW_PEAK] > 0.0 else 0.0
+    return fx, fy0 * math.sqrt(max(0.0, 1.0 - min(1.0, ratio) ** 2))
+
+
+@nb.njit(cache=False)
+def forces(p, w, kappa, alpha, fz, mf_in, mf_out, c, vxw=0.0):
     """``(F_x, F_y)`` in the wheel frame of position ``w`` (all its tyres) at transient slips."""
     if fz <= 0.0:
         return 0.0, 0.0
+    if p[P.LAW_ON] > 0.5:
+        return law_forces(p, w, kappa, alpha, fz, vxw, mf_in, mf_out, c)
     n = p[P.N_TIRES + w]
     mirror = p[P.MIRROR + w] > 0.5
     mf_in[0] = kappa

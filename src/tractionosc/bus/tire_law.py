@@ -1,0 +1,73 @@
+"""Tyre forces from any friction law of SPEC §2 instead of the ``.tir`` file (scenario ``[tire_law]``).
+
+A law of §2 gives the longitudinal force of one wheel as a function of its variable: the slip
+(``rational``, ``pacejka``: the transient κ' of :mod:`.tire`) or the sliding speed (``coulomb``,
+``stribeck-poly``, ``stribeck-exp``, ``expression``, ``lugre`` through its steady-sliding curve:
+the slip velocity ``ω r_e − v_x``, taken as ``κ' max(|v_x|, v_low)`` so that it relaxes like the
+slip). Its force is read as the force at the wheel position's static load and scaled with the
+actual load, ``F_x = (F_z / F_z0) F_law(x)``, the paper's usage in its §2 (the drive model's
+F(V₂sk) at the wheel's load). The lateral force stays the file's pure-slip F_y(α'), reduced by the
+friction ellipse ``sqrt(1 − (F_x/F_x,max)²)`` with ``F_x,max`` the law's largest force over the
+table. The law is tabulated once (4001 points, value and slope) and read by the compiled twin with
+the same C¹ Hermite interpolation as the road; the brake law (eq. 20) is a torque, not a tyre law.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..errors import UserInputError
+from ..laws import make_law
+
+N_POINTS = 4001
+SLIP_RANGE = 1.5  # |κ'| (the transient-slip windup limit)
+SPEED_RANGE = 40.0  # m/s of slip velocity
+SLIP_KIND = 0
+SPEED_KIND = 1
+
+
+@dataclass(frozen=True)
+class LawTable:
+    family: str
+    kind: int
+    x0: float
+    dx: float
+    force: np.ndarray  # N at the reference load
+    slope: np.ndarray
+    peak: float
+
+    def as_vector(self) -> np.ndarray:
+        return np.concatenate([self.force, self.slope])
+
+
+def tabulate(mapping: Mapping[str, Any], *, source: str) -> LawTable:
+    data = dict(mapping)
+    family = data.pop("law", None)
+    if not isinstance(family, str):
+        raise UserInputError("missing key", source=source, field="tire_law.law",
+                             allowed="a law family of `tractionosc laws list` except brake-poly")
+    if family == "brake-poly":
+        raise UserInputError("the brake law (eq. 20) is a torque of wheel speed, not a tyre force law",
+                             source=source, field="tire_law.law")
+    law = make_law(family, data, source=source, prefix="tire_law")
+    kind_name = law.variable_kinds[0]
+    if kind_name == "dimensionless":
+        kind, span = SLIP_KIND, SLIP_RANGE
+    elif kind_name == "speed":
+        kind, span = SPEED_KIND, SPEED_RANGE
+    else:
+        raise UserInputError(f"law {family!r} has a {kind_name} variable", source=source, field="tire_law.law",
+                             allowed="a law of slip or of sliding speed")
+    x = np.linspace(-span, span, N_POINTS)
+    if family == "lugre":
+        force = law.steady_state(x)
+    else:
+        force = np.asarray(law(x), float) * np.ones_like(x)
+    if not np.all(np.isfinite(force)):
+        raise UserInputError(f"law {family!r} is not finite over ±{span:g}", source=source, field="tire_law")
+    dx = x[1] - x[0]
+    slope = np.gradient(force, dx, edge_order=2)
+    return LawTable(family, kind, float(x[0]), float(dx), force, slope, float(np.max(np.abs(force))))
