@@ -97,12 +97,8 @@ class BusTwin:
     def outputs(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
         from .compiled import compiled
 
-        cm = compiled()
         out = np.empty((len(t), O.SIZE))
-        buf = np.empty(O.SIZE)
-        for i in range(len(t)):
-            cm.outputs(t[i], y[i], self.p, buf)
-            out[i] = buf
+        compiled().outputs_all(np.ascontiguousarray(t, float), np.ascontiguousarray(y, float), self.p, out)
         if not np.all(np.isfinite(out)):
             bad = int(np.argwhere(~np.isfinite(out))[0, 0])
             raise SolverError(f"non-finite output at t = {t[bad]:.6g} s")
@@ -111,8 +107,7 @@ class BusTwin:
     def energy(self, y: np.ndarray) -> np.ndarray:
         from .compiled import compiled
 
-        e = compiled().energy
-        return np.array([e(row, self.p) for row in y])
+        return compiled().energy_all(np.ascontiguousarray(np.atleast_2d(y), float), self.p)
 
     def run(self, *, t_end: float | None = None, progress: Callable[[float], None] | None = None):
         """Simulate the scenario and return the §9.1 dataset."""
