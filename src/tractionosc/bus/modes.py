@@ -46,7 +46,12 @@ def operating_point(twin: BusTwin, at: float) -> np.ndarray:
         raise UserInputError(f"--at {at} s is outside the scenario (0 to {twin.scenario.t_end:g} s)", field="--at")
     if at == 0:
         return twin.y0.copy()
-    t, y, *_ = twin.integrate(t_end=at)
+    t, y, stats, status, wall = twin.integrate(t_end=at)
+    if status == 1 and t[-1] < at - 1e-9:
+        from ..errors import UserInputError
+
+        raise UserInputError(f"the scenario ends at t = {t[-1]:.3f} s (the bus came to rest) before --at {at} s",
+                             field="--at")
     return y[-1]
 
 
