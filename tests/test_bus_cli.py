@@ -85,3 +85,16 @@ def test_modes_json(cli):
 def test_help_on_new_verbs(cli):
     for args in (["scenarios", "--help"], ["scenarios", "list", "--help"], ["modes", "--help"], ["simulate", "--help"]):
         assert cli(*args).code == 0
+
+
+def test_the_bus_example_runs(cli, tmp_path):
+    from pathlib import Path
+
+    example = Path(__file__).resolve().parents[1] / "examples" / "bus-turn-wet.toml"
+    out = tmp_path / "wet.nc"
+    res = cli("simulate", example, "--out", out, "--t-end", "3", "--no-progress", "--json")
+    assert res.code == 0, res.err
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["scenario"] == "bus-turn-wet" and float(ds["time"][-1]) == pytest.approx(3.0)
+        assert "rational" in ds.attrs["scenario_file"]
+    assert cli("modes", example, "--at", "2", "--json").code == 0

@@ -259,7 +259,7 @@ def test_wheel_on_a_drum_with_a_section_2_law():
 
     sol = solve_ivp(f, (0, 5.0), [V / r, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
     law = make_law("rational", {"mu_p": 0.6, "s_p": 0.08, "fz": 57_000.0})
-    scale = fz / p[P.FZ0 + w]
+    scale = fz / 57_000.0  # the law's own reference load
     expected = brentq(lambda k: scale * float(law(k)) - torque / r, 0.0, 0.08)
     assert sol.y[1, -1] / sk == pytest.approx(expected, rel=1e-5)
     # the friction ellipse removes lateral force at the law's peak

@@ -162,6 +162,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
         law = tables.law
         p[P.LAW_ON], p[P.LAW_KIND], p[P.LAW_OFF], p[P.LAW_N] = 1.0, law.kind, offset, law.force.size
         p[P.LAW_X0], p[P.LAW_DX], p[P.LAW_PEAK] = law.x0, law.dx, law.peak
+        p[P.LAW_FZREF] = law.reference_load if law.reference_load else p[P.FZ0 + 2]
         blocks.append(law.as_vector())
         offset += 2 * law.force.size
     p[P.MF_OFF] = offset

@@ -106,7 +106,7 @@ P = _enum("P", (
     ("PATH_OFF", 1), ("PATH_N", 1), ("PATH_DS", 1),
     ("PROFILE_OFF", 1), ("PROFILE_N", 1),
     ("MF_OFF", 1), ("MF_COMBINED", 1),
-    ("LAW_ON", 1), ("LAW_KIND", 1), ("LAW_OFF", 1), ("LAW_N", 1), ("LAW_X0", 1), ("LAW_DX", 1), ("LAW_PEAK", 1),
+    ("LAW_ON", 1), ("LAW_KIND", 1), ("LAW_OFF", 1), ("LAW_N", 1), ("LAW_X0", 1), ("LAW_DX", 1), ("LAW_PEAK", 1), ("LAW_FZREF", 1),
     ("SCALARS_END", 0),
 ))
 

@@ -94,7 +94,7 @@ def law_forces(p, w, kappa, alpha, fz, vxw, mf_in, mf_out, c):
     n = int(p[P.LAW_N])
     x = kappa if p[P.LAW_KIND] < 0.5 else kappa * max(abs(vxw), p[P.V_LOW])
     f_law, _ = hermite(p[off:off + n], p[off + n:off + 2 * n], p[P.LAW_X0], p[P.LAW_DX], x)
-    scale = fz / p[P.FZ0 + w]
+    scale = fz / p[P.LAW_FZREF]
     fx = scale * f_law
     n_t = p[P.N_TIRES + w]
     mirror = p[P.MIRROR + w] > 0.5

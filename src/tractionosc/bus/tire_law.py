@@ -4,9 +4,10 @@ A law of §2 gives the longitudinal force of one wheel as a function of its vari
 (``rational``, ``pacejka``: the transient κ' of :mod:`.tire`) or the sliding speed (``coulomb``,
 ``stribeck-poly``, ``stribeck-exp``, ``expression``, ``lugre`` through its steady-sliding curve:
 the slip velocity ``ω r_e − v_x``, taken as ``κ' max(|v_x|, v_low)`` so that it relaxes like the
-slip). Its force is read as the force at the wheel position's static load and scaled with the
-actual load, ``F_x = (F_z / F_z0) F_law(x)``, the paper's usage in its §2 (the drive model's
-F(V₂sk) at the wheel's load). The lateral force stays the file's pure-slip F_y(α'), reduced by the
+slip). Its force is read as the force at a reference load and scaled with the actual load of each
+wheel, ``F_x = (F_z / F_ref) F_law(x)``: ``F_ref`` is the law's own load parameter where it has one
+(``rational``: ``fz``; ``pacejka``: its load) and otherwise the static load of a rear (driven)
+wheel, the wheel the paper's drive model F(V₂sk) describes. The lateral force stays the file's pure-slip F_y(α'), reduced by the
 friction ellipse ``sqrt(1 − (F_x/F_x,max)²)`` with ``F_x,max`` the law's largest force over the
 table. The law is tabulated once (4001 points, value and slope) and read by the compiled twin with
 the same C¹ Hermite interpolation as the road; the brake law (eq. 20) is a torque, not a tyre law.
@@ -38,6 +39,7 @@ class LawTable:
     force: np.ndarray  # N at the reference load
     slope: np.ndarray
     peak: float
+    reference_load: float | None  # the law's own ``fz`` (N), if it has one
 
     def as_vector(self) -> np.ndarray:
         return np.concatenate([self.force, self.slope])
@@ -70,4 +72,8 @@ def tabulate(mapping: Mapping[str, Any], *, source: str) -> LawTable:
         raise UserInputError(f"law {family!r} is not finite over ±{span:g}", source=source, field="tire_law")
     dx = x[1] - x[0]
     slope = np.gradient(force, dx, edge_order=2)
-    return LawTable(family, kind, float(x[0]), float(dx), force, slope, float(np.max(np.abs(force))))
+    ref = getattr(law, "fz", None)
+    if family == "pacejka":
+        ref = law.load
+    return LawTable(family, kind, float(x[0]), float(dx), force, slope, float(np.max(np.abs(force))),
+                    float(ref) if ref else None)
