@@ -99,7 +99,9 @@ def test_regenerative_braking_on_ice_locks_the_inner_rear_wheel_first():
     t_rl = t[np.argmax(locked[:, 2])] if locked[:, 2].any() else np.inf
     t_rr = t[np.argmax(locked[:, 3])] if locked[:, 3].any() else np.inf
     assert np.isfinite(t_rl) and t_rl < t_rr
-    assert np.all(np.isfinite(ds["wheel_speed"].values)) and ds["wheel_speed"].values.min() > -0.5
+    # regeneration fades at standstill: a locked wheel may spring back on the drive line, never spin backwards
+    omega = ds["wheel_speed"].values
+    assert np.all(np.isfinite(omega)) and omega.min() > -1.0 and omega[t > t_rr + 1.0, 2:].mean() > -0.1
 
 
 def test_loss_of_contact_on_a_class_h_road_runs_without_nan():
@@ -177,3 +179,18 @@ def test_modal_table_names_the_rear_axle_hop():
     assert hop[0].damping_ratio == pytest.approx(zeta, rel=0.05)
     # every mode of the vehicle at rest-like rolling is damped
     assert all(md.damping_ratio > -1e-6 for md in table)
+
+
+def test_a_spinning_wheel_frees_the_drive_line_mode():
+    """Full spin (κ ≈ 2 at 2.5 s of max-accel-slip): the tyre no longer holds the wheel and the modal
+    table shows the two-inertia drive line, f = sqrt(c_m (1/J_w + 1/(J_m i²)))/2π; gripping, it is lower."""
+    from tractionosc.bus.metrics import free_drive_line_frequency, grip_drive_line_frequency
+
+    twin = BusTwin.from_scenario("max-accel-slip")
+    f_free = free_drive_line_frequency(twin.p)
+    sliding = modes(twin, 2.5)
+    drive = [md for md in sliding if md.frequency_hz > 0 and md.dominant_states[0].startswith("twist")]
+    assert len(drive) == 2
+    for md in drive:
+        assert md.frequency_hz == pytest.approx(f_free, rel=0.01)
+    assert grip_drive_line_frequency(modes(twin, 0.0)) < 0.5 * f_free

@@ -1,9 +1,12 @@
 """Oscillation metric and zones of a twin run (SPEC §6.2), with the band taken from the modal table.
 
-Band: the drive-line modes of the twin (modes in which the rotor and drive-line torsion states
-hold at least a quarter of the participation) span ``[f_lo, f_hi]``; the metric band is
-``[0.6 f_lo, 1.6 f_hi]`` so that the frequency shift with sliding that the paper describes (its
-§3.2, from ``2π/sqrt(c_m/J_m)`` towards the stick-slip period) stays inside. Signals are band-passed
+Band: the drive line has two limiting modes. While the tyre grips, the modal table's drive-line
+modes (rotor and drive-line torsion states hold at least a quarter of the participation) give
+``f_grip`` (lowest); when the wheel slides on the flat part of the tyre curve the road no longer
+holds it and the drive line swings as a free two-inertia system, rotor against wheel,
+``f_free = sqrt(c_m (1/J_w + 1/(J_m i²)))/2π`` (the mode the modal table shows at a sliding
+operating point). The metric band is ``[0.6 f_grip, 1.25 f_free]``: the frequency shift with
+sliding that the paper describes (its §3.2) stays inside. Signals are band-passed
 with a 4th-order Butterworth filter run forwards and backwards (no phase lag, so zones line up
 with the time axis). Per wheel, over a sliding window of ``window`` s (default 1 s, 5-8 periods):
 band-limited RMS and peak-to-peak of the wheel torque (N·m) and of the wheel speed (rad/s).
@@ -26,8 +29,16 @@ SPEED_THRESHOLD = 0.1  # rad/s
 DRIVE_STATES = ("rotor", "twist")
 
 
-def drive_band(mode_list) -> tuple[float, float]:
-    """``(f_lo, f_hi)`` of the metric from the twin's modes (see module docstring)."""
+def free_drive_line_frequency(p) -> float:
+    """``f_free`` (Hz) of the rear drive line with the wheel free of the road (see module docstring)."""
+    from .layout import P
+
+    j_rotor = p[P.J_ROTOR] * p[P.RATIO] ** 2
+    return float(np.sqrt(p[P.C_SHAFT] * (1.0 / p[P.J_WHEEL + 2] + 1.0 / j_rotor)) / (2 * np.pi))
+
+
+def grip_drive_line_frequency(mode_list) -> float:
+    """Lowest drive-line mode of a modal table (Hz)."""
     freqs = []
     for m in mode_list:
         share = sum(p for s, p in zip(m.dominant_states, m.participation) if s.startswith(DRIVE_STATES))
@@ -35,7 +46,12 @@ def drive_band(mode_list) -> tuple[float, float]:
             freqs.append(m.frequency_hz)
     if not freqs:
         raise ValueError("no drive-line mode in the modal table")
-    return 0.6 * min(freqs), 1.6 * max(freqs)
+    return min(freqs)
+
+
+def drive_band(mode_list, p) -> tuple[float, float]:
+    """``(f_lo, f_hi)`` of the metric from the twin's modes and parameters (see module docstring)."""
+    return 0.6 * grip_drive_line_frequency(mode_list), 1.25 * free_drive_line_frequency(p)
 
 
 @dataclass(frozen=True)

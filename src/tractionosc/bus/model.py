@@ -30,17 +30,21 @@ def _core(t, y, p, dy, out):
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]
-    mf_in = np.empty(4)
-    mf_out = np.empty(2)
+    # one scratch allocation, sliced (heap allocations were a third of the cost of an evaluation)
+    scratch = np.empty(48)
+    mf_in = scratch[0:4]
+    mf_out = scratch[4:6]
+    fxb = scratch[6:10]
+    fyb = scratch[10:14]
+    fhub = scratch[14:18]
+    hub_v = scratch[18:22]
+    fz = scratch[22:26]
+    fs = scratch[26:30]
+    wheel_torque = scratch[30:34]
+    torque_cmd = scratch[34:36]
+    brake_cmd = scratch[36:40]
     mf_off = int(p[P.MF_OFF])
     coeffs = p[mf_off:]
-    fxb = np.empty(4)
-    fyb = np.empty(4)
-    fhub = np.empty(4)
-    hub_v = np.empty(4)
-    fz = np.empty(4)
-    fs = np.empty(4)
-    wheel_torque = np.empty(4)
     work = 0.0
     diss = 0.0
 
@@ -70,8 +74,6 @@ def _core(t, y, p, dy, out):
         out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
 
     # ---- drives: commands ------------------------------------------------------------------
-    torque_cmd = np.empty(2)
-    brake_cmd = np.empty(4)
     for w in range(4):
         omega_m = y[S.ROTOR + w - 2] if w >= 2 else 0.0
         fric, regen = brakes.demands(p, brake_pedal, w, omega_m)
@@ -88,7 +90,7 @@ def _core(t, y, p, dy, out):
         delta_w = d_fl if w == 0 else (d_fr if w == 1 else 0.0)
         vxw, vyw = tire.contact_velocity(p, y, w, delta_w)
         n_t = p[P.N_TIRES + w]
-        sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs)
+        sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n_t)
         u = y[S.TIRE_U + w]
         v = y[S.TIRE_V + w]
         omega = y[S.OMEGA + w]

@@ -13,7 +13,7 @@ from typing import Callable
 import numpy as np
 
 from ..signals.spectra import coherence, dominant_frequency, welch
-from .metrics import OscillationMetric, band_pass, drive_band, oscillation_metric
+from .metrics import OscillationMetric, drive_band, oscillation_metric
 from .modes import modes
 from .scenario import scenario_ids
 from .twin import BusTwin
@@ -45,7 +45,7 @@ def run_all(ids=None, progress: Callable[[str], None] | None = None) -> dict[str
         twin = BusTwin.from_scenario(sid)
         modal = modes(twin, 0.0)
         ds = twin.run()
-        runs[sid] = Run(twin, ds, oscillation_metric(ds, drive_band(modal)), modal)
+        runs[sid] = Run(twin, ds, oscillation_metric(ds, drive_band(modal, twin.p)), modal)
         if progress:
             progress(sid)
     return runs
@@ -74,6 +74,7 @@ def turn_accel_dry(run: Run) -> Claim:
     p2p = m.torque_p2p[turn].max(axis=0)
     inner, outer = _zones(m, "RL"), _zones(m, "RR")
     ok = bool(inner) and not outer and rms[RL] >= 3 * rms[RR]
+    level = 250.0 <= rms[RL] <= 1000.0  # the paper's "of the order of 500 N·m", within a factor of two
     return Claim("turn-accel-dry",
                  "inner (left) rear wheel, unloaded by the turn, oscillates in torque and speed; the outer does "
                  "not; torque oscillation ~500 N·m, peaks of several kN·m",
@@ -81,7 +82,7 @@ def turn_accel_dry(run: Run) -> Claim:
                  f"in the turn: band RMS max RL {rms[RL]:.0f} / RR {rms[RR]:.0f} N·m; peak-to-peak RL {p2p[RL]:.0f} / RR "
                  f"{p2p[RR]:.0f} N·m; min F_z RL {run.ds['fz'].values[turn, RL].min() / 1e3:.1f} kN, RR "
                  f"{run.ds['fz'].values[turn, RR].min() / 1e3:.1f} kN",
-                 "reproduced" if ok else "differs",
+                 ("reproduced" if level else "partly") if ok else "differs",
                  {"rms_RL": float(rms[RL]), "rms_RR": float(rms[RR]), "p2p_RL": float(p2p[RL]), "p2p_RR": float(p2p[RR])})
 
 
@@ -166,6 +167,22 @@ def accel_complex_brake(run: Run) -> Claim:
                  "reproduced" if ok else "differs", {"t_regen": t_regen, "t_zone": first})
 
 
+def zone_frequency(x: np.ndarray, fs: float, band: tuple[float, float]) -> float:
+    """Peak of the Hann-windowed, 16× zero-padded periodogram of a zone's (detrended) torque in ``band``.
+
+    A zone lasts 1–3 s, too short for Welch averaging; the zero padding only interpolates the
+    peak (resolution stays ~1/duration). Zero-crossing counts of the band-passed signal were tried
+    and rejected: on broadband content they return the band's centre, not the oscillation."""
+    from scipy.signal import detrend
+
+    x = detrend(np.asarray(x, float))
+    n = x.size
+    spec = np.abs(np.fft.rfft(x * np.hanning(n), 16 * n))
+    f = np.fft.rfftfreq(16 * n, 1.0 / fs)
+    sel = (f >= band[0]) & (f <= band[1])
+    return float(f[sel][np.argmax(spec[sel])])
+
+
 def slip_and_frequency(runs: dict[str, Run]) -> list[Claim]:
     """'Amplitudes grow with slip; frequency varies with sliding', over every run: binned statistics."""
     bins = np.array([0.0, 0.03, 0.08, 0.2, 0.5, 10.0])
@@ -179,15 +196,12 @@ def slip_and_frequency(runs: dict[str, Run]) -> list[Claim]:
             rms_by_bin[b].extend(rms[idx == b].tolist())
         t = run.ds["time"].values
         fs = 1.0 / float(np.median(np.diff(t)))
-        torque_band = band_pass(run.ds["wheel_torque"].values, run.metric.band, fs)
         for z in run.metric.zones:
             w = 2 if z.wheel == "RL" else 3
             sel = (t >= z.start) & (t <= z.end)
             if z.end - z.start < 0.8:
                 continue
-            x = torque_band[sel, w]
-            crossings = np.count_nonzero(np.diff(np.signbit(x)))
-            f0 = crossings / (2.0 * (z.end - z.start))  # zero-crossing frequency of the band-limited torque
+            f0 = zone_frequency(run.ds["wheel_torque"].values[sel, w], fs, run.metric.band)
             slide = float(np.median(np.abs(run.ds["sliding_velocity"].values[sel, w])))
             freq_slide.append((slide, f0))
     medians = [float(np.median(v)) if v else float("nan") for v in rms_by_bin]
@@ -202,12 +216,21 @@ def slip_and_frequency(runs: dict[str, Run]) -> list[Claim]:
                     {"bins": labels, "median_rms": medians})]
     if len(freq_slide) >= 2:
         slides, freqs = np.array(freq_slide).T
+        med = float(np.median(freqs))
+        inside = int(np.count_nonzero((freqs >= 6.0) & (freqs <= 7.0)))
+        claims.append(Claim("all", "the auto-oscillation frequency is 6–7 Hz (simulation and road tests)",
+                            f"median zone frequency {med:.2f} Hz, range {freqs.min():.2f}–{freqs.max():.2f} Hz; "
+                            f"{inside} of {freqs.size} zones inside 6–7 Hz",
+                            "periodogram peak of the wheel torque, zones ≥ 0.8 s, all runs",
+                            "reproduced" if 6.0 <= med <= 7.0 else ("partly" if 5.0 <= med <= 8.0 else "differs"),
+                            {"median": med, "inside": inside, "n": int(freqs.size)}))
         r = float(np.corrcoef(slides, freqs)[0, 1])
         text = ", ".join(f"{f:.2f} Hz at {s:.2f} m/s" for s, f in sorted(freq_slide))
         claims.append(Claim("all", "oscillation frequency varies with sliding",
-                            f"zero-crossing frequency of the band-limited torque in zones ≥ 0.8 s: {text}",
+                            f"periodogram peak of the wheel torque in zones ≥ 0.8 s: {text}",
                             f"correlation(sliding velocity, frequency) = {r:+.2f}",
-                            "reproduced" if np.ptp(freqs) > 0.5 else "differs", {"pairs": freq_slide, "r": r}))
+                            "reproduced" if np.ptp(freqs) > 0.5 and abs(r) >= 0.5 else
+                            ("partly" if np.ptp(freqs) > 0.5 else "differs"), {"pairs": freq_slide, "r": r}))
     return claims
 
 

@@ -32,6 +32,7 @@ _MF = kernel()
 mf_combined = _MF.mf_combined
 mf_pure = _MF.mf_pure
 mf_relax = _MF.mf_relax
+mf_stiffness = _MF.mf_stiffness
 
 
 @nb.njit(cache=False)
@@ -46,8 +47,13 @@ def contact_velocity(p, y, w, delta):
 
 
 @nb.njit(cache=False)
-def relaxation(p, fz, mf_in, mf_out, c):
-    """``(σκ, σα)`` at the wheel load ``fz`` (per tyre of the position), floored."""
+def relaxation(p, fz, mf_in, mf_out, c, hub_k=0.0):
+    """``(σκ, σα)`` of the contact at the load ``fz`` per tyre, floored at ``SIGMA_MIN``.
+
+    The file's σκ is the whole longitudinal lag of the tyre, carcass and contact in series
+    (Pacejka 2006, §7.2: σκ = K_xκ / C_x). The twin models the paper's compliance c explicitly
+    between wheel centre and body (``hub_k``, per tyre), so the contact keeps only the rest,
+    ``σκ − K_xκ/c``: the series compliance of the vehicle equals the file's, not twice it."""
     smin = p[P.SIGMA_MIN]
     if fz <= 0.0:
         return smin, smin
@@ -56,8 +62,13 @@ def relaxation(p, fz, mf_in, mf_out, c):
     mf_in[2] = 0.0
     mf_in[3] = fz
     mf_relax(mf_in, c, mf_out)
-    sk = mf_out[0] if mf_out[0] > smin else smin
-    sa = mf_out[1] if mf_out[1] > smin else smin
+    sk = mf_out[0]
+    sa = mf_out[1]
+    if hub_k > 0.0:
+        mf_stiffness(mf_in, c, mf_out)
+        sk -= mf_out[0] / hub_k
+    sk = sk if sk > smin else smin
+    sa = sa if sa > smin else smin
     return sk, sa
 
 

@@ -79,8 +79,9 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
     figures: list[Path] = []
     lines = ["## The electric bus digital twin (SPEC §6)", "",
              "Every §6.1 scenario simulated on the compiled twin (55 states, Magic Formula tyres from the "
-             "shipped `.tir`, ISO 8608 road of the preset's class). The metric band comes from the modal table "
-             "at the start of each run (drive-line modes × 0.6…1.6); zones: band RMS of the wheel torque above "
+             "shipped `.tir`, ISO 8608 road of the preset's class). The metric band comes from the drive line's two limits: "
+             "0.6 × its lowest mode in the modal table at the start of each run (tyre gripping) to 1.25 × the free "
+             "rotor-against-wheel mode (tyre sliding); zones: band RMS of the wheel torque above "
              "300 N·m for at least 0.5 s.", "",
              "| scenario | simulated | wall [s] | steps | final speed [km/h] | zones |", "|---|---|---|---|---|---|"]
     for sid, run in runs.items():

@@ -11,6 +11,7 @@ Functions of the generated module (all ``njit``; ``y = (kappa, alpha, gamma, fz)
 ``mf_combined(y, c, out)``  combined-slip ``(Fx, Fy)`` (4.E50–4.E67)
 ``mf_pure(y, c, out)``      pure-slip ``(Fx0, Fy0)`` (4.E9–4.E30)
 ``mf_relax(y, c, out)``     relaxation lengths ``(σκ, σα)`` in m
+``mf_stiffness(y, c, out)`` slip stiffnesses ``(K_xκ, K_yα)`` in N and N/rad (4.E15, 4.E25)
 
 They assume ``fz > 0`` and the file's own side (TYRESIDE); callers handle ``fz <= 0`` and mirroring.
 """
@@ -46,8 +47,10 @@ def kernel_source() -> str:
     combined = [mf.fx_combined(kappa, alpha, fz, gamma, c, SYMPY), mf.fy_combined(kappa, alpha, fz, gamma, c, SYMPY)]
     pure = [mf.fx_pure(kappa, fz, gamma, c, SYMPY), mf.fy_pure(alpha, fz, gamma, c, SYMPY)]
     relax = [mf.relaxation_length_x(fz, c, SYMPY), mf.relaxation_length_y(fz, gamma, c, SYMPY)]
+    stiffness = [mf.kx(fz, c, SYMPY), mf.ky(fz, gamma, c, SYMPY)]
     parts = [_HEADER.replace("model's SymPy definition", "Magic Formula equations of laws/pacejka/formulas.py")]
-    for name, exprs in (("mf_combined", combined), ("mf_pure", pure), ("mf_relax", relax)):
+    for name, exprs in (("mf_combined", combined), ("mf_pure", pure), ("mf_relax", relax),
+                        ("mf_stiffness", stiffness)):
         parts.append(_function(name, "y, p, out", exprs, "out", None, _VARS, c_syms, dummy_t))
     return "".join(parts)
 
