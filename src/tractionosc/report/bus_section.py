@@ -4,8 +4,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from .figures import _pyplot, save_figure
 from .signal_figures import plot_psds
 
