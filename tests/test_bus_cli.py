@@ -40,6 +40,8 @@ def test_simulate_a_scenario_with_overrides(cli, tmp_path):
     (["--set", "road.iso8608_class=Q"], "road.iso8608_class"),
     (["--set", "drive.nope=1"], "drive.nope"),
     (["--t-end", "-3"], "--t-end"),
+    (["--set", "vehicle.mass=2 t"], "unsprung mass"),  # the axles would weigh more than the bus
+    (["--set", "vehicle.cg_height=0.05 m"], "vehicle.cg_height"),
 ])
 def test_simulate_bad_input_is_one_line_and_writes_nothing(cli, tmp_path, args, needle):
     out = tmp_path / "run.nc"

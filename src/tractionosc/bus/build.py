@@ -20,6 +20,7 @@ from ..laws.pacejka.formulas import coefficient_set
 from ..laws.pacejka.kernel import coefficient_vector
 from ..laws.pacejka.tir import read_tir
 from ..data import tire_path
+from ..errors import UserInputError
 from ..params.schema import G, BusParameters
 from . import road as road_mod
 from .tire_law import LawTable
@@ -54,11 +55,19 @@ def geometry(bp: BusParameters) -> Geometry:
     ms_f = v.front_axle_load - uf
     ms_r = v.rear_axle_load - s.rear_axle_mass
     if ms_f <= 0 or ms_r <= 0:
-        raise ValueError("unsprung masses exceed an axle load")
+        axle, load, unsprung = (("front", v.front_axle_load, uf) if ms_f <= 0 else
+                                ("rear", v.rear_axle_load, s.rear_axle_mass))
+        raise UserInputError(f"the {axle} unsprung mass {unsprung:g} kg is not below the {axle} axle load {load:g} kg",
+                             field="vehicle.mass / suspension unsprung masses",
+                             allowed="unsprung masses smaller than the axle loads")
     ms = ms_f + ms_r
     a_s = L * ms_r / ms
     # sprung CG height from the total: unsprung masses sit at the wheel centres
     h_s = (v.mass * v.cg_height - (uf + s.rear_axle_mass) * t.unloaded_radius) / ms
+    if h_s <= 0:
+        raise UserInputError(f"the sprung mass's CG would be {h_s:.3f} m high (CG {v.cg_height:g} m with the unsprung "
+                             f"masses at the wheel centres)", field="vehicle.cg_height",
+                             allowed="a CG above the unsprung masses' wheel-centre height")
     return Geometry(a, L - a, a_s, L - a_s, ms, h_s, ms_f, ms_r)
 
 
