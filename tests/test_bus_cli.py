@@ -40,6 +40,7 @@ def test_simulate_a_scenario_with_overrides(cli, tmp_path):
     (["--set", "road.iso8608_class=Q"], "road.iso8608_class"),
     (["--set", "drive.nope=1"], "drive.nope"),
     (["--t-end", "-3"], "--t-end"),
+    (["--t-end", "1e7"], "--t-end"),
     (["--set", "vehicle.mass=2 t"], "unsprung mass"),  # the axles would weigh more than the bus
     (["--set", "vehicle.cg_height=0.05 m"], "vehicle.cg_height"),
 ])
@@ -54,11 +55,14 @@ def test_simulate_bad_input_is_one_line_and_writes_nothing(cli, tmp_path, args, 
 @pytest.mark.parametrize("body, needle", [
     ('[scenario]\nid = "x"\nt_end = "5 s"\nspeed = 3\n', "scenario.speed"),
     ('[scenario]\nid = "x"\nt_end = "5 kg"\n', "scenario.t_end"),
+    ('[scenario]\nid = "x"\nt_end = "100 h"\n', "scenario.t_end"),
+    ('[scenario]\nid = "x"\nt_end = "5 s"\nsample_rate = "1 MHz"\n', "scenario.sample_rate"),
     ('[scenario]\nid = "x"\nt_end = "5 s"\n[driver]\ntable = [["0 s", 2.0, 0.0]]\n', "driver.table[0]"),
     ('[scenario]\nid = "x"\nt_end = "5 s"\n[driver]\ntable = [["1 s", 1.0, 0.0], ["1 s", 1.0, 0.0]]\n', "driver.table"),
     ('[scenario]\nid = "x"\nt_end = "5 s"\n[path]\nsegments = [{ radius = "2 m", angle = "1 rad" }]\n',
      "path.segments[0]"),
     ('[scenario]\nid = "x"\nt_end = "5 s"\n[driver]\nbrake_mode = "magic"\n', "driver.brake_mode"),
+    ('[scenario]\nid = "x"\nt_end = "5 s"\n[path]\nsegments = [{ straight = "1e9 m" }]\n', "path.segments"),
     ('[scenario]\nid = "x"\nt_end = "5 s"\n[parameters]\n"tire.nope" = 1\n', "tire.nope"),
     ('[scenario\nid = "x"\n', "TOML"),
 ])

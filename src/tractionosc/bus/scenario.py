@@ -43,6 +43,8 @@ _SCENARIO_KEYS = {"id", "title", "paper", "description", "t_end", "initial_speed
 _DRIVER_KEYS = {"mode", "brake_mode", "table"}
 _PATH_KEYS = {"segments"}
 PATH_DS = 0.25  # m, spacing of the path polyline
+T_END_MAX = 3600.0  # s: an hour of driving (road, path and output arrays stay a few hundred MB)
+RATE_MAX = 5000.0  # Hz
 
 
 @dataclass(frozen=True)
@@ -122,11 +124,17 @@ def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Sc
         if key not in sc:
             raise UserInputError("missing key", source=source, field=f"scenario.{key}")
     t_end = _positive(sc["t_end"], "time", source, "scenario.t_end")
+    if t_end > T_END_MAX:
+        raise UserInputError(f"{sc['t_end']!r} is too long", source=source, field="scenario.t_end",
+                             allowed=f"0 < t_end <= {T_END_MAX:g} s")
     speed = to_si(sc.get("initial_speed", 0.0), "speed", field="scenario.initial_speed", source=source)
     if not (np.isfinite(speed) and 0 <= speed <= 40):
         raise UserInputError(f"out of range: {sc.get('initial_speed')!r}", source=source,
                              field="scenario.initial_speed", allowed="0 to 144 km/h")
     rate = _positive(sc.get("sample_rate", 200.0), "frequency", source, "scenario.sample_rate")
+    if rate > RATE_MAX:
+        raise UserInputError(f"{sc.get('sample_rate')!r} is too high", source=source, field="scenario.sample_rate",
+                             allowed=f"0 < sample_rate <= {RATE_MAX:g} Hz")
     road_profile = str(sc.get("road_profile", "iso8608"))
     if road_profile not in ("iso8608", "flat"):
         raise UserInputError(f"unknown road profile {road_profile!r}", source=source, field="scenario.road_profile",
@@ -219,6 +227,10 @@ def _segments(items: Any, source: str) -> tuple[tuple[str, float, float], ...]:
         else:
             raise UserInputError(f"unknown segment keys {sorted(item)}", source=source, field=key,
                                  allowed="{straight = L} or {radius = R, angle = A}")
+    total = sum(a if kind == "straight" else abs(a) * b for kind, a, b in out)
+    if total > 1e5:
+        raise UserInputError(f"the path is {total / 1e3:.0f} km long", source=source, field="path.segments",
+                             allowed="a path of at most 100 km")
     return tuple(out)
 
 

@@ -37,8 +37,10 @@ class BusTwin:
                       preset: str | None = None, t_end: float | None = None) -> "BusTwin":
         sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
         if t_end is not None:
-            if not (np.isfinite(t_end) and t_end > 0):
-                raise UserInputError(f"must be > 0, got {t_end}", field="--t-end")
+            from .scenario import T_END_MAX
+
+            if not (np.isfinite(t_end) and 0 < t_end <= T_END_MAX):
+                raise UserInputError(f"out of range: {t_end}", field="--t-end", allowed=f"0 < t_end <= {T_END_MAX:g} s")
             sc = _replace(sc, t_end=float(t_end))
         merged = dict(sc.overrides)
         merged.update(overrides or {})
