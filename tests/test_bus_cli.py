@@ -104,3 +104,41 @@ def test_the_bus_example_runs(cli, tmp_path):
         assert ds.attrs["scenario"] == "bus-turn-wet" and float(ds["time"][-1]) == pytest.approx(3.0)
         assert "rational" in ds.attrs["scenario_file"]
     assert cli("modes", example, "--at", "2", "--json").code == 0
+
+
+def test_scenario_parser_answers_any_table_with_a_user_error_or_a_scenario():
+    """Random tables (hypothesis): the parser returns a Scenario or raises UserInputError, nothing else."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from tractionosc.bus.scenario import Scenario, parse_scenario
+    from tractionosc.errors import UserInputError
+
+    scalars = st.one_of(st.none(), st.booleans(), st.integers(-10, 10**6), st.floats(allow_nan=True),
+                        st.sampled_from(["5 s", "10 km/h", "-3 m", "1e400 s", "nan s", "fast", "", "20 Hz", "profile",
+                                         "speed", "regen", "flat", "iso8608", "rational"]))
+    values = st.recursive(scalars, lambda inner: st.one_of(st.lists(inner, max_size=4),
+                                                           st.dictionaries(st.sampled_from(
+                                                               ["straight", "radius", "angle", "law", "mu_p", "s_p"]),
+                                                               inner, max_size=3)), max_leaves=8)
+    section_keys = {"scenario": ["id", "t_end", "initial_speed", "sample_rate", "road_profile", "stop_at_standstill",
+                                 "rtol", "max_step", "bogus"],
+                    "driver": ["mode", "brake_mode", "table", "bogus"], "path": ["segments", "bogus"],
+                    "parameters": ["road.mu", "vehicle.mass", "nope.key"], "tire_law": ["law", "mu_p", "s_p", "fz"]}
+    sections = st.fixed_dictionaries({}, optional={
+        name: st.one_of(st.dictionaries(st.sampled_from(keys), values, max_size=5), scalars)
+        for name, keys in section_keys.items()})
+
+    @settings(max_examples=300, deadline=None)
+    @given(sections, st.booleans())
+    def check(raw, complete):
+        if complete:  # most tables fail on a missing key first; half the cases start from a valid core
+            raw = dict(raw)
+            given_core = raw.get("scenario")
+            raw["scenario"] = {"id": "fuzz", "t_end": "5 s", **(given_core if isinstance(given_core, dict) else {})}
+        try:
+            assert isinstance(parse_scenario(raw, source="fuzz.toml"), Scenario)
+        except UserInputError:
+            pass
+
+    check()

@@ -123,6 +123,13 @@ def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Sc
     for key in ("id", "t_end"):
         if key not in sc:
             raise UserInputError("missing key", source=source, field=f"scenario.{key}")
+    for name in ("driver", "path", "tire_law"):
+        if name in raw and not isinstance(raw[name], dict):
+            raise UserInputError("expected a table", source=source, field=name)
+    for key in ("id", "title", "paper", "description", "preset"):
+        if key in sc and not isinstance(sc[key], str):
+            raise UserInputError(f"expected a string, got {type(sc[key]).__name__}", source=source,
+                                 field=f"scenario.{key}")
     t_end = _positive(sc["t_end"], "time", source, "scenario.t_end")
     if t_end > T_END_MAX:
         raise UserInputError(f"{sc['t_end']!r} is too long", source=source, field="scenario.t_end",
@@ -142,7 +149,7 @@ def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Sc
     stop = sc.get("stop_at_standstill", False)
     if not isinstance(stop, bool):
         raise UserInputError("expected true or false", source=source, field="scenario.stop_at_standstill")
-    rtol = float(sc.get("rtol", 1e-5))
+    rtol = to_si(sc.get("rtol", 1e-5), "dimensionless", field="scenario.rtol", source=source)
     if not 1e-10 <= rtol <= 1e-2:
         raise UserInputError(f"out of range: {rtol}", source=source, field="scenario.rtol", allowed="1e-10 to 1e-2")
     max_step = _positive(sc.get("max_step", 0.005), "time", source, "scenario.max_step")
