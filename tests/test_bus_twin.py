@@ -23,11 +23,14 @@ def _scenario(**parts):
 
 
 def _energy_residual(twin, y):
+    """|ΔE − (W − D)| / (Σ|ΔW| + D), computed here from the energy function and the two accumulators."""
     e = twin.energy(y)
     work = y[:, S.WORK] - y[0, S.WORK]
     diss = y[:, S.DISSIPATED] - y[0, S.DISSIPATED]
     throughput = np.abs(np.diff(y[:, S.WORK])).sum() + diss[-1]
-    return np.abs((e - e[0]) - (work - diss)).max() / throughput
+    residual = np.abs((e - e[0]) - (work - diss)).max() / throughput
+    assert twin.power_balance(y)["power_balance_residual"] == pytest.approx(residual)
+    return residual
 
 
 @pytest.mark.parametrize("sid", scenario_ids())
@@ -155,6 +158,7 @@ def test_results_follow_the_schema_9_1():
     for key in ("scenario", "parameters", "tractionosc_version", "n_steps_accepted", "n_rhs_evaluations", "solver"):
         assert key in ds.attrs
     assert "[vehicle]" in ds.attrs["parameters"] and ds.attrs["scenario"] == "tcs-slip"
+    assert ds.attrs["power_balance_residual"] < 1e-3 and ds.attrs["work_J"] > ds.attrs["mechanical_energy_change_J"] > 0
     # consistency of the outputs with each other
     np.testing.assert_allclose(ds["motor_torque_at_wheel"].values,
                                ds["motor_torque"].values * float(ds.attrs["parameters"].split("gear_ratio = ")[1]

@@ -111,6 +111,17 @@ class BusTwin:
 
         return compiled().energy_all(np.ascontiguousarray(np.atleast_2d(y), float), self.p)
 
+    def power_balance(self, y: np.ndarray) -> dict[str, float]:
+        """Work in, dissipation and the change of mechanical energy over the samples ``y`` (J), and the
+        largest residual ``|ΔE − (W − D)|`` relative to the energy throughput ``Σ|ΔW| + D``."""
+        e = self.energy(y)
+        work = y[:, S.WORK] - y[0, S.WORK]
+        diss = y[:, S.DISSIPATED] - y[0, S.DISSIPATED]
+        throughput = float(np.abs(np.diff(y[:, S.WORK])).sum() + diss[-1]) if len(y) > 1 else 0.0
+        residual = float(np.abs((e - e[0]) - (work - diss)).max() / throughput) if throughput > 0 else 0.0
+        return {"work_J": float(work[-1]), "dissipated_J": float(diss[-1]),
+                "mechanical_energy_change_J": float(e[-1] - e[0]), "power_balance_residual": residual}
+
     def run(self, *, t_end: float | None = None, progress: Callable[[float], None] | None = None):
         """Simulate the scenario and return the §9.1 dataset."""
         t, y, stats, status, wall = self.integrate(t_end=t_end, progress=progress)
@@ -160,9 +171,8 @@ class BusTwin:
             "n_steps_rejected": int(stats[2]), "wall_seconds": float(wall), "t_final": float(t[-1]) if len(t) else 0.0,
             "terminated_by": "standstill" if status == 1 else "",
             "road_class": self.road.road_class,
-            "work_J": float(y[-1, S.WORK] - y[0, S.WORK]),
-            "dissipated_J": float(y[-1, S.DISSIPATED] - y[0, S.DISSIPATED]),
         }
+        attrs.update(self.power_balance(y))
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
