@@ -9,12 +9,15 @@ never divides by the speed, SPEC §1)::
 
 in steady state ``κ' = (ω r_e − v_x)/|v_x|`` (ISO κ) and ``tan α' = v_y/|v_x|`` (the ISO slip angle
 of the ``.tir`` convention: a negative PKY1 gives ``F_y < 0`` for ``α > 0``). At standstill the
-deflections hold (a braked bus stays put). σκ, σα are the file's load-dependent relaxation lengths
-(PTX, PTY), floored at ``SIGMA_MIN``; κ' and tan α' are held inside ``KAPPA_LIM``/``TANALPHA_LIM``
-(deep in full sliding, where the force no longer depends on them) so a spinning wheel at zero
-speed cannot wind the deflection up without bound. A position with ``N_TIRES = 2`` (dual rear
-tyres) carries twice the force of one tyre at half the load. Right-side tyres use the file
-mirrored (``Fy(α) → −Fy(−α)``). Below ``V_DAMP`` a carcass damper is added (:func:`low_speed_damping`). Radial: ``F_z = max(0, F_z0 + k_t e + c_t ė)`` with
+deflections hold (a braked bus stays put). σα is the file's load-dependent relaxation length
+(PTY); σκ is the file's (PTX) less the part the wheel-centre compliance already holds (see
+:func:`relaxation`); both floored at ``SIGMA_MIN``. κ' and tan α' are held inside
+``KAPPA_LIM``/``TANALPHA_LIM`` (deep in full sliding, where the force no longer depends on them)
+so a spinning wheel at zero speed cannot wind the deflection up without bound. A position with
+``N_TIRES = 2`` (dual rear tyres) carries twice the force of one tyre at half the load. Right-side
+tyres use the file mirrored (``Fy(α) → −Fy(−α)``). Below ``V_DAMP`` a carcass damper is added
+(:func:`low_speed_damping`). With a scenario ``[tire_law]``, F_x comes from that §2 law instead
+(:func:`law_forces`, :mod:`.tire_law`). Radial: ``F_z = max(0, F_z0 + k_t e + c_t ė)`` with
 ``e = z_road − z_wheel`` while the spring part is positive, 0 after loss of contact.
 """
 
