@@ -152,3 +152,26 @@ def test_truncated_real_file_is_refused(tmp_path):
     path.write_text(text[: len(text) // 3])
     with pytest.raises(UserInputError, match="missing or non-numeric required coefficient"):
         read_tir(path)
+
+
+@pytest.mark.parametrize("tir_path", TIRES, ids=lambda p: p.name)
+def test_coefficient_vector_kernel_agrees_with_numpy(tir_path):
+    """The bus twin's compiled kernel (coefficients as a vector) gives the NumPy forces, σ and K."""
+    from tractionosc.laws.pacejka.kernel import coefficient_vector, kernel
+
+    tire = MagicFormulaTire(tir_path, mu_road=0.6)
+    k = kernel()
+    c = coefficient_vector(tire.c)
+    out = np.empty(2)
+    fz0 = tire.nominal_load
+    for kappa in (-0.9, -0.1, 0.0, 0.03, 0.4):
+        for alpha in (-0.3, 0.0, 0.05, 0.2):
+            for fz in (0.3 * fz0, fz0, 1.7 * fz0):
+                (k.mf_combined if tire.combined else k.mf_pure)(np.array([kappa, alpha, 0.02, fz]), c, out)
+                fx, fy = tire.forces(kappa, alpha, 0.02, fz)
+                assert out[0] == pytest.approx(float(fx), rel=1e-11, abs=1e-7)
+                assert out[1] == pytest.approx(float(fy), rel=1e-11, abs=1e-7)
+        k.mf_stiffness(np.array([0.0, 0.0, 0.0, fz0]), c, out)
+        assert out[0] == pytest.approx(tire.slip_stiffness(fz0)[0], rel=1e-12)
+        k.mf_relax(np.array([0.0, 0.0, 0.0, fz0]), c, out)
+        assert out[0] == pytest.approx(tire.relaxation_lengths(fz0)[0], rel=1e-12, abs=1e-12)
