@@ -37,8 +37,12 @@ def _coeffs(p):
 # ---- drive line on a locked wheel ------------------------------------------------------------
 def test_drive_line_free_vibration_on_a_locked_wheel(p):
     """θ̇ = ω_m/i, J_m ω̇_m = −T_shaft/i: a damped oscillator with ω_n² = c_m/(J_m i²)."""
+    q = p.copy()
+    q[P.ETA_GEAR] = 1.0  # the classic lossless two-mass oscillator
+    p = q
+
     def f(t, s):
-        d_twist, d_omega, _, _ = drive.rates(p, s[0], s[1], 0.0, 0.0, 0.0)
+        d_twist, d_omega, *_ = drive.rates(p, s[0], s[1], 0.0, 0.0, 0.0)
         return [d_twist, d_omega]
 
     sol = solve_ivp(f, (0, 2.0), [0.01, 0.0], rtol=1e-10, atol=1e-12, dense_output=True, max_step=1e-3)
@@ -293,3 +297,24 @@ def test_bad_tire_law_tables(table, needle):
 
     with pytest.raises(UserInputError, match=needle.replace(".", r"\.")):
         parse_scenario({"scenario": {"id": "x", "t_end": "1 s"}, "tire_law": table}, source="f.toml")
+
+
+def test_reducer_efficiency_follows_the_power_flow(p):
+    """Wheel held at a constant speed, constant motor torque: T_shaft = η i T_m when motoring,
+    T_shaft = i T_m / η when the wheel drives the motor (regeneration); the loss is P (f − 1) ≥ 0."""
+    omega_w = 20.0
+    for torque in (300.0, -300.0):
+        def f(t, s):
+            d_twist, d_omega, *_ = drive.rates(p, s[0], s[1], torque, omega_w, torque)
+            return [d_twist, d_omega]
+
+        sol = solve_ivp(f, (0, 20.0), [0.0, omega_w * p[P.RATIO]], method="LSODA", rtol=1e-11, atol=1e-12)
+        twist, omega_m = sol.y[:, -1]
+        t_shaft = drive.shaft_torque(p, twist, omega_m, omega_w)
+        eta = p[P.ETA_GEAR]
+        expected = eta * p[P.RATIO] * torque if torque > 0 else p[P.RATIO] * torque / eta
+        assert t_shaft == pytest.approx(expected, rel=1e-6)
+        factor, loss = drive.efficiency_factor(p, t_shaft, omega_m)
+        assert loss == pytest.approx(abs(t_shaft * omega_m / p[P.RATIO]) * (1 - eta) / (eta if torque > 0 else 1.0),
+                                     rel=1e-6)
+        assert loss > 0

@@ -32,6 +32,7 @@ KAPPA_LIM = 1.5
 TANALPHA_LIM = 3.0
 V_LOW = 0.5  # m/s
 V_DAMP = 2.0  # m/s, below this the carcass low-speed damper fades in
+GEAR_POWER_EPS = 500.0  # W, width of the smooth switch of the reducer efficiency with the power flow
 RHO_AIR = 1.2  # kg/m³
 
 
@@ -136,6 +137,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.V_DAMP] = V_DAMP
     p[P.RATIO], p[P.J_ROTOR] = d.gear_ratio, d.rotor_inertia
     p[P.C_SHAFT], p[P.D_SHAFT] = d.shaft_stiffness, d.shaft_damping
+    p[P.ETA_GEAR], p[P.P_EPS_GEAR] = d.gear_efficiency, GEAR_POWER_EPS
     p[P.T_PEAK], p[P.P_PEAK], p[P.W_MAX] = m.peak_torque, m.peak_power, m.max_speed
     p[P.T_REGEN], p[P.P_REGEN], p[P.W_FADE] = m.regen_torque, m.regen_power, m.regen_fade_speed
     p[P.TAU_I], p[P.KT_MOTOR] = m.current_loop_time_constant, m.torque_constant

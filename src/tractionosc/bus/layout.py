@@ -94,7 +94,7 @@ P = _enum("P", (
     ("HUB_M", 4), ("HUB_K", 4), ("HUB_C", 4),
     ("J_WHEEL", 4), ("R_ROLL", 1), ("F_RR", 1), ("OMEGA_EPS", 1), ("MIRROR", 4), ("SIGMA_MIN", 1),
     ("KAPPA_LIM", 1), ("TANALPHA_LIM", 1), ("C_LOWSPEED", 4), ("V_DAMP", 1),
-    ("RATIO", 1), ("J_ROTOR", 1), ("C_SHAFT", 1), ("D_SHAFT", 1),
+    ("RATIO", 1), ("J_ROTOR", 1), ("C_SHAFT", 1), ("D_SHAFT", 1), ("ETA_GEAR", 1), ("P_EPS_GEAR", 1),
     ("T_PEAK", 1), ("P_PEAK", 1), ("W_MAX", 1), ("T_REGEN", 1), ("P_REGEN", 1), ("W_FADE", 1), ("TAU_I", 1),
     ("KT_MOTOR", 1),
     ("TB_MAX", 4), ("TAU_B", 1), ("BRAKE_MODE", 1),

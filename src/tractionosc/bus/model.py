@@ -5,7 +5,7 @@ have the signatures the integration loop of :mod:`tractionosc.simulate.loop_temp
 :mod:`.compiled` appends that loop to them. States, parameters and outputs are addressed through
 :mod:`.layout`. Two states accumulate energy: ``WORK`` (motor shaft power, work of the road
 profile on the tyres, and the power of the ride model's inertial coupling terms) and
-``DISSIPATED`` (tyre slip, brakes, rolling resistance, drag, all dampers), so the power balance
+``DISSIPATED`` (tyre slip, brakes, rolling resistance, drag, all dampers, reducer mesh losses), so the power balance
 ``ΔE = W − D`` is checked to the solver's tolerance (:func:`energy`).
 
 Flow inside one evaluation: driver → wheel loads (suspension, road, radial tyre) → contact
@@ -114,8 +114,9 @@ def _core(t, y, p, dy, out):
         t_shaft = 0.0
         if w >= 2:
             j = w - 2
-            dtw, dom, dtq, t_shaft = drive.rates(p, y[S.TWIST + j], y[S.ROTOR + j], y[S.TORQUE + j], omega,
-                                                 torque_cmd[j])
+            dtw, dom, dtq, t_shaft, mesh_loss = drive.rates(p, y[S.TWIST + j], y[S.ROTOR + j], y[S.TORQUE + j],
+                                                            omega, torque_cmd[j])
+            diss += mesh_loss
             dy[S.TWIST + j] = dtw
             dy[S.ROTOR + j] = dom
             dy[S.TORQUE + j] = dtq
