@@ -19,5 +19,6 @@ def test_reproduce_writes_report(tmp_path):
     for sid in ("turn-accel-dry", "turn-regen-ice", "straight-accel-dry", "urban-route"):
         assert f"figures/bus-{sid}.png" in text
     assert "| `turn-accel-dry` |" in text and "**reproduced**" in text
+    assert "Over 8 road profiles" in text and "inner wheel locks first in" in text
     assert calls[-1][1] == calls[-1][2]  # progress reached its total
     assert not list((tmp_path / "report").rglob("*.part*"))  # nothing half-written left behind

@@ -39,16 +39,41 @@ class Claim:
     numbers: dict = field(default_factory=dict)
 
 
+def run_one(sid: str, overrides=None) -> Run:
+    twin = BusTwin.from_scenario(sid, overrides=overrides)
+    modal = modes(twin, 0.0)
+    ds = twin.run()
+    return Run(twin, ds, oscillation_metric(ds, drive_band(modal, twin.p)), modal)
+
+
 def run_all(ids=None, progress: Callable[[str], None] | None = None) -> dict[str, Run]:
     runs = {}
     for sid in ids or scenario_ids():
-        twin = BusTwin.from_scenario(sid)
-        modal = modes(twin, 0.0)
-        ds = twin.run()
-        runs[sid] = Run(twin, ds, oscillation_metric(ds, drive_band(modal, twin.p)), modal)
+        runs[sid] = run_one(sid)
         if progress:
             progress(sid)
     return runs
+
+
+def seed_study(seeds=range(1, 9)) -> list[dict]:
+    """The three turn claims over road profiles: each row one scenario, with the spread over ``seeds``.
+
+    The turns run near the bus's limits (inner wheel close to lift-off, skids), so amplitudes depend
+    on the road under the wheels; this says which statements survive another road."""
+    rows = []
+    for sid, check, keys in (("turn-accel-dry", turn_accel_dry, ("rms_RL", "rms_RR", "p2p_RL")),
+                             ("turn-accel-ice", turn_accel_ice, ("p2p_RL", "p2p_RR")),
+                             ("turn-regen-ice", turn_regen_ice, ("lock_RL", "lock_RR", "speed_rms"))):
+        claims_ = [check(run_one(sid, {"road.seed": int(seed)})) for seed in seeds]
+        row = {"scenario": sid, "seeds": len(claims_),
+               "verdicts": {v: sum(c.verdict == v for c in claims_) for v in ("reproduced", "partly", "differs")}}
+        for key in keys:
+            vals = np.array([c.numbers[key] for c in claims_], float)
+            row[key] = (float(vals.min()), float(np.median(vals)), float(vals.max()))
+        if sid == "turn-regen-ice":
+            row["inner_first"] = sum(c.numbers["lock_RL"] < c.numbers["lock_RR"] for c in claims_)
+        rows.append(row)
+    return rows
 
 
 def _zones(metric, wheel):

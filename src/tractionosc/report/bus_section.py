@@ -8,6 +8,10 @@ from .figures import _pyplot, save_figure
 from .signal_figures import plot_psds
 
 
+def _number(x: float) -> str:
+    return f"{x:,.0f}" if abs(x) >= 100 else f"{x:.3g}"
+
+
 def scenario_figure(sid: str, run, path: Path) -> Path:
     """Trajectory, speed, wheel speeds, wheel torques, oscillation metric and tyre deflection (Figs. 4–15)."""
     plt = _pyplot()
@@ -71,7 +75,7 @@ def fragments_figure(run, path: Path, t0: float = 8.0, span: float = 3.0) -> Pat
 
 
 def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
-    from ..bus.paper import claims, run_all, welch_curves
+    from ..bus.paper import claims, run_all, seed_study, welch_curves
 
     runs = run_all(progress=progress)
     figures: list[Path] = []
@@ -92,6 +96,16 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
               "| scenario | paper says | twin shows | metric value | verdict |", "|---|---|---|---|---|"]
     for c in claims(runs):
         lines.append(f"| `{c.scenario}` | {c.paper} | {c.twin} | {c.metric} | **{c.verdict}** |")
+    lines += ["", "The turns run near the bus's limits, so their amplitudes depend on the road under the wheels. "
+              "Over 8 road profiles (`road.seed` 1–8; min / median / max):", "",
+              "| scenario | verdicts | measures |", "|---|---|---|"]
+    for row in seed_study():
+        verdicts = ", ".join(f"{n} {v}" for v, n in row["verdicts"].items() if n)
+        measures = "; ".join(f"{k} " + " / ".join(_number(x) for x in v) for k, v in row.items()
+                             if isinstance(v, tuple))
+        if "inner_first" in row:
+            measures += f"; inner wheel locks first in {row['inner_first']} of {row['seeds']}"
+        lines.append(f"| `{row['scenario']}` | {verdicts} | {measures} |")
     lines.append("")
     if "straight-accel-dry" in runs:
         run = runs["straight-accel-dry"]
