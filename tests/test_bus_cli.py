@@ -124,7 +124,8 @@ def test_scenario_parser_answers_any_table_with_a_user_error_or_a_scenario():
     section_keys = {"scenario": ["id", "t_end", "initial_speed", "sample_rate", "road_profile", "stop_at_standstill",
                                  "rtol", "max_step", "bogus"],
                     "driver": ["mode", "brake_mode", "table", "bogus"], "path": ["segments", "bogus"],
-                    "parameters": ["road.mu", "vehicle.mass", "nope.key"], "tire_law": ["law", "mu_p", "s_p", "fz"]}
+                    "parameters": ["road.mu", "vehicle.mass", "nope.key"], "tire_law": ["law", "mu_p", "s_p", "fz"],
+                    "brake_law": ["law", "k", "omega1", "omega2"]}
     sections = st.fixed_dictionaries({}, optional={
         name: st.one_of(st.dictionaries(st.sampled_from(keys), values, max_size=5), scalars)
         for name, keys in section_keys.items()})

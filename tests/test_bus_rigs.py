@@ -318,3 +318,41 @@ def test_reducer_efficiency_follows_the_power_flow(p):
         assert loss == pytest.approx(abs(t_shaft * omega_m / p[P.RATIO]) * (1 - eta) / (eta if torque > 0 else 1.0),
                                      rel=1e-6)
         assert loss > 0
+
+
+def test_brake_characteristic_of_eq_20():
+    """With [brake_law] the friction torque is −T_b M_k(ω)/M_k(ω₁) (eq. 20, corrected), held beyond ω₂."""
+    from tractionosc.bus.scenario import parse_scenario
+    from tractionosc.laws import make_law
+
+    sc = parse_scenario({"scenario": {"id": "b", "t_end": "1 s", "road_profile": "flat"},
+                         "brake_law": {"law": "brake-poly", "k": 2.0, "omega1": "6 rad/s", "omega2": "10 rad/s"}},
+                        source="test")
+    p = BusTwin.from_scenario(sc).p
+    law = make_law("brake-poly", {"k": 2.0, "omega1": 6.0, "omega2": 10.0})
+    for w in (0.0, 1.0, 6.0, 8.0, 10.0, -7.0):
+        expected = -1000.0 * float(law(w)) / float(law(6.0))
+        assert brakes.friction_torque(p, 1000.0, w) == pytest.approx(expected, rel=1e-12, abs=1e-12)
+    assert brakes.friction_torque(p, 1000.0, 30.0) == pytest.approx(brakes.friction_torque(p, 1000.0, 10.0))
+    assert brakes.friction_torque(p, 1000.0, 6.0) == pytest.approx(-1000.0)  # T_b is the torque at ω₁
+    # a braking run with the characteristic closes its power balance
+    from tractionosc.bus.layout import S as St
+
+    sc = parse_scenario({"scenario": {"id": "b", "t_end": "6 s", "initial_speed": "30 km/h", "road_profile": "flat"},
+                         "driver": {"brake_mode": "mechanical", "table": [["0 s", 0.0, 0.0], ["0.5 s", 0.0, 0.4]]},
+                         "brake_law": {"k": 1.0, "omega1": "12 rad/s", "omega2": "20 rad/s"}}, source="test")
+    twin = BusTwin.from_scenario(sc)
+    t, y, *_ = twin.integrate()
+    assert np.all(np.isfinite(y)) and y[-1, St.VX] < y[0, St.VX]
+    assert twin.power_balance(y)["power_balance_residual"] < 1e-4
+
+
+def test_only_eq_20_is_a_brake_law():
+    from tractionosc.bus.scenario import parse_scenario
+    from tractionosc.errors import UserInputError
+
+    with pytest.raises(UserInputError, match="brake_law.law"):
+        parse_scenario({"scenario": {"id": "x", "t_end": "1 s"}, "brake_law": {"law": "coulomb"}}, source="f")
+    with pytest.raises(UserInputError, match="omega2"):
+        parse_scenario({"scenario": {"id": "x", "t_end": "1 s"},
+                        "brake_law": {"k": 1.0, "omega1": 5.0, "omega2": 20.0}}, source="f")

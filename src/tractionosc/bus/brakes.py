@@ -7,6 +7,12 @@ demand as their limit allows, friction brakes supply the rest, the front is fric
 brakes (Table 1 #3 of Klimov 2023); ``mechanical`` — friction brakes only. Friction torque builds
 with the actuator lag ``τ_b`` and acts as ``−T_b sat(ω/ω_ε)``: a continuous Coulomb torque whose
 holding region ``|ω| < ω_ε`` keeps the locked wheel an ordinary ODE.
+
+Optionally (scenario ``[brake_law]``, the paper's complex braking) the friction torque follows the
+characteristic of eq. (20), ``M_k(ω) = k ω (1 − g₃ω² + g₄ω⁴)`` with the corrected g₃, g₄ (erratum 1),
+scaled so that the actuator torque ``T_b`` is the torque at the characteristic's maximum ω₁:
+``−T_b M_k(ω)/M_k(ω₁)``. Beyond ω₂ the quintic would grow without bound, outside the sliding range
+the law describes, so it is held at its minimum M_k(ω₂) there (C¹: the slope is zero at ω₂).
 """
 
 from __future__ import annotations
@@ -45,6 +51,16 @@ def demands(p, brake_pedal, w, omega_m):
 
 
 @nb.njit(cache=False)
+def characteristic(p, omega):
+    """``M_k(ω)/M_k(ω₁)`` of eq. (20), odd in ω, held at its minimum beyond ω₂."""
+    w = min(abs(omega), p[P.BLAW_W2])
+    m = w * (1.0 - p[P.BLAW_G3] * w * w + p[P.BLAW_G4] * w**4) / p[P.BLAW_NORM]
+    return m if omega >= 0.0 else -m
+
+
+@nb.njit(cache=False)
 def friction_torque(p, brake, omega):
     """Brake torque on the wheel (sign opposite to the spin)."""
+    if p[P.BLAW_ON] > 0.5:
+        return -brake * characteristic(p, omega)
     return -brake * sat(omega / p[P.OMEGA_EPS])

@@ -13,6 +13,7 @@ speed floor of the slip definition of §1), ``V_DAMP`` (window of the low-speed 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -80,6 +81,7 @@ class Tables:
     profile: np.ndarray  # (n, 4): t, pedal, brake, target speed
     mf: np.ndarray
     law: "LawTable | None" = None
+    brake_law: Any = None  # a laws.BrakeTorque (eq. 20), or None for the Coulomb brake
 
 
 def tire_coefficients(bp: BusParameters, mu: float) -> tuple[np.ndarray, bool]:
@@ -144,6 +146,13 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.TB_MAX:P.TB_MAX + 4] = [br.front_max_torque] * 2 + [br.rear_max_torque] * 2
     p[P.TAU_B] = br.actuator_time_constant
     p[P.BRAKE_MODE] = BRAKE_MODES[brake_mode]
+    if tables.brake_law is not None:
+        law = tables.brake_law
+        w1, w2 = law.omega1, law.omega2
+        g3 = (w1**2 + w2**2) / (3 * w1**2 * w2**2)
+        g4 = 1 / (5 * w1**2 * w2**2)
+        p[P.BLAW_ON], p[P.BLAW_W1], p[P.BLAW_W2], p[P.BLAW_G3], p[P.BLAW_G4] = 1.0, w1, w2, g3, g4
+        p[P.BLAW_NORM] = w1 * (1 - g3 * w1**2 + g4 * w1**4)
     p[P.TCS_ON] = 1.0 if tc.enabled else 0.0
     p[P.TCS_THRESHOLD], p[P.TCS_GAIN], p[P.V_LOW] = tc.slip_threshold, tc.gain, V_LOW
     p[P.DRIVER_MODE] = DRIVER_MODES[driver_mode]

@@ -98,6 +98,7 @@ P = _enum("P", (
     ("T_PEAK", 1), ("P_PEAK", 1), ("W_MAX", 1), ("T_REGEN", 1), ("P_REGEN", 1), ("W_FADE", 1), ("TAU_I", 1),
     ("KT_MOTOR", 1),
     ("TB_MAX", 4), ("TAU_B", 1), ("BRAKE_MODE", 1),
+    ("BLAW_ON", 1), ("BLAW_W1", 1), ("BLAW_W2", 1), ("BLAW_G3", 1), ("BLAW_G4", 1), ("BLAW_NORM", 1),
     ("TCS_ON", 1), ("TCS_THRESHOLD", 1), ("TCS_GAIN", 1), ("V_LOW", 1),
     ("DRIVER_MODE", 1), ("KP_SPEED", 1), ("KI_SPEED", 1), ("TAU_STEER", 1), ("STEER_MAX", 1),
     ("LOOKAHEAD_MIN", 1), ("LOOKAHEAD_TIME", 1), ("WHEELBASE", 1), ("STEER_ON", 1),

@@ -16,6 +16,8 @@ A scenario is a TOML file::
     table = [["0 s", 1.0, 0.0]]
     [tire_law]                            # omitted: the .tir file of the preset (see tire_law.py)
     law = "rational"; mu_p = 0.8; s_p = 0.1; fz = "28 kN"
+    [brake_law]                           # omitted: Coulomb friction brakes (see brakes.py)
+    law = "brake-poly"; k = 1.0; omega1 = "5 rad/s"; omega2 = "9 rad/s"
     [path]                                # omitted: straight ahead
     segments = [{ straight = "10 m" }, { radius = "30 m", angle = "180 deg" }]   # radius > 0: left
 
@@ -69,6 +71,7 @@ class Scenario:
     table: np.ndarray  # (n, 4): t, pedal, brake, target speed
     segments: tuple[tuple[str, float, float], ...] = field(default_factory=tuple)  # (kind, length/radius, angle)
     tire_law: Any = None  # a tire_law.LawTable, or None for the .tir file
+    brake_law: Any = None  # a laws.BrakeTorque (eq. 20), or None for the Coulomb brake
 
     @property
     def steer(self) -> bool:
@@ -115,7 +118,7 @@ def _positive(value: Any, kind: str, source: str, key: str) -> float:
 
 
 def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Scenario:
-    _unknown("", raw, {"scenario", "parameters", "driver", "path", "tire_law"}, source)
+    _unknown("", raw, {"scenario", "parameters", "driver", "path", "tire_law", "brake_law"}, source)
     sc = raw.get("scenario")
     if not isinstance(sc, dict):
         raise UserInputError("missing [scenario] table", source=source, field="scenario")
@@ -123,7 +126,7 @@ def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Sc
     for key in ("id", "t_end"):
         if key not in sc:
             raise UserInputError("missing key", source=source, field=f"scenario.{key}")
-    for name in ("driver", "path", "tire_law"):
+    for name in ("driver", "path", "tire_law", "brake_law"):
         if name in raw and not isinstance(raw[name], dict):
             raise UserInputError("expected a table", source=source, field=name)
     for key in ("id", "title", "paper", "description", "preset"):
@@ -178,12 +181,22 @@ def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Sc
         if not isinstance(raw["tire_law"], dict):
             raise UserInputError("expected a table", source=source, field="tire_law")
         law = tabulate(raw["tire_law"], source=source)
+    brake_law = None
+    if "brake_law" in raw:
+        from ..laws import make_law
+
+        data = dict(raw["brake_law"])
+        family = data.pop("law", "brake-poly")
+        if family != "brake-poly":
+            raise UserInputError(f"brake law {family!r} is not eq. (20)", source=source, field="brake_law.law",
+                                 allowed="brake-poly")
+        brake_law = make_law("brake-poly", data, source=source, prefix="brake_law")
     return Scenario(id=str(sc["id"]), title=str(sc.get("title", sc["id"])), paper=str(sc.get("paper", "")),
                     description=str(sc.get("description", "")), source=source, text=text, t_end=t_end,
                     initial_speed=speed, sample_rate=rate, road_profile=road_profile, stop_at_standstill=stop,
                     rtol=rtol, max_step=max_step, preset=str(sc.get("preset", "ebus-18t")),
                     overrides=dict(overrides), driver_mode=mode, brake_mode=brake_mode, table=table,
-                    segments=segments, tire_law=law)
+                    segments=segments, tire_law=law, brake_law=brake_law)
 
 
 def _driver_table(rows: Any, mode: str, source: str) -> np.ndarray:

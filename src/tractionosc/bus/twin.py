@@ -52,7 +52,8 @@ class BusTwin:
         road = road_mod.generate(road_class, length, bp.road.seed, fade_in=(bp.vehicle.wheelbase + 1.0, 10.0))
         path = path_polyline(sc.segments, extra_straight=length)
         mf, combined = tire_coefficients(bp, bp.road.mu)
-        tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=mf, law=sc.tire_law)
+        tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=mf, law=sc.tire_law,
+                        brake_law=sc.brake_law)
         p = parameter_vector(bp, tables, brake_mode=sc.brake_mode, driver_mode=sc.driver_mode, steer=sc.steer,
                              stop_at_standstill=sc.stop_at_standstill, mf_combined=combined)
         return cls(params, sc, p, initial_state(bp, sc.initial_speed), road)
