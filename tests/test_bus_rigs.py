@@ -356,3 +356,31 @@ def test_only_eq_20_is_a_brake_law():
     with pytest.raises(UserInputError, match="omega2"):
         parse_scenario({"scenario": {"id": "x", "t_end": "1 s"},
                         "brake_law": {"k": 1.0, "omega1": 5.0, "omega2": 20.0}}, source="f")
+
+
+def test_wheel_with_its_drive_on_a_drum(p, twin):
+    """Rotor, reducer, drive line, wheel and tyre on a drum at 8 m/s with a constant air-gap torque:
+    steady state T_shaft = η i T_m and r F_x(κ) = T_shaft, κ the Magic Formula root."""
+    w, V, fz, t_motor = 2, 8.0, 56_000.0, 250.0
+    coeffs = _coeffs(p)
+    mf_in, mf_out = np.empty(4), np.empty(2)
+    r = p[P.R_ROLL]
+    sk, sa = tire.relaxation(p, fz / p[P.N_TIRES + w], mf_in, mf_out, coeffs, p[P.HUB_K + w] / p[P.N_TIRES + w])
+
+    def f(t, s):
+        twist, omega_m, omega, u = s
+        d_twist, d_omega_m, _, t_shaft, _ = drive.rates(p, twist, omega_m, t_motor, omega, t_motor)
+        du, _ = tire.slip_rates(p, u, 0.0, sk, sa, omega * r - V, V, 0.0)
+        fx, _ = tire.forces(p, w, u / sk, 0.0, fz, mf_in, mf_out, coeffs, V)
+        return [d_twist, d_omega_m, (t_shaft - r * fx) / p[P.J_WHEEL + w], du]
+
+    omega0 = V / r
+    sol = solve_ivp(f, (0, 15.0), [0.0, omega0 * p[P.RATIO], omega0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
+    twist, omega_m, omega, u = sol.y[:, -1]
+    t_shaft = drive.shaft_torque(p, twist, omega_m, omega)
+    assert t_shaft == pytest.approx(p[P.ETA_GEAR] * p[P.RATIO] * t_motor, rel=1e-6)
+    n = p[P.N_TIRES + w]
+    mf = MagicFormulaTire(twin.params.values.tire.tir_file, mu_road=0.8)
+    kappa = brentq(lambda k: n * float(mf.fx(k, 0.0, 0.0, fz / n)) - t_shaft / r, 0.0, 0.3)
+    assert u / sk == pytest.approx(kappa, rel=1e-5)
+    assert omega_m == pytest.approx(p[P.RATIO] * omega, rel=1e-9)
