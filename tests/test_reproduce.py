@@ -22,3 +22,12 @@ def test_reproduce_writes_report(tmp_path):
     assert "Over 8 road profiles" in text and "inner wheel locks first in" in text
     assert calls[-1][1] == calls[-1][2]  # progress reached its total
     assert not list((tmp_path / "report").rglob("*.part*"))  # nothing half-written left behind
+
+
+def test_worked_example_without_the_io_extra(tmp_path, monkeypatch):
+    """A plain install (no asammdf/cantools) still gets its report: the MDF example says what is missing."""
+    from tractionosc.report import signals_section
+
+    monkeypatch.setattr(signals_section, "io_extra_available", lambda: False)
+    path, lines = signals_section.worked_example(tmp_path / "car.png")
+    assert path.exists() and any("needs the io extra" in line for line in lines)

@@ -94,11 +94,22 @@ def worked_example(path: Path) -> tuple[Path, list[str]]:
     ax.set_title("comma2k19 RAV4 wheel speeds: Welch PSD (Hann, 50 %, resampled linearly)", fontsize=9)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
+    if not io_extra_available():
+        lines += ["", "Truck J1939 log (MDF 4.11 raw CAN with its DBC): not read here — reading MDF and CAN needs "
+                  "the io extra (`pip install 'tractionosc[io]'`)."]
+        return save_figure(fig, path), lines
     truck = read_recording(recording_path("FCBF0606-00000001.MF4"), dbc=recording_path("CSS-Electronics-SAE-J1939-DEMO.dbc"))
     desc = ", ".join(f"{n} ({len(c)} samples, {c.unit}, range {np.ptp(c.values):g})" for n, c in truck.channels.items())
     lines += ["", f"Truck J1939 log (MDF 4.11 raw CAN, decoded with the DBC through asammdf): {desc} — the vehicle "
               "stands, so both signals are constant and `psd`/`detect` refuse them with one clear line."]
     return save_figure(fig, path), lines
+
+
+def io_extra_available() -> bool:
+    """Whether the optional MDF/CAN readers (the ``io`` extra) are installed."""
+    from importlib.util import find_spec
+
+    return all(find_spec(name) is not None for name in ("asammdf", "cantools"))
 
 
 def signals_section(figdir: Path) -> tuple[list[str], list[Path]]:
