@@ -84,17 +84,28 @@ class Tables:
     brake_law: Any = None  # a laws.BrakeTorque (eq. 20), or None for the Coulomb brake
 
 
-def tire_coefficients(bp: BusParameters, mu: float) -> tuple[np.ndarray, bool]:
+@dataclass(frozen=True)
+class TireData:
+    """What the twin takes from the ``.tir`` file: the coefficient vector scaled to the road μ,
+    whether the file asks for combined slip (USE_MODE), and the side its coefficients are for."""
+
+    coefficients: np.ndarray
+    combined: bool
+    side: str
+
+
+def tire_data(bp: BusParameters, mu: float) -> TireData:
     tir = read_tir(tire_path(bp.tire.tir_file))
     flat = dict(tir.coefficients())
     flat["UNLOADED_RADIUS"] = bp.tire.unloaded_radius
     c = coefficient_set(flat, mu_road=mu)
     combined = int(abs(tir.get("MODEL", "USE_MODE", 4.0))) % 10 >= 4
-    return coefficient_vector(c), combined
+    side = str(tir.get("MODEL", "TYRESIDE", "LEFT")).strip("'\" ").upper()
+    return TireData(coefficient_vector(c), combined, side)
 
 
 def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driver_mode: str, steer: bool,
-                     stop_at_standstill: bool, mf_combined: bool) -> np.ndarray:
+                     stop_at_standstill: bool, mf_combined: bool, tire_side: str) -> np.ndarray:
     v, s, t, d, m, br, tc, dr = (bp.vehicle, bp.suspension, bp.tire, bp.drive, bp.motor, bp.brake,
                                  bp.traction_control, bp.driver)
     geo = geometry(bp)
@@ -133,7 +144,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.R_ROLL] = t.rolling_radius
     p[P.F_RR] = t.rolling_resistance
     p[P.OMEGA_EPS] = OMEGA_EPS
-    p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if _file_side(bp) == "LEFT" else [1.0, 0.0, 1.0, 0.0]
+    p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if tire_side == "LEFT" else [1.0, 0.0, 1.0, 0.0]
     p[P.SIGMA_MIN], p[P.KAPPA_LIM], p[P.TANALPHA_LIM] = SIGMA_MIN, KAPPA_LIM, TANALPHA_LIM
     p[P.C_LOWSPEED:P.C_LOWSPEED + 4] = t.low_speed_damping * n_tires
     p[P.V_DAMP] = V_DAMP
@@ -188,11 +199,6 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.MF_OFF] = offset
     blocks.append(tables.mf)
     return np.concatenate([p] + [np.asarray(b, float) for b in blocks])
-
-
-def _file_side(bp: BusParameters) -> str:
-    tir = read_tir(tire_path(bp.tire.tir_file))
-    return str(tir.get("MODEL", "TYRESIDE", "LEFT")).strip("'\" ").upper()
 
 
 def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0) -> np.ndarray:

@@ -16,7 +16,7 @@ from types import SimpleNamespace
 import numpy as np
 
 _SOURCES = ("model.py", "chassis.py", "suspension.py", "tire.py", "drive.py", "brakes.py", "controls.py",
-            "road.py", "road_kernel.py", "layout.py", "tire_law.py")
+            "road.py", "road_kernel.py", "layout.py")
 
 
 def _stamp() -> str:

@@ -29,12 +29,16 @@ from .layout import P
 
 
 @nb.njit(cache=False)
+def _torque_or_power(t_max, p_max, w):
+    """``min(T_max, P_max/w)`` for ``w ≥ 0`` without dividing by zero."""
+    return p_max / w if w * t_max > p_max else t_max
+
+
+@nb.njit(cache=False)
 def traction_limit(p, omega_m):
     """Largest motoring torque (N·m, ≥ 0) at rotor speed ``omega_m``."""
     w = abs(omega_m)
-    t = p[P.T_PEAK]
-    if w * t > p[P.P_PEAK]:
-        t = p[P.P_PEAK] / w
+    t = _torque_or_power(p[P.T_PEAK], p[P.P_PEAK], w)
     w_max = p[P.W_MAX]
     if w > w_max:
         t *= max(0.0, (1.05 * w_max - w) / (0.05 * w_max))
@@ -45,10 +49,7 @@ def traction_limit(p, omega_m):
 def regen_limit(p, omega_m):
     """Largest regenerative torque magnitude (N·m, ≥ 0) at rotor speed ``omega_m``."""
     w = abs(omega_m)
-    t = p[P.T_REGEN]
-    if w * t > p[P.P_REGEN]:
-        t = p[P.P_REGEN] / w
-    return t * min(1.0, w / p[P.W_FADE])
+    return _torque_or_power(p[P.T_REGEN], p[P.P_REGEN], w) * min(1.0, w / p[P.W_FADE])
 
 
 @nb.njit(cache=False)

@@ -13,7 +13,7 @@ from typing import Callable
 import numpy as np
 
 from ..signals.spectra import coherence, dominant_frequency, welch
-from .metrics import OscillationMetric, drive_band, oscillation_metric
+from .metrics import SPEED_THRESHOLD, OscillationMetric, drive_band, oscillation_metric
 from .modes import modes
 from .scenario import scenario_ids
 from .twin import BusTwin
@@ -140,8 +140,8 @@ def turn_regen_ice(run: Run) -> Claim:
     return Claim("turn-regen-ice", "rear axle skids; the inner rear wheel locks before the outer; wheel speeds show "
                  "no auto-oscillation, regenerative torques show zones of it",
                  f"RL locks (κ < −0.8) at {t_rl:.2f} s, RR at {t_rr:.2f} s; {torque_zones} torque zone(s)",
-                 f"max band RMS of rear wheel speed {speed_rms:.3f} rad/s (metric threshold 0.1)",
-                 "reproduced" if ok and speed_rms < 0.1 else ("partly" if first else "differs"),
+                 f"max band RMS of rear wheel speed {speed_rms:.3f} rad/s (metric threshold {SPEED_THRESHOLD:g})",
+                 "reproduced" if ok and speed_rms < SPEED_THRESHOLD else ("partly" if first else "differs"),
                  {"lock_RL": t_rl, "lock_RR": t_rr, "speed_rms": float(speed_rms), "torque_zones": torque_zones})
 
 

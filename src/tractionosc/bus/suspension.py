@@ -15,21 +15,18 @@ from .layout import P, S
 
 
 @nb.njit(cache=False)
-def unsprung_at_spring(p, y, w):
-    """Height and vertical velocity of the unsprung point under corner ``w``'s spring."""
+def unsprung_point(y, w, lateral):
+    """Height and vertical velocity of the unsprung point of corner ``w`` at ``lateral`` m from the
+    centre line (front: the corner itself; rear: the beam axle, heave plus roll)."""
     if w < 2:
         return y[S.ZU_F + w], y[S.WU_F + w]
-    sy = p[P.SY + w]
-    return y[S.ZU_R] + sy * y[S.PHI_R], y[S.WU_R] + sy * y[S.PHI_R_RATE]
+    return y[S.ZU_R] + lateral * y[S.PHI_R], y[S.WU_R] + lateral * y[S.PHI_R_RATE]
 
 
 @nb.njit(cache=False)
 def unsprung_at_tire(p, y, w):
     """Height and vertical velocity of wheel centre ``w`` (rear: on the beam axle at the tyre track)."""
-    if w < 2:
-        return y[S.ZU_F + w], y[S.WU_F + w]
-    wy = p[P.WY + w]
-    return y[S.ZU_R] + wy * y[S.PHI_R], y[S.WU_R] + wy * y[S.PHI_R_RATE]
+    return unsprung_point(y, w, p[P.WY + w])
 
 
 @nb.njit(cache=False)
@@ -39,7 +36,7 @@ def spring_force(p, y, w):
     sy = p[P.SY + w]
     zb = y[S.HEAVE] - sx * y[S.PITCH] + sy * y[S.ROLL]
     vb = y[S.HEAVE_RATE] - sx * y[S.PITCH_RATE] + sy * y[S.ROLL_RATE]
-    zu, vu = unsprung_at_spring(p, y, w)
+    zu, vu = unsprung_point(y, w, sy)
     d = zb - zu
     dd = vb - vu
     return p[P.FS0 + w] - p[P.K_SUSP + w] * d - p[P.C_SUSP + w] * dd, d, dd

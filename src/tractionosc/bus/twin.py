@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping
@@ -17,8 +18,8 @@ from ..params import load_parameters
 from ..params.loader import ParameterSet
 from ..simulate.solvers import SolverError, failure_message, run_segment
 from . import road as road_mod
-from .build import Tables, initial_state, parameter_vector, tire_coefficients
-from .layout import O, OUTPUT_BLOCKS, MOTORS, S, STATE_BLOCKS, WHEELS, state_names
+from .build import Tables, initial_state, parameter_vector, tire_data
+from .layout import O, OUTPUT_BLOCKS, MOTORS, S, STATE_BLOCKS, WHEELS, state_names, state_units
 from .scenario import PATH_DS, Scenario, load_scenario, path_polyline
 
 SCHEMA_VERSION = 1
@@ -41,7 +42,7 @@ class BusTwin:
 
             if not (np.isfinite(t_end) and 0 < t_end <= T_END_MAX):
                 raise UserInputError(f"out of range: {t_end}", field="--t-end", allowed=f"0 < t_end <= {T_END_MAX:g} s")
-            sc = _replace(sc, t_end=float(t_end))
+            sc = dataclasses.replace(sc, t_end=float(t_end))
         merged = dict(sc.overrides)
         merged.update(overrides or {})
         params = load_parameters(preset or sc.preset, merged)
@@ -51,11 +52,12 @@ class BusTwin:
         road_class = bp.road.iso8608_class if sc.road_profile == "iso8608" else None
         road = road_mod.generate(road_class, length, bp.road.seed, fade_in=(bp.vehicle.wheelbase + 1.0, 10.0))
         path = path_polyline(sc.segments, extra_straight=length)
-        mf, combined = tire_coefficients(bp, bp.road.mu)
-        tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=mf, law=sc.tire_law,
+        tyre = tire_data(bp, bp.road.mu)
+        tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=tyre.coefficients, law=sc.tire_law,
                         brake_law=sc.brake_law)
         p = parameter_vector(bp, tables, brake_mode=sc.brake_mode, driver_mode=sc.driver_mode, steer=sc.steer,
-                             stop_at_standstill=sc.stop_at_standstill, mf_combined=combined)
+                             stop_at_standstill=sc.stop_at_standstill, mf_combined=tyre.combined,
+                             tire_side=tyre.side)
         return cls(params, sc, p, initial_state(bp, sc.initial_speed), road)
 
     # ---- running ---------------------------------------------------------------------------
@@ -136,7 +138,7 @@ class BusTwin:
 
         out = self.outputs(t, y)
         idx = {n: i for i, n in enumerate(state_names())}
-        units = {n: u for n, u in zip(state_names(), [u for _, c, u, _ in STATE_BLOCKS for _ in range(c)])}
+        units = dict(zip(state_names(), state_units()))
         data: dict[str, Any] = {}
 
         def scalar(name, values, unit, long):
@@ -176,8 +178,3 @@ class BusTwin:
         attrs.update(self.power_balance(y))
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
-
-def _replace(sc: Scenario, **changes) -> Scenario:
-    import dataclasses
-
-    return dataclasses.replace(sc, **changes)

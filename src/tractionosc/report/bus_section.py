@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from ..bus.metrics import TORQUE_THRESHOLD
 from .figures import _pyplot, save_figure
 from .signal_figures import plot_psds
 
@@ -37,7 +38,7 @@ def scenario_figure(sid: str, run, path: Path) -> Path:
     axes[0, 2].set_title("driving wheel speeds", fontsize=9)
     axes[1, 0].set_ylabel("T [N·m]")
     axes[1, 0].set_title("torque on the driving wheels", fontsize=9)
-    axes[1, 1].axhline(300.0, color="k", lw=0.6, ls="--", label="zone threshold")
+    axes[1, 1].axhline(TORQUE_THRESHOLD, color="k", lw=0.6, ls="--", label="zone threshold")
     for z in m.zones:
         axes[1, 1].axvspan(z.start, z.end, color="red" if z.wheel == "RL" else "orange", alpha=0.12)
     axes[1, 1].set_ylabel("band RMS [N·m]")
@@ -84,7 +85,7 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
              "shipped `.tir`, ISO 8608 road of the preset's class). The metric band comes from the drive line's two limits: "
              "0.6 × its lowest mode in the modal table at the start of each run (tyre gripping) to 1.25 × the free "
              "rotor-against-wheel mode (tyre sliding); zones: band RMS of the wheel torque above "
-             "300 N·m for at least 0.5 s.", "",
+             f"{TORQUE_THRESHOLD:g} N·m for at least 0.5 s.", "",
              "| scenario | simulated | wall [s] | steps | final speed [km/h] | zones |", "|---|---|---|---|---|---|"]
     for sid, run in runs.items():
         ds = run.ds
