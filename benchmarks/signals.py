@@ -1,75 +1,71 @@
-"""Signals benchmark: streaming detector throughput and the detection figures of docs/validation.md.
+"""Signals benchmark: streaming detector throughput and the detector's evaluation on realistic logs.
 
-Throughput: the streaming kernel over 10 million samples of noise at 1 kHz (after a warm-up chunk),
-fed in chunks of 100,000 and, for the control-loop form, 100,000 single samples through
-``StreamingDetector.update``; the baseline is the same band-pass alone through
-``scipy.signal.sosfilt`` (C code) on the same data. Medians of 5. Then the onset evaluation
-(synthetic onsets, decaying transients, the real car recording). The last line prints the ratio to
-the 10 M samples/s target.
+Throughput: the streaming kernel on one core over 10 million samples of a torque-like signal at 1 kHz
+(mean 2 kN·m, noise 40 N·m, after a warm-up chunk), fed in chunks of 100,000; medians of 5. The
+baseline, measured in the same run on the same data, is the band-pass alone through
+``scipy.signal.sosfilt`` (compiled C), so the ratio says what the detector's logic costs above
+filtering. Also: one sample per Python call (``StreamingDetector.update``, the control-loop form),
+the per-case evaluation table of docs/validation.md (realistic logs), false zones on the shipped car
+recording, and the belt-oscillator onset. The last line prints the throughput against the 50 M
+samples/s target.
 
-Run: ``python benchmarks/signals.py``
+Run: ``python benchmarks/signals.py`` (pinned to one core where ``os.sched_setaffinity`` exists).
 """
 
 from __future__ import annotations
 
+import os
 import statistics
 import time
 
 import numpy as np
 from scipy import signal
 
-from tractionosc.data import recording_path
-from tractionosc.signals import read_recording
-from tractionosc.signals.detect import StreamingDetector, detect
-from tractionosc.signals.evaluation import false_zones_in_transients, simulated_onset, synthetic_onset
-from tractionosc.signals.timebase import resample
+from tractionosc.detector_checks import belt_onset
+from tractionosc.signals.detect import StreamingDetector, band_filter
+from tractionosc.signals.evaluation import car_recording_false_zones, evaluation_table, format_table
 
-TARGET = 10e6
+TARGET = 50e6
 
 
-def main() -> None:
-    fs = 1000.0
-    x = np.random.default_rng(0).normal(size=10_000_000)
+def throughput(x: np.ndarray, fs: float, repeats: int = 5) -> tuple[float, float]:
     times, sos_times = [], []
-    for _ in range(5):
-        det = StreamingDetector(fs)
+    sos = band_filter((3.0, 12.0), fs)
+    for _ in range(repeats):
+        det = StreamingDetector(fs, floor=1000.0)
         det.process(x[:1000])
         t0 = time.perf_counter()
         for i in range(0, x.size, 100_000):
             det.process(x[i:i + 100_000])
         times.append(time.perf_counter() - t0)
-        sos = signal.butter(2, [3.0, 12.0], btype="bandpass", fs=fs, output="sos")
         t0 = time.perf_counter()
         signal.sosfilt(sos, x)
         sos_times.append(time.perf_counter() - t0)
-    rate = x.size / statistics.median(times)
-    sos_rate = x.size / statistics.median(sos_times)
+    return x.size / statistics.median(times), x.size / statistics.median(sos_times)
+
+
+def main() -> None:
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    fs = 1000.0
+    x = 2000.0 + 40.0 * np.random.default_rng(0).normal(size=10_000_000)
+    rate, sos_rate = throughput(x, fs)
     det = StreamingDetector(fs)
     t0 = time.perf_counter()
     for v in x[:100_000]:
         det.update(v)
     per_sample = (time.perf_counter() - t0) / 100_000
-    print(f"streaming detector: {rate / 1e6:.1f} M samples/s in chunks (median of 5); SciPy sosfilt band-pass "
-          f"alone {sos_rate / 1e6:.1f} M samples/s; one sample per Python call {per_sample * 1e6:.2f} µs")
-    print("synthetic onsets (6.5 Hz, 200 Hz sampling, noise σ = 1): growth periods, amplitude/σ, start error "
-          "[periods], confirmation latency [s]")
-    for growth in (0.5, 1.0, 2.0):
-        for snr in (5.0, 3.0):
-            r = synthetic_onset(growth_periods=growth, amplitude=snr)
-            print(f"  {growth:3.1f}  {snr:3.1f}  {r.start_error_periods:5.2f}  {r.latency:5.3f}")
-    print("false zones in decaying 8 Hz transients (4 bumps, amplitude 30 σ): " + ", ".join(
-        f"ζ = {z}: {false_zones_in_transients(zeta=z)}" for z in (0.3, 0.1, 0.05, 0.02, 0.01)))
-    rec = read_recording(recording_path("wheel_speeds.csv"))
-    counts = {}
-    for name in rec.names:
-        t, y, rate_car = resample(rec.channel(name))
-        counts[name] = len(detect(y, rate_car, t0=t[0], channel=name))
-    print(f"false zones on the real car recording (default threshold): {counts}")
-    zones, t_switch, period = simulated_onset()
+    print(f"streaming detector: {rate / 1e6:.1f} M samples/s in chunks of 100,000 on one core (median of 5); "
+          f"SciPy sosfilt band-pass alone {sos_rate / 1e6:.1f} M samples/s (ratio {rate / sos_rate:.2f}); "
+          f"one sample per Python call {per_sample * 1e6:.2f} µs")
+    print("\nrealistic logs (mean kN·m, noise, jittered 400–500 Hz time stamps), default settings:")
+    print("\n".join(format_table(evaluation_table())))
+    print(f"\nfalse zones on the shipped car recording: {car_recording_false_zones()}")
+    _, _, zones, t_switch, period = belt_onset()
     z = zones[0]
     print(f"simulated onset (belt oscillator switched unstable at {t_switch} s): start {z.start:.2f} s "
           f"({(z.start - t_switch) / period:.2f} periods late), confirmed {z.confirmed_at:.2f} s, {z.frequency_hz:.3f} Hz")
-    print(f"RATIO throughput {rate / 1e6:.1f} M samples/s / target 10 M = {rate / TARGET:.1f}")
+    print(f"RATIO throughput {rate / 1e6:.1f} M samples/s / target 50 M = {rate / TARGET:.2f}")
 
 
 if __name__ == "__main__":

@@ -7,13 +7,17 @@ def test_reproduce_writes_report(tmp_path):
     calls = []
     result = run_reproduce(tmp_path / "report", progress=lambda *a: calls.append(a))
     text = result.summary.read_text()
-    assert len(result.figures) == 18 + 9 + 2 and all(p.stat().st_size > 1000 for p in result.figures)
+    assert len(result.figures) == 18 + 10 + 2 and all(p.stat().st_size > 1000 for p in result.figures)
     assert "| 1 | 0.6 | 1 | 1 | 0.2 | 8.06888787" in text  # simulated stick-slip period, exact 8.068887872
     assert "local max at V = 1.00000" in text and "local min at V = 2.00000" in text
     assert "numerical peak μ = 0.800000 at s = 0.10000" in text
     assert "| 10 | braking, wheel locked | full |" in text and "hard / **soft**" in text  # computed, not copied
     assert "l1 = -0.1875 (Guckenheimer–Holmes 2a = -0.1875), supercritical" in text
-    assert "| RL | 0.348 | 40 |" in text and "start 0.20 periods after the switch" in text
+    assert "| RL | 0.348 | 40 |" in text and "start 0.21 periods after the switch" in text
+    # the detector on realistic logs: every case found where there is one, nothing false, car clean
+    assert "| step at 12 s of 30 s | 12.00 | yes | 0.60 |" in text and "**no**" not in text
+    assert "auto-oscillation): FL 0, FR 0, RL 0, RR 0." in text
+    assert "### The metric's zones and the onset detector's, on the same runs" in text
     # the bus section: every scenario, the §6.2 table with computed verdicts
     assert "### What the paper says and what the twin shows (SPEC §6.2)" in text
     for sid in ("turn-accel-dry", "turn-regen-ice", "straight-accel-dry", "urban-route"):

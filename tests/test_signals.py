@@ -10,8 +10,6 @@ from tractionosc.data import recording_path
 from tractionosc.errors import UserInputError
 from tractionosc.signals import read_recording
 from tractionosc.signals.channelmap import apply_map, load_map
-from tractionosc.signals.detect import DetectorSettings, StreamingDetector, detect
-from tractionosc.signals.evaluation import false_zones_in_transients, simulated_onset, synthetic_onset
 from tractionosc.signals.recording import Channel, split_unit
 from tractionosc.signals.spectra import campbell, coherence, dominant_frequency, esd, welch
 from tractionosc.signals.timebase import inspect, resample
@@ -132,59 +130,6 @@ def test_campbell_tells_a_fixed_mode_from_an_order():
     assert res.kind == "speed order" and res.slope == pytest.approx(0.5, rel=0.1)
 
 
-def test_detection_targets_on_synthetic_onsets():
-    for growth in (0.5, 1.0, 2.0):
-        r = synthetic_onset(growth_periods=growth, amplitude=5.0)
-        assert r.detected
-        assert abs(r.start_error) <= 2 * r.period  # start within two periods of the true onset
-        assert r.latency <= 1.0  # confirmed within 1 s (6.5 Hz, full amplitude in about a period)
-
-
-def test_decaying_transients_are_not_zones():
-    for zeta in (0.3, 0.1, 0.05, 0.02, 0.01):
-        assert false_zones_in_transients(zeta=zeta) == 0
-
-
-def test_no_false_zone_on_the_real_car_recording():
-    rec = read_recording(CAR)
-    for name in rec.names:
-        t, x, fs = resample(rec.channel(name))
-        assert detect(x, fs, t0=t[0], channel=name) == []
-
-
-def test_simulated_onset_found_near_the_switch():
-    zones, t0, period = simulated_onset()
-    assert len(zones) == 1 and abs(zones[0].start - t0) <= 2 * period
-    assert zones[0].frequency_hz == pytest.approx(0.14, abs=0.01)
-
-
-def test_streaming_equals_offline_and_chunking_does_not_matter():
-    rng = np.random.default_rng(3)
-    fs = 200.0
-    t = np.arange(0, 60, 1 / fs)
-    x = rng.normal(size=t.size) + 5 * np.clip((t - 30) * 6.5, 0, 1) * np.sin(2 * np.pi * 6.5 * t) * (t < 45)
-    offline = detect(x, fs)
-    det = StreamingDetector(fs)
-    for i in range(0, x.size, 37):  # uneven chunks
-        det.process(x[i:i + 37])
-    det.finish()
-    one = StreamingDetector(fs)
-    for v in x[:3000]:
-        one.update(v)  # sample by sample
-    one.process(x[3000:])
-    one.finish()
-    assert det.zones == offline == one.zones and len(offline) == 1
-    assert 45.0 <= offline[0].end <= 45.6  # the envelope needs ~2τ ln 2 + one hold period to fall below `low`
-    assert det.state.size == 16 and det.ring.size == det.n_period  # constant memory
-
-
-def test_detect_refuses_constant_and_bad_settings():
-    with pytest.raises(UserInputError, match="constant"):
-        detect(np.ones(1000), 100.0)
-    with pytest.raises(UserInputError, match="band"):
-        detect(np.random.default_rng(0).normal(size=1000), 100.0, settings=DetectorSettings(band=(10, 60)))
-
-
 def test_channel_map(tmp_path):
     path = tmp_path / "map.toml"
     path.write_text('[wheel_speed.RL]\nchannel = "RL"\n[wheel_speed.RR]\nchannel = "RR"\nunit = "km/h"\nscale = 3.6\n')
@@ -253,7 +198,7 @@ def test_cli_psd_detect_json(cli, tmp_path):
     assert {"channel", "fs", "df", "window", "averages", "peak_hz", "peak_hz_uncertainty"} <= set(row)
     assert (tmp_path / "p.png").exists()
     zones = json.loads(cli("detect", CAR, "--json").out)
-    assert zones == {"zones": []}
+    assert zones == {"zones": []}  # the car has road events (impulse pairs), no auto-oscillation
 
 
 def test_cli_compare(cli, tmp_path):

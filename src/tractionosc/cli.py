@@ -328,13 +328,22 @@ MAP_HELP = "Channel map (TOML): which channel is which quantity, unit and scale.
 
 
 def _band(band: Optional[tuple[float, float]]):
-    if band is not None and not (0 <= band[0] < band[1]):
-        raise UserInputError(f"need 0 <= LOW < HIGH, got {band[0]} {band[1]}", field="--band")
+    if band is not None and not (0 <= band[0] < band[1] and math.isfinite(band[1])):
+        raise UserInputError(f"need 0 <= LOW < HIGH (finite), got {band[0]} {band[1]}", field="--band")
     return band
 
 
+def _notes(notes: list[str]) -> None:
+    """What a reader left out, on stderr (one line each), so that stdout stays the result."""
+    for note in notes:
+        typer.echo(f"tractionosc: note: {note}", err=True)
+
+
+RECORDING_HELP = "Recording: CSV, Parquet, MDF 3/4, BLF/ASC, or a tractionosc netCDF run (channels name.WHEEL)."
+
+
 @app.command()
-def psd(file: Path = typer.Argument(..., help="Recording: CSV, Parquet, MDF 3/4, BLF/ASC."),
+def psd(file: Path = typer.Argument(..., help=RECORDING_HELP),
         channel: List[str] = typer.Option([], "--channel", help=CHANNEL_HELP),
         dbc: Optional[Path] = typer.Option(None, "--dbc", help=DBC_HELP),
         channel_map: Optional[Path] = typer.Option(None, "--map", help=MAP_HELP),
@@ -351,50 +360,67 @@ def psd(file: Path = typer.Argument(..., help="Recording: CSV, Parquet, MDF 3/4,
     """Welch PSD per channel with window, overlap, Δf, averages and the dominant frequency ± uncertainty."""
     from .signals.api import psd_file
 
-    if not df > 0:
-        raise UserInputError(f"must be > 0, got {df}", field="--df")
-    rows = psd_file(file, channels=channel, dbc=dbc, channel_map=channel_map, band=_band(band), df=df, fs=fs,
-                    method=resample_method, nans=nans, max_gap=max_gap, time_column=time_column, plot=plot)
+    if not (df > 0 and math.isfinite(df)):
+        raise UserInputError(f"must be a finite number > 0, got {df}", field="--df")
+    result = psd_file(file, channels=channel, dbc=dbc, channel_map=channel_map, band=_band(band), df=df, fs=fs,
+                      method=resample_method, nans=nans, max_gap=max_gap, time_column=time_column)
+    if plot:
+        from .report.signal_figures import plot_psds
+
+        plot_psds(result.curves, plot, band=band, title=file.name)
+    _notes(result.notes)
     if as_json:
-        _print_json(rows)
+        _print_json(result.rows)
         return
-    for r in rows:
+    for r in result.rows:
         typer.echo(f"{r['channel']}: peak {r['peak_hz']:.4f} ± {r['peak_hz_uncertainty']:.4f} Hz "
                    f"(fs {r['fs']:.6g} Hz, Δf {r['df']:.4g} Hz, {r['window']}, {r['averages']} averages)")
 
 
 @app.command()
-def detect(file: Path = typer.Argument(..., help="Recording: CSV, Parquet, MDF 3/4, BLF/ASC."),
+def detect(file: Path = typer.Argument(..., help=RECORDING_HELP),
            channel: List[str] = typer.Option([], "--channel", help=CHANNEL_HELP),
            dbc: Optional[Path] = typer.Option(None, "--dbc", help=DBC_HELP),
            channel_map: Optional[Path] = typer.Option(None, "--map", help=MAP_HELP),
            band: tuple[float, float] = typer.Option((3.0, 12.0), "--band", help="Band (Hz) watched for oscillation."),
-           threshold: float = typer.Option(6.0, "--threshold", help="Confirmation level, times the noise floor."),
+           threshold: Optional[float] = typer.Option(
+               None, "--threshold", help="Relative confirmation level, times the noise floor's amplitude (default 6; "
+                                         "with --min-amplitude alone, no relative level)."),
+           min_amplitude: Optional[str] = typer.Option(
+               None, "--min-amplitude", help="Absolute confirmation level in the channel's unit, a number or a "
+                                             "quantity such as \"200 N*m\" (converted to the channel's unit)."),
            fs: Optional[float] = typer.Option(None, "--fs", help="Resampling rate (Hz); default 1/median step."),
            nans: str = typer.Option("error", "--nans", help="NaN values: error, drop or interpolate."),
            max_gap: Optional[float] = typer.Option(None, "--max-gap", help="Longest gap (s) resampling may bridge."),
            time_column: Optional[str] = typer.Option(None, "--time-column", help="CSV/Parquet time column (s)."),
            as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
-    """Find auto-oscillation zones (sustained or growing, not decaying transients): start, end, frequency."""
+    """Find auto-oscillation zones (sustained or growing, not decaying transients): start, end, frequency,
+    amplitude and mean in the channel's unit. Relative and absolute levels both hold when both are given."""
     from .signals.api import detect_file
     from .signals.detect import DetectorSettings
 
-    settings = DetectorSettings(band=_band(band), threshold=threshold, low=min(2.5, 0.5 * threshold))
-    result = detect_file(file, channels=channel, dbc=dbc, channel_map=channel_map, settings=settings, fs=fs,
-                         nans=nans, max_gap=max_gap, time_column=time_column)
+    if threshold is None and min_amplitude is None:
+        threshold = 6.0
+    low = 2.5 if threshold is None else min(2.5, 0.5 * threshold)
+    settings = DetectorSettings(band=_band(band), threshold=threshold, low=low)
+    result = detect_file(file, channels=channel, dbc=dbc, channel_map=channel_map, settings=settings,
+                         min_amplitude=min_amplitude, fs=fs, nans=nans, max_gap=max_gap, time_column=time_column)
+    _notes(result.notes)
     if as_json:
-        _print_json({"zones": result["zones"]})
+        _print_json({"zones": result.rows})
         return
-    if not result["zones"]:
+    if not result.rows:
         typer.echo("no oscillation zone")
-    for z in result["zones"]:
+    for z in result.rows:
+        unit = f" {z['unit']}" if z["unit"] else ""
         typer.echo(f"{z['channel']}: {z['start']:.3f}–{z['end']:.3f} s, {z['frequency_hz']:.3g} Hz, amplitude "
-                   f"{z['amplitude']:.4g}, confirmed at {z['confirmed_at']:.3f} s")
+                   f"{z['amplitude']:.4g}{unit} (floor {z['floor']:.3g}), mean {z['mean']:.5g}{unit}, confirmed at "
+                   f"{z['confirmed_at']:.3f} s")
 
 
 @app.command()
-def compare(recording: Path = typer.Argument(..., help="Recording: CSV, Parquet, MDF 3/4, BLF/ASC."),
-            simulation: Path = typer.Argument(..., help="Simulation result (netCDF from simulate)."),
+def compare(recording: Path = typer.Argument(..., help=RECORDING_HELP),
+            simulation: Path = typer.Argument(..., help="Simulation result (netCDF from simulate), or any recording."),
             pair: List[str] = typer.Option([], "--pair", help="RECORDING_CHANNEL=SIMULATION_VARIABLE (repeatable; "
                                                             "a variable per wheel as name.WHEEL)."),
             dbc: Optional[Path] = typer.Option(None, "--dbc", help=DBC_HELP),
@@ -406,6 +432,8 @@ def compare(recording: Path = typer.Argument(..., help="Recording: CSV, Parquet,
     """Overlay spectra of a recording and a simulation; peak-frequency difference and spectral similarity."""
     from .signals.api import compare_files
 
+    if not (df > 0 and math.isfinite(df)):
+        raise UserInputError(f"must be a finite number > 0, got {df}", field="--df")
     pairs = []
     for item in pair:
         a, sep, b = item.partition("=")
@@ -416,12 +444,17 @@ def compare(recording: Path = typer.Argument(..., help="Recording: CSV, Parquet,
         from .signals.channelmap import load_map
 
         pairs = [(e.name, f"{e.role}.{e.wheel}" if e.wheel else e.role) for e in load_map(channel_map)]
-    rows = compare_files(recording, simulation, pairs=pairs, dbc=dbc, channel_map=channel_map, band=_band(band),
-                         df=df, plot=plot)
+    result = compare_files(recording, simulation, pairs=pairs, dbc=dbc, channel_map=channel_map, band=_band(band),
+                           df=df)
+    if plot:
+        from .report.signal_figures import plot_psds
+
+        plot_psds(result.curves, plot, band=band, title="recording against simulation", normalise=True)
+    _notes(result.notes)
     if as_json:
-        _print_json(rows)
+        _print_json(result.rows)
         return
-    for r in rows:
+    for r in result.rows:
         typer.echo(f"{r['recording_channel']} vs {r['simulation_variable']}: peaks {r['peak_recording_hz']:.3f} / "
                    f"{r['peak_simulation_hz']:.3f} Hz (difference {r['peak_difference_hz']:+.3f} Hz), similarity "
                    f"{r['spectral_similarity']:.3f}, band RMS ratio {r['band_rms_ratio']:.3g}")

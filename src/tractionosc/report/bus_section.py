@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from pathlib import Path
 
 from ..bus.metrics import TORQUE_THRESHOLD
@@ -75,8 +77,17 @@ def fragments_figure(run, path: Path, t0: float = 8.0, span: float = 3.0) -> Pat
     return save_figure(fig, path)
 
 
+def _span(a: float, b: float) -> str:
+    return "—" if math.isnan(a) else f"{a:.2f}–{b:.2f}"
+
+
+def _time(a: float) -> str:
+    return "—" if math.isnan(a) else f"{a:.2f}"
+
+
 def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
     from ..bus.paper import claims, run_all, seed_study, welch_curves
+    from ..detector_checks import bus_metric_against_detector
 
     runs = run_all(progress=progress)
     figures: list[Path] = []
@@ -93,6 +104,18 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
         lines.append(f"| `{sid}` | {ds.attrs['t_final']:.1f} s | {ds.attrs['wall_seconds']:.2f} | "
                      f"{ds.attrs['n_steps_accepted']} | {ds['vx'].values[-1] * 3.6:.1f} | {zones} |")
         figures.append(scenario_figure(sid, run, figdir / f"bus-{sid}.png"))
+    lines += ["", "### The metric's zones and the onset detector's, on the same runs", "",
+              "Each run written as netCDF and read back as a recording; `detect` on `wheel_torque` with the "
+              f"metric's band and `--min-amplitude` √2 × {TORQUE_THRESHOLD:g} N·m (no relative level). The metric "
+              "asks whether the 1-s band RMS exceeds its level; the detector where the oscillation leaves the noise "
+              "(start), when it is sustained at that amplitude (confirmed) and when it falls back.", "",
+              "| scenario | wheel | metric zone [s] | detector zone [s] | confirmed at [s] | overlap |",
+              "|---|---|---|---|---|---|"]
+    for sid, run in runs.items():
+        for pair in bus_metric_against_detector(sid, run=run):
+            lines.append(f"| `{sid}` | {pair.wheel} | {_span(pair.metric_start, pair.metric_end)} | "
+                         f"{_span(pair.detector_start, pair.detector_end)} | {_time(pair.detector_confirmed_at)} | "
+                         f"{pair.overlap:.2f} |")
     lines += ["", "### What the paper says and what the twin shows (SPEC §6.2)", "",
               "| scenario | paper says | twin shows | metric value | verdict |", "|---|---|---|---|---|"]
     for c in claims(runs):

@@ -35,3 +35,27 @@ def plot_zones(t, x, zones, path, *, title="", ylabel=""):
     ax.set_title(title + f" — {len(zones)} zone(s); dashed: confirmed_at", fontsize=9)
     ax.grid(alpha=0.3)
     return save_figure(fig, path)
+
+
+def plot_zone_panels(panels, path, *, title=""):
+    """One panel per ``(label, t, x, zones, truth)``: the signal, its zones (shaded, dashed where
+    confirmed) and the true oscillation interval (a bar under the axis), when there is one."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 2.1 * len(panels)), squeeze=False)
+    for ax, (label, t, x, zones, truth) in zip(axes[:, 0], panels):
+        ax.plot(t, x, lw=0.4)
+        for z in zones:
+            ax.axvspan(z.start, z.end, color="red", alpha=0.15)
+            ax.axvline(z.confirmed_at, color="red", lw=0.8, ls="--")
+        if truth is not None:
+            lo = float(np.min(x))
+            ax.plot(truth, [lo, lo], color="green", lw=4, solid_capstyle="butt", label="true oscillation")
+            ax.legend(fontsize=6, loc="upper left")
+        ax.set_title(f"{label} — {len(zones)} zone(s)", fontsize=8)
+        ax.set_ylabel("N·m", fontsize=7)
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    axes[-1, 0].set_xlabel("t [s]")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return save_figure(fig, path)

@@ -10,13 +10,14 @@ from ..data import recording_path
 from ..laws import make_law
 from ..models import drive_model
 from ..signals import read_recording
+from ..detector_checks import belt_onset
 from ..signals.detect import detect
-from ..signals.evaluation import simulated_onset
+from ..signals.evaluation import car_recording_false_zones, evaluation_table, format_table, realistic_cases
 from ..signals.spectra import coherence, dominant_frequency, esd, welch
 from ..signals.timebase import inspect, resample
 from ..simulate import RunSettings, simulate
 from .figures import _pyplot, save_figure
-from .signal_figures import plot_zones
+from .signal_figures import plot_zone_panels, plot_zones
 
 
 def simulated_spectra(path: Path) -> tuple[Path, list[str]]:
@@ -54,22 +55,40 @@ def simulated_spectra(path: Path) -> tuple[Path, list[str]]:
 
 
 def zones_figure(path: Path) -> tuple[Path, list[str]]:
-    zones, t_switch, period = simulated_onset()
-    from ..laws import make_law as _ml  # noqa: F401  (the run is rebuilt by simulated_onset)
-    from ..models import belt_oscillator
-
-    law = make_law("stribeck-poly", {"k": 3.0, "V21": 1.0, "V22": 2.0})
-    model = belt_oscillator(law, mass=1.0, stiffness=1.0, damping=0.0, belt_speed=0.9)
-    first = simulate(model, {"x": float(law(0.9)) + 0.01}, RunSettings(t_end=t_switch, sample_rate=50.0))
-    y0 = np.array([float(first.x[-1]), float(first.v[-1])])
-    second = simulate(model, y0, RunSettings(t_end=150.0 - t_switch, sample_rate=50.0), parameters={"belt_speed": 1.2})
-    t = np.concatenate([first.time.values[:-1], second.time.values + t_switch])
-    v = np.concatenate([first.v.values[:-1], second.v.values])
+    """The belt oscillator switched unstable: a zone that grows out of a decaying transient."""
+    t, v, zones, t_switch, period = belt_onset()
     out = plot_zones(t, v, zones, path, title=f"belt oscillator switched into the falling branch at {t_switch:g} s",
                      ylabel="v [m/s]")
     lines = [f"- simulated onset (belt oscillator, v_b 0.9 → 1.2 m/s at {t_switch:g} s): " + "; ".join(
         f"zone {z.start:.2f}–{z.end:.2f} s, start {(z.start - t_switch) / period:.2f} periods after the switch, "
         f"confirmed at {z.confirmed_at:.2f} s, {z.frequency_hz:.3f} Hz" for z in zones)]
+    return out, lines
+
+
+def realistic_evaluation(path: Path) -> tuple[Path, list[str]]:
+    """The detector on logs shaped like real ones: the table of every case and four of them drawn."""
+    cases = realistic_cases()
+    rows = evaluation_table()
+    car = car_recording_false_zones()
+    panels = []
+    for name in ("step at 12 s of 30 s", "from the first sample, 90 % of the log", "growing τ = 1 s", "bumps ζ = 0.05"):
+        log = cases[name]
+        t, x, fs = resample(log.recording().channel("torque"))
+        truth = None
+        if log.kind in ("step", "growing", "from_start"):
+            truth = (log.true_onset(), log.onset if log.kind == "from_start" else log.duration)
+        panels.append((name, t, x, detect(x, fs, t0=float(t[0])), truth))
+    out = plot_zone_panels(panels, path, title="wheel torque logs as loggers write them (mean 2 kN·m, noise, "
+                                               "jittered 400–500 Hz): zones shaded, dashed where confirmed")
+    lines = ["Every case is a torque channel with a mean of 1.5–2.5 kN·m, white noise of 30–50 N·m and time "
+             "stamps jittered around 400–500 Hz, read as a recording is read (resampled linearly) and run through "
+             "the detector with its defaults. Start latency is in periods of the oscillation after the true onset; "
+             "for growing onsets the true onset is when the amplitude reaches the in-band noise, and the "
+             "detector's own latency (after the amplitude reached the start level, 2.5 × floor, and the "
+             "confirmation level, 6 × floor) is given beside it. Targets: start within 2 periods, confirmed "
+             "within 1 s, no false zone.", "", *format_table(rows), "",
+             "False zones on the shipped car recording (comma2k19 RAV4 wheel speeds, road events but no "
+             "auto-oscillation): " + ", ".join(f"{k} {v}" for k, v in car.items()) + "."]
     return out, lines
 
 
@@ -115,11 +134,14 @@ def io_extra_available() -> bool:
 def signals_section(figdir: Path) -> tuple[list[str], list[Path]]:
     spec, spec_lines = simulated_spectra(figdir / "signals-simulated-esd.png")
     zon, zone_lines = zones_figure(figdir / "signals-zones.png")
+    real, real_lines = realistic_evaluation(figdir / "signals-detector-cases.png")
     ex, ex_lines = worked_example(figdir / "signals-car-psd.png")
     lines = ["## Recordings, spectra and onset detection (SPEC §7)", "",
              "### Spectra of a simulated run (the paper's Fig. 17 form)", "",
              "The three signals share the drive's modes; the radial tyre deflection of the paper is in the bus section below.",
              "", *spec_lines, "", f"![esd](figures/{spec.name})", "",
-             "### Detector zones on time histories", "", *zone_lines, "", f"![zones](figures/{zon.name})", "",
+             "### The onset detector on logs shaped like real ones", "", *real_lines, "",
+             f"![detector cases](figures/{real.name})", "",
+             "### Detector zones on a simulated run", "", *zone_lines, "", f"![zones](figures/{zon.name})", "",
              "### Worked example on the shipped recordings", "", *ex_lines, "", f"![car](figures/{ex.name})", ""]
-    return lines, [spec, zon, ex]
+    return lines, [spec, real, zon, ex]

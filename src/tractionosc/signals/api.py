@@ -1,29 +1,48 @@
-"""File-level entry points used by the CLI: psd, detect, compare."""
+"""File-level entry points used by the CLI: psd, detect, compare. They read and compute; they draw nothing
+(the spectra come back for the caller to plot), so that signals stay below the report in the data flow.
+
+Any recording kind of :mod:`.readers` works on either side, a tractionosc netCDF run included.
+"""
 
 from __future__ import annotations
 
-from pathlib import Path
+from dataclasses import dataclass, field, replace
 from typing import Any, Sequence
 
 import numpy as np
 
 from ..errors import UserInputError
+from ..units import to_unit
 from .channelmap import apply_map, load_map
-from .compare import compare_series, load_simulation, simulation_series
+from .compare import compare_series
 from .detect import DetectorSettings, detect
 from .readers import read_recording
 from .recording import Recording
-from .spectra import dominant_frequency, welch
+from .spectra import PSD, dominant_frequency, welch
 from .timebase import resample
+
+
+@dataclass
+class FileResult:
+    """Rows for the table or JSON, spectra to plot (``(label, PSD)``) and the readers' notes."""
+
+    rows: list[dict[str, Any]]
+    curves: list[tuple[str, PSD]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
 
 
 def load(path, *, channels: Sequence[str] = (), dbc=None, channel_map=None, time_column=None) -> Recording:
     if channel_map is not None:
         entries = load_map(channel_map)
         rec = read_recording(path, dbc=dbc, time_column=time_column, channels=sorted({e.channel for e in entries}))
-        rec = apply_map(rec, entries, str(channel_map))
-        return rec.select(list(channels) or None)
+        mapped = apply_map(rec, entries, str(channel_map))
+        mapped.skipped = rec.skipped
+        return mapped.select(list(channels) or None)
     return read_recording(path, dbc=dbc, time_column=time_column, channels=list(channels) or None)
+
+
+def notes_of(rec: Recording) -> list[str]:
+    return [f"{rec.source}: skipped {item}" for item in rec.skipped]
 
 
 def uniform(rec: Recording, name: str, *, fs=None, method="linear", nans="error", max_gap=None):
@@ -35,55 +54,56 @@ def uniform(rec: Recording, name: str, *, fs=None, method="linear", nans="error"
 
 
 def psd_file(path, *, channels=(), dbc=None, channel_map=None, band=None, df=0.25, fs=None, method="linear",
-             nans="error", max_gap=None, time_column=None, plot=None) -> list[dict[str, Any]]:
+             nans="error", max_gap=None, time_column=None) -> FileResult:
     rec = load(path, channels=channels, dbc=dbc, channel_map=channel_map, time_column=time_column)
-    rows, curves = [], []
+    result = FileResult([], notes=notes_of(rec))
     for name in rec.names:
         t, x, rate = uniform(rec, name, fs=fs, method=method, nans=nans, max_gap=max_gap)
         p = welch(x, rate, df=df, name=name)
         peak = dominant_frequency(x, rate, band, psd=p)
-        rows.append({"channel": name, "unit": rec.channel(name).unit, "fs": rate, "df": p.df, "window": p.window,
-                     "overlap": p.overlap, "nperseg": p.nperseg, "averages": p.averages,
-                     "resampled": f"{method} onto {rate:.6g} Hz", "band": list(band) if band else None,
-                     "peak_hz": peak.frequency, "peak_hz_uncertainty": peak.uncertainty})
-        curves.append((name, p))
-    if plot:
-        from ..report.signal_figures import plot_psds
-
-        plot_psds(curves, plot, band=band, title=Path(path).name)
-    return rows
+        result.rows.append({"channel": name, "unit": rec.channel(name).unit, "fs": rate, "df": p.df,
+                            "window": p.window, "overlap": p.overlap, "nperseg": p.nperseg, "averages": p.averages,
+                            "resampled": f"{method} onto {rate:.6g} Hz", "band": list(band) if band else None,
+                            "peak_hz": peak.frequency, "peak_hz_uncertainty": peak.uncertainty})
+        result.curves.append((name, p))
+    return result
 
 
-def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=DetectorSettings(), fs=None,
-                method="linear", nans="error", max_gap=None, time_column=None) -> dict[str, Any]:
+def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=DetectorSettings(), min_amplitude=None,
+                fs=None, method="linear", nans="error", max_gap=None, time_column=None) -> FileResult:
+    """Zones per channel. ``min_amplitude`` is a number in each channel's unit or a quantity string
+    (``"200 N*m"``) converted to it; it replaces ``settings.min_amplitude``."""
     rec = load(path, channels=channels, dbc=dbc, channel_map=channel_map, time_column=time_column)
-    zones = []
+    result = FileResult([], notes=notes_of(rec))
     for name in rec.names:
-        t, x, rate = uniform(rec, name, fs=fs, method=method, nans=nans, max_gap=max_gap)
-        zones += [z.to_dict() for z in detect(x, rate, t0=float(t[0]), channel=name, settings=settings)]
-    return {"zones": zones, "settings": {"band": list(settings.band), "threshold": settings.threshold,
-                                         "low": settings.low, "decay_ratio": settings.decay_ratio,
-                                         "periods": settings.periods, "baseline_s": settings.baseline_seconds}}
+        channel_settings = settings
+        if min_amplitude is not None:
+            unit = rec.channel(name).unit
+            level = to_unit(min_amplitude, unit, field="--min-amplitude", source=f"{rec.source}: {name}")
+            channel_settings = replace(settings, min_amplitude=level)
+        t, x, rate = resample(rec.channel(name), fs, method=method, nans=nans, max_gap=max_gap)
+        if np.ptp(x) == 0:  # nothing moves, nothing oscillates: no zone (an undriven wheel's torque)
+            result.notes.append(f"{rec.source}: {name} is constant, no zone")
+            continue
+        for zone in detect(x, rate, t0=float(t[0]), channel=name, settings=channel_settings):
+            result.rows.append({**zone.to_dict(), "unit": rec.channel(name).unit})
+    return result
 
 
 def compare_files(recording, simulation, *, pairs: Sequence[tuple[str, str]], dbc=None, channel_map=None,
-                  band=(3.0, 12.0), df=0.25, time_column=None, plot=None) -> list[dict[str, Any]]:
+                  band=(3.0, 12.0), df=0.25, time_column=None) -> FileResult:
+    """Recording channel against simulation variable, pair by pair. The simulation is read as a
+    recording too (a netCDF run, per-wheel variables as ``name.WHEEL``), each side resampled onto
+    its own uniform grid."""
     if not pairs:
         raise UserInputError("name at least one pair RECORDING_CHANNEL=SIMULATION_VARIABLE", field="--pair")
     rec = load(recording, channels=[a for a, _ in pairs], dbc=dbc, channel_map=channel_map, time_column=time_column)
-    ds = load_simulation(simulation)
-    out, curves = [], []
-    try:
-        for a, b in pairs:
-            _, x, rate = uniform(rec, a)
-            _, y, sim_fs = simulation_series(ds, b, str(simulation))
-            comp, (pa, pb) = compare_series(a, x, rate, b, y, sim_fs, tuple(band), df)
-            out.append(comp.to_dict())
-            curves += [(f"recording {a}", pa), (f"simulation {b}", pb)]
-    finally:
-        ds.close()
-    if plot:
-        from ..report.signal_figures import plot_psds
-
-        plot_psds(curves, plot, band=band, title="recording against simulation", normalise=True)
-    return out
+    sim = read_recording(simulation, channels=sorted({b for _, b in pairs}))
+    result = FileResult([], notes=notes_of(rec) + notes_of(sim))
+    for a, b in pairs:
+        _, x, rate = uniform(rec, a)
+        _, y, sim_fs = uniform(sim, b)
+        comp, (pa, pb) = compare_series(a, x, rate, b, y, sim_fs, tuple(band), df)
+        result.rows.append(comp.to_dict())
+        result.curves += [(f"recording {a}", pa), (f"simulation {b}", pb)]
+    return result

@@ -21,7 +21,7 @@ from typing import Any, Mapping
 
 from ..errors import UserInputError
 from ..params.loader import read_toml
-from ..units import to_si
+from ..units import logger_unit, to_si
 from .recording import Channel, Recording
 
 ROLES = {"wheel_torque": ("torque",), "wheel_speed": ("angular_speed", "speed"), "rotor_speed": ("angular_speed",),
@@ -89,7 +89,7 @@ def _factor(unit: str, kinds: tuple[str, ...], field: str) -> tuple[float, str]:
         return 0.01, kinds[0]
     for kind in kinds:
         try:
-            return to_si(f"1 {unit}", kind, field=field), kind
+            return to_si(f"1 {logger_unit(unit)}", kind, field=field), kind
         except UserInputError:
             continue
     raise UserInputError(f"unit {unit!r} does not fit", field=field, allowed=" or ".join(kinds))

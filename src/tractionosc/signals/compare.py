@@ -10,8 +10,6 @@ band RMS ratio reports).
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass
-from pathlib import Path
-
 import numpy as np
 
 from ..errors import UserInputError
@@ -33,38 +31,6 @@ class Comparison:
 
     def to_dict(self) -> dict:
         return asdict(self)
-
-
-def load_simulation(path: str | Path):
-    import xarray as xr
-
-    src = str(path)
-    if not Path(path).exists():
-        raise UserInputError("file not found", source=src)
-    try:
-        return xr.open_dataset(path)
-    except Exception as exc:  # netCDF libraries raise several types for foreign or truncated files
-        raise UserInputError(f"not a readable netCDF result ({type(exc).__name__})", source=src) from None
-
-
-def simulation_series(ds, variable: str, source: str) -> tuple[np.ndarray, np.ndarray, float]:
-    """``(t, x, fs)`` of a variable; ``name.WHEEL`` selects a wheel or motor of the §9.1 schema."""
-    name, _, index = variable.partition(".")
-    if name not in ds.data_vars:
-        raise UserInputError(f"no variable {name!r}", source=source, allowed=", ".join(map(str, ds.data_vars)))
-    da = ds[name]
-    if index:
-        dims = [d for d in da.dims if d != "time"]
-        if not dims or index not in [str(v) for v in ds[dims[0]].values]:
-            raise UserInputError(f"variable {name!r} has no {index!r}", source=source)
-        da = da.sel({dims[0]: index})
-    elif da.ndim != 1:
-        raise UserInputError(f"variable {name!r} has several series: give {name}.WHEEL", source=source)
-    t = ds["time"].values.astype(float)
-    dt = np.diff(t)
-    if t.size < 16 or np.any(dt <= 0) or np.ptp(dt) > 1e-6 * np.median(dt):
-        raise UserInputError("simulation time must be uniformly sampled with at least 16 samples", source=source)
-    return t, da.values.astype(float), 1.0 / float(np.median(dt))
 
 
 def similarity(a: PSD, b: PSD, band: tuple[float, float]) -> float:

@@ -1,28 +1,43 @@
 """Readers with one interface: ``read_recording(path, ...) -> Recording`` (SPEC §7).
 
+Each file format is one :class:`Reader` class — the suffixes it handles, whether it needs a DBC, how
+it reads channels — registered by suffix in :data:`READERS` through :func:`register_reader` (the
+shape of python-can's ``LogReader``, which maps a suffix to a reader class). Adding a format is one
+class and one decorator.
+
 ===========  ===========================================================================
 suffix       how
 ===========  ===========================================================================
 .csv         a ``time`` column in seconds (or ``time_column``; a unit may follow in brackets,
              ``time[s]``, ``torque[N*m]``); the other columns are channels. Read in chunks of
              ``chunk_rows`` rows keeping only the selected channels, so memory is bounded by
-             what is kept, not by the file.
+             what is kept, not by the file. A UTF-8 byte-order mark is allowed.
 .parquet     same columns (needs the ``io`` extra: pyarrow), read by row groups
 .mf4 .mdf    MDF 3/4 through asammdf: plain channels, or raw CAN frames decoded with a DBC
              (``dbc=``) through asammdf's bus-logging extraction
 .blf .asc    raw CAN logs through python-can, decoded with a DBC through cantools
+.nc          a tractionosc result (belt, traction or bus run, netCDF): every variable over
+             ``time`` is a channel, a per-wheel or per-motor one as ``name.LABEL``
+             (``wheel_torque.RL``, ``rotor_speed.RR``: the role names of channel maps)
 ===========  ===========================================================================
 
-Every problem — missing file, foreign or truncated content, a missing channel, a DBC that
-decodes nothing, non-numeric values — raises one :class:`UserInputError` naming the file.
+Every problem — missing file, foreign or truncated content, a missing channel, a DBC that decodes
+nothing, non-numeric values — raises one :class:`UserInputError` naming the file. What a reader
+leaves out (a channel that is not numeric, frames its DBC does not decode) is said in
+:attr:`Recording.skipped`, which the command line prints as one note.
 """
 
 from __future__ import annotations
 
+import contextlib
 import csv
-import math
+import gc
+import io
+import logging
+import sys
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterable
+from typing import ClassVar, Iterable
 
 import numpy as np
 
@@ -30,8 +45,34 @@ from ..errors import UserInputError
 from .recording import Channel, Recording, split_unit
 
 CHUNK_ROWS = 200_000
-SUFFIXES = {".csv": "csv", ".parquet": "parquet", ".mf4": "mdf", ".mdf": "mdf", ".dat": "mdf", ".blf": "can",
-            ".asc": "can"}
+
+
+@dataclass(frozen=True)
+class ReadOptions:
+    dbc: Path | None = None
+    time_column: str | None = None
+    chunk_rows: int = CHUNK_ROWS
+
+
+class Reader:
+    """One file format. Subclasses set :attr:`suffixes` and implement :meth:`read`."""
+
+    suffixes: ClassVar[tuple[str, ...]] = ()
+    #: True: a DBC is required; None: optional; False: a DBC is refused
+    dbc: ClassVar[bool | None] = False
+
+    def read(self, path: Path, wanted: list[str] | None, options: ReadOptions) -> Recording:
+        raise NotImplementedError
+
+
+READERS: dict[str, type[Reader]] = {}
+
+
+def register_reader(cls: type[Reader]) -> type[Reader]:
+    """Class decorator: the reader handles its suffixes (lower case, with the dot)."""
+    for suffix in cls.suffixes:
+        READERS[suffix.lower()] = cls
+    return cls
 
 
 def read_recording(path: str | Path, *, channels: Iterable[str] | None = None, dbc: str | Path | None = None,
@@ -42,28 +83,42 @@ def read_recording(path: str | Path, *, channels: Iterable[str] | None = None, d
     if not path.exists():
         raise UserInputError("file not found", source=src)
     if not path.is_file():
-        raise UserInputError("not a file", source=src)
-    kind = SUFFIXES.get(path.suffix.lower())
-    if kind is None:
-        raise UserInputError(f"unknown file type {path.suffix!r}", source=src, allowed=", ".join(sorted(SUFFIXES)))
+        raise UserInputError("not a regular file", source=src)
+    reader_cls = READERS.get(path.suffix.lower())
+    if reader_cls is None:
+        raise UserInputError(f"unknown file type {path.suffix!r}", source=src, allowed=", ".join(sorted(READERS)))
     if path.stat().st_size == 0:
         raise UserInputError("empty file", source=src)
     wanted = list(channels) if channels else None
-    if dbc is not None and kind not in ("mdf", "can"):
+    if dbc is not None and reader_cls.dbc is False:
         raise UserInputError("a DBC applies to MDF and CAN logs only", field="--dbc")
-    if kind == "csv":
-        rec = _read_csv(path, wanted, time_column, chunk_rows)
-    elif kind == "parquet":
-        rec = _read_parquet(path, wanted, time_column)
-    elif kind == "mdf":
-        rec = _read_mdf(path, wanted, dbc)
-    else:
-        rec = _read_can(path, wanted, dbc)
+    if dbc is None and reader_cls.dbc is True:
+        raise UserInputError("a raw CAN log needs a DBC to decode it", field="--dbc")
+    if dbc is not None and not Path(dbc).is_file():
+        raise UserInputError("DBC file not found", source=str(dbc))
+    rec = reader_cls().read(path, wanted, ReadOptions(Path(dbc) if dbc is not None else None, time_column,
+                                                      chunk_rows))
     if not rec.channels:
         raise UserInputError("no channels with data", source=src)
-    return rec.select(wanted)
+    if wanted and all(w in rec.channels for w in wanted):
+        return rec.select(wanted)  # in the order asked for
+    return rec
 
 
+def _missing(rec: Recording, wanted, src: str) -> None:
+    if wanted:
+        missing = [w for w in wanted if w not in rec.channels]
+        if missing:
+            raise UserInputError(f"no channel {missing[0]!r}", source=src,
+                                 allowed=", ".join(sorted(rec.channels)) or "none")
+
+
+def _named(names: list[str], what: str) -> str:
+    shown = ", ".join(names[:5]) + (f" and {len(names) - 5} more" if len(names) > 5 else "")
+    return f"{len(names)} {what}: {shown}"
+
+
+# ---- tabular: CSV and Parquet ---------------------------------------------------------------------
 def _time_index(headers: list[str], time_column: str | None, src: str) -> int:
     names = [split_unit(h)[0] for h in headers]
     target = time_column or "time"
@@ -101,101 +156,89 @@ def _tabular(src: str, fmt: str, headers: list[str], cols: list[int], parts_t: l
     return rec
 
 
-def _read_csv(path: Path, wanted, time_column, chunk_rows) -> Recording:
-    import pandas as pd
+@register_reader
+class CsvReader(Reader):
+    suffixes = (".csv",)
 
-    src = str(path)
-    try:
-        with path.open("r", encoding="utf-8", newline="") as fh:
-            header_line = fh.readline()
-    except UnicodeDecodeError:
-        raise UserInputError("not a text CSV file (binary content)", source=src) from None
-    headers = next(csv.reader([header_line]))
-    if len(headers) < 2:
-        raise UserInputError("expected a header with a time column and at least one channel", source=src)
-    ti = _time_index(headers, time_column, src)
-    channel_cols = _select_columns(headers, ti, wanted, src)
-    usecols = [ti, *channel_cols]
-    parts_t, parts = [], {i: [] for i in channel_cols}
-    try:
-        reader = pd.read_csv(path, usecols=usecols, chunksize=chunk_rows, dtype=float, engine="c")
-        for chunk in reader:
-            parts_t.append(chunk.iloc[:, usecols.index(ti)].to_numpy(float))
-            for i in channel_cols:
-                parts[i].append(chunk.iloc[:, usecols.index(i)].to_numpy(float))
-    except ValueError as exc:
-        raise UserInputError(f"non-numeric or malformed data ({str(exc).splitlines()[0][:120]})", source=src) from None
-    except pd.errors.ParserError as exc:
-        raise UserInputError(f"malformed CSV ({str(exc).splitlines()[0][:120]})", source=src) from None
-    return _tabular(src, "csv", headers, channel_cols, parts_t, parts)
+    def read(self, path, wanted, options):
+        import pandas as pd
 
-
-def _read_parquet(path: Path, wanted, time_column) -> Recording:
-    src = str(path)
-    try:
-        import pyarrow.parquet as pq
-    except ImportError:
-        raise UserInputError("reading Parquet needs the io extra: pip install 'tractionosc[io]'", source=src) from None
-    try:
-        pf = pq.ParquetFile(path)
-    except Exception as exc:  # pyarrow raises several types for foreign or truncated files
-        raise UserInputError(f"not a readable Parquet file ({type(exc).__name__})", source=src) from None
-    headers = list(pf.schema_arrow.names)
-    ti = _time_index(headers, time_column, src)
-    cols = _select_columns(headers, ti, wanted, src)
-    parts_t, parts = [], {i: [] for i in cols}
-    for g in range(pf.num_row_groups):
-        table = pf.read_row_group(g, columns=[headers[ti], *(headers[i] for i in cols)])
-        parts_t.append(table.column(0).to_numpy().astype(float))
-        for k, i in enumerate(cols):
-            parts[i].append(table.column(k + 1).to_numpy().astype(float))
-    return _tabular(src, "parquet", headers, cols, parts_t, parts)
+        src = str(path)
+        try:
+            with path.open("r", encoding="utf-8-sig", newline="") as fh:
+                header_line = fh.readline()
+        except UnicodeDecodeError:
+            raise UserInputError("not a text CSV file (binary content)", source=src) from None
+        headers = next(csv.reader([header_line]))
+        if len(headers) < 2:
+            raise UserInputError("expected a header with a time column and at least one channel", source=src)
+        ti = _time_index(headers, options.time_column, src)
+        channel_cols = _select_columns(headers, ti, wanted, src)
+        usecols = [ti, *channel_cols]
+        parts_t, parts = [], {i: [] for i in channel_cols}
+        try:
+            reader = pd.read_csv(path, usecols=usecols, chunksize=options.chunk_rows, dtype=float, engine="c",
+                                 encoding="utf-8-sig")
+            for chunk in reader:
+                parts_t.append(chunk.iloc[:, usecols.index(ti)].to_numpy(float))
+                for i in channel_cols:
+                    parts[i].append(chunk.iloc[:, usecols.index(i)].to_numpy(float))
+        except ValueError as exc:
+            raise UserInputError(f"non-numeric or malformed data ({str(exc).splitlines()[0][:120]})",
+                                 source=src) from None
+        except pd.errors.ParserError as exc:
+            raise UserInputError(f"malformed CSV ({str(exc).splitlines()[0][:120]})", source=src) from None
+        return _tabular(src, "csv", headers, channel_cols, parts_t, parts)
 
 
-def _read_mdf(path: Path, wanted, dbc) -> Recording:
-    src = str(path)
+@register_reader
+class ParquetReader(Reader):
+    suffixes = (".parquet",)
+
+    def read(self, path, wanted, options):
+        src = str(path)
+        try:
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise UserInputError("reading Parquet needs the io extra: pip install 'tractionosc[io]'",
+                                 source=src) from None
+        try:
+            pf = pq.ParquetFile(path)
+        except Exception as exc:  # pyarrow raises several types for foreign or truncated files
+            raise UserInputError(f"not a readable Parquet file ({type(exc).__name__})", source=src) from None
+        headers = list(pf.schema_arrow.names)
+        ti = _time_index(headers, options.time_column, src)
+        cols = _select_columns(headers, ti, wanted, src)
+        parts_t, parts = [], {i: [] for i in cols}
+        try:
+            for g in range(pf.num_row_groups):
+                table = pf.read_row_group(g, columns=[headers[ti], *(headers[i] for i in cols)])
+                parts_t.append(table.column(0).to_numpy().astype(float))
+                for k, i in enumerate(cols):
+                    parts[i].append(table.column(k + 1).to_numpy().astype(float))
+        except (ValueError, TypeError) as exc:  # a column of strings, or nulls in a numeric column
+            raise UserInputError(f"non-numeric column ({str(exc).splitlines()[0][:100]})", source=src) from None
+        return _tabular(src, "parquet", headers, cols, parts_t, parts)
+
+
+# ---- MDF ------------------------------------------------------------------------------------------
+@contextlib.contextmanager
+def _quiet_asammdf():
+    """asammdf prints tracebacks of its own (``print(format_exc())``, on stdout, where it would also
+    corrupt ``--json`` output), logs others, and for a truncated file leaves a half-built object whose
+    ``__del__`` raises: none of it may reach the user, who gets one line. While reading, stdout and
+    stderr are captured, the logger muted and the unraisable hook held until that object is collected."""
+    logger = logging.getLogger("asammdf")
+    level, hook = logger.level, sys.unraisablehook
+    logger.setLevel(logging.CRITICAL + 1)
+    sys.unraisablehook = lambda unraisable: None
     try:
-        from asammdf import MDF
-    except ImportError:
-        raise UserInputError("reading MDF needs the io extra: pip install 'tractionosc[io]'", source=src) from None
-    try:
-        mdf = MDF(str(path))
-    except Exception as exc:  # asammdf raises many types for foreign or truncated files
-        raise UserInputError(f"not a readable MDF file ({type(exc).__name__}: {str(exc)[:80]})", source=src) from None
-    rec = Recording(src, f"mdf {mdf.version}")
-    try:
-        if dbc is not None:
-            dbc_path = Path(dbc)
-            if not dbc_path.exists():
-                raise UserInputError("DBC file not found", source=str(dbc))
-            _check_dbc(dbc_path)
-            decoded = mdf.extract_bus_logging({"CAN": [(str(dbc_path), 0)]})
-            source = decoded
-        else:
-            source = mdf
-        for g, group in enumerate(source.groups):
-            for c, ch in enumerate(group.channels):
-                name = ch.name
-                if name in ("time", "t", "Timestamp") or (wanted and name not in wanted) or name in rec.channels:
-                    continue
-                try:
-                    sig = source.get(name, group=g, index=c)
-                except Exception:
-                    continue
-                samples = np.asarray(sig.samples)
-                if samples.dtype.kind not in "fiub" or samples.ndim != 1 or samples.size == 0:
-                    continue  # structures, byte arrays (raw frames), empty channels
-                rec.channels[name] = Channel(name, sig.timestamps, samples.astype(float), str(sig.unit or ""), src)
+        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+            yield
+            gc.collect()
     finally:
-        mdf.close()
-    if dbc is not None and not rec.channels:
-        raise UserInputError("the DBC decodes no signal from this log (no matching frame IDs)", source=str(dbc))
-    if wanted:
-        missing = [w for w in wanted if w not in rec.channels]
-        if missing:
-            raise UserInputError(f"no channel {missing[0]!r}", source=src,
-                                 allowed=", ".join(sorted(rec.channels)) or "none")
-    return rec
+        sys.unraisablehook = hook
+        logger.setLevel(level)
 
 
 def _check_dbc(path: Path):
@@ -204,44 +247,181 @@ def _check_dbc(path: Path):
 
         return cantools.database.load_file(str(path))
     except ImportError:
-        raise UserInputError("decoding CAN needs the io extra: pip install 'tractionosc[io]'", source=str(path)) from None
-    except Exception as exc:
+        raise UserInputError("decoding CAN needs the io extra: pip install 'tractionosc[io]'",
+                             source=str(path)) from None
+    except Exception as exc:  # cantools raises many types for foreign files
         raise UserInputError(f"not a readable DBC file ({type(exc).__name__})", source=str(path)) from None
 
 
-def _read_can(path: Path, wanted, dbc) -> Recording:
-    src = str(path)
-    if dbc is None:
-        raise UserInputError("a raw CAN log needs a DBC to decode it", field="--dbc")
-    db = _check_dbc(Path(dbc))
-    try:
-        import can
-    except ImportError:
-        raise UserInputError("reading CAN logs needs the io extra: pip install 'tractionosc[io]'", source=src) from None
-    by_id = {m.frame_id: m for m in db.messages}
-    data: dict[str, tuple[list, list, str]] = {}
-    try:
-        reader = can.LogReader(str(path))
-        for msg in reader:
-            message = by_id.get(msg.arbitration_id)
-            if message is None and msg.is_extended_id:
-                message = by_id.get(msg.arbitration_id | 0x80000000)
-            if message is None:
-                continue
+@register_reader
+class MdfReader(Reader):
+    suffixes = (".mf4", ".mdf", ".dat")
+    dbc = None
+
+    def read(self, path, wanted, options):
+        src = str(path)
+        try:
+            from asammdf import MDF
+        except ImportError:
+            raise UserInputError("reading MDF needs the io extra: pip install 'tractionosc[io]'", source=src) from None
+        failure = None
+        with _quiet_asammdf():
             try:
-                values = message.decode(bytes(msg.data), decode_choices=False)
-            except Exception:
-                continue
-            for sig in message.signals:
-                if sig.name in values and (not wanted or sig.name in wanted):
-                    t, v, _ = data.setdefault(sig.name, ([], [], sig.unit or ""))
-                    t.append(msg.timestamp)
-                    v.append(float(values[sig.name]))
-    except Exception as exc:
-        raise UserInputError(f"not a readable CAN log ({type(exc).__name__}: {str(exc)[:80]})", source=src) from None
-    if not data:
-        raise UserInputError("the DBC decodes no signal from this log (no matching frame IDs)", source=str(dbc))
-    rec = Recording(src, f"can {path.suffix.lower()[1:]}")
-    for name, (t, v, unit) in data.items():
-        rec.channels[name] = Channel(name, np.array(t), np.array(v), unit, src)
-    return rec
+                mdf = MDF(str(path))
+            except Exception as exc:  # asammdf raises many types for foreign or truncated files
+                failure = f"not a readable MDF file ({type(exc).__name__}: {str(exc)[:80]})"
+            if failure is None:
+                try:
+                    rec = self._channels(mdf, src, wanted, options.dbc)
+                except UserInputError as exc:
+                    failure = exc
+                except Exception as exc:  # a file that opens but whose blocks are damaged
+                    failure = f"damaged MDF content ({type(exc).__name__}: {str(exc)[:80]})"
+                finally:
+                    mdf.close()
+                    del mdf
+        # raised here, outside the handlers: the exception's frames would keep the half-built object
+        # alive past the quiet context, and its __del__ would print a traceback at exit
+        if isinstance(failure, UserInputError):
+            raise failure
+        if failure is not None:
+            raise UserInputError(failure, source=src)
+        if options.dbc is not None and not rec.channels:
+            raise UserInputError("the DBC decodes no signal from this log (no matching frame IDs)",
+                                 source=str(options.dbc))
+        _missing(rec, wanted, src)
+        return rec
+
+    @staticmethod
+    def _channels(mdf, src: str, wanted, dbc) -> Recording:
+        rec = Recording(src, f"mdf {mdf.version}")
+        if dbc is not None:
+            _check_dbc(dbc)
+            source = mdf.extract_bus_logging({"CAN": [(str(dbc), 0)]})
+        else:
+            source = mdf
+        unreadable, structured = [], []
+        for g, group in enumerate(source.groups):
+            for c, ch in enumerate(group.channels):
+                name = ch.name
+                if name in ("time", "t", "Timestamp") or (wanted and name not in wanted) or name in rec.channels:
+                    continue
+                try:
+                    sig = source.get(name, group=g, index=c)
+                except Exception as exc:  # one damaged channel: said, and the others read
+                    unreadable.append(f"{name} ({type(exc).__name__})")
+                    continue
+                samples = np.asarray(sig.samples)
+                if samples.dtype.kind not in "fiub" or samples.ndim != 1 or samples.size == 0:
+                    structured.append(name)  # structures, byte arrays (raw frames), empty channels
+                    continue
+                rec.channels[name] = Channel(name, sig.timestamps, samples.astype(float), str(sig.unit or ""), src)
+        if unreadable:
+            rec.skipped.append(_named(unreadable, "unreadable channel(s)"))
+        if structured:
+            rec.skipped.append(_named(structured, "channel(s) that are not numeric series (raw frames, structures)"))
+        return rec
+
+
+# ---- raw CAN logs ---------------------------------------------------------------------------------
+@register_reader
+class CanLogReader(Reader):
+    suffixes = (".blf", ".asc")
+    dbc = True
+
+    def read(self, path, wanted, options):
+        src = str(path)
+        db = _check_dbc(options.dbc)
+        try:
+            import can
+        except ImportError:
+            raise UserInputError("reading CAN logs needs the io extra: pip install 'tractionosc[io]'",
+                                 source=src) from None
+        by_id = {m.frame_id: m for m in db.messages}
+        data: dict[str, tuple[list, list, str]] = {}
+        undecodable: dict[str, int] = {}
+        unknown = 0
+        try:
+            for msg in can.LogReader(str(path)):
+                message = by_id.get(msg.arbitration_id)
+                if message is None and msg.is_extended_id:
+                    message = by_id.get(msg.arbitration_id | 0x80000000)
+                if message is None:
+                    unknown += 1
+                    continue
+                try:
+                    values = message.decode(bytes(msg.data), decode_choices=False)
+                except Exception as exc:  # a frame its message cannot decode (short payload, bad mux)
+                    key = f"{message.name} ({type(exc).__name__})"
+                    undecodable[key] = undecodable.get(key, 0) + 1
+                    continue
+                for sig in message.signals:
+                    if sig.name in values and (not wanted or sig.name in wanted):
+                        t, v, _ = data.setdefault(sig.name, ([], [], sig.unit or ""))
+                        t.append(msg.timestamp)
+                        v.append(float(values[sig.name]))
+        except Exception as exc:  # python-can raises several types for foreign or truncated logs
+            raise UserInputError(f"not a readable CAN log ({type(exc).__name__}: {str(exc)[:80]})",
+                                 source=src) from None
+        if not data:
+            raise UserInputError("the DBC decodes no signal from this log (no matching frame IDs)",
+                                 source=str(options.dbc))
+        rec = Recording(src, f"can {path.suffix.lower()[1:]}")
+        for name, (t, v, unit) in data.items():
+            rec.channels[name] = Channel(name, np.array(t), np.array(v), unit, src)
+        for key, count in undecodable.items():
+            rec.skipped.append(f"{count} frame(s) of {key} that do not decode")
+        if unknown:
+            rec.skipped.append(f"{unknown} frame(s) with IDs the DBC does not describe")
+        _missing(rec, wanted, src)
+        return rec
+
+
+# ---- tractionosc results --------------------------------------------------------------------------
+@register_reader
+class NetcdfReader(Reader):
+    """A tractionosc run as a recording (see the module docstring for the channel names)."""
+
+    suffixes = (".nc",)
+
+    def read(self, path, wanted, options):
+        import xarray as xr
+
+        src = str(path)
+        try:
+            ds = xr.open_dataset(path, engine="netcdf4")
+        except Exception as exc:  # netCDF libraries raise several types for foreign or truncated files
+            raise UserInputError(f"not a readable netCDF result ({type(exc).__name__})", source=src) from None
+        try:
+            if "time" not in ds.coords and "time" not in ds.dims:
+                raise UserInputError("no 'time' coordinate: not a tractionosc run", source=src)
+            t = np.asarray(ds["time"].values, float)
+            rec = Recording(src, "netcdf")
+            untimed = []
+            for name, da in ds.data_vars.items():
+                name = str(name)
+                if da.dims[:1] != ("time",) or da.ndim > 2 or da.dtype.kind not in "fiub":
+                    untimed.append(name)
+                    continue
+                unit = str(da.attrs.get("units", ""))
+                if da.ndim == 1:
+                    series = {name: da.values}
+                else:
+                    dim = da.dims[1]
+                    labels = [str(v) for v in ds[dim].values] if dim in ds.coords else [str(i) for i in range(da.shape[1])]
+                    series = {f"{name}.{label}": da.values[:, i] for i, label in enumerate(labels)}
+                for cname, values in series.items():
+                    if wanted and cname not in wanted and cname.partition(".")[0] not in wanted:
+                        continue
+                    rec.channels[cname] = Channel(cname, t, np.asarray(values, float), unit, src)
+            if untimed:
+                rec.skipped.append(_named(untimed, "variable(s) not over time alone or over time and one label"))
+        finally:
+            ds.close()
+        if wanted:  # a bare per-wheel name selects all its labels
+            expanded = []
+            for w in wanted:
+                expanded += [w] if w in rec.channels else [c for c in rec.channels if c.partition(".")[0] == w] or [w]
+            _missing(rec, expanded, src)
+            rec.channels = {c: rec.channels[c] for c in expanded}
+        return rec

@@ -40,9 +40,12 @@ class Channel:
 
 @dataclass
 class Recording:
+    """Channels read from one file. ``skipped`` says what the reader left out and why (one line each)."""
+
     source: str
     format: str
     channels: dict[str, Channel] = field(default_factory=dict)
+    skipped: list[str] = field(default_factory=list)
 
     def channel(self, name: str) -> Channel:
         if name not in self.channels:
@@ -57,4 +60,4 @@ class Recording:
     def select(self, names: list[str] | None) -> "Recording":
         if not names:
             return self
-        return Recording(self.source, self.format, {n: self.channel(n) for n in names})
+        return Recording(self.source, self.format, {n: self.channel(n) for n in names}, list(self.skipped))
