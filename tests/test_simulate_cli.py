@@ -130,10 +130,11 @@ def test_bad_arguments(cli, tmp_path):
     assert not (tmp_path / "o.nc").exists()
 
 
-def test_solver_failure_exit_1_and_no_file(cli, tmp_path):
+def test_solver_failure_is_one_line_exit_2_and_no_file(cli, tmp_path):
     text = GOOD.replace('law = "coulomb"\nstatic = 1.0\nkinetic = 0.6', 'law = "expression"\nkinetic = "exp(40*v)"')
     text = text.replace("v = 0.2\n", "v = -1.0\n").replace('"0.2 m/s"', '"1 m/s"')
     out = tmp_path / "f.nc"
     result = cli("simulate", _write(tmp_path, text), "--out", out)
-    assert result.code == 1 and result.err.startswith("tractionosc: solver failed: ") and "t = " in result.err
+    assert_one_line_error(result)
+    assert result.err.startswith("tractionosc: error: solver failed: ") and "t = " in result.err
     assert not out.exists()

@@ -1,7 +1,7 @@
 """The ``tractionosc`` command. It parses arguments, calls the Python API and prints; no work of its own.
 
-Every user error (bad file, key, value or argument) ends as one line on stderr,
-``tractionosc: error: ...``, and exit status 2, never a traceback.
+Every user error (bad file, key, value or argument, and a solver failure the user's data causes) ends
+as one line on stderr, ``tractionosc: error: ...``, and exit status 2, never a traceback.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Any, List, Optional
 import typer
 from typer.exceptions import TyperException
 
-from .errors import UserInputError
+from .errors import AnalysisError, UserInputError
 
 app = typer.Typer(name="tractionosc", no_args_is_help=True, add_completion=False, pretty_exceptions_enable=False,
                   rich_markup_mode=None,
@@ -70,6 +70,17 @@ def _key_values(items: List[str], option: str) -> dict[str, Any]:
     return out
 
 
+def _figure_out(path: Optional[Path], field: str) -> Optional[Path]:
+    """A figure path checked before any work (folder writable, target replaceable, a suffix matplotlib writes)."""
+    from .io_utils import FIGURE_SUFFIXES, check_output
+
+    return None if path is None else check_output(path, suffixes=FIGURE_SUFFIXES, field=field)
+
+
+#: The largest grid of points a command evaluates (tire eval: κ × α).
+MAX_GRID_POINTS = 1_000_000
+
+
 def _grid(text: Optional[str], option: str) -> list[float]:
     """``START:STOP:COUNT`` → COUNT evenly spaced values (both ends included); ``None`` → [0]."""
     import numpy as np
@@ -79,10 +90,14 @@ def _grid(text: Optional[str], option: str) -> list[float]:
     parts = text.split(":")
     try:
         if len(parts) == 1:
+            if not math.isfinite(float(parts[0])):
+                raise ValueError
             return [float(parts[0])]
         if len(parts) != 3:
             raise ValueError
         start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+        if len(parts) == 1 and not math.isfinite(float(parts[0])):
+            raise ValueError
     except ValueError:
         raise UserInputError(f"cannot read {text!r}", field=option,
                              allowed="START:STOP:COUNT with numbers and an integer COUNT >= 1, or one number") from None
@@ -99,8 +114,10 @@ def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of 
     """Run the main job on the shipped defaults and write figures and summary.md into the report folder."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
+    from .io_utils import check_output_folder
     from .reproduce import run_reproduce
 
+    check_output_folder(out)
     if progress and not as_json:
         with Progress(TextColumn("{task.description:<40}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                       TimeElapsedColumn(), transient=False) as bar:
@@ -132,8 +149,12 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
              as_json: bool = typer.Option(False, "--json", help="Print a JSON summary of the run.")) -> None:
     """Simulate a bus scenario (SPEC §6.1, results in the §9.1 schema) or an oscillator run file."""
     from .bus.api import is_scenario, simulate_scenario
+    from .io_utils import NETCDF_SUFFIXES, check_output
     from .simulate.api import simulate_file
 
+    check_output(out, suffixes=NETCDF_SUFFIXES)
+    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
+        raise UserInputError(f"must be a finite time > 0, got {t_end}", field="--t-end")
     if is_scenario(config):
         overrides = _key_values(set_, "--set")
         if progress and not as_json:
@@ -211,8 +232,11 @@ def sweep(file: Path = typer.Argument(..., help="Sweep file (TOML): base run fil
     """Run a grid or list of variations of a run file in parallel processes; write one summary table."""
     from .simulate.sweep import load_sweep, run_sweep
 
+    from .io_utils import check_output
+
     if workers is not None and workers < 1:
         raise UserInputError(f"must be >= 1, got {workers}", field="--workers")
+    check_output(out, suffixes=(".nc", ".parquet"))
     plan = load_sweep(file)
     if progress and not as_json:
         from rich.progress import Progress
@@ -339,6 +363,8 @@ def _notes(notes: list[str]) -> None:
         typer.echo(f"tractionosc: note: {note}", err=True)
 
 
+DISORDER_HELP = "Time stamps that go backwards: error, or sort them."
+DUPLICATES_HELP = "Repeated time stamps: error, or mean of their values."
 RECORDING_HELP = "Recording: CSV, Parquet, MDF 3/4, BLF/ASC, or a tractionosc netCDF run (channels name.WHEEL)."
 
 
@@ -355,15 +381,19 @@ def psd(file: Path = typer.Argument(..., help=RECORDING_HELP),
         max_gap: Optional[float] = typer.Option(None, "--max-gap", help="Longest gap (s) resampling may bridge "
                                                                        "(default 10 median steps)."),
         time_column: Optional[str] = typer.Option(None, "--time-column", help="CSV/Parquet time column (s)."),
-        plot: Optional[Path] = typer.Option(None, "--plot", help="Write the spectra to this PNG."),
+        disorder: str = typer.Option("error", "--disorder", help=DISORDER_HELP),
+        duplicates: str = typer.Option("error", "--duplicates", help=DUPLICATES_HELP),
+        plot: Optional[Path] = typer.Option(None, "--plot", help="Write the spectra to this PNG, SVG, PDF or JPEG."),
         as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """Welch PSD per channel with window, overlap, Δf, averages and the dominant frequency ± uncertainty."""
     from .signals.api import psd_file
 
     if not (df > 0 and math.isfinite(df)):
         raise UserInputError(f"must be a finite number > 0, got {df}", field="--df")
+    plot = _figure_out(plot, "--plot")
     result = psd_file(file, channels=channel, dbc=dbc, channel_map=channel_map, band=_band(band), df=df, fs=fs,
-                      method=resample_method, nans=nans, max_gap=max_gap, time_column=time_column)
+                      method=resample_method, nans=nans, max_gap=max_gap, time_column=time_column, disorder=disorder,
+                      duplicates=duplicates)
     if plot:
         from .report.signal_figures import plot_psds
 
@@ -393,6 +423,8 @@ def detect(file: Path = typer.Argument(..., help=RECORDING_HELP),
            nans: str = typer.Option("error", "--nans", help="NaN values: error, drop or interpolate."),
            max_gap: Optional[float] = typer.Option(None, "--max-gap", help="Longest gap (s) resampling may bridge."),
            time_column: Optional[str] = typer.Option(None, "--time-column", help="CSV/Parquet time column (s)."),
+           disorder: str = typer.Option("error", "--disorder", help=DISORDER_HELP),
+           duplicates: str = typer.Option("error", "--duplicates", help=DUPLICATES_HELP),
            as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """Find auto-oscillation zones (sustained or growing, not decaying transients): start, end, frequency,
     amplitude and mean in the channel's unit. Relative and absolute levels both hold when both are given."""
@@ -401,10 +433,13 @@ def detect(file: Path = typer.Argument(..., help=RECORDING_HELP),
 
     if threshold is None and min_amplitude is None:
         threshold = 6.0
+    if threshold is not None and not (math.isfinite(threshold) and threshold > 1):
+        raise UserInputError(f"must be a finite number > 1, got {threshold}", field="--threshold")
     low = 2.5 if threshold is None else min(2.5, 0.5 * threshold)
     settings = DetectorSettings(band=_band(band), threshold=threshold, low=low)
     result = detect_file(file, channels=channel, dbc=dbc, channel_map=channel_map, settings=settings,
-                         min_amplitude=min_amplitude, fs=fs, nans=nans, max_gap=max_gap, time_column=time_column)
+                         min_amplitude=min_amplitude, fs=fs, nans=nans, max_gap=max_gap, time_column=time_column,
+                         disorder=disorder, duplicates=duplicates)
     _notes(result.notes)
     if as_json:
         _print_json({"zones": result.rows})
@@ -434,6 +469,7 @@ def compare(recording: Path = typer.Argument(..., help=RECORDING_HELP),
 
     if not (df > 0 and math.isfinite(df)):
         raise UserInputError(f"must be a finite number > 0, got {df}", field="--df")
+    plot = _figure_out(plot, "--plot")
     pairs = []
     for item in pair:
         a, sep, b = item.partition("=")
@@ -518,6 +554,9 @@ def laws_plot(family: str = typer.Argument(..., help="Law family (see `tractiono
 
     if family not in LAWS:
         raise UserInputError(f"unknown law {family!r}", field="FAMILY", allowed=", ".join(sorted(LAWS)))
+    out = _figure_out(out or Path(f"law-{family}.png"), "--out")
+    if range_ is not None and not all(math.isfinite(v) for v in range_):
+        raise UserInputError(f"must be finite, got {range_[0]} {range_[1]}", field="--range")
     given = _key_values(param, "--param")
     nested: dict[str, Any] = {}
     for key, value in given.items():
@@ -530,7 +569,7 @@ def laws_plot(family: str = typer.Argument(..., help="Law family (see `tractiono
     if range_ is not None and not range_[0] < range_[1]:
         raise UserInputError(f"LOW must be below HIGH, got {range_[0]} {range_[1]}", field="--range")
     low, high = range_ if range_ else (None, None)
-    path = plot_law(law, out or Path(f"law-{family}.png"), low, high)
+    path = plot_law(law, out, low, high)
     typer.echo(str(path))
 
 
@@ -542,6 +581,9 @@ MU_HELP = ("Road peak friction coefficient at the nominal load: LMUX and LMUY ar
 def _tire(file: str, mu_road: Optional[float]):
     from .data import tire_path
     from .laws import MagicFormulaTire
+
+    if mu_road is not None and not (math.isfinite(mu_road) and 0 < mu_road <= 3):
+        raise UserInputError(f"must be a finite friction coefficient in (0, 3], got {mu_road}", field="--mu-road")
 
     return MagicFormulaTire(tire_path(file), mu_road=mu_road)
 
@@ -574,7 +616,11 @@ def tire_eval(file: str = typer.Argument(..., help="A .tir file (or the name of 
         raise UserInputError(f"load must be a finite number >= 0, got {fz}", field="--fz")
     if not math.isfinite(gamma):
         raise UserInputError("camber must be finite", field="--gamma")
-    rows = _tire(file, mu_road).grid(fz, _grid(kappa, "--kappa"), _grid(alpha, "--alpha"), gamma)
+    kappas, alphas = _grid(kappa, "--kappa"), _grid(alpha, "--alpha")
+    if len(kappas) * len(alphas) > MAX_GRID_POINTS:
+        raise UserInputError(f"{len(kappas)} × {len(alphas)} = {len(kappas) * len(alphas)} points",
+                             field="--kappa/--alpha", allowed=f"at most {MAX_GRID_POINTS} points")
+    rows = _tire(file, mu_road).grid(fz, kappas, alphas, gamma)
     if as_json:
         _print_json(rows)
         return
@@ -592,19 +638,42 @@ def tire_plot(file: str = typer.Argument(..., help="A .tir file (or the name of 
     """Draw Fx–κ and Fy–α curves at several loads."""
     from .report.figures import plot_tire
 
-    if any(not l > 0 for l in load):
-        raise UserInputError("loads must be > 0", field="--load")
+    if any(not (math.isfinite(l) and l > 0) for l in load):
+        raise UserInputError("loads must be finite and > 0", field="--load")
+    out = _figure_out(out or Path(f"tire-{Path(file).stem}.png"), "--out")
     tire = _tire(file, mu_road)
-    path = plot_tire(tire, out or Path(f"tire-{Path(file).stem}.png"), load or None)
+    path = plot_tire(tire, out, load or None)
     typer.echo(str(path))
 
 
+def _interrupt_in(exc: BaseException) -> BaseException | None:
+    """The KeyboardInterrupt or Terminated in ``exc``'s chain of causes, if there is one."""
+    from .io_utils import Terminated
+
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, (KeyboardInterrupt, Terminated)):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
 def main(argv: Optional[list[str]] = None) -> int:
-    """Entry point: run the app; user errors become one line and exit status 2, solver failures exit 1."""
+    """Entry point: run the app; user errors and solver failures become one line and exit status 2;
+    Ctrl-C exits 130, SIGTERM 143, each after removing any temporary file."""
+    import signal
+    import threading
+
+    from .io_utils import Terminated, raise_terminated
     from .simulate.solvers import SolverError
 
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, raise_terminated)
     try:  # noqa: SIM105
         result = app(args=argv, prog_name="tractionosc", standalone_mode=False)
+        if result == 130:  # typer returns Ctrl-C as 130 (no command of ours returns a number)
+            typer.echo("tractionosc: interrupted", err=True)
         return int(result) if isinstance(result, int) else 0
     except typer.Exit as exc:
         return exc.exit_code
@@ -620,12 +689,27 @@ def main(argv: Optional[list[str]] = None) -> int:
     except UserInputError as exc:
         typer.echo(f"tractionosc: error: {exc.one_line()}", err=True)
         return 2
-    except SolverError as exc:
-        typer.echo(f"tractionosc: solver failed: {' '.join(str(exc).split())}", err=True)
-        return 1
+    except AnalysisError as exc:  # no equilibrium, a singular point: the user's system or guess
+        typer.echo(f"tractionosc: error: analysis failed: {' '.join(str(exc).split())}", err=True)
+        return 2
+    except SolverError as exc:  # from the user's data (parameters, equations, limits): a user error too
+        typer.echo(f"tractionosc: error: solver failed: {' '.join(str(exc).split())}", err=True)
+        return 2
     except KeyboardInterrupt:
         typer.echo("tractionosc: interrupted", err=True)
         return 130
+    except Terminated:
+        typer.echo("tractionosc: terminated", err=True)
+        return 143
+    except SystemError as exc:
+        # a signal that arrives while numba-compiled code calls back into Python comes out wrapped as
+        # "returned a result with an exception set": it is still the user's Ctrl-C or SIGTERM
+        cause = _interrupt_in(exc)
+        if cause is None:
+            raise
+        typer.echo("tractionosc: interrupted" if isinstance(cause, KeyboardInterrupt) else "tractionosc: terminated",
+                   err=True)
+        return 130 if isinstance(cause, KeyboardInterrupt) else 143
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -41,5 +41,9 @@ class UserInputError(TractionoscError, ValueError):
         return " ".join(text.split())
 
 
+class AnalysisError(TractionoscError):
+    """An analysis could not be carried out (no equilibrium found, singular point...)."""
+
+
 class LawDomainError(UserInputError):
     """A law's parameters violate its validity condition (e.g. V21 < V22 < sqrt(5) V21)."""

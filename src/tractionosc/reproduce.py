@@ -81,8 +81,11 @@ def law_checks(law) -> list[str]:
 def run_reproduce(outdir: str | Path = "report", progress: Progress | None = None) -> ReproduceResult:
     """Write the report into ``outdir``; ``progress(label, done, total)`` is called as work proceeds."""
     start = time.perf_counter()
-    outdir = Path(outdir)
+    from .io_utils import check_output_folder
+
+    outdir = check_output_folder(outdir)
     figdir = outdir / "figures"
+    figdir.mkdir(parents=True, exist_ok=True)
     result = ReproduceResult(outdir=outdir)
     families = sorted(LAWS)
     tires = shipped_tires()

@@ -44,8 +44,49 @@ SI_UNITS: dict[str, str] = {
 }
 
 _MAX_TEXT = 100
-# what a quantity may contain before pint sees it: numbers, unit names, * / ** ^ ( ) and spaces
-_QUANTITY_TEXT = re.compile(r"[0-9A-Za-zµ°%_.,+\-*/^() ]+")
+# A quantity is a number and a unit, never an arithmetic expression on numbers ("9**9**9 m/s" would
+# make pint compute 9**9**9): the number is read by float(), the unit text must consist of unit names,
+# * / ** ^ ( ) and small integer exponents, and pint parses it as units only.
+_NUMBER = re.compile(r"\s*([+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?)\s*(.*)", re.ASCII | re.DOTALL)
+_UNIT_TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-zµΩ°%_]+)|(?P<op>\*\*|[*/^()])|(?P<int>[+-]?[0-9]+))", re.ASCII)
+_MAX_EXPONENT = 4
+
+
+def _unit_text_ok(text: str) -> bool:
+    """Whether ``text`` is a unit expression: names, operators, exponents of at most 4 after ** or ^."""
+    pos, previous, names = 0, None, 0
+    text = text.strip()
+    while pos < len(text):
+        m = _UNIT_TOKEN.match(text, pos)
+        if m is None or m.end() == pos:
+            return False
+        if m.group("int") is not None:
+            leading_one = previous is None and m.group("int") == "1" and text[m.end():].lstrip().startswith("/")
+            if not (previous in ("**", "^") and abs(int(m.group("int"))) <= _MAX_EXPONENT) and not leading_one:
+                return False
+        if m.group("name"):
+            if "__" in m.group("name"):
+                return False
+            names += 1
+        previous = m.group("name") or m.group("op") or m.group("int")
+        pos = m.end()
+    return names > 0
+
+
+def split_quantity(text: str, *, field: str | None = None, source: str | None = None,
+                   example: str = "1 m/s") -> tuple[float, str]:
+    """``"2.5e3 kg/m**3"`` → ``(2500.0, "kg/m**3")`` (the unit may be empty); refuses everything else."""
+    if len(text) > _MAX_TEXT:
+        raise UserInputError(f"quantity text longer than {_MAX_TEXT} characters", source=source, field=field)
+    m = _NUMBER.fullmatch(text)
+    unit = m.group(2).strip() if m else ""
+    if m is None or (unit and not _unit_text_ok(unit)):
+        raise UserInputError(f"cannot read quantity {text!r}", source=source, field=field,
+                             allowed=f"a number and a unit, e.g. \"{example}\"")
+    number = float(m.group(1))
+    if not math.isfinite(number):
+        raise UserInputError(f"value must be finite, got {text!r}", source=source, field=field)
+    return number, unit
 
 
 @lru_cache(maxsize=1)
@@ -88,35 +129,33 @@ def to_si(value: Any, kind: str, *, field: str | None = None, source: str | None
 
 def _parse_quantity(text: str, kind: str, *, field: str | None, source: str | None) -> float:
     text = text.strip()
-    if len(text) > _MAX_TEXT:
-        raise UserInputError(f"quantity text longer than {_MAX_TEXT} characters", source=source, field=field)
-    try:
-        return float(text)
-    except ValueError:
-        pass
-    if not _QUANTITY_TEXT.fullmatch(text) or "__" in text:
-        raise UserInputError(f"cannot read quantity {text!r}", source=source, field=field,
-                             allowed=f"a number followed by a unit of {kind}, e.g. \"1 {SI_UNITS[kind]}\"")
+    if text.lower() in ("nan", "inf", "+inf", "-inf", "infinity", "-infinity"):
+        raise UserInputError(f"value must be finite, got {text!r}", source=source, field=field)
+    target = SI_UNITS[kind]
+    number, unit = split_quantity(text, field=field, source=source, example=f"1 {target}")
+    if not unit:
+        return number
+    return _converted(number, unit, target, text, kind.replace("_", " "), field=field, source=source)
+
+
+def _converted(number: float, unit: str, target: str, text: str, what: str, *, field, source) -> float:
     import pint
 
     ureg = _registry()
-    target = SI_UNITS[kind]
     try:
-        quantity = ureg.Quantity(text)
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError,
-            KeyError, IndexError) as exc:
-        raise UserInputError(f"cannot read quantity {text!r} ({exc})", source=source, field=field,
-                             allowed=f"a number followed by a unit of {kind}, e.g. \"1 {target}\"") from None
-    if not isinstance(quantity, ureg.Quantity):
-        return float(quantity)
-    try:
-        converted = quantity.to(target)
+        factor = (1.0 * ureg.parse_units(logger_unit(unit))).to(target).magnitude
     except pint.errors.DimensionalityError:
-        raise UserInputError(
-            f"{text!r} is not a {kind.replace('_', ' ')}", source=source, field=field,
-            allowed=f"units convertible to {unit_label(kind)}") from None
+        raise UserInputError(f"{text!r} is not a {what}", source=source, field=field,
+                             allowed=f"units convertible to {target.replace('**', '^')}") from None
+    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError, KeyError,
+            IndexError, ZeroDivisionError) as exc:
+        raise UserInputError(f"cannot read the unit of {text!r} ({str(exc)[:80]})", source=source, field=field,
+                             allowed=f"a number and a unit, e.g. \"1 {target}\"") from None
+    value = number * float(factor)
+    if not math.isfinite(value):
+        raise UserInputError(f"{text!r} overflows in {target}", source=source, field=field)
     # 15 significant digits: "2550 mm" is 2.55 m, not 2.5500000000000003 (still exact to 1e-15)
-    return float(f"{float(converted.magnitude):.15g}")
+    return float(f"{value:.15g}")
 
 
 #: How loggers and DBC files spell units that pint reads otherwise (``Nm`` is a nanometre to pint) or
@@ -160,28 +199,12 @@ def to_unit(value: Any, unit: str, *, field: str | None = None, source: str | No
 
 
 def _convert_text(text: str, unit: str, *, field: str | None, source: str | None) -> float:
-    import pint
-
-    if len(text) > _MAX_TEXT or not _QUANTITY_TEXT.fullmatch(text) or "__" in text or "**" in text.split(" ", 1)[0]:
-        raise UserInputError(f"cannot read quantity {text!r}", field=field, source=source,
-                             allowed="a number followed by a unit, e.g. \"200 N*m\"")
-    number_text, _, unit_text = text.partition(" ")
-    try:
-        magnitude = float(number_text)
-    except ValueError:
-        raise UserInputError(f"cannot read quantity {text!r}", field=field, source=source,
-                             allowed="a number, a space and a unit, e.g. \"200 N*m\"") from None
+    number, unit_text = split_quantity(text, field=field, source=source, example="200 N*m")
+    if not unit_text:
+        return number
     target = logger_unit(unit)
     if not target:
         raise UserInputError(f"{text!r} has a unit but the channel has none", field=field, source=source,
                              allowed="a plain number in the channel's own scale")
-    ureg = _registry()
-    try:
-        factor = ureg.Quantity(1.0, logger_unit(unit_text)).to(target).magnitude
-    except pint.errors.DimensionalityError:
-        raise UserInputError(f"{text!r} does not convert to the channel's unit {unit!r}", field=field,
-                             source=source) from None
-    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError, KeyError,
-            IndexError) as exc:
-        raise UserInputError(f"cannot read unit in {text!r} or {unit!r} ({exc})", field=field, source=source) from None
-    return float(f"{magnitude * float(factor):.15g}")
+    return _converted(number, unit_text, target, text, f"quantity in the channel's unit {unit!r}", field=field,
+                      source=source)

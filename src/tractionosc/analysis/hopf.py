@@ -29,12 +29,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import sympy as sp
 
-from ..errors import TractionoscError, UserInputError
+from ..errors import AnalysisError, TractionoscError, UserInputError  # noqa: F401 (re-exported)
 from ..models.base import T, SymbolicModel
-
-
-class AnalysisError(TractionoscError):
-    """An analysis could not be carried out (no equilibrium found, singular point...)."""
 
 
 class SymbolicDerivatives:
@@ -106,12 +102,21 @@ def fold_value(arclength: Sequence[float], values: Sequence[float]) -> float:
 
 def solve_equilibrium(deriv: SymbolicDerivatives, p: np.ndarray, guess: np.ndarray, tol: float = 1e-12,
                       max_iter: int = 60) -> np.ndarray:
-    """Newton's method with the exact Jacobian and a backtracking line search."""
+    """Newton's method with the exact Jacobian and a backtracking line search.
+
+    Converged when the residual is ``tol`` relative to the residual at the guess (plus ``tol``), not
+    relative to |x|: a system without an equilibrium sends x to infinity, where a tolerance scaled
+    by |x| would call any residual converged.
+    """
     x = np.array(guess, dtype=float)
+    f0 = float(np.linalg.norm(deriv.f(x, p)))
+    if not np.isfinite(f0):
+        raise AnalysisError(f"{deriv.model.name}: the right-hand side is not finite at the guess "
+                            f"{np.round(guess, 6).tolist()}")
     for _ in range(max_iter):
         fx = deriv.f(x, p)
         norm = np.linalg.norm(fx)
-        if norm < tol * (1 + np.linalg.norm(x)):
+        if norm < tol * (1 + f0):
             return x
         try:
             dx = np.linalg.solve(deriv.jac(x, p), -fx)
@@ -124,9 +129,10 @@ def solve_equilibrium(deriv: SymbolicDerivatives, p: np.ndarray, guess: np.ndarr
                 break
             step *= 0.5
         x = x + step * dx
-    if np.linalg.norm(deriv.f(x, p)) < 1e-8 * (1 + np.linalg.norm(x)):
+    if np.all(np.isfinite(x)) and np.linalg.norm(deriv.f(x, p)) < 1e-8 * (1 + f0):
         return x
-    raise AnalysisError(f"{deriv.model.name}: no equilibrium found near {np.round(guess, 6).tolist()}")
+    raise AnalysisError(f"{deriv.model.name}: no equilibrium found near {np.round(guess, 6).tolist()} "
+                        f"(Newton ended at {np.round(x, 6).tolist()}): give a [guess] near one, or check the equations")
 
 
 @dataclass
@@ -344,10 +350,29 @@ def _complex_crossings(branch: Branch, imag_tol: float) -> list[int]:
     return out
 
 
+#: The largest system the Hopf analysis takes: l1 needs the symbolic third derivatives, n⁴ of them
+#: (20 states: 160,000 expressions), and every Jacobian along the branch.
+MAX_STATES = 20
+#: The largest magnitude of a continuation range: the branch is followed in steps scaled to the range.
+MAX_RANGE = 1e12
+
+
+def check_analysis_size(model: SymbolicModel, low: float, high: float) -> None:
+    """Refuse, before any work, a system too large for the symbolic analysis or a range it cannot walk."""
+    n = len(model.state_names)
+    if n > MAX_STATES:
+        raise UserInputError(f"{n} states", field="system.states",
+                             allowed=f"at most {MAX_STATES} for hopf and cycles (simulate takes more)")
+    if not (math.isfinite(low) and math.isfinite(high) and max(abs(low), abs(high)) <= MAX_RANGE):
+        raise UserInputError(f"range {low:g} … {high:g}", field="--range",
+                             allowed=f"finite values of magnitude at most {MAX_RANGE:g}")
+
+
 def find_hopf(model: SymbolicModel, param: str, low: float, high: float, *,
               guess: Mapping[str, float] | np.ndarray | None = None, parameters: Mapping[str, float] | None = None,
               branch: Branch | None = None) -> tuple[list[HopfPoint], Branch]:
     """Hopf points on the equilibrium branch from ``low`` to ``high`` (see module docstring)."""
+    check_analysis_size(model, low, high)
     deriv = SymbolicDerivatives(model, param)
     branch = branch or follow_equilibria(model, param, low, high, guess=guess, parameters=parameters, deriv=deriv)
     p = _pvec(model, parameters)

@@ -30,10 +30,12 @@ def is_scenario(id_or_path: str | Path) -> bool:
         return True
     path = Path(name)
     if path.suffix == ".toml" and path.exists():
+        from ..io_utils import read_input
+
         try:
-            return "scenario" in tomllib.loads(path.read_text(encoding="utf-8"))
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError, OSError):
-            return False
+            return "scenario" in tomllib.loads(read_input(path, "toml").decode("utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError, UserInputError):
+            return False  # the run-file reader says what is wrong with it
     return False
 
 

@@ -47,6 +47,21 @@ _PATH_KEYS = {"segments"}
 PATH_DS = 0.25  # m, spacing of the path polyline
 T_END_MAX = 3600.0  # s: an hour of driving (road, path and output arrays stay a few hundred MB)
 RATE_MAX = 5000.0  # Hz
+#: The result's size, samples × (states + outputs), is bounded as well as its two factors: an hour at
+#: 5 kHz is within each limit but is 2.2e9 values (18 GB). 2.5e8 values are 2 GB of float64.
+MAX_RESULT_VALUES = 250_000_000
+
+
+def check_result_size(t_end: float, rate: float, source: str | None = None, field: str = "scenario.sample_rate") -> None:
+    """Refuse, before any work, a run whose result would not fit (the count and the limit said)."""
+    from .layout import N_OUTPUTS, N_STATES
+
+    samples = t_end * rate + 1
+    values = samples * (N_STATES + N_OUTPUTS)
+    if values > MAX_RESULT_VALUES:
+        raise UserInputError(f"{t_end:g} s at {rate:g} Hz is {samples:.3g} samples × {N_STATES + N_OUTPUTS} values = "
+                             f"{values:.3g} values ({values * 8 / 2**30:.0f} GiB)", source=source, field=field,
+                             allowed=f"at most {MAX_RESULT_VALUES:.3g} values: a lower sample_rate or a shorter t_end")
 
 
 @dataclass(frozen=True)
@@ -91,10 +106,12 @@ def load_scenario(id_or_path: str | Path) -> Scenario:
         path = Path(name)
         if not path.exists():
             raise UserInputError(f"no scenario or file named {name!r}", allowed=", ".join(scenario_ids()))
+        from ..io_utils import read_input
+
         try:
-            text = path.read_text(encoding="utf-8")
-        except (OSError, UnicodeDecodeError) as exc:
-            raise UserInputError(f"cannot read the file ({exc.__class__.__name__})", source=name) from None
+            text = read_input(path, "toml").decode("utf-8")
+        except UnicodeDecodeError:
+            raise UserInputError("not UTF-8 text: not a TOML file", source=name) from None
         source = name
     try:
         raw = tomllib.loads(text)
@@ -145,6 +162,7 @@ def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Sc
     if rate > RATE_MAX:
         raise UserInputError(f"{sc.get('sample_rate')!r} is too high", source=source, field="scenario.sample_rate",
                              allowed=f"0 < sample_rate <= {RATE_MAX:g} Hz")
+    check_result_size(t_end, rate, source)
     road_profile = str(sc.get("road_profile", "iso8608"))
     if road_profile not in ("iso8608", "flat"):
         raise UserInputError(f"unknown road profile {road_profile!r}", source=source, field="scenario.road_profile",

@@ -20,7 +20,7 @@ from ..simulate.solvers import SolverError, failure_message, run_segment
 from . import road as road_mod
 from .build import Tables, initial_state, parameter_vector, tire_data
 from .layout import O, OUTPUT_BLOCKS, MOTORS, S, STATE_BLOCKS, WHEELS, state_names, state_units
-from .scenario import PATH_DS, Scenario, load_scenario, path_polyline
+from .scenario import PATH_DS, Scenario, check_result_size, load_scenario, path_polyline
 
 SCHEMA_VERSION = 1
 
@@ -42,6 +42,7 @@ class BusTwin:
 
             if not (np.isfinite(t_end) and 0 < t_end <= T_END_MAX):
                 raise UserInputError(f"out of range: {t_end}", field="--t-end", allowed=f"0 < t_end <= {T_END_MAX:g} s")
+            check_result_size(float(t_end), sc.sample_rate, field="--t-end")
             sc = dataclasses.replace(sc, t_end=float(t_end))
         merged = dict(sc.overrides)
         merged.update(overrides or {})

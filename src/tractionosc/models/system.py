@@ -23,6 +23,7 @@ The result is a :class:`~tractionosc.models.base.SymbolicModel`, so the same fil
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -71,8 +72,8 @@ def build_system(data: Mapping[str, Any], *, source: str) -> SymbolicModel:
         if key in states or key == "t":
             raise UserInputError(f"parameter {key!r} clashes with a state or with t", source=source,
                                  field=f"parameters.{key}")
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise UserInputError(f"must be a number, got {value!r}", source=source, field=f"parameters.{key}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise UserInputError(f"must be a finite number, got {value!r}", source=source, field=f"parameters.{key}")
         values[key] = float(value)
     equations = data.get("equations")
     if not isinstance(equations, dict):
@@ -90,11 +91,36 @@ def build_system(data: Mapping[str, Any], *, source: str) -> SymbolicModel:
     for s in states:
         parsed = parse_expression(equations[s], [*states, *values, "t"], source=source, field_name=f"equations.{s}",
                                   symbols=symbols_t)
-        rhs[s] = parsed.expr
+        rhs[s] = _checked(parsed.expr, equations[s], source, f"equations.{s}")
     return SymbolicModel(
         name=name, description=str(system.get("description", f"user system {name}")),
         states=tuple(StateSpec(s, "", f"state {s}") for s in states), parameters=values,
         parameter_units={k: "" for k in values}, symbols=symbols, rhs=rhs, metadata={"source": source})
+
+
+#: Exponents that hold a state or parameter, nested: x**(x**x) is 2. Deeper towers make the symbolic
+#: derivatives (Jacobian, the Hopf coefficient's third derivatives) explode in size.
+MAX_TOWER = 2
+
+
+def _tower(expr: sp.Expr) -> int:
+    if isinstance(expr, sp.Pow) and expr.exp.free_symbols:
+        return 1 + max(_tower(expr.base), _tower(expr.exp))
+    return max((_tower(a) for a in expr.args), default=0)
+
+
+def _checked(expr: sp.Expr, text: str, source: str, field: str) -> sp.Expr:
+    """Refuse what no solver can integrate: complex or infinite constants, towers of powers."""
+    if expr.has(sp.zoo, sp.oo, -sp.oo, sp.nan):
+        raise UserInputError(f"{text!r} is infinite or undefined (a division by zero or an overflowing constant)",
+                             source=source, field=field)
+    if expr.has(sp.I) or expr.is_real is False:
+        raise UserInputError(f"{text!r} is complex for real states and parameters (e.g. a root or log of a "
+                             "negative number)", source=source, field=field, allowed="a real right-hand side")
+    if _tower(expr) > MAX_TOWER:
+        raise UserInputError(f"{text!r} nests powers with variable exponents {_tower(expr)} deep", source=source,
+                             field=field, allowed=f"at most {MAX_TOWER}")
+    return expr
 
 
 def _numbers(data: Mapping[str, Any], section: str, model: SymbolicModel, source: str) -> dict[str, float]:
@@ -106,8 +132,8 @@ def _numbers(data: Mapping[str, Any], section: str, model: SymbolicModel, source
         if key not in model.state_names:
             raise UserInputError(f"unknown state {key!r}", source=source, field=f"{section}.{key}",
                                  allowed=", ".join(model.state_names))
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            raise UserInputError(f"must be a number, got {value!r}", source=source, field=f"{section}.{key}")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise UserInputError(f"must be a finite number, got {value!r}", source=source, field=f"{section}.{key}")
         out[key] = float(value)
     return out
 

@@ -6,7 +6,7 @@ from typing import Any
 
 from pydantic import ConfigDict, Field
 
-FROZEN = ConfigDict(frozen=True, extra="forbid", validate_default=True)
+FROZEN = ConfigDict(frozen=True, extra="forbid", validate_default=True, allow_inf_nan=False)
 
 
 def quantity(kind: str, description: str, default: Any = ..., **constraints: Any) -> Any:

@@ -97,15 +97,10 @@ def preset_names() -> list[str]:
 
 def read_toml(path: str | Path) -> dict[str, Any]:
     """Read a TOML file, turning any I/O or syntax problem into one :class:`UserInputError`."""
+    from ..io_utils import read_input
+
     src = str(path)
-    try:
-        data = Path(path).read_bytes()
-    except FileNotFoundError:
-        raise UserInputError("file not found", source=src) from None
-    except IsADirectoryError:
-        raise UserInputError("is a directory, expected a TOML file", source=src) from None
-    except OSError as exc:
-        raise UserInputError(f"cannot read file ({exc.strerror})", source=src) from None
+    data = read_input(path, "toml")
     try:
         return tomllib.loads(data.decode("utf-8"))
     except UnicodeDecodeError:

@@ -24,9 +24,13 @@ def _pyplot():
 
 
 def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=dpi, format="png", bbox_inches="tight")
-    _pyplot().close(fig)
+    """Write ``fig`` atomically in the format its suffix names (``.png``, ``.svg``, ``.pdf``, ``.jpg``)."""
+    fmt = {".jpg": "jpeg", ".jpeg": "jpeg"}.get(Path(path).suffix.lower(), Path(path).suffix.lower().lstrip(".") or "png")
+    try:
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, format=fmt, bbox_inches="tight")
+    finally:
+        _pyplot().close(fig)
     return Path(path)
 
 

@@ -45,20 +45,25 @@ def notes_of(rec: Recording) -> list[str]:
     return [f"{rec.source}: skipped {item}" for item in rec.skipped]
 
 
-def uniform(rec: Recording, name: str, *, fs=None, method="linear", nans="error", max_gap=None):
+def uniform(rec: Recording, name: str, *, fs=None, method="linear", nans="error", max_gap=None, disorder="error",
+            duplicates="error"):
     ch = rec.channel(name)
-    t, x, rate = resample(ch, fs, method=method, nans=nans, max_gap=max_gap)
+    t, x, rate = resample(ch, fs, method=method, nans=nans, max_gap=max_gap, disorder=disorder, duplicates=duplicates)
     if np.ptp(x) == 0:
         raise UserInputError(f"channel {name!r} is constant: nothing to analyse", source=rec.source)
     return t, x, rate
 
 
 def psd_file(path, *, channels=(), dbc=None, channel_map=None, band=None, df=0.25, fs=None, method="linear",
-             nans="error", max_gap=None, time_column=None) -> FileResult:
+             nans="error", max_gap=None, time_column=None, disorder="error", duplicates="error") -> FileResult:
     rec = load(path, channels=channels, dbc=dbc, channel_map=channel_map, time_column=time_column)
     result = FileResult([], notes=notes_of(rec))
     for name in rec.names:
-        t, x, rate = uniform(rec, name, fs=fs, method=method, nans=nans, max_gap=max_gap)
+        t, x, rate = uniform(rec, name, fs=fs, method=method, nans=nans, max_gap=max_gap, disorder=disorder,
+                             duplicates=duplicates)
+        if band is not None and band[1] > rate / 2:
+            raise UserInputError(f"band {band[0]:g}–{band[1]:g} Hz reaches past the Nyquist frequency of {name!r}",
+                                 field="--band", allowed=f"HIGH <= {rate / 2:g} Hz")
         p = welch(x, rate, df=df, name=name)
         peak = dominant_frequency(x, rate, band, psd=p)
         result.rows.append({"channel": name, "unit": rec.channel(name).unit, "fs": rate, "df": p.df,
@@ -70,7 +75,8 @@ def psd_file(path, *, channels=(), dbc=None, channel_map=None, band=None, df=0.2
 
 
 def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=DetectorSettings(), min_amplitude=None,
-                fs=None, method="linear", nans="error", max_gap=None, time_column=None) -> FileResult:
+                fs=None, method="linear", nans="error", max_gap=None, time_column=None, disorder="error",
+                duplicates="error") -> FileResult:
     """Zones per channel. ``min_amplitude`` is a number in each channel's unit or a quantity string
     (``"200 N*m"``) converted to it; it replaces ``settings.min_amplitude``."""
     rec = load(path, channels=channels, dbc=dbc, channel_map=channel_map, time_column=time_column)
@@ -81,7 +87,8 @@ def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=Detec
             unit = rec.channel(name).unit
             level = to_unit(min_amplitude, unit, field="--min-amplitude", source=f"{rec.source}: {name}")
             channel_settings = replace(settings, min_amplitude=level)
-        t, x, rate = resample(rec.channel(name), fs, method=method, nans=nans, max_gap=max_gap)
+        t, x, rate = resample(rec.channel(name), fs, method=method, nans=nans, max_gap=max_gap, disorder=disorder,
+                              duplicates=duplicates)
         if np.ptp(x) == 0:  # nothing moves, nothing oscillates: no zone (an undriven wheel's torque)
             result.notes.append(f"{rec.source}: {name} is constant, no zone")
             continue

@@ -42,9 +42,13 @@ from typing import ClassVar, Iterable
 import numpy as np
 
 from ..errors import UserInputError
+from ..io_utils import check_input
 from .recording import Channel, Recording, split_unit
 
 CHUNK_ROWS = 200_000
+#: Limits of a CSV header (a wrong file with one endless line must not be read whole).
+MAX_COLUMNS = 10_000
+MAX_HEADER_CHARS = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -78,12 +82,8 @@ def register_reader(cls: type[Reader]) -> type[Reader]:
 def read_recording(path: str | Path, *, channels: Iterable[str] | None = None, dbc: str | Path | None = None,
                    time_column: str | None = None, chunk_rows: int = CHUNK_ROWS) -> Recording:
     """Read a recording; ``channels`` limits what is kept (and is checked to exist)."""
-    path = Path(path)
+    path = check_input(path, "recording")
     src = str(path)
-    if not path.exists():
-        raise UserInputError("file not found", source=src)
-    if not path.is_file():
-        raise UserInputError("not a regular file", source=src)
     reader_cls = READERS.get(path.suffix.lower())
     if reader_cls is None:
         raise UserInputError(f"unknown file type {path.suffix!r}", source=src, allowed=", ".join(sorted(READERS)))
@@ -94,8 +94,8 @@ def read_recording(path: str | Path, *, channels: Iterable[str] | None = None, d
         raise UserInputError("a DBC applies to MDF and CAN logs only", field="--dbc")
     if dbc is None and reader_cls.dbc is True:
         raise UserInputError("a raw CAN log needs a DBC to decode it", field="--dbc")
-    if dbc is not None and not Path(dbc).is_file():
-        raise UserInputError("DBC file not found", source=str(dbc))
+    if dbc is not None:
+        check_input(dbc, "dbc")
     rec = reader_cls().read(path, wanted, ReadOptions(Path(dbc) if dbc is not None else None, time_column,
                                                       chunk_rows))
     if not rec.channels:
@@ -166,10 +166,20 @@ class CsvReader(Reader):
         src = str(path)
         try:
             with path.open("r", encoding="utf-8-sig", newline="") as fh:
-                header_line = fh.readline()
+                header_line = fh.readline(MAX_HEADER_CHARS + 1)
         except UnicodeDecodeError:
             raise UserInputError("not a text CSV file (binary content)", source=src) from None
-        headers = next(csv.reader([header_line]))
+        if "\0" in header_line:
+            raise UserInputError("not a text CSV file (binary content)", source=src)
+        if len(header_line) > MAX_HEADER_CHARS:
+            raise UserInputError(f"header line longer than {MAX_HEADER_CHARS} characters", source=src,
+                                 allowed=f"at most {MAX_COLUMNS} columns")
+        try:
+            headers = next(csv.reader([header_line]))
+        except (csv.Error, StopIteration) as exc:
+            raise UserInputError(f"malformed CSV header ({exc})", source=src) from None
+        if len(headers) > MAX_COLUMNS:
+            raise UserInputError(f"{len(headers)} columns", source=src, allowed=f"at most {MAX_COLUMNS}")
         if len(headers) < 2:
             raise UserInputError("expected a header with a time column and at least one channel", source=src)
         ti = _time_index(headers, options.time_column, src)
@@ -186,7 +196,7 @@ class CsvReader(Reader):
         except ValueError as exc:
             raise UserInputError(f"non-numeric or malformed data ({str(exc).splitlines()[0][:120]})",
                                  source=src) from None
-        except pd.errors.ParserError as exc:
+        except (pd.errors.ParserError, csv.Error, UnicodeDecodeError) as exc:
             raise UserInputError(f"malformed CSV ({str(exc).splitlines()[0][:120]})", source=src) from None
         return _tabular(src, "csv", headers, channel_cols, parts_t, parts)
 

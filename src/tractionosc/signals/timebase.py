@@ -20,6 +20,11 @@ from ..errors import UserInputError
 from .recording import Channel
 
 METHODS = ("linear", "hold")
+NAN_POLICIES = ("error", "drop", "interpolate")
+DISORDER_POLICIES = ("error", "sort")
+DUPLICATE_POLICIES = ("error", "mean")
+#: The largest uniform grid resampling makes (8 bytes a sample: 1.6 GB), computed before it is made.
+MAX_SAMPLES = 200_000_000
 
 
 @dataclass(frozen=True)
@@ -68,6 +73,14 @@ def resample(channel: Channel, fs: float | None = None, *, method: str = "linear
     """``(t, x, fs)`` on a uniform grid from the first to the last sample. See module docstring."""
     if method not in METHODS:
         raise UserInputError(f"unknown resampling method {method!r}", field="--resample", allowed=", ".join(METHODS))
+    for value, allowed, option in ((nans, NAN_POLICIES, "--nans"), (disorder, DISORDER_POLICIES, "--disorder"),
+                                   (duplicates, DUPLICATE_POLICIES, "--duplicates")):
+        if value not in allowed:
+            raise UserInputError(f"unknown policy {value!r}", field=option, allowed=", ".join(allowed))
+    if fs is not None and not (np.isfinite(fs) and fs > 0):
+        raise UserInputError(f"sampling rate {fs!r}", field="--fs", allowed="a finite rate > 0 Hz")
+    if max_gap is not None and not (np.isfinite(max_gap) and max_gap > 0):
+        raise UserInputError(f"gap {max_gap!r}", field="--max-gap", allowed="a finite time > 0 s")
     report = inspect(channel)
     src = channel.source
     t, x = channel.time.copy(), channel.values.copy()
@@ -76,10 +89,7 @@ def resample(channel: Channel, fs: float | None = None, *, method: str = "linear
             raise UserInputError(f"channel {channel.name!r} has {report.nans} NaN value(s)", source=src,
                                  allowed="clean data, or --nans drop / interpolate")
         keep = np.isfinite(x)
-        if nans == "drop" or nans == "interpolate":  # both remove the samples; linear resampling bridges them
-            t, x = t[keep], x[keep]
-        else:
-            raise UserInputError(f"unknown NaN policy {nans!r}", field="--nans", allowed="error, drop, interpolate")
+        t, x = t[keep], x[keep]  # drop and interpolate both remove them; linear resampling bridges the gap
         if t.size < 2:
             raise UserInputError(f"channel {channel.name!r}: fewer than 2 finite samples", source=src)
     if report.backward:
@@ -103,10 +113,15 @@ def resample(channel: Channel, fs: float | None = None, *, method: str = "linear
         raise UserInputError(f"channel {channel.name!r}: gap of {dt[k]:.4g} s at t = {t[k]:.6g} s "
                              f"(median step {med:.4g} s)", source=src,
                              allowed=f"gaps up to {limit:.4g} s, or a larger --max-gap")
-    rate = float(fs) if fs else 1.0 / med
+    rate = float(fs) if fs is not None else 1.0 / med
     if not (np.isfinite(rate) and rate > 0):
-        raise UserInputError(f"bad sampling rate {fs!r}", field="--fs", allowed="> 0")
-    n = int(np.floor((t[-1] - t[0]) * rate + 1e-9)) + 1
+        raise UserInputError(f"median time step {med!r} s gives no sampling rate", source=src, field="--fs",
+                             allowed="give --fs")
+    span = (t[-1] - t[0]) * rate
+    if not span < MAX_SAMPLES:
+        raise UserInputError(f"channel {channel.name!r}: {t[-1] - t[0]:.6g} s at {rate:.6g} Hz is {span:.3g} samples",
+                             source=src, allowed=f"at most {MAX_SAMPLES:,} samples: a lower --fs or a shorter record")
+    n = int(np.floor(span + 1e-9)) + 1
     grid = t[0] + np.arange(n) / rate
     if method == "linear":
         y = np.interp(grid, t, x)

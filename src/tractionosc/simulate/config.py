@@ -23,6 +23,7 @@ from ..errors import UserInputError
 from ..laws import make_law
 from ..models import belt_oscillator, drive_model, locked_wheel
 from ..models.base import SymbolicModel
+from ..io_utils import read_input
 from ..params.loader import read_toml
 from ..units import to_si
 from .engine import RunSettings
@@ -87,7 +88,7 @@ def load_simulation(path: str | Path, *, t_end: float | None = None) -> Simulati
     """Read a run file (oscillator sections) or a system file ([system] ...); ``t_end`` overrides run.t_end."""
     source = str(path)
     data = read_toml(path)
-    text = Path(path).read_text(encoding="utf-8")
+    text = read_input(path, "toml").decode("utf-8")
     if t_end is not None and isinstance(data.get("run", {}), dict):
         data = dict(data, run={**data.get("run", {}), "t_end": t_end})
     if "system" in data:  # a user system file (model type "system"), as read by `hopf` and `cycles`

@@ -93,6 +93,12 @@ def simulate(model: SymbolicModel, initial: Mapping[str, float] | np.ndarray, se
                       record, settings)
 
 
+#: A run of more output samples than this integrates span by span (each a compiled call of ~0.25 s at
+#: the belt oscillator's speed), so that Ctrl-C and SIGTERM, held while compiled code runs, act within
+#: a second. Shorter runs are one span, exactly as before.
+SPAN_SAMPLES = 2_000_000
+
+
 def run(model: SymbolicModel, y0: np.ndarray, p: np.ndarray, settings: RunSettings):
     """The raw run: ``(n_samples, t, y, record, stuck_flags or None)``."""
     start = time.perf_counter()
@@ -107,14 +113,22 @@ def run(model: SymbolicModel, y0: np.ndarray, p: np.ndarray, settings: RunSettin
     exact = model.has_stiction and settings.stick_slip == "exact"
     kwargs = dict(rtol=settings.rtol, atol=settings.atol, max_step=settings.max_step, fixed_step=fixed,
                   out_t=out_t, out_y=out_y, sample_dt=dt, max_steps=settings.max_steps)
+    span = SPAN_SAMPLES * dt  # see SPAN_SAMPLES: a run longer than this integrates span by span
     if not exact:
         compiled = model.compile("smooth")
-        seg = run_segment(compiled, method, 0.0, settings.t_end, y0, p, k0=0, **kwargs)
-        _check(seg, model, method)
+        t, y, k, events, stats = 0.0, y0, 0, [], None
+        while True:
+            seg = run_segment(compiled, method, t, min(settings.t_end, t + span), y, p, k0=k, **kwargs)
+            _check(seg, model, method)
+            events += [(float(te), compiled.event_names[i]) for te, i in zip(seg.event_times, seg.event_index)]
+            stats = seg.stats if stats is None else stats + seg.stats
+            t, y, k = seg.t, seg.y.copy(), seg.k
+            if seg.status != 0 or t >= settings.t_end * (1 - 1e-12):
+                break
         record.variants.append("smooth")
         record.segments.append((0, seg.k, "smooth", 0.0))
-        record.events = [(float(t), compiled.event_names[i]) for t, i in zip(seg.event_times, seg.event_index)]
-        record.stats = seg.stats
+        record.events = events
+        record.stats = stats
         record.t_final = seg.t
         record.y_final = seg.y.copy()
         if seg.status == 1:
@@ -134,7 +148,7 @@ def run(model: SymbolicModel, y0: np.ndarray, p: np.ndarray, settings: RunSettin
             compiled, pv = stuck_c, p
         else:
             compiled, pv = slip_c, np.append(p, direction)
-        seg = run_segment(compiled, method, t, settings.t_end, y, pv, k0=k, **kwargs)
+        seg = run_segment(compiled, method, t, min(settings.t_end, t + span), y, pv, k0=k, **kwargs)
         _check(seg, model, method)
         if mode == "stuck":
             stuck_flags[k:seg.k] = 1
@@ -144,6 +158,8 @@ def run(model: SymbolicModel, y0: np.ndarray, p: np.ndarray, settings: RunSettin
         if stalled > 20:
             raise SolverError(f"stick-slip switching does not advance at t = {t:.9g} s (chattering)")
         t, y, k = seg.t, seg.y.copy(), seg.k
+        if seg.status == 0 and t < settings.t_end * (1 - 1e-12):
+            continue  # the end of a span, not an event: the same mode goes on
         if seg.status != 1:
             break
         if mode == "slip":

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io_utils import atomic_path
+from ..io_utils import atomic_path, deferred_interrupts
 from ..models.base import SymbolicModel
 
 SCHEMA_VERSION = 1
@@ -83,6 +83,6 @@ def to_dataset(model: SymbolicModel, p: np.ndarray, t: np.ndarray, y: np.ndarray
 
 def write_netcdf(ds, path: str | Path) -> Path:
     """Write ``ds`` to ``path`` through a temporary file (no partial output on failure)."""
-    with atomic_path(path) as tmp:
+    with atomic_path(path) as tmp, deferred_interrupts():
         ds.to_netcdf(tmp, engine="netcdf4")
     return Path(path)

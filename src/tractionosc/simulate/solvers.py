@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import TractionoscError, UserInputError
+from ..io_utils import deferred_interrupts
 
 METHODS = {"dopri5": 0, "rk4": 1, "ros2": 2}
 SOLVERS = ("auto", "dopri5", "rk4", "ros2", "radau")
@@ -53,10 +54,14 @@ def run_segment(compiled, method: str, t0: float, t_end: float, y0: np.ndarray, 
     ev_y = np.empty((max_events, n))
     if method == "radau":
         return _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, sample_dt, k0)
-    status, t, y, k, n_ev, stats = compiled.integrate(
-        METHODS[method], t0, t_end, y0.astype(float), p, rtol, atol,
-        0.0, max_step, fixed_step, compiled.event_direction, compiled.event_terminal, out_t, out_y,
-        0.0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps)
+    # A signal handler that raises while numba-compiled code calls back into the interpreter crashes
+    # it (SIGSEGV, or a SystemError): Ctrl-C and SIGTERM are held until the call returns, and callers
+    # keep each call short (the engine and the twin integrate in spans) so that they still act at once.
+    with deferred_interrupts():
+        status, t, y, k, n_ev, stats = compiled.integrate(
+            METHODS[method], t0, t_end, y0.astype(float), p, rtol, atol,
+            0.0, max_step, fixed_step, compiled.event_direction, compiled.event_terminal, out_t, out_y,
+            0.0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps)
     n_ev = min(n_ev, max_events)
     return SegmentResult(status, t, y, k, ev_t[:n_ev].copy(), ev_i[:n_ev].copy(), ev_y[:n_ev].copy(), stats)
 
@@ -118,10 +123,15 @@ def check_solver(name: str, source: str | None = None) -> str:
 
 
 def failure_message(status: int, t: float, y: np.ndarray, state_names, method: str) -> str:
-    values = ", ".join(f"{n} = {v:.6g}" for n, v in zip(state_names, y))
+    pairs = list(zip(state_names, y))
+    largest = sorted(pairs, key=lambda p: -abs(p[1]) if np.isfinite(p[1]) else -np.inf)[:6]
+    values = ", ".join(f"{n} = {v:.6g}" for n, v in largest) + (", ..." if len(pairs) > 6 else "")
     if status == -1:
-        return f"{method}: step size underflow at t = {t:.9g} s, in state [{values}]"
+        return (f"{method}: step size underflow at t = {t:.9g} s, largest states [{values}]: the equations are "
+                f"singular or extremely stiff there (check the parameters and the initial state; a stiff system "
+                f"wants solver = \"rosenbrock\")")
     if status == -2:
         return f"{method}: too many steps before t = {t:.9g} s (raise run.max_steps or loosen rtol)"
-    bad = [n for n, v in zip(state_names, y) if not np.isfinite(v)]
-    return f"{method}: state {', '.join(bad) or '?'} became non-finite at t = {t:.9g} s"
+    bad = [n for n, v in pairs if not np.isfinite(v)]
+    return (f"{method}: state {', '.join(bad) or '?'} became non-finite at t = {t:.9g} s: the equations overflow "
+            f"or leave their domain there (check the parameters and the initial state)")

@@ -43,6 +43,8 @@ from .engine import run
 from .results import to_dataset, write_netcdf
 
 SWEEP_KEYS = {"base", "grid", "cases", "sweep"}
+#: Cases in one sweep: each is validated (its model built) before any runs, so the count is bounded.
+MAX_CASES = 10_000
 OPTION_KEYS = {"workers", "save_runs", "settle"}
 
 
@@ -82,8 +84,9 @@ def load_sweep(path: str | Path) -> SweepPlan:
         cases = data["cases"]
         if not isinstance(cases, list) or not all(isinstance(c, dict) for c in cases) or not cases:
             raise UserInputError("must be a list of tables ([[cases]])", source=source, field="cases")
-    if len(cases) > 100_000:
-        raise UserInputError(f"{len(cases)} cases", source=source, allowed="at most 100000 cases")
+    if len(cases) > MAX_CASES:
+        raise UserInputError(f"{len(cases):,} cases", source=source,
+                             allowed=f"at most {MAX_CASES:,} cases in one sweep (split it into several)")
     options = data.get("sweep", {})
     unknown = sorted(set(options) - OPTION_KEYS)
     if unknown:

@@ -9,6 +9,7 @@ evaluate (PAC2002, MF-Tyre 5.x / ``MF_05``, SI units) and names the file, line a
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +25,6 @@ REQUIRED = {"DIMENSION": ("UNLOADED_RADIUS",), "VERTICAL": ("FNOMIN",),
 _SI_UNITS = {"LENGTH": {"meter", "metre", "m"}, "FORCE": {"newton", "n"},
              "ANGLE": {"radian", "radians", "rad"}, "MASS": {"kg", "kilogram"}, "TIME": {"second", "s", "sec"}}
 _KEY = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)\s*=\s*(.*)$")
-_MAX_BYTES = 5_000_000
 
 
 @dataclass(frozen=True)
@@ -60,14 +60,9 @@ def read_tir(path: str | Path) -> TirFile:
     """Read and check a ``.tir`` file; raise :class:`UserInputError` naming file and line on problems."""
     path = Path(path)
     src = str(path)
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise UserInputError("file not found", source=src) from None
-    except OSError as exc:
-        raise UserInputError(f"cannot read file ({exc.strerror})", source=src) from None
-    if len(raw) > _MAX_BYTES:
-        raise UserInputError(f"file larger than {_MAX_BYTES} bytes: not a tyre property file", source=src)
+    from ...io_utils import read_input
+
+    raw = read_input(path, "tir")
     if b"\0" in raw:
         raise UserInputError("binary data: not a .tir tyre property file", source=src)
     text = raw.decode("utf-8", errors="replace")
@@ -100,6 +95,8 @@ def read_tir(path: str | Path) -> TirFile:
         parts = body.split()
         try:
             row = tuple(float(p) for p in parts)
+            if not all(math.isfinite(v) for v in row):
+                raise ValueError
         except ValueError:
             raise UserInputError(f"line {lineno}: cannot read {body[:60]!r} (expected KEY = value or a table row)",
                                  source=src) from None
@@ -117,10 +114,14 @@ def _parse_value(text: str, src: str, lineno: int, key: str) -> Any:
             raise UserInputError(f"line {lineno}: unterminated string for {key}", source=src)
         return text[1:end].strip()
     try:
-        return float(text.replace("D", "E").replace("d", "e"))
+        value = float(text.replace("D", "E").replace("d", "e"))
     except ValueError:
         raise UserInputError(f"line {lineno}: value of {key} is not a number: {text[:40]!r}",
                              source=src) from None
+    if not math.isfinite(value):
+        raise UserInputError(f"line {lineno}: value of {key} is not finite: {text[:40]!r}", source=src,
+                             allowed="finite numbers")
+    return value
 
 
 def _check(tir: TirFile) -> None:

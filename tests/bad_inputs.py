@@ -1,0 +1,258 @@
+"""A corpus of bad inputs over every verb and every file kind (issue: hardening).
+
+Each case is ``(id, class, args, files)``. ``args`` may hold ``{tmp}`` (a fresh folder per case),
+``{ex}`` (the examples folder), ``{R}`` (the shipped recordings) and ``{T}`` (the shipped tyres);
+``files`` maps a name in ``{tmp}`` to its content: bytes or text, or a special kind — ``@fifo``,
+``@dir``, ``@chardev`` (a character device made with mknod in ``{tmp}``, never a real /dev node),
+``@sparse:N`` (a sparse file of N bytes), ``@copy:PATH`` (a copy, with ``{ex}``/``{R}``/``{T}``),
+``@truncate:PATH:N``, ``@flip:PATH:N`` (a copy with N bytes flipped in its middle). Every case must
+end with exit status 2, one line on stderr that starts ``tractionosc: error:``, no traceback, no file
+left in ``{tmp}`` other than those it started with, within its time bound.
+"""
+
+from __future__ import annotations
+
+CSV_OK = "time[s],torque[Nm]\n" + "".join(f"{k / 100:.2f},{2000 + (k % 7) * 3}\n" for k in range(400))
+TOML_BELT = "@copy:{ex}/belt-coulomb.toml"
+SYSTEM = "@copy:{ex}/brusselator.toml"
+TIR = "@copy:{T}/CityBus_Pac02Tire.tir"
+
+
+def _system(equations: str, parameters: str = "a = 1.0", states: str = '["x"]', guess: str = "x = 0.1") -> str:
+    return (f'[system]\nname = "s"\nstates = {states}\n[parameters]\n{parameters}\n[equations]\n{equations}\n'
+            f"[guess]\n{guess}\n[initial]\n{guess}\n[run]\nt_end = 1.0\nsample_rate = 100.0\n")
+
+
+def _tir_with(key: str, value: str) -> str:
+    return f"@edit:{{T}}/CityBus_Pac02Tire.tir:{key}:{value}"
+
+
+CASES: list[tuple[str, str, list[str], dict[str, str | bytes]]] = []
+#: What the one line must say, for cases that could otherwise end in an unrelated error.
+NEEDLES: dict[str, str] = {}
+
+
+def case(cid: str, cls: str, args: list[str], files: dict | None = None, needle: str | None = None) -> None:
+    CASES.append((cid, cls, args, files or {}))
+    if needle:
+        NEEDLES[cid] = needle
+
+
+# ---- output paths: every writer, every kind of bad target ----------------------------------------
+WRITERS = {
+    "laws-plot": (["laws", "plot", "coulomb", "--out"], ".png"),
+    "tire-plot": (["tire", "plot", "CityBus_Pac02Tire.tir", "--out"], ".png"),
+    "simulate-belt": (["simulate", "{ex}/belt-coulomb.toml", "--t-end", "1", "--out"], ".nc"),
+    "simulate-bus": (["simulate", "straight-accel-dry", "--t-end", "0.2", "--no-progress", "--out"], ".nc"),
+    "sweep": (["sweep", "{ex}/sweep-belt-speed.toml", "--no-progress", "--out"], ".nc"),
+    "psd-plot": (["psd", "{R}/wheel_speeds.csv", "--plot"], ".png"),
+    "compare-plot": (["compare", "{R}/wheel_speeds.csv", "{R}/wheel_speeds.csv", "--pair", "FL=FL", "--plot"], ".png"),
+}
+for name, (args, suffix) in WRITERS.items():
+    case(f"out-missing-dir-{name}", "output path", [*args, "{tmp}/missing/dir/out" + suffix], needle="does not exist")
+    case(f"out-is-dir-{name}", "output path", [*args, "{tmp}/adir" + suffix], {"adir" + suffix: "@dir"},
+         needle="is a folder")
+    case(f"out-proc-{name}", "output path", [*args, "/proc/tractionosc-test" + suffix], needle="cannot write")
+    case(f"out-chardev-{name}", "output path", [*args, "{tmp}/null" + suffix], {"null" + suffix: "@chardev"},
+         needle="device")
+    case(f"out-fifo-{name}", "output path", [*args, "{tmp}/pipe" + suffix], {"pipe" + suffix: "@fifo"}, needle="pipe")
+    case(f"out-parent-is-file-{name}", "output path", [*args, "{tmp}/file.txt/out" + suffix], {"file.txt": "x"},
+         needle="not a folder")
+case("out-wrong-suffix-plot", "output path", ["laws", "plot", "coulomb", "--out", "{tmp}/p.gif"])
+case("out-wrong-suffix-psd", "output path", ["psd", "{R}/wheel_speeds.csv", "--plot", "{tmp}/p.docx"])
+case("out-wrong-suffix-nc", "output path", ["simulate", "{ex}/belt-coulomb.toml", "--t-end", "1", "--out", "{tmp}/r.csv"])
+case("out-reproduce-proc", "output path", ["reproduce", "--no-progress", "--out", "/proc/tractionosc-report"])
+case("out-reproduce-file", "output path", ["reproduce", "--no-progress", "--out", "{tmp}/f"], {"f": "x"})
+
+# ---- inputs that are not regular files -----------------------------------------------------------
+INPUTS = {
+    "tire-show": ["tire", "show", "{tmp}/in.tir"],
+    "tire-eval": ["tire", "eval", "{tmp}/in.tir", "--fz", "30000", "--json"],
+    "params-show": ["params", "show", "{tmp}/in.toml"],
+    "simulate": ["simulate", "{tmp}/in.toml", "--out", "{tmp}/o.nc"],
+    "modes": ["modes", "{tmp}/in.toml"],
+    "hopf": ["hopf", "{tmp}/in.toml", "--param", "a", "--range", "0", "1"],
+    "cycles": ["cycles", "{tmp}/in.toml", "--param", "a", "--range", "0", "1"],
+    "sweep": ["sweep", "{tmp}/in.toml", "--out", "{tmp}/o.nc"],
+    "psd": ["psd", "{tmp}/in.csv"],
+    "detect": ["detect", "{tmp}/in.csv"],
+}
+for name, args in INPUTS.items():
+    target = next(a for a in args if a.startswith("{tmp}/in"))[6:]
+    case(f"in-chardev-{name}", "input not a regular file", args, {target: "@chardev"}, needle="not a regular file")
+    case(f"in-fifo-{name}", "input not a regular file", args, {target: "@fifo"}, needle="not a regular file")
+    case(f"in-dir-{name}", "input not a regular file", args, {target: "@dir"}, needle="folder")
+    case(f"in-huge-{name}", "input too large", args, {target: "@sparse:3000000000"},
+         needle="larger than" if not target.endswith(".csv") else "binary")
+case("in-dev-zero-tir", "input not a regular file", ["tire", "show", "/dev/zero"])
+case("in-dev-zero-preset", "input not a regular file", ["params", "show", "/dev/zero"])
+case("in-dev-zero-system", "input not a regular file", ["hopf", "/dev/zero", "--param", "a", "--range", "0", "1"])
+case("in-dev-zero-recording", "input not a regular file", ["psd", "/dev/zero"])
+case("in-fifo-map", "input not a regular file", ["psd", "{R}/wheel_speeds.csv", "--map", "{tmp}/m.toml"],
+     {"m.toml": "@fifo"})
+case("in-fifo-dbc", "input not a regular file", ["psd", "{R}/FCBF0606-00000001.MF4", "--dbc", "{tmp}/d.dbc"],
+     {"d.dbc": "@fifo"})
+case("in-chardev-dbc", "input not a regular file", ["psd", "{R}/FCBF0606-00000001.MF4", "--dbc", "{tmp}/d.dbc"],
+     {"d.dbc": "@chardev"})
+
+# ---- quantities -------------------------------------------------------------------------------------
+for text in ["9**9**9 t", "0**-1 t", "1/0 t", "1e400 t", "inf t", "nan kg", "-inf kg", "1e400", "inf", "nan",
+             "18 parsec", "2 t/", "(((((((((1 t", "18 t t", "t 18", "18 __class__", "１８ t", "1e-400000 t",
+             "2**1024 kg", "18e99999 kg"]:
+    case(f"qty-set-mass-{text}", "quantity", ["params", "show", "ebus-18t", "--set", f"vehicle.mass={text}"])
+for key, value in [("driver.speed_kp", "inf"), ("drive.shaft_stiffness", "1e400"), ("drive.shaft_stiffness", "nan"),
+                   ("road.mu", "-inf"), ("motor.peak_torque", "1e999")]:
+    case(f"qty-set-{key}-{value}", "quantity", ["simulate", "straight-accel-dry", "--t-end", "0.2", "--no-progress",
+                                                "--set", f"{key}={value}", "--out", "{tmp}/o.nc"])
+for text in ["9**9**9 m/s", "1/0 m/s", "inf m/s", "nan", "0.5 kg"]:
+    case(f"qty-law-param-{text}", "quantity", ["laws", "plot", "stribeck-poly", "-p", f"V21={text}",
+                                               "--out", "{tmp}/p.png"])
+case("qty-min-amplitude-expr", "quantity", ["detect", "{R}/wheel_speeds.csv", "--min-amplitude", "9**9**9 m/s"])
+case("qty-min-amplitude-inf", "quantity", ["detect", "{R}/wheel_speeds.csv", "--min-amplitude", "inf"])
+case("qty-min-amplitude-dim", "quantity", ["detect", "{R}/wheel_speeds.csv", "--min-amplitude", "3 kg"])
+case("qty-tire-fz-inf", "quantity", ["tire", "eval", "CityBus_Pac02Tire.tir", "--fz", "inf", "--json"])
+case("qty-tire-fz-nan", "quantity", ["tire", "eval", "CityBus_Pac02Tire.tir", "--fz", "nan", "--json"])
+case("qty-tire-mu-inf", "quantity", ["tire", "show", "CityBus_Pac02Tire.tir", "--mu-road", "inf"])
+case("qty-tire-kappa-grid", "quantity", ["tire", "eval", "CityBus_Pac02Tire.tir", "--kappa", "0:1:1e9", "--json"])
+case("qty-tire-kappa-nan", "quantity", ["tire", "eval", "CityBus_Pac02Tire.tir", "--kappa", "nan:1:3", "--json"])
+case("qty-t-end-inf", "quantity", ["simulate", "{ex}/belt-coulomb.toml", "--t-end", "inf", "--out", "{tmp}/o.nc"])
+case("qty-t-end-nan", "quantity", ["simulate", "{ex}/belt-coulomb.toml", "--t-end", "nan", "--out", "{tmp}/o.nc"])
+case("qty-t-end-neg", "quantity", ["simulate", "{ex}/belt-coulomb.toml", "--t-end", "-1", "--out", "{tmp}/o.nc"])
+case("qty-modes-at-nan", "quantity", ["modes", "straight-accel-dry", "--at", "nan"])
+case("qty-modes-at-inf", "quantity", ["modes", "straight-accel-dry", "--at", "inf"])
+case("qty-workers-0", "quantity", ["sweep", "{ex}/sweep-belt-speed.toml", "--workers", "0", "--out", "{tmp}/o.nc"])
+
+# ---- numbers in files ---------------------------------------------------------------------------------
+for key, value in [("PCX1", "nan"), ("PDX1", "inf"), ("FNOMIN", "inf"), ("FNOMIN", "-1"), ("UNLOADED_RADIUS", "nan"),
+                   ("PKX1", "1e400"), ("UNLOADED_RADIUS", "0")]:
+    for verb in (["tire", "show", "{tmp}/bad.tir"], ["tire", "eval", "{tmp}/bad.tir", "--fz", "30000", "--json"],
+                 ["tire", "plot", "{tmp}/bad.tir", "--out", "{tmp}/p.png"]):
+        case(f"tir-{key}-{value}-{verb[1]}", "numbers in files", verb, {"bad.tir": _tir_with(key, value)})
+case("tir-nan-in-bus", "numbers in files", ["simulate", "straight-accel-dry", "--t-end", "0.2", "--no-progress",
+                                            "--set", "tire.tir_file={tmp}/bad.tir", "--out", "{tmp}/o.nc"],
+     {"bad.tir": _tir_with("PCX1", "nan")})
+PRESET = "@copy:{P}/ebus-18t.toml"
+for line in ["mass = nan", "mass = inf", "mass = -inf", 'mass = "nan t"', "mass = 1e400"]:
+    case(f"preset-{line}", "numbers in files", ["params", "show", "{tmp}/p.toml"],
+         {"p.toml": f"@replace:{{P}}/ebus-18t.toml:^mass +=.*$:{line}"})
+for key, value in [("t_end", "nan"), ("t_end", "inf"), ("sample_rate", "inf"), ("sample_rate", "1e9"),
+                   ("rtol", "nan"), ("atol", "-1")]:
+    case(f"runfile-{key}-{value}", "numbers in files", ["simulate", "{tmp}/r.toml", "--out", "{tmp}/o.nc"],
+         {"r.toml": f"@replace:{{ex}}/belt-coulomb.toml:^{key} = .*$:{key} = {value}"})
+for key, value in [("mass", "nan"), ("stiffness", "inf"), ("belt_speed", "nan")]:
+    case(f"runfile-model-{key}-{value}", "numbers in files", ["simulate", "{tmp}/r.toml", "--out", "{tmp}/o.nc"],
+         {"r.toml": f"@replace:{{ex}}/belt-coulomb.toml:^{key} = .*$:{key} = {value}"})
+for key, value in [("static", "nan"), ("kinetic", "inf")]:
+    case(f"runfile-law-{key}-{value}", "numbers in files", ["simulate", "{tmp}/r.toml", "--out", "{tmp}/o.nc"],
+         {"r.toml": f"@replace:{{ex}}/belt-coulomb.toml:^{key} = .*$:{key} = {value}"})
+case("scenario-t-end-nan", "numbers in files", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
+     {"s.toml": '[scenario]\nid = "x"\ndescription = "d"\nt_end = nan\n'})
+case("scenario-rate-inf", "numbers in files", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
+     {"s.toml": '[scenario]\nid = "x"\ndescription = "d"\nsample_rate = inf\n'})
+case("map-scale-nan", "numbers in files", ["psd", "{R}/wheel_speeds.csv", "--map", "{tmp}/m.toml"],
+     {"m.toml": '[wheel_speed.RL]\nchannel = "RL"\nscale = nan\n'})
+case("map-offset-inf", "numbers in files", ["psd", "{R}/wheel_speeds.csv", "--map", "{tmp}/m.toml"],
+     {"m.toml": '[wheel_speed.RL]\nchannel = "RL"\noffset = inf\n'})
+case("sweep-grid-nan", "numbers in files", ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
+     {"s.toml": 'base = "belt.toml"\n[grid]\n"model.belt_speed" = [0.5, nan]\n', "belt.toml": "@copy:{ex}/belt-stribeck.toml"})
+
+# ---- user systems and analyses ------------------------------------------------------------------------
+for cid, eqs in [("complex", 'x = "(-1)**0.5 * x"'), ("exp-exp", 'x = "exp(exp(x)) + a"'),
+                 ("nested-powers", 'x = "x**x**x**x**x**x**x**x"'), ("div-zero", 'x = "1/(x - x)"'),
+                 ("unknown-func", 'x = "frobnicate(x)"'), ("dunder", "x = \"__import__('os').system('true')\""),
+                 ("lambda", 'x = "(lambda: 1)()"'), ("huge-power", 'x = "x**999999999"'),
+                 ("log-neg", 'x = "log(-1 - x**2)"'), ("big-const", 'x = "1e400*x"')]:
+    case(f"system-{cid}-simulate", "user system", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc"],
+         {"s.toml": _system(eqs)})
+    case(f"system-{cid}-hopf", "user system", ["hopf", "{tmp}/s.toml", "--param", "a", "--range", "0", "1"],
+         {"s.toml": _system(eqs)})
+case("system-param-nan", "user system", ["hopf", "{tmp}/s.toml", "--param", "a", "--range", "0", "1"],
+     {"s.toml": _system('x = "a - x"', parameters="a = nan")})
+case("system-guess-inf", "user system", ["hopf", "{tmp}/s.toml", "--param", "a", "--range", "0", "1"],
+     {"s.toml": _system('x = "a - x"', guess="x = inf")})
+case("system-50-states", "user system", ["hopf", "{tmp}/s.toml", "--param", "a", "--range", "0", "1"],
+     {"s.toml": _system("\n".join(f'x{i} = "a*x{i} - x{(i + 1) % 50}**3"' for i in range(50)),
+                        states=str([f"x{i}" for i in range(50)]).replace("'", '"'),
+                        guess="\n".join(f"x{i} = 0.1" for i in range(50)))})
+case("hopf-range-huge", "user system", ["hopf", "{ex}/brusselator.toml", "--param", "B", "--range", "0", "1e300"])
+case("hopf-range-nan", "user system", ["hopf", "{ex}/brusselator.toml", "--param", "B", "--range", "nan", "1"])
+case("hopf-range-inf", "user system", ["hopf", "{ex}/brusselator.toml", "--param", "B", "--range", "1", "inf"])
+case("hopf-unknown-param", "user system", ["hopf", "{ex}/brusselator.toml", "--param", "Z", "--range", "1", "2"])
+case("cycles-max-points-0", "user system", ["cycles", "{ex}/van-der-pol.toml", "--param", "mu", "--range", "-0.5",
+                                             "0.5", "--max-points", "0"])
+case("cycles-range-empty", "user system", ["cycles", "{ex}/van-der-pol.toml", "--param", "mu", "--range", "1", "1"])
+
+# ---- recordings ---------------------------------------------------------------------------------------
+for size in (3000, 5000, 20000):
+    case(f"mdf-truncated-{size}", "recording", ["psd", "{tmp}/c.mf4"], {"c.mf4": f"@truncate:{{R}}/FCBF0606-00000001.MF4:{size}"})
+    case(f"mdf-truncated-{size}-dbc", "recording", ["psd", "{tmp}/c.mf4", "--dbc", "{R}/CSS-Electronics-SAE-J1939-DEMO.dbc"],
+         {"c.mf4": f"@truncate:{{R}}/FCBF0606-00000001.MF4:{size}"})
+for n in (64, 512):
+    case(f"mdf-flipped-{n}", "recording", ["psd", "{tmp}/f.mf4"], {"f.mf4": f"@flip:{{R}}/FCBF0606-00000001.MF4:{n}"})
+    case(f"mdf-flipped-{n}-dbc", "recording", ["psd", "{tmp}/f.mf4", "--dbc", "{R}/CSS-Electronics-SAE-J1939-DEMO.dbc"],
+         {"f.mf4": f"@flip:{{R}}/FCBF0606-00000001.MF4:{n}"})
+case("parquet-strings", "recording", ["psd", "{tmp}/s.parquet"], {"s.parquet": "@parquet-strings"})
+case("parquet-foreign", "recording", ["psd", "{tmp}/s.parquet"], {"s.parquet": b"PAR1 nothing PAR1"})
+case("csv-million-columns", "recording", ["psd", "{tmp}/w.csv"],
+     {"w.csv": "time," + ",".join(f"c{i}" for i in range(1_000_000)) + "\n0," + ",".join("1" for _ in range(10)) + "\n"})
+case("csv-one-row", "recording", ["psd", "{tmp}/o.csv"], {"o.csv": "time,a\n0,1\n"})
+case("csv-all-nan", "recording", ["psd", "{tmp}/n.csv"], {"n.csv": "time,a\n" + "".join(f"{k},nan\n" for k in range(50))})
+case("csv-nan-time", "recording", ["psd", "{tmp}/n.csv"], {"n.csv": "time,a\n" + "".join(f"{'nan' if k == 5 else k},{k % 3}\n" for k in range(50))})
+case("csv-backwards", "recording", ["psd", "{tmp}/b.csv"], {"b.csv": "time,a\n" + "".join(f"{(k * 7) % 50},{k % 3}\n" for k in range(50))})
+case("csv-duplicates", "recording", ["psd", "{tmp}/d.csv"], {"d.csv": "time,a\n" + "".join(f"{k // 2},{k % 3}\n" for k in range(50))})
+case("csv-huge-gap", "recording", ["psd", "{tmp}/g.csv", "--max-gap", "1e12"],
+     {"g.csv": "time,a\n" + "".join(f"{k * 0.01 if k < 20 else 1e9 + k * 0.01},{k % 3}\n" for k in range(40))})
+case("csv-time-hours", "recording", ["psd", "{tmp}/h.csv"], {"h.csv": "time[h],a\n0,1\n1,2\n"})
+case("csv-latin1", "recording", ["psd", "{tmp}/l.csv"], {"l.csv": "time,dr\xfcck\n0,1\n1,2\n".encode("latin-1")})
+for opt, value in [("--fs", "1e9"), ("--fs", "0"), ("--fs", "-5"), ("--fs", "nan"), ("--fs", "inf"),
+                   ("--max-gap", "nan"), ("--max-gap", "-1"), ("--df", "0"), ("--df", "nan"), ("--df", "inf"),
+                   ("--nans", "maybe"), ("--resample", "cubic"), ("--time-column", "nope")]:
+    case(f"psd{opt}-{value}", "recording", ["psd", "{R}/wheel_speeds.csv", opt, value])
+for opt, value in [("--fs", "1e9"), ("--fs", "0"), ("--nans", "maybe"), ("--max-gap", "nan"), ("--threshold", "nan"),
+                   ("--threshold", "1"), ("--threshold", "inf"), ("--min-amplitude", "0"), ("--min-amplitude", "nan")]:
+    case(f"detect{opt}-{value}", "recording", ["detect", "{R}/wheel_speeds.csv", opt, value])
+for band in (("1", "inf"), ("nan", "5"), ("-1", "5"), ("5", "1"), ("0", "1e300")):
+    case(f"psd-band-{band[0]}-{band[1]}", "recording", ["psd", "{R}/wheel_speeds.csv", "--band", *band])
+    case(f"detect-band-{band[0]}-{band[1]}", "recording", ["detect", "{R}/wheel_speeds.csv", "--band", *band])
+for value in ("0", "nan", "-1"):
+    case(f"compare-df-{value}", "recording", ["compare", "{R}/wheel_speeds.csv", "{R}/wheel_speeds.csv",
+                                              "--pair", "FL=FL", "--df", value])
+case("compare-no-pair", "recording", ["compare", "{R}/wheel_speeds.csv", "{R}/wheel_speeds.csv"])
+case("compare-bad-pair", "recording", ["compare", "{R}/wheel_speeds.csv", "{R}/wheel_speeds.csv", "--pair", "FL"])
+case("compare-missing-sim", "recording", ["compare", "{R}/wheel_speeds.csv", "{tmp}/none.nc", "--pair", "FL=v"])
+case("compare-foreign-nc", "recording", ["compare", "{R}/wheel_speeds.csv", "{tmp}/x.nc", "--pair", "FL=v"],
+     {"x.nc": b"CDF\x01 garbage" * 20})
+case("nc-foreign", "recording", ["psd", "{tmp}/x.nc"], {"x.nc": b"\x89HDF\r\n\x1a\n" + b"\0" * 100})
+case("dbc-foreign", "recording", ["psd", "{R}/FCBF0606-00000001.MF4", "--dbc", "{tmp}/d.dbc"], {"d.dbc": "not a dbc"})
+case("dbc-on-csv", "recording", ["psd", "{R}/wheel_speeds.csv", "--dbc", "{R}/CSS-Electronics-SAE-J1939-DEMO.dbc"])
+
+# ---- sizes and resources ------------------------------------------------------------------------------
+case("bus-hour-at-5khz", "size", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
+     {"s.toml": '[scenario]\nid = "long"\ndescription = "an hour at 5 kHz"\nt_end = 3600.0\nsample_rate = 5000.0\n'
+                '[driver]\nmode = "profile"\ntable = [["0 s", 0.5, 0.0], ["3600 s", 0.5, 0.0]]\n'}, needle="GiB")
+case("bus-t-end-override-at-5khz", "size", ["simulate", "{tmp}/s.toml", "--t-end", "3600", "--out", "{tmp}/o.nc",
+                                            "--no-progress"],
+     {"s.toml": '[scenario]\nid = "short"\ndescription = "10 s at 5 kHz"\nt_end = 10.0\nsample_rate = 5000.0\n'
+                '[driver]\nmode = "profile"\ntable = [["0 s", 0.5, 0.0], ["10 s", 0.5, 0.0]]\n'}, needle="GiB")
+case("belt-long-fine", "size", ["simulate", "{ex}/belt-coulomb.toml", "--t-end", "1e9", "--out", "{tmp}/o.nc"],
+     needle="samples requested")
+case("sweep-100k-cases", "size", ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
+     {"s.toml": 'base = "belt.toml"\n[grid]\n"model.belt_speed" = [' + ", ".join(f"{0.5 + k * 1e-6:.7f}" for k in range(400))
+                + ']\n"model.mass" = [' + ", ".join(f"{1 + k * 1e-3:.4f}" for k in range(250)) + "]\n",
+      "belt.toml": "@copy:{ex}/belt-stribeck.toml"}, needle="100,000 cases")
+case("max-steps-5", "size", ["simulate", "{tmp}/r.toml", "--out", "{tmp}/o.nc"],
+     {"r.toml": "@replace:{ex}/belt-coulomb.toml:^solver = .*$:solver = \"auto\"\nmax_steps = 5"},
+     needle="raise run.max_steps")
+case("tire-eval-grid-huge", "size", ["tire", "eval", "CityBus_Pac02Tire.tir", "--fz", "30000", "--kappa", "-1:1:100000",
+                                     "--alpha", "0:0.1:100000", "--json"], needle="points")
+
+# ---- words that promise what is not there -------------------------------------------------------------
+case("unknown-verb", "usage", ["frobnicate"])
+case("unknown-option", "usage", ["psd", "{R}/wheel_speeds.csv", "--frobnicate"])
+case("missing-argument", "usage", ["psd"])
+case("set-no-equals", "usage", ["params", "show", "ebus-18t", "--set", "vehicle.mass"])
+case("set-unknown-key", "usage", ["params", "show", "ebus-18t", "--set", "vehicle.wings=2"])
+case("scenario-unknown", "usage", ["simulate", "no-such-scenario", "--out", "{tmp}/o.nc"])
+case("preset-unknown", "usage", ["params", "show", "no-such-preset"])
+case("law-unknown", "usage", ["laws", "plot", "no-such-law", "--out", "{tmp}/p.png"])
+case("tire-unknown", "usage", ["tire", "show", "no-such.tir"])
