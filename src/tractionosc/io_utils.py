@@ -164,6 +164,7 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
 
 
 def write_text_atomic(target: str | Path, text: str) -> Path:
+    """Write ``text`` to ``target`` atomically (UTF-8)."""
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(target)
@@ -176,6 +177,7 @@ class Terminated(BaseException):
 
 
 def raise_terminated(signum, frame) -> None:
+    """The SIGTERM handler: raise :class:`Terminated` in the main thread."""
     raise Terminated()
 
 

@@ -64,6 +64,8 @@ def slices(model: SymbolicModel) -> list[tuple[str, str]]:
 
 
 def paper_field(model: SymbolicModel) -> sp.Matrix:
+    """The vector field as the paper writes it for its Bendixson slices: t = 0 and the terms it drops
+    (PAPER_ZERO) set to zero."""
     field = model.vector_field("smooth").xreplace({T: 0})
     zero = {model.symbols[n]: 0 for n in PAPER_ZERO if n in model.symbols}
     return field.xreplace(zero)

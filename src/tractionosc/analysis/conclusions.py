@@ -222,6 +222,8 @@ def _decay_rate(branch, value) -> float:
 
 
 def analyze_row(row, w: WheelParameters) -> dict[str, Any]:
+    """One row of the paper's conclusions table computed: the paper's Bendixson verdict, the rigorous Hopf
+    analysis and, where a cycle is predicted, a simulation of it."""
     number, mode, sliding, (pos, vel), slice_name, paper_exc, verdict = row
     model = _row_model(mode, sliding, w)
     region = _region(mode, sliding, model, w)
@@ -298,6 +300,8 @@ def _why(number, paper, rigorous, sl, points, branch, param) -> str:
 
 
 def conclusions_table(preset: str = "ebus-18t", progress=None) -> list[dict[str, Any]]:
+    """The paper's ten conclusions (SPEC §4.6) for the wheel of ``preset``, one dict a row; ``progress(i, n)``
+    is called after each."""
     w = wheel_parameters(preset)
     rows = []
     for i, row in enumerate(PAPER_ROWS):

@@ -24,6 +24,8 @@ from ..models.base import OutputSpec, StateSpec, SymbolicModel
 
 
 def reduce_drive(model: SymbolicModel) -> SymbolicModel:
+    """The drive model in relative coordinates (the wheel's motion relative to the sprung mass), the reduction
+    the Hopf analysis of the traction/braking modes uses."""
     s = model.symbols
     field = model.vector_field("smooth")
     f = {n: field[i] for i, n in enumerate(model.state_names)}
@@ -59,6 +61,7 @@ def reduce_drive(model: SymbolicModel) -> SymbolicModel:
 
 
 def reduce_locked(model: SymbolicModel) -> SymbolicModel:
+    """The locked-wheel model (eq. 24) in relative coordinates, for its Hopf analysis."""
     s = model.symbols
     field = model.vector_field("smooth")
     f = {n: field[i] for i, n in enumerate(model.state_names)}

@@ -11,6 +11,7 @@ from .scenario import load_scenario, scenario_ids
 
 
 def list_scenarios() -> list[dict[str, Any]]:
+    """The shipped scenarios, one row each: id, title, end time, initial speed and road friction."""
     rows = []
     for sid in scenario_ids():
         sc = load_scenario(sid)
@@ -58,6 +59,8 @@ def simulate_scenario(id_or_path: str | Path, out: str | Path, *, overrides: Map
 
 
 def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mapping[str, Any] | None = None) -> list:
+    """The modal table of the twin of ``scenario`` at the operating point of time ``at`` (rows of frequency,
+    damping ratio, dominant states)."""
     from .modes import modes
     from .twin import BusTwin
 

@@ -50,6 +50,8 @@ class Geometry:
 
 
 def geometry(bp: BusParameters) -> Geometry:
+    """Wheel, suspension and axle positions from the CG (m) derived from the vehicle's dimensions and axle
+    loads."""
     v, s, t = bp.vehicle, bp.suspension, bp.tire
     L = v.wheelbase
     a = v.front_axle_distance
@@ -95,6 +97,8 @@ class TireData:
 
 
 def tire_data(bp: BusParameters, mu: float) -> TireData:
+    """The Magic Formula coefficients of the preset's .tir file, adapted to the tyre size and road friction
+    ``mu``."""
     tir = read_tir(tire_path(bp.tire.tir_file))
     flat = dict(tir.coefficients())
     flat["UNLOADED_RADIUS"] = bp.tire.unloaded_radius
@@ -106,6 +110,8 @@ def tire_data(bp: BusParameters, mu: float) -> TireData:
 
 def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driver_mode: str, steer: bool,
                      stop_at_standstill: bool, mf_combined: bool, tire_side: str) -> np.ndarray:
+    """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables and the scenario's
+    switches."""
     v, s, t, d, m, br, tc, dr = (bp.vehicle, bp.suspension, bp.tire, bp.drive, bp.motor, bp.brake,
                                  bp.traction_control, bp.driver)
     geo = geometry(bp)

@@ -16,12 +16,16 @@ FRONT = (0, 1)
 REAR = (2, 3)
 
 
+DOCS_OF = {"S": "state", "P": "parameter", "O": "output"}
+
+
 def _enum(name: str, blocks: tuple[tuple[str, int], ...]) -> type[IntEnum]:
     members, index = {}, 0
     for key, count in blocks:
         members[key] = index
         index += count
     enum = IntEnum(name, members)
+    enum.__doc__ = f"Named indices of the twin's {DOCS_OF.get(name, name)} vector (first index of each block)."
     enum.SIZE = index  # type: ignore[attr-defined]
     enum.BLOCKS = blocks  # type: ignore[attr-defined]
     return enum
@@ -67,6 +71,7 @@ S = _enum("S", tuple((n, k) for n, k, _, _ in STATE_BLOCKS))
 
 
 def state_names() -> list[str]:
+    """Names of the state vector's entries in order (per-wheel blocks suffixed FL FR RL RR, per-motor RL RR)."""
     names = []
     for key, count, _, _ in STATE_BLOCKS:
         if count == 1:
@@ -78,6 +83,7 @@ def state_names() -> list[str]:
 
 
 def state_units() -> list[str]:
+    """Units of the state vector's entries, in the order of :func:`state_names`."""
     return [unit for _, count, unit, _ in STATE_BLOCKS for _ in range(count)]
 
 

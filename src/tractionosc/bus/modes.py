@@ -40,6 +40,8 @@ class Mode:
 
 
 def operating_point(twin: BusTwin, at: float) -> np.ndarray:
+    """The twin's state at time ``at`` of its scenario (the run up to it), the point the modal table linearises
+    at."""
     if at < 0 or at > twin.scenario.t_end:
         from ..errors import UserInputError
 
@@ -56,6 +58,7 @@ def operating_point(twin: BusTwin, at: float) -> np.ndarray:
 
 
 def jacobian(twin: BusTwin, t: float, y: np.ndarray) -> np.ndarray:
+    """∂f/∂y of the twin's right-hand side at (t, y), from the compiled entry point."""
     from .compiled import compiled
 
     J = np.empty((S.SIZE, S.SIZE))

@@ -40,6 +40,7 @@ class Claim:
 
 
 def run_one(sid: str, overrides=None) -> Run:
+    """Run one scenario with its modal table and oscillation metric (band from the modes at t = 0)."""
     twin = BusTwin.from_scenario(sid, overrides=overrides)
     modal = modes(twin, 0.0)
     ds = twin.run()
@@ -47,6 +48,7 @@ def run_one(sid: str, overrides=None) -> Run:
 
 
 def run_all(ids=None, progress: Callable[[str], None] | None = None) -> dict[str, Run]:
+    """Run every scenario (or ``ids``); ``progress(id)`` is called after each."""
     runs = {}
     for sid in ids or scenario_ids():
         runs[sid] = run_one(sid)
@@ -93,6 +95,7 @@ def _in_turn(run: Run, steer: float = 0.05) -> np.ndarray:
 
 
 def turn_accel_dry(run: Run) -> Claim:
+    """The §6.2 claim of the dry turn: the unloaded (inner) rear wheel oscillates, the loaded one hardly."""
     m = run.metric
     turn = _in_turn(run)
     rms = m.torque_rms[turn].max(axis=0)
@@ -112,6 +115,7 @@ def turn_accel_dry(run: Run) -> Claim:
 
 
 def turn_accel_ice(run: Run) -> Claim:
+    """The §6.2 claim of the turn on ice: both rear wheels oscillate at kN·m levels."""
     m = run.metric
     turn = _in_turn(run)
     p2p = m.torque_p2p[turn].max(axis=0)
@@ -131,6 +135,7 @@ def turn_accel_ice(run: Run) -> Claim:
 
 
 def turn_regen_ice(run: Run) -> Claim:
+    """The §6.2 claim of regenerative braking in a turn on ice: oscillation, the inner wheel locking first."""
     m = run.metric
     t_rl, t_rr = _lock_time(run.ds, RL), _lock_time(run.ds, RR)
     torque_zones = len(m.zones)
@@ -146,6 +151,8 @@ def turn_regen_ice(run: Run) -> Claim:
 
 
 def straight_accel_dry(run: Run) -> Claim:
+    """The §6.2 claim of straight acceleration: motor torque, wheel speed and tyre deflection share 6–7 Hz
+    peaks."""
     ds = run.ds
     t = ds["time"].values
     fs = 1.0 / float(np.median(np.diff(t)))
@@ -179,6 +186,7 @@ def straight_accel_dry(run: Run) -> Claim:
 
 
 def accel_complex_brake(run: Run) -> Claim:
+    """The §6.2 claim of acceleration then blended braking: the transition's oscillation."""
     ds = run.ds
     t = ds["time"].values
     regen = ds["motor_torque"].values.min(axis=1) < -50.0
@@ -264,6 +272,7 @@ CHECKS = {"turn-accel-dry": turn_accel_dry, "turn-accel-ice": turn_accel_ice, "t
 
 
 def claims(runs: dict[str, Run]) -> list[Claim]:
+    """Every §6.2 claim measured on ``runs`` with its computed verdict."""
     out = [CHECKS[sid](runs[sid]) for sid in CHECKS if sid in runs]
     return out + slip_and_frequency(runs)
 

@@ -94,10 +94,12 @@ class Scenario:
 
 
 def scenario_ids() -> list[str]:
+    """Ids of the shipped scenario files."""
     return sorted(p.name[:-5] for p in resources.files(SCENARIO_PACKAGE).iterdir() if p.name.endswith(".toml"))
 
 
 def load_scenario(id_or_path: str | Path) -> Scenario:
+    """A shipped scenario by id, or a scenario TOML file by path, parsed and checked."""
     name = str(id_or_path)
     if name in scenario_ids() and not Path(name).exists():
         text = (resources.files(SCENARIO_PACKAGE) / f"{name}.toml").read_text(encoding="utf-8")
@@ -135,6 +137,8 @@ def _positive(value: Any, kind: str, source: str, key: str) -> float:
 
 
 def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Scenario:
+    """A :class:`Scenario` from the TOML of a scenario file; every section and value checked, errors name
+    ``source``."""
     _unknown("", raw, {"scenario", "parameters", "driver", "path", "tire_law", "brake_law"}, source)
     sc = raw.get("scenario")
     if not isinstance(sc, dict):

@@ -46,6 +46,7 @@ class LawTable:
 
 
 def tabulate(mapping: Mapping[str, Any], *, source: str) -> LawTable:
+    """A §2 law given in a scenario's [tire_law] table, tabulated for the compiled twin."""
     data = dict(mapping)
     family = data.pop("law", None)
     if not isinstance(family, str):

@@ -25,6 +25,15 @@ from .scenario import PATH_DS, Scenario, check_result_size, load_scenario, path_
 SCHEMA_VERSION = 1
 
 
+#: A speed no bus reaches (216 km/h): a run beyond it comes from parameters the twin cannot represent.
+V_PLAUSIBLE = 60.0
+#: Steps per simulated second the twin may take: the shipped scenarios take 200–600, so this is ~100×;
+#: a parameter set that needs more (a damper 10⁶ × the preset's) would run for minutes per second.
+STEP_BUDGET = 50_000
+#: The largest power-balance residual a run may have and still be written (shipped scenarios: ≤ 2.2e-6).
+POWER_BALANCE_LIMIT = 1e-4
+
+
 @dataclass
 class BusTwin:
     params: ParameterSet
@@ -87,12 +96,19 @@ class BusTwin:
         while t < t_end - 1e-12:
             t_next = min(t_end, t + chunk)
             seg = run_segment(cm, "dopri5", t, t_next, y, self.p, rtol=rtol, atol=rtol * 1e-2, max_step=max_step,
-                              fixed_step=0.0, out_t=out_t, out_y=out_y, sample_dt=dt, k0=k, max_events=8)
+                              fixed_step=0.0, out_t=out_t, out_y=out_y, sample_dt=dt, k0=k, max_events=8,
+                              max_steps=int(STEP_BUDGET * (t_next - t)) + 1000)
             stats += seg.stats
             k, t, y = seg.k, seg.t, seg.y
             status = seg.status
+            if status == -2:
+                raise UserInputError(
+                    f"the twin needs more than {STEP_BUDGET:,} steps per simulated second near t = {t:.4g} s (a "
+                    f"shipped scenario needs 200–600): the parameter set makes it extremely stiff{self._suspects()}",
+                    field="--set" if self._suspects() else None,
+                    allowed="masses, stiffnesses and dampings within a bus's ranges")
             if status < 0:
-                raise SolverError(failure_message(status, t, y, state_names(), "dopri5"))
+                raise SolverError(failure_message(status, t, y, state_names(), "dopri5") + self._suspects())
             if progress is not None:
                 progress(t)
             if status == 1:
@@ -129,7 +145,32 @@ class BusTwin:
     def run(self, *, t_end: float | None = None, progress: Callable[[float], None] | None = None):
         """Simulate the scenario and return the §9.1 dataset."""
         t, y, stats, status, wall = self.integrate(t_end=t_end, progress=progress)
+        self._check_plausible(t, y)
         return self.dataset(t, y, stats, status, wall)
+
+    def _check_plausible(self, t: np.ndarray, y: np.ndarray) -> None:
+        """Refuse a run that no bus could make (an extreme parameter set integrates, but to nonsense) and
+        one whose own power balance does not close (the integration is not to be trusted)."""
+        residual = self.power_balance(y)["power_balance_residual"]
+        if not residual <= POWER_BALANCE_LIMIT:
+            raise UserInputError(
+                f"the run's power balance does not close (residual {residual:.2g} of the energy throughput; the "
+                f"shipped scenarios close to 2e-6): the parameter set is outside the twin's accuracy{self._suspects()}",
+                field="--set" if self._suspects() else None,
+                allowed=f"a residual <= {POWER_BALANCE_LIMIT:g}: values within a bus's ranges, or a smaller scenario.rtol")
+        speed = np.abs(y[:, S.VX])
+        if speed.size and float(speed.max()) > V_PLAUSIBLE:
+            k = int(np.argmax(speed > V_PLAUSIBLE))
+            raise UserInputError(
+                f"the run reached {speed[k]:.4g} m/s ({speed[k] * 3.6:.4g} km/h) at t = {t[k]:.4g} s, which no bus "
+                f"does: the parameters are outside what the twin represents{self._suspects()}",
+                field="--set" if self._suspects() else None,
+                allowed=f"parameter sets that keep |vx| <= {V_PLAUSIBLE:g} m/s")
+
+    def _suspects(self) -> str:
+        """The keys the user changed from the preset, said where a run fails because of its parameters."""
+        changed = [key for key, src in self.params.sources.items() if src.startswith("override")]
+        return f" (overridden: {', '.join(changed)})" if changed else ""
 
     # ---- results -------------------------------------------------------------------------------
     def dataset(self, t, y, stats, status, wall):

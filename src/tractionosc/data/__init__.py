@@ -10,6 +10,7 @@ from ..errors import UserInputError
 
 
 def shipped_tires() -> list[str]:
+    """Names of the .tir files shipped with the package."""
     return sorted(p.name for p in resources.files(__name__).joinpath("tires").iterdir() if p.name.endswith(".tir"))
 
 

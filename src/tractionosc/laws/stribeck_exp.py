@@ -19,6 +19,8 @@ def stribeck_magnitude(speed: Any, p: Mapping[str, Any], xp: Any) -> Any:
 
 
 def check_stribeck(Fs: float, Fc: float, vs: float, delta: float, sigma2: float) -> None:
+    """Refuse parameters outside the exponential Stribeck law's domain (Fs >= Fc > 0, vs > 0, delta > 0, sigma2
+    >= 0)."""
     allowed = "Fs >= Fc > 0, vs > 0, delta > 0, sigma2 >= 0"
     if not Fc > 0:
         raise LawDomainError(f"Fc must be > 0, got {Fc}", field="Fc", allowed=allowed)

@@ -44,6 +44,8 @@ class _Printer(PythonCodePrinter):
 
 
 def cache_dir() -> Path:
+    """The folder of generated numba modules (``$TRACTIONOSC_CACHE`` or the user's cache folder), created if
+    missing."""
     base = os.environ.get("TRACTIONOSC_CACHE") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "tractionosc")
     path = Path(base) / "generated"
@@ -92,6 +94,8 @@ def _function(name: str, args: str, exprs: Sequence[sp.Expr], target: str, matri
 def generate_source(rhs: Sequence[sp.Expr], jacobian: sp.Matrix, outputs: Sequence[sp.Expr],
                     events: Sequence[sp.Expr], y_syms: Sequence[sp.Symbol], p_syms: Sequence[sp.Symbol],
                     t_sym: sp.Symbol) -> str:
+    """Python source of a model's compiled functions (right-hand side, Jacobian, outputs, events) from its SymPy
+    expressions."""
     parts = [_HEADER]
     parts.append(_function("rhs", "t, y, p, dy", rhs, "dy", None, y_syms, p_syms, t_sym))
     parts.append(_function("jac", "t, y, p, J", list(jacobian), "J", jacobian.shape[1], y_syms, p_syms, t_sym))

@@ -38,6 +38,8 @@ MAX_STATES = 50
 
 
 def build_system(data: Mapping[str, Any], *, source: str) -> SymbolicModel:
+    """A :class:`SymbolicModel` from the tables of a system file (see the module docstring); every name and
+    expression checked."""
     unknown = sorted(set(data) - SECTIONS)
     if unknown:
         raise UserInputError(f"unknown section(s) {', '.join(unknown)}", source=source, allowed=", ".join(sorted(SECTIONS)))
@@ -139,10 +141,12 @@ def _numbers(data: Mapping[str, Any], section: str, model: SymbolicModel, source
 
 
 def guess_of(data: Mapping[str, Any], model: SymbolicModel, source: str) -> dict[str, float]:
+    """The [guess] table as state values (the equilibrium search's start)."""
     return _numbers(data, "guess", model, source)
 
 
 def initial_of(data: Mapping[str, Any], model: SymbolicModel, source: str) -> dict[str, float]:
+    """The [initial] table as state values, or the guess when there is none."""
     return _numbers(data, "initial", model, source) if "initial" in data else guess_of(data, model, source)
 
 

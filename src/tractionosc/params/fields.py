@@ -19,5 +19,6 @@ def quantity(kind: str, description: str, default: Any = ..., **constraints: Any
 
 
 def kind_of(field_info: Any) -> str | None:
+    """The unit kind a schema field declares (see :func:`quantity`), or None."""
     extra = field_info.json_schema_extra
     return extra.get("kind") if isinstance(extra, dict) else None

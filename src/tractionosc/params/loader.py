@@ -92,6 +92,7 @@ def _toml_value(value: Any) -> str:
 
 
 def preset_names() -> list[str]:
+    """Names of the shipped parameter presets."""
     return sorted(p.name[:-5] for p in resources.files(PRESET_PACKAGE).iterdir() if p.name.endswith(".toml"))
 
 
@@ -126,6 +127,7 @@ def load_parameters(name_or_path: str | Path, overrides: Mapping[str, Any] | Non
 
 def build_parameters(raw: Mapping[str, Any], *, origin: str,
                      overrides: Mapping[str, Any] | None = None) -> ParameterSet:
+    """Validated parameters from raw TOML data: provenance split off, overrides applied, units converted."""
     values, sources = _split_provenance(raw, origin)
     overrides = dict(overrides or {})
     for key, value in overrides.items():

@@ -19,6 +19,7 @@ G = 9.80665  # m/s², standard gravity (the axle loads of Table 2 are masses in 
 
 
 class Vehicle(BaseModel):
+    """Masses, dimensions, inertias and aerodynamics of the bus."""
     model_config = FROZEN
     mass: float = quantity("mass", "gross vehicle mass", gt=0)
     front_axle_load: float = quantity("mass", "static front axle load (as mass)", gt=0)
@@ -55,6 +56,7 @@ class Vehicle(BaseModel):
 
 
 class Suspension(BaseModel):
+    """Air springs, dampers, anti-roll bars and unsprung masses."""
     model_config = FROZEN
     front_type: str = Field(description="front suspension type")
     rear_type: str = Field(description="rear suspension type")
@@ -74,6 +76,7 @@ class Suspension(BaseModel):
 
 
 class Tire(BaseModel):
+    """The tyre: its .tir file, radii, radial and longitudinal stiffness and damping, wheel inertias."""
     model_config = FROZEN
     size: str = Field(description="tyre size designation")
     tir_file: str = Field(description="Magic Formula property file (package data or a path)")
@@ -99,12 +102,15 @@ class Tire(BaseModel):
 
     @model_validator(mode="after")
     def _radii(self) -> "Tire":
-        if not self.rolling_radius <= self.unloaded_radius:
-            raise ValueError("rolling_radius must not exceed unloaded_radius")
+        if not 0.8 * self.unloaded_radius <= self.rolling_radius <= self.unloaded_radius:
+            # a loaded tyre rolls on 93–98 % of its unloaded radius (Pacejka 2012, §7.2); 80 % is a flat tyre
+            raise ValueError(f"rolling_radius {self.rolling_radius:g} m must lie between 0.8 and 1 × unloaded_radius "
+                             f"{self.unloaded_radius:g} m")
         return self
 
 
 class Drive(BaseModel):
+    """The drive line between rotor and wheel: reducer ratio, rotor inertia, c_m and its damping."""
     model_config = FROZEN
     gear_ratio: float = quantity("dimensionless", "wheel reducer ratio (rotor / wheel speed)", gt=1)
     rotor_inertia: float = quantity("inertia", "rotor inertia at the rotor", gt=0)
@@ -114,6 +120,7 @@ class Drive(BaseModel):
 
 
 class Motor(BaseModel):
+    """The traction motor's torque and power envelope, regeneration limits and current loop."""
     model_config = FROZEN
     count: int = Field(description="number of traction motors (one per rear wheel)", ge=1)
     motor_type: str = Field(description="machine type")
@@ -140,6 +147,7 @@ class Motor(BaseModel):
 
 
 class Brake(BaseModel):
+    """Friction brakes: maximum torques and actuator lag."""
     model_config = FROZEN
     front_max_torque: float = quantity("torque", "maximum brake torque per front wheel", gt=0)
     rear_max_torque: float = quantity("torque", "maximum brake torque per rear wheel", gt=0)
@@ -147,6 +155,7 @@ class Brake(BaseModel):
 
 
 class Road(BaseModel):
+    """Road friction and the ISO 8608 class and seed of its profile."""
     model_config = FROZEN
     mu: float = quantity("dimensionless", "peak tyre-road friction coefficient", gt=0, le=1.5)
     iso8608_class: str = Field(description="ISO 8608 road class A–H")
@@ -162,6 +171,7 @@ class Road(BaseModel):
 
 
 class TractionControl(BaseModel):
+    """The slip-based traction control."""
     model_config = FROZEN
     enabled: bool = Field(description="slip-based torque reduction on")
     slip_threshold: float = quantity("dimensionless", "κ above which torque is reduced", gt=0, lt=1)
@@ -169,6 +179,7 @@ class TractionControl(BaseModel):
 
 
 class Driver(BaseModel):
+    """The driver model: speed-following PI and pure-pursuit steering."""
     model_config = FROZEN
     speed_kp: float = quantity("inverse_speed", "speed-following PI: pedal per m/s of speed error", gt=0)
     speed_ki: float = quantity("per_length", "speed-following PI: pedal per m of integrated error", ge=0)

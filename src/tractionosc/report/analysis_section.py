@@ -18,6 +18,7 @@ STRIBECK = {"k": 3.0, "V21": 1.0, "V22": 2.0}
 
 
 def conclusions_lines(rows) -> list[str]:
+    """The conclusions table as Markdown rows."""
     lines = ["| # | mode | sliding | slice | paper says | Q (paper's method, computed) | locus Q = 0 | "
              "rigorous: Hopf points | excitation: paper / rigorous | cycle simulated | agrees? |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -81,6 +82,7 @@ def stability_chart(path: Path) -> tuple[Path, list[str]]:
 
 
 def analysis_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
+    """The analysis part of the report: the conclusions table and its stability chart."""
     rows = conclusions_table(progress=progress)
     chart, chart_lines = stability_chart(figdir / "analysis-stability-belt.png")
     lines = ["## Auto-oscillation analysis (SPEC §4)", "",

@@ -86,6 +86,8 @@ def _time(a: float) -> str:
 
 
 def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
+    """The bus part of the report: every scenario with its figures, the detector against the metric, the §6.2
+    table."""
     from ..bus.paper import claims, run_all, seed_study, welch_curves
     from ..detector_checks import bus_metric_against_detector
 

@@ -20,6 +20,8 @@ STRIBECK = {"k": 3.0, "V21": 1.0, "V22": 2.0}
 
 
 def period_table() -> list[str]:
+    """Simulated stick-slip periods of the belt oscillator against the exact formula and the paper's, as
+    Markdown rows."""
     lines = ["| R1 [N] | R2 [N] | m [kg] | c [N/m] | v_b [m/s] | simulated τ [s] | exact τ [s] | paper τ [s] | "
              "sim. vs exact | paper vs exact | T_ст [s] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for case in PERIOD_CASES:
@@ -31,6 +33,7 @@ def period_table() -> list[str]:
 
 
 def coulomb_figure(path: Path) -> Path:
+    """Phase portrait and time history of the Coulomb belt oscillator's stick-slip cycle."""
     plt = _pyplot()
     model = belt_oscillator(make_law("coulomb", {"static": 1.0, "kinetic": 0.6}), mass=1.0, stiffness=1.0,
                             damping=0.0, belt_speed=0.2)
@@ -121,6 +124,7 @@ def traction_figure(path: Path) -> Path:
 
 
 def engine_section(figdir: Path) -> tuple[list[str], list[Path]]:
+    """The engine part of the report: periods, figures and the solver comparison."""
     figs = [coulomb_figure(figdir / "engine-coulomb-belt.png")]
     stribeck, amp_table = stribeck_figure(figdir / "engine-stribeck-belt.png")
     figs.append(stribeck)

@@ -8,6 +8,7 @@ from .figures import _pyplot, save_figure
 
 
 def plot_psds(curves, path, *, band=None, title="", normalise=False):
+    """Overlaid PSDs of ``curves`` (label, PSD), the band shaded; normalised to each peak if asked."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.2))
     for name, p in curves:
@@ -24,6 +25,7 @@ def plot_psds(curves, path, *, band=None, title="", normalise=False):
 
 
 def plot_zones(t, x, zones, path, *, title="", ylabel=""):
+    """A time history with its detector zones shaded and their confirmation times dashed."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(9, 3.4))
     ax.plot(t, x, lw=0.6)

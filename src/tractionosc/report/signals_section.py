@@ -93,6 +93,7 @@ def realistic_evaluation(path: Path) -> tuple[Path, list[str]]:
 
 
 def worked_example(path: Path) -> tuple[Path, list[str]]:
+    """The worked example on the shipped recordings: the car's time base and spectra, the truck's MDF decoded."""
     car = read_recording(recording_path("wheel_speeds.csv"))
     rep = inspect(car.channel("FL"))
     plt = _pyplot()
@@ -132,6 +133,7 @@ def io_extra_available() -> bool:
 
 
 def signals_section(figdir: Path) -> tuple[list[str], list[Path]]:
+    """The recordings part of the report: simulated spectra, the detector's evaluation, the worked example."""
     spec, spec_lines = simulated_spectra(figdir / "signals-simulated-esd.png")
     zon, zone_lines = zones_figure(figdir / "signals-zones.png")
     real, real_lines = realistic_evaluation(figdir / "signals-detector-cases.png")

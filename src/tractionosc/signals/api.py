@@ -32,6 +32,7 @@ class FileResult:
 
 
 def load(path, *, channels: Sequence[str] = (), dbc=None, channel_map=None, time_column=None) -> Recording:
+    """A recording, through a channel map if one is given, with only ``channels`` kept."""
     if channel_map is not None:
         entries = load_map(channel_map)
         rec = read_recording(path, dbc=dbc, time_column=time_column, channels=sorted({e.channel for e in entries}))
@@ -42,11 +43,14 @@ def load(path, *, channels: Sequence[str] = (), dbc=None, channel_map=None, time
 
 
 def notes_of(rec: Recording) -> list[str]:
+    """The recording's skipped items as note lines naming its file."""
     return [f"{rec.source}: skipped {item}" for item in rec.skipped]
 
 
 def uniform(rec: Recording, name: str, *, fs=None, method="linear", nans="error", max_gap=None, disorder="error",
             duplicates="error"):
+    """A channel on a uniform grid ``(t, x, fs)`` (see :func:`~.timebase.resample`); a constant channel is an
+    error."""
     ch = rec.channel(name)
     t, x, rate = resample(ch, fs, method=method, nans=nans, max_gap=max_gap, disorder=disorder, duplicates=duplicates)
     if np.ptp(x) == 0:
@@ -56,6 +60,7 @@ def uniform(rec: Recording, name: str, *, fs=None, method="linear", nans="error"
 
 def psd_file(path, *, channels=(), dbc=None, channel_map=None, band=None, df=0.25, fs=None, method="linear",
              nans="error", max_gap=None, time_column=None, disorder="error", duplicates="error") -> FileResult:
+    """Welch PSD and dominant frequency per channel of a recording (rows and the spectra to plot)."""
     rec = load(path, channels=channels, dbc=dbc, channel_map=channel_map, time_column=time_column)
     result = FileResult([], notes=notes_of(rec))
     for name in rec.names:

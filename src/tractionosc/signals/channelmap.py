@@ -45,6 +45,7 @@ class MapEntry:
 
 
 def load_map(path: str | Path) -> list[MapEntry]:
+    """The entries of a channel-map TOML file, checked (roles, wheels, keys, numbers)."""
     src = str(path)
     data = read_toml(path)
     entries = []

@@ -34,6 +34,7 @@ class Comparison:
 
 
 def similarity(a: PSD, b: PSD, band: tuple[float, float]) -> float:
+    """Correlation of the two log PSDs on the first one's bins in ``band`` (1: the same shape)."""
     fa, pa = a.band(*band)
     if fa.size < 3:
         raise UserInputError("the band holds fewer than 3 frequency bins", field="--band")
@@ -46,6 +47,7 @@ def similarity(a: PSD, b: PSD, band: tuple[float, float]) -> float:
 
 def compare_series(rec_name: str, rec_x, rec_fs: float, sim_name: str, sim_x, sim_fs: float,
                    band: tuple[float, float], df: float = 0.25):
+    """Peaks, their difference, similarity and band RMS ratio of two series, with their PSDs."""
     a = welch(rec_x, rec_fs, df=df, name=rec_name)
     b = welch(sim_x, sim_fs, df=df, name=sim_name)
     pa = dominant_frequency(rec_x, rec_fs, band, psd=a)

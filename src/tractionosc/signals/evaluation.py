@@ -75,6 +75,7 @@ def _oscillation_end(log: SyntheticLog) -> float:
 
 
 def evaluate_log(name: str, log: SyntheticLog, settings: DetectorSettings = DetectorSettings()) -> CaseResult:
+    """One case: the log read as a recording is, detected with ``settings``, scored."""
     rec = log.recording()
     t, x, fs = resample(rec.channel("torque"))
     zones = detect(x, fs, t0=float(t[0]), channel="torque", settings=settings)
@@ -82,6 +83,7 @@ def evaluate_log(name: str, log: SyntheticLog, settings: DetectorSettings = Dete
 
 
 def score(name: str, log: SyntheticLog, zones: list[Zone], settings: DetectorSettings) -> CaseResult:
+    """Latencies and false zones of ``zones`` against the known truth of ``log``."""
     period = 1.0 / log.frequency
     onset = log.true_onset(settings.band)
     nan = math.nan
@@ -118,6 +120,7 @@ def car_recording_false_zones(settings: DetectorSettings = DetectorSettings()) -
 
 
 def evaluation_table(settings: DetectorSettings = DetectorSettings()) -> list[CaseResult]:
+    """Every realistic case scored with ``settings``."""
     return [evaluate_log(name, log, settings) for name, log in realistic_cases().items()]
 
 
@@ -145,4 +148,5 @@ def format_table(rows: list[CaseResult]) -> list[str]:
 
 
 def table_as_arrays(rows: list[CaseResult]) -> dict[str, np.ndarray]:
+    """The table's latency columns as arrays."""
     return {k: np.array([getattr(r, k) for r in rows]) for k in ("start_latency_periods", "confirmation_delay_s")}

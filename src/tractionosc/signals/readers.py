@@ -158,6 +158,7 @@ def _tabular(src: str, fmt: str, headers: list[str], cols: list[int], parts_t: l
 
 @register_reader
 class CsvReader(Reader):
+    """CSV with a time column, read in chunks keeping only the selected columns."""
     suffixes = (".csv",)
 
     def read(self, path, wanted, options):
@@ -203,6 +204,7 @@ class CsvReader(Reader):
 
 @register_reader
 class ParquetReader(Reader):
+    """Parquet with a time column, read by row groups (needs pyarrow)."""
     suffixes = (".parquet",)
 
     def read(self, path, wanted, options):
@@ -265,6 +267,7 @@ def _check_dbc(path: Path):
 
 @register_reader
 class MdfReader(Reader):
+    """MDF 3/4 through asammdf: plain channels, or CAN frames decoded with a DBC."""
     suffixes = (".mf4", ".mdf", ".dat")
     dbc = None
 
@@ -336,6 +339,7 @@ class MdfReader(Reader):
 # ---- raw CAN logs ---------------------------------------------------------------------------------
 @register_reader
 class CanLogReader(Reader):
+    """BLF and ASC CAN logs through python-can, decoded with a DBC through cantools."""
     suffixes = (".blf", ".asc")
     dbc = True
 

@@ -54,6 +54,7 @@ def _check(x: np.ndarray, fs: float, name: str = "signal") -> np.ndarray:
 
 
 def segment_length(n: int, fs: float, df: float = 0.25, min_averages: int = 8) -> int:
+    """Welch segment length: the power of two giving Δf ≈ ``df``, shortened until ``min_averages`` fit."""
     target = 2 ** int(round(math.log2(max(fs / df, 16))))
     # with 50 % overlap, K = 2n/nperseg − 1 segments: shorten until min_averages fit (or 16 samples)
     while target > 16 and 2 * n / target - 1 < min_averages:
@@ -62,6 +63,7 @@ def segment_length(n: int, fs: float, df: float = 0.25, min_averages: int = 8) -
 
 
 def welch(x, fs: float, *, df: float = 0.25, nperseg: int | None = None, name: str = "signal") -> PSD:
+    """Welch PSD with Hann window, 50 % overlap and linear detrend, its Δf and averages stated."""
     x = _check(x, fs, name)
     nper = nperseg or segment_length(x.size, fs, df)
     noverlap = int(nper * OVERLAP)
@@ -116,6 +118,7 @@ class Peak:
 
 def dominant_frequency(x, fs: float, band: tuple[float, float] | None = None, *, df: float = 0.25,
                        psd: PSD | None = None) -> Peak:
+    """The dominant frequency in ``band`` with its measured uncertainty (see the module docstring)."""
     psd = psd or welch(x, fs, df=df)
     low, high = band or (psd.df, fs / 2)
     if not (0 <= low < high):

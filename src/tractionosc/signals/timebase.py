@@ -50,6 +50,7 @@ class TimebaseReport:
 
 
 def inspect(channel: Channel, gap_factor: float = 10.0) -> TimebaseReport:
+    """What is wrong with a channel's time base: steps, jitter, duplicates, backward steps, gaps, NaNs."""
     t = channel.time
     if t.size < 2:
         raise UserInputError(f"channel {channel.name!r} has {t.size} sample(s)", source=channel.source,

@@ -97,6 +97,7 @@ def load_simulation(path: str | Path, *, t_end: float | None = None) -> Simulati
 
 
 def build_system_simulation(data: Mapping[str, Any], *, source: str, text: str = "") -> SimulationConfig:
+    """A run of a user system file: its model, initial state and [run] settings."""
     from ..models.system import build_system, initial_of
 
     model = build_system(data, source=source)
@@ -113,6 +114,7 @@ def build_system_simulation(data: Mapping[str, Any], *, source: str, text: str =
 
 
 def build_simulation(data: Mapping[str, Any], *, source: str, text: str = "") -> SimulationConfig:
+    """A run of an oscillator run file: model, law, initial state and settings, every key checked."""
     unknown = sorted(set(data) - set(SECTIONS))
     if unknown:
         raise UserInputError(f"unknown section(s) {', '.join(unknown)}", source=source,

@@ -75,6 +75,8 @@ class RunRecord:
 
 
 def choose_solver(model: SymbolicModel, settings: RunSettings) -> str:
+    """The solver for ``auto``: Rosenbrock for stiff models (LuGre's z, regularised stiction), Dormand–Prince
+    otherwise."""
     if settings.solver != "auto":
         return settings.solver
     stiff = "z" in model.state_names or (model.has_stiction and settings.stick_slip == "regularised")

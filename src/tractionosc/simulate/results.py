@@ -33,6 +33,7 @@ def evaluate_outputs(model: SymbolicModel, t: np.ndarray, y: np.ndarray, p: np.n
 
 
 def toml_text(values: dict[str, float], units: dict[str, str]) -> str:
+    """Parameter values as TOML text (SI numbers, units as comments) for a result's metadata."""
     lines = []
     for key, value in values.items():
         unit = units.get(key, "")
@@ -42,6 +43,7 @@ def toml_text(values: dict[str, float], units: dict[str, str]) -> str:
 
 def to_dataset(model: SymbolicModel, p: np.ndarray, t: np.ndarray, y: np.ndarray, stuck, record, settings,
                scenario: str | None = None):
+    """The run as an xarray Dataset: states, outputs, stuck flags, units and metadata (SPEC §9.1)."""
     import xarray as xr
 
     from .. import __version__

@@ -117,12 +117,14 @@ def _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, s
 
 
 def check_solver(name: str, source: str | None = None) -> str:
+    """``name`` if it is a solver, else a clear error."""
     if name not in SOLVERS:
         raise UserInputError(f"unknown solver {name!r}", source=source, field="run.solver", allowed=", ".join(SOLVERS))
     return name
 
 
 def failure_message(status: int, t: float, y: np.ndarray, state_names, method: str) -> str:
+    """One line saying how and where the integration failed, and what to change."""
     pairs = list(zip(state_names, y))
     largest = sorted(pairs, key=lambda p: -abs(p[1]) if np.isfinite(p[1]) else -np.inf)[:6]
     values = ", ".join(f"{n} = {v:.6g}" for n, v in largest) + (", ..." if len(pairs) > 6 else "")

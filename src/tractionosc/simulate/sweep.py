@@ -60,6 +60,7 @@ class SweepPlan:
 
 
 def load_sweep(path: str | Path) -> SweepPlan:
+    """A sweep file's plan: its base run file and cases, every case validated before any work."""
     source = str(path)
     data = read_toml(path)
     unknown = sorted(set(data) - SWEEP_KEYS)
@@ -124,6 +125,7 @@ def _apply(base: dict[str, Any], case: Mapping[str, Any], source: str, index: in
 
 
 def case_config(plan: SweepPlan, index: int) -> SimulationConfig:
+    """The run of case ``index``: the base run file with the case's values."""
     data = _apply(plan.base, plan.cases[index], plan.source, index)
     try:
         return build_simulation(data, source=plan.base_path)
@@ -220,6 +222,7 @@ def run_sweep(plan: SweepPlan, out: str | Path, *, workers: int | None = None,
 
 
 def write_summary(plan: SweepPlan, rows: list[dict[str, Any]], out: Path) -> Path:
+    """The sweep's summary table (one row a case), written atomically as netCDF or Parquet."""
     import xarray as xr
 
     keys = list(dict.fromkeys(k for c in plan.cases for k in c))

@@ -38,6 +38,8 @@ def coefficient_vector(c: Mapping[str, float]) -> np.ndarray:
 
 
 def kernel_source() -> str:
+    """Python source of the compiled Magic Formula kernel over a coefficient vector, generated from the SymPy
+    formulas."""
     from ...models.codegen import _HEADER, _function
 
     c = {name: sp.Symbol(f"c_{name}", real=True) for name in COEFFICIENT_ORDER}

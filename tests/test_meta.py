@@ -1,0 +1,266 @@
+"""Tests that walk the package (python-control style): every verb, every public function, the README's
+tour as written, every option a message suggests, and the signals a user sends."""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import json
+import os
+import pkgutil
+import re
+import signal
+import subprocess
+import sys
+import time
+import tokenize
+from pathlib import Path
+
+import pytest
+from typer.main import get_command
+
+import tractionosc
+from tractionosc.cli import app
+from tractionosc.data import recording_path
+
+from .conftest import assert_one_line_error
+
+ROOT = Path(__file__).resolve().parents[1]
+EX = ROOT / "examples"
+R = recording_path("wheel_speeds.csv").parent
+
+
+def _leaf_commands(group, path: tuple[str, ...] = ()) -> dict:
+    if hasattr(group, "commands"):  # a group (typer vendors its own click: no isinstance on click.Group)
+        out = {}
+        for name, sub in group.commands.items():
+            out.update(_leaf_commands(sub, (*path, name)))
+        return out
+    return {path: group}
+
+
+COMMANDS = _leaf_commands(get_command(app))
+ALL_OPTIONS = {opt for cmd in COMMANDS.values() for p in cmd.params
+               for opt in (*getattr(p, "opts", ()), *getattr(p, "secondary_opts", ()))} | {"--version"}
+
+#: A cheap valid invocation of every verb that has --json ({tmp} is a fresh folder).
+JSON_RUNS = {
+    ("simulate",): ["simulate", f"{EX}/belt-coulomb.toml", "--t-end", "1", "--out", "{tmp}/o.nc"],
+    ("scenarios", "list"): ["scenarios", "list"],
+    ("modes",): ["modes", "straight-accel-dry"],
+    ("sweep",): ["sweep", f"{EX}/sweep-belt-speed.toml", "--no-progress", "--out", "{tmp}/s.nc"],
+    ("analyze",): ["analyze"],
+    ("hopf",): ["hopf", f"{EX}/brusselator.toml", "--param", "B", "--range", "1", "3"],
+    ("cycles",): ["cycles", f"{EX}/van-der-pol.toml", "--param", "mu", "--range", "-0.5", "0.5", "--max-points", "10"],
+    ("psd",): ["psd", f"{R}/wheel_speeds.csv"],
+    ("detect",): ["detect", f"{R}/wheel_speeds.csv"],
+    ("compare",): ["compare", f"{R}/wheel_speeds.csv", f"{R}/wheel_speeds.csv", "--pair", "FL=FR"],
+    ("params", "show"): ["params", "show", "ebus-18t"],
+    ("laws", "list"): ["laws", "list"],
+    ("tire", "show"): ["tire", "show", "CityBus_Pac02Tire.tir"],
+    ("tire", "eval"): ["tire", "eval", "CityBus_Pac02Tire.tir", "--fz", "30000"],
+    ("reproduce",): ["reproduce", "--no-progress", "--out", "{tmp}/report"],
+}
+
+
+def _has_json(cmd) -> bool:
+    return any("--json" in getattr(p, "opts", ()) for p in cmd.params)
+
+
+def test_the_walk_finds_every_verb():
+    names = {" ".join(p) for p in COMMANDS}
+    assert {"reproduce", "simulate", "modes", "sweep", "analyze", "hopf", "cycles", "psd", "detect", "compare",
+            "params show", "laws list", "laws plot", "tire show", "tire eval", "tire plot", "scenarios list"} <= names
+    missing = [" ".join(p) for p, c in COMMANDS.items() if _has_json(c) and p not in JSON_RUNS]
+    assert not missing, f"verbs with --json but no sample run here: {missing}"
+
+
+@pytest.mark.parametrize("path", sorted(COMMANDS), ids=[" ".join(p) for p in sorted(COMMANDS)])
+def test_every_verb_has_help_and_refuses_an_unknown_option(cli, path):
+    result = cli(*path, "--help")
+    assert result.code == 0 and "Usage:" in result.out and result.err == ""
+    assert (COMMANDS[path].help or "").strip(), "every verb says what it does"
+    assert_one_line_error(cli(*path, "--frobnicate"))
+
+
+@pytest.mark.parametrize("path", [p for p in sorted(JSON_RUNS) if p != ("reproduce",)],
+                         ids=[" ".join(p) for p in sorted(JSON_RUNS) if p != ("reproduce",)])
+def test_every_json_verb_prints_valid_json(cli, path, tmp_path):
+    args = [a.replace("{tmp}", str(tmp_path)) for a in JSON_RUNS[path]]
+    result = cli(*args, "--json")
+    assert result.code == 0, result.err
+    json.loads(result.out)
+
+
+@pytest.mark.slow
+def test_reproduce_json(cli, tmp_path):
+    args = [a.replace("{tmp}", str(tmp_path)) for a in JSON_RUNS[("reproduce",)]]
+    result = cli(*args, "--json")
+    assert result.code == 0, result.err
+    assert Path(json.loads(result.out)["summary"]).exists()
+
+
+def _modules():
+    for info in pkgutil.walk_packages(tractionosc.__path__, "tractionosc."):
+        if not info.name.endswith("__main__"):  # importing it runs the command line
+            yield importlib.import_module(info.name)
+
+
+def test_every_public_function_and_class_has_a_docstring():
+    missing = []
+    for mod in _modules():
+        for name, obj in vars(mod).items():
+            if name.startswith("_") or getattr(obj, "__module__", None) != mod.__name__:
+                continue
+            if (inspect.isfunction(obj) or inspect.isclass(obj)) and not (obj.__doc__ or "").strip():
+                missing.append(f"{mod.__name__}.{name}")
+    assert not missing, missing
+
+
+def _string_literals(path: Path):
+    with path.open("rb") as fh:
+        for tok in tokenize.tokenize(fh.readline):
+            if tok.type == tokenize.STRING:
+                yield tok.string
+
+
+def test_every_option_a_message_suggests_exists():
+    """Any ``--option`` in the package's strings (error messages, help, docs) is an option of some verb."""
+    suggested = {}
+    for path in (ROOT / "src" / "tractionosc").rglob("*.py"):
+        for text in _string_literals(path):
+            for opt in re.findall(r"(?<![\w-])--[a-z][a-z0-9-]*", text):
+                suggested.setdefault(opt, str(path.relative_to(ROOT)))
+    unknown = {o: p for o, p in suggested.items() if o not in ALL_OPTIONS}
+    assert not unknown, unknown
+    assert {"--disorder", "--duplicates", "--nans", "--max-gap", "--set"} <= set(suggested)
+
+
+def _tour() -> list[str]:
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = text.split("## A short tour", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
+    return [line for line in block.splitlines() if line.strip()]
+
+
+@pytest.mark.slow
+def test_every_command_of_the_readme_tour_runs_as_written(tmp_path):
+    """The tour is run line by line as a user pastes it, in a fresh folder beside the examples."""
+    for name in ("examples", "src", "benchmarks"):
+        (tmp_path / name).symlink_to(ROOT / name)
+    lines = _tour()
+    assert len(lines) >= 20
+    bin_dir = Path(sys.executable).parent
+    env = dict(os.environ, PATH=f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}")
+    script = "set -eo pipefail\n" + "\n".join(f"echo '>>> {i}'\n{line}" for i, line in enumerate(lines))
+    proc = subprocess.run(["bash", "-c", script], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=900)
+    done = re.findall(r">>> (\d+)", proc.stdout)
+    failed = lines[int(done[-1])] if done else lines[0]
+    assert proc.returncode == 0, f"tour line failed: {failed}\n{proc.stderr[-1500:]}"
+
+
+# ---- signals: Ctrl-C and SIGTERM end any verb at once, leaving nothing ------------------------------
+@pytest.fixture(scope="module")
+def compiled_runs(tmp_path_factory):
+    """Both runs once, briefly, so that their compiled code is cached: the test measures the answer to
+    a signal during the run, not the time a cold start spends inside LLVM (where a signal also waits)."""
+    out = tmp_path_factory.mktemp("warm") / "o.nc"
+    for args in (["simulate", f"{EX}/belt-stribeck.toml", "--t-end", "1"],
+                 ["simulate", "straight-accel-dry", "--t-end", "0.2", "--no-progress"]):
+        subprocess.run([sys.executable, "-m", "tractionosc", *args, "--out", str(out)], check=True,
+                       capture_output=True, timeout=600)
+
+
+@pytest.mark.parametrize("sig,code,word", [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130, "interrupted")])
+@pytest.mark.parametrize("args", [
+    ["simulate", f"{EX}/belt-stribeck.toml", "--t-end", "400000"],  # one long compiled run (40 M samples)
+    ["simulate", "straight-accel-dry", "--t-end", "3600", "--no-progress"],  # the bus twin, an hour
+], ids=["belt", "bus"])
+def test_signals_end_a_run_within_a_second_or_two(compiled_runs, tmp_path, args, sig, code, word):
+    proc = subprocess.Popen([sys.executable, "-m", "tractionosc", *args, "--out", str(tmp_path / "o.nc")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(3.0)  # importing and integrating by then
+    assert proc.poll() is None, "the run ended before the signal: make it longer"
+    sent = time.monotonic()
+    proc.send_signal(sig)
+    try:
+        out, err = proc.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        pytest.fail("the process did not end after the signal")
+    elapsed = time.monotonic() - sent
+    assert proc.returncode == code, (proc.returncode, err[-2000:])
+    assert elapsed < 2.5, elapsed
+    assert err.strip().splitlines() == [f"tractionosc: {word}"], err[-2000:]
+    assert list(tmp_path.iterdir()) == []  # no result, no temporary file
+
+
+def test_deferred_interrupts_raise_after_the_block():
+    from tractionosc.io_utils import Terminated, deferred_interrupts
+
+    done = []
+    with pytest.raises(Terminated):
+        with deferred_interrupts():
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.05)
+            done.append("the block finished first")
+    assert done
+    with pytest.raises(KeyboardInterrupt):
+        with deferred_interrupts():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored
+
+
+# ---- random valid-looking parameter sets on the bus twin ------------------------------------------
+def _numeric_keys():
+    from tractionosc.params import load_parameters
+
+    return [(r["key"], r["value"]) for r in load_parameters("ebus-18t").rows()
+            if isinstance(r["value"], float) and not isinstance(r["value"], bool)]
+
+
+NUMERIC_KEYS = _numeric_keys()
+
+
+def _value_strategy():
+    from hypothesis import strategies as st
+
+    return st.one_of(st.floats(-0.7, 0.7).map(lambda e: ("scale", 10 ** e)),  # in range, mostly
+                     st.sampled_from([("set", 0.0), ("scale", -1.0), ("scale", 1e6), ("scale", 1e-6)]))
+
+
+@pytest.mark.slow
+def test_random_parameter_sets_run_clean_or_fail_clean(cli, tmp_path_factory):
+    """Keys from `params show ebus-18t`, values in and a little (or far) outside their ranges: either a
+    finite result with its power balance closed, or one clean error — never NaN in a written file."""
+    import numpy as np
+    import xarray as xr
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    @settings(max_examples=int(os.environ.get("TRACTIONOSC_FUZZ_EXAMPLES", 100)), deadline=None,
+              derandomize="TRACTIONOSC_FUZZ_EXAMPLES" not in os.environ,
+              suppress_health_check=[HealthCheck.function_scoped_fixture])
+    @given(st.lists(st.tuples(st.sampled_from(NUMERIC_KEYS), _value_strategy()), min_size=1, max_size=4,
+                    unique_by=lambda item: item[0][0]),
+           st.sampled_from(["straight-accel-dry", "turn-accel-dry", "accel-complex-brake"]))
+    def check(changes, scenario):
+        out = tmp_path_factory.mktemp("run") / "o.nc"
+        sets = []
+        for (key, preset), (how, factor) in changes:
+            sets += ["--set", f"{key}={factor if how == 'set' else preset * factor!r}"]
+        result = cli("simulate", scenario, "--t-end", "1", "--no-progress", *sets, "--out", out)
+        assert "Traceback" not in result.err
+        if result.code == 0:
+            ds = xr.open_dataset(out)
+            try:
+                for name, da in ds.data_vars.items():
+                    assert np.all(np.isfinite(da.values)), (name, sets)
+                assert ds.attrs["power_balance_residual"] < 1e-4, (ds.attrs["power_balance_residual"], sets)
+            finally:
+                ds.close()
+        else:
+            assert_one_line_error(result)
+            assert not out.exists()
+
+    check()
