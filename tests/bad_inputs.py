@@ -150,9 +150,9 @@ case("scenario-t-end-nan", "numbers in files", ["simulate", "{tmp}/s.toml", "--o
 case("scenario-rate-inf", "numbers in files", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
      {"s.toml": '[scenario]\nid = "x"\ndescription = "d"\nsample_rate = inf\n'})
 case("map-scale-nan", "numbers in files", ["psd", "{R}/wheel_speeds.csv", "--map", "{tmp}/m.toml"],
-     {"m.toml": '[wheel_speed.RL]\nchannel = "RL"\nscale = nan\n'})
+     {"m.toml": '[wheel_speed.RL]\nchannel = "RL"\nscale = nan\n'}, needle="wheel_speed.RL.scale")
 case("map-offset-inf", "numbers in files", ["psd", "{R}/wheel_speeds.csv", "--map", "{tmp}/m.toml"],
-     {"m.toml": '[wheel_speed.RL]\nchannel = "RL"\noffset = inf\n'})
+     {"m.toml": '[wheel_speed.RL]\nchannel = "RL"\noffset = inf\n'}, needle="wheel_speed.RL.offset")
 case("sweep-grid-nan", "numbers in files", ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
      {"s.toml": 'base = "belt.toml"\n[grid]\n"model.belt_speed" = [0.5, nan]\n', "belt.toml": "@copy:{ex}/belt-stribeck.toml"})
 
@@ -256,3 +256,9 @@ case("scenario-unknown", "usage", ["simulate", "no-such-scenario", "--out", "{tm
 case("preset-unknown", "usage", ["params", "show", "no-such-preset"])
 case("law-unknown", "usage", ["laws", "plot", "no-such-law", "--out", "{tmp}/p.png"])
 case("tire-unknown", "usage", ["tire", "show", "no-such.tir"])
+case("sweep-failing-case-save-runs", "size", ["sweep", "{tmp}/sw.toml", "--no-progress", "--out", "{tmp}/swout.nc"],
+     {"sw.toml": 'base = "belt.toml"\n[grid]\n"model.belt_speed" = [0.9, 1.5]\n"run.max_steps" = [5, 50000000]\n'
+                 "[sweep]\nsave_runs = true\nworkers = 1\n", "belt.toml": "@copy:{ex}/belt-stribeck.toml"},
+     needle="raise run.max_steps")
+case("out-suffix-tiff-refused", "output path", ["laws", "plot", "coulomb", "--out", "{tmp}/p.tiff"],
+     needle="suffix")

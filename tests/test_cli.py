@@ -121,3 +121,12 @@ def test_installed_entry_point_runs():
     proc = subprocess.run([sys.executable, "-m", "tractionosc", "tire", "show", "nowhere.tir"],
                           capture_output=True, text=True, timeout=60)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr
+
+
+def test_figures_are_written_in_the_format_their_suffix_names(cli, tmp_path):
+    """``--plot p.jpg`` wrote PNG bytes under a .jpg name; the suffix now chooses the format."""
+    magic = {".png": b"\x89PNG", ".jpg": b"\xff\xd8\xff", ".svg": b"<?xml", ".pdf": b"%PDF"}
+    for suffix, head in magic.items():
+        out = tmp_path / f"law{suffix}"
+        assert cli("laws", "plot", "coulomb", "--out", out).code == 0
+        assert out.read_bytes().startswith(head), suffix

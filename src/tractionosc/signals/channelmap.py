@@ -15,6 +15,7 @@ as m/s), wheel_torque to N·m, rotor_speed to rad/s, pedals to a fraction 0–1 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
@@ -76,8 +77,9 @@ def _entry(role: str, wheel: str | None, spec: Any, src: str, key: str) -> MapEn
     if not isinstance(spec.get("channel"), str):
         raise UserInputError("missing key 'channel' (the channel's name in the file)", source=src, field=key)
     for k in ("scale", "offset"):
-        if k in spec and (isinstance(spec[k], bool) or not isinstance(spec[k], (int, float))):
-            raise UserInputError("must be a number", source=src, field=f"{key}.{k}")
+        if k in spec and (isinstance(spec[k], bool) or not isinstance(spec[k], (int, float))
+                          or not math.isfinite(spec[k])):
+            raise UserInputError("must be a finite number", source=src, field=f"{key}.{k}")
     return MapEntry(role, wheel, spec["channel"], spec.get("unit"), float(spec.get("scale", 1.0)),
                     float(spec.get("offset", 0.0)))
 

@@ -190,8 +190,19 @@ def run_sweep(plan: SweepPlan, out: str | Path, *, workers: int | None = None,
     if out.suffix.lower() not in (".nc", ".parquet"):
         raise UserInputError(f"summary must end in .nc or .parquet, got {out.name!r}", field="--out")
     runs_dir = out.with_suffix("") if plan.save_runs else None
+    created = runs_dir is not None and not runs_dir.exists()
     if runs_dir is not None:
         runs_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        return _run_all(plan, out, runs_dir, workers, progress)
+    except BaseException:
+        # a failed sweep leaves no trace of its own but whole runs (each written atomically)
+        if created and not any(runs_dir.iterdir()):
+            runs_dir.rmdir()
+        raise
+
+
+def _run_all(plan: SweepPlan, out: Path, runs_dir: Path | None, workers: int | None, progress) -> Path:
     n_workers = max(1, min(workers or plan.workers, len(plan.cases)))
     # build and compile once in this process: forked workers inherit the compiled model
     warm = case_config(plan, 0)
