@@ -462,7 +462,12 @@ def compare(recording: Path = typer.Argument(..., help=RECORDING_HELP),
             channel_map: Optional[Path] = typer.Option(None, "--map", help=MAP_HELP),
             band: tuple[float, float] = typer.Option((3.0, 12.0), "--band", help="Band (Hz) compared."),
             df: float = typer.Option(0.25, "--df", help="Frequency resolution (Hz)."),
-            plot: Optional[Path] = typer.Option(None, "--plot", help="Write the overlaid spectra to this PNG."),
+            nans: str = typer.Option("error", "--nans", help="NaN values: error, drop or interpolate."),
+            max_gap: Optional[float] = typer.Option(None, "--max-gap", help="Longest gap (s) resampling may bridge."),
+            disorder: str = typer.Option("error", "--disorder", help=DISORDER_HELP),
+            duplicates: str = typer.Option("error", "--duplicates", help=DUPLICATES_HELP),
+            plot: Optional[Path] = typer.Option(None, "--plot", help="Write the overlaid spectra to this PNG, SVG, "
+                                                                     "PDF or JPEG."),
             as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """Overlay spectra of a recording and a simulation; peak-frequency difference and spectral similarity."""
     from .signals.api import compare_files
@@ -481,7 +486,7 @@ def compare(recording: Path = typer.Argument(..., help=RECORDING_HELP),
 
         pairs = [(e.name, f"{e.role}.{e.wheel}" if e.wheel else e.role) for e in load_map(channel_map)]
     result = compare_files(recording, simulation, pairs=pairs, dbc=dbc, channel_map=channel_map, band=_band(band),
-                           df=df)
+                           df=df, nans=nans, max_gap=max_gap, disorder=disorder, duplicates=duplicates)
     if plot:
         from .report.signal_figures import plot_psds
 

@@ -56,6 +56,9 @@ class BusTwin:
         merged = dict(sc.overrides)
         merged.update(overrides or {})
         params = load_parameters(preset or sc.preset, merged)
+        user = set(overrides or {})
+        params = dataclasses.replace(params, sources={
+            k: (f"scenario {sc.id}" if k in sc.overrides and k not in user else v) for k, v in params.sources.items()})
         bp = params.values
         v_cap = max(sc.initial_speed, float(sc.table[:, 3].max()), 25.0)
         length = v_cap * sc.t_end + 60.0

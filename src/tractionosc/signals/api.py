@@ -103,7 +103,8 @@ def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=Detec
 
 
 def compare_files(recording, simulation, *, pairs: Sequence[tuple[str, str]], dbc=None, channel_map=None,
-                  band=(3.0, 12.0), df=0.25, time_column=None) -> FileResult:
+                  band=(3.0, 12.0), df=0.25, time_column=None, nans="error", max_gap=None, disorder="error",
+                  duplicates="error") -> FileResult:
     """Recording channel against simulation variable, pair by pair. The simulation is read as a
     recording too (a netCDF run, per-wheel variables as ``name.WHEEL``), each side resampled onto
     its own uniform grid."""
@@ -112,9 +113,10 @@ def compare_files(recording, simulation, *, pairs: Sequence[tuple[str, str]], db
     rec = load(recording, channels=[a for a, _ in pairs], dbc=dbc, channel_map=channel_map, time_column=time_column)
     sim = read_recording(simulation, channels=sorted({b for _, b in pairs}))
     result = FileResult([], notes=notes_of(rec) + notes_of(sim))
+    policies = dict(nans=nans, max_gap=max_gap, disorder=disorder, duplicates=duplicates)
     for a, b in pairs:
-        _, x, rate = uniform(rec, a)
-        _, y, sim_fs = uniform(sim, b)
+        _, x, rate = uniform(rec, a, **policies)
+        _, y, sim_fs = uniform(sim, b, **policies)
         comp, (pa, pb) = compare_series(a, x, rate, b, y, sim_fs, tuple(band), df)
         result.rows.append(comp.to_dict())
         result.curves += [(f"recording {a}", pa), (f"simulation {b}", pb)]
