@@ -29,7 +29,7 @@ import numpy as np
 import sympy as sp
 
 from ..errors import UserInputError
-from .codegen import generate_source, load_generated
+from ..codegen import generate_source, load_generated
 
 T = sp.Symbol("t", real=True)
 

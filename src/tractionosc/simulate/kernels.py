@@ -2,7 +2,7 @@
 
 This module holds the coefficients and the helpers that do not call model code. The loop itself
 (:mod:`.loop_template`) calls a model's generated ``rhs(t, y, p, dy)``, ``jac(t, y, p, J)`` and
-``events(t, y, p, g)`` by name: :mod:`tractionosc.models.codegen` appends it to each generated
+``events(t, y, p, g)`` by name: :mod:`tractionosc.codegen` appends it to each generated
 model module, so the whole loop is compiled against that model and cached on disk by numba
 (functions taking other compiled functions as arguments cannot be cached). Its entry point is
 

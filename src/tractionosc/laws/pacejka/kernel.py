@@ -3,7 +3,7 @@
 :attr:`MagicFormulaTire.compiled` bakes a file's coefficients into the machine code; the bus twin
 needs one compiled function for every file and road friction, so here the same equations of
 :mod:`.formulas` are taken with every coefficient as a SymPy symbol, printed by
-:mod:`tractionosc.models.codegen` as numba functions reading ``c[j]`` (the order of
+:mod:`tractionosc.codegen` as numba functions reading ``c[j]`` (the order of
 :data:`COEFFICIENT_ORDER`) and compiled once (cached on disk by the hash of the source).
 
 Functions of the generated module (all ``njit``; ``y = (kappa, alpha, gamma, fz)``; ``out`` length 2):
@@ -40,7 +40,7 @@ def coefficient_vector(c: Mapping[str, float]) -> np.ndarray:
 def kernel_source() -> str:
     """Python source of the compiled Magic Formula kernel over a coefficient vector, generated from the SymPy
     formulas."""
-    from ...models.codegen import _HEADER, _function
+    from ...codegen import HEADER, numba_function
 
     c = {name: sp.Symbol(f"c_{name}", real=True) for name in COEFFICIENT_ORDER}
     c_syms = [c[name] for name in COEFFICIENT_ORDER]
@@ -50,16 +50,16 @@ def kernel_source() -> str:
     pure = [mf.fx_pure(kappa, fz, gamma, c, SYMPY), mf.fy_pure(alpha, fz, gamma, c, SYMPY)]
     relax = [mf.relaxation_length_x(fz, c, SYMPY), mf.relaxation_length_y(fz, gamma, c, SYMPY)]
     stiffness = [mf.kx(fz, c, SYMPY), mf.ky(fz, gamma, c, SYMPY)]
-    parts = [_HEADER.replace("model's SymPy definition", "Magic Formula equations of laws/pacejka/formulas.py")]
+    parts = [HEADER.replace("SymPy definitions", "the Magic Formula equations of laws/pacejka/formulas.py")]
     for name, exprs in (("mf_combined", combined), ("mf_pure", pure), ("mf_relax", relax),
                         ("mf_stiffness", stiffness)):
-        parts.append(_function(name, "y, p, out", exprs, "out", None, _VARS, c_syms, dummy_t))
+        parts.append(numba_function(name, "y, p, out", exprs, "out", None, _VARS, c_syms, dummy_t))
     return "".join(parts)
 
 
 @lru_cache(maxsize=1)
 def kernel() -> ModuleType:
     """The compiled module (generated on first use, then loaded from the on-disk cache)."""
-    from ...models.codegen import load_generated
+    from ...codegen import load_generated
 
     return load_generated(kernel_source(), "magic_formula")
