@@ -71,7 +71,7 @@ def test_learnt_floor_is_the_noise_mean_square(band, fs):
     settings = DetectorSettings(band=band)
     ratios = []
     for seed in range(40):
-        x = np.random.default_rng(seed).normal(0, 3.0, int(4 * settings.baseline_seconds * fs))
+        x = 2000.0 + np.random.default_rng(seed).normal(0, 3.0, int(4 * settings.baseline_seconds * fs))
         det = StreamingDetector(fs, settings)
         det.process(x)
         ratios.append(det.state[1] / _noise_ms(band_filter(band, fs), fs, 3.0))

@@ -96,8 +96,6 @@ def _grid(text: Optional[str], option: str) -> list[float]:
         if len(parts) != 3:
             raise ValueError
         start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
-        if len(parts) == 1 and not math.isfinite(float(parts[0])):
-            raise ValueError
     except ValueError:
         raise UserInputError(f"cannot read {text!r}", field=option,
                              allowed="START:STOP:COUNT with numbers and an integer COUNT >= 1, or one number") from None

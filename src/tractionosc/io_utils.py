@@ -110,6 +110,12 @@ def _replaceable(target: Path) -> str | None:
     return "is a device, pipe or socket, not a regular file"
 
 
+def _refuse_unless_replaceable(target: Path, field: str = "--out") -> None:
+    reason = _replaceable(target)
+    if reason:
+        raise UserInputError(f"{str(target)!r} {reason}", field=field, allowed="a new file or a regular file to replace")
+
+
 def check_output(path: str | Path, *, suffixes: Iterable[str] | None = None, field: str = "--out") -> Path:
     """``path`` as a file this command may write (see the module docstring), checked before any work."""
     p = Path(path)
@@ -118,9 +124,7 @@ def check_output(path: str | Path, *, suffixes: Iterable[str] | None = None, fie
         if p.suffix.lower() not in allowed:
             raise UserInputError(f"{str(p)!r} has the suffix {p.suffix or 'none'!r}", field=field,
                                  allowed=", ".join(allowed))
-    reason = _replaceable(p)
-    if reason:
-        raise UserInputError(f"{str(p)!r} {reason}", field=field, allowed="a new file or a regular file to replace")
+    _refuse_unless_replaceable(p, field)
     _writable_folder(Path(os.path.abspath(p)).parent, field)
     return p
 
@@ -142,9 +146,7 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
     or over a regular file.
     """
     target = Path(target)
-    reason = _replaceable(target)
-    if reason:
-        raise UserInputError(f"{str(target)!r} {reason}", field="--out", allowed="a new file or a regular file")
+    _refuse_unless_replaceable(target)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part" + target.suffix, dir=target.parent)
     except OSError as exc:
@@ -153,9 +155,7 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
     tmp_path = Path(tmp)
     try:
         yield tmp_path
-        reason = _replaceable(target)  # checked again: the target may have changed while we worked
-        if reason:
-            raise UserInputError(f"{str(target)!r} {reason}", field="--out", allowed="a new file or a regular file")
+        _refuse_unless_replaceable(target)  # checked again: the target may have changed while we worked
         os.replace(tmp_path, target)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

@@ -29,7 +29,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import sympy as sp
 
-from ..errors import AnalysisError, TractionoscError, UserInputError  # noqa: F401 (re-exported)
+from ..errors import AnalysisError, UserInputError  # noqa: F401 (AnalysisError re-exported: cycles, conclusions)
 from ..models.base import T, SymbolicModel
 
 

@@ -148,13 +148,13 @@ class BusTwin:
     def run(self, *, t_end: float | None = None, progress: Callable[[float], None] | None = None):
         """Simulate the scenario and return the §9.1 dataset."""
         t, y, stats, status, wall = self.integrate(t_end=t_end, progress=progress)
-        self._check_plausible(t, y)
-        return self.dataset(t, y, stats, status, wall)
+        balance = self.power_balance(y)
+        self._check_plausible(t, y, balance["power_balance_residual"])
+        return self.dataset(t, y, stats, status, wall, balance=balance)
 
-    def _check_plausible(self, t: np.ndarray, y: np.ndarray) -> None:
+    def _check_plausible(self, t: np.ndarray, y: np.ndarray, residual: float) -> None:
         """Refuse a run that no bus could make (an extreme parameter set integrates, but to nonsense) and
         one whose own power balance does not close (the integration is not to be trusted)."""
-        residual = self.power_balance(y)["power_balance_residual"]
         if not residual <= POWER_BALANCE_LIMIT:
             raise UserInputError(
                 f"the run's power balance does not close (residual {residual:.2g} of the energy throughput; the "
@@ -176,7 +176,7 @@ class BusTwin:
         return f" (overridden: {', '.join(changed)})" if changed else ""
 
     # ---- results -------------------------------------------------------------------------------
-    def dataset(self, t, y, stats, status, wall):
+    def dataset(self, t, y, stats, status, wall, balance: dict[str, float] | None = None):
         import xarray as xr
 
         from .. import __version__
@@ -220,6 +220,6 @@ class BusTwin:
             "terminated_by": "standstill" if status == 1 else "",
             "road_class": self.road.road_class,
         }
-        attrs.update(self.power_balance(y))
+        attrs.update(balance if balance is not None else self.power_balance(y))
         return xr.Dataset(data, coords=coords, attrs=attrs)
 

@@ -116,11 +116,6 @@ class DetectorSettings:
             raise UserInputError(f"block {self.block_seconds!r} s", field="detector.block",
                                  allowed=f"0 < block <= baseline ({self.baseline_seconds:g} s)")
 
-    def to_dict(self) -> dict:
-        return {"band": list(self.band), "threshold": self.threshold, "low": self.low,
-                "decay_ratio": self.decay_ratio, "periods": self.periods, "baseline_s": self.baseline_seconds,
-                "block_s": self.block_seconds, "min_amplitude": self.min_amplitude}
-
 
 @dataclass(frozen=True)
 class Zone:

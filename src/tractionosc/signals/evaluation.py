@@ -21,9 +21,7 @@ oscillation takes to grow from the noise to a detectable level is physics, not l
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, replace
-
-import numpy as np
+from dataclasses import asdict, dataclass
 
 from .detect import DetectorSettings, Zone, detect
 from .synthetic import SyntheticLog
@@ -98,9 +96,8 @@ def score(name: str, log: SyntheticLog, zones: list[Zone], settings: DetectorSet
     det_start, det_conf = nan, nan
     if log.kind == "growing":
         floor = z.floor
-        levels = [settings.low * floor]
         conf = max(settings.threshold * floor if settings.threshold else 0.0, settings.min_amplitude or 0.0)
-        det_start = (z.start - log.time_to_reach(levels[0])) / period
+        det_start = (z.start - log.time_to_reach(settings.low * floor)) / period
         det_conf = z.confirmed_at - log.time_to_reach(conf)
     return CaseResult(name, log.kind, onset, True, z.start, z.confirmed_at, (z.start - onset) / period,
                       z.confirmed_at - onset, det_start, det_conf, false + len(hits) - 1, z.frequency_hz, z.amplitude)
@@ -124,11 +121,6 @@ def evaluation_table(settings: DetectorSettings = DetectorSettings()) -> list[Ca
     return [evaluate_log(name, log, settings) for name, log in realistic_cases().items()]
 
 
-def with_absolute(settings: DetectorSettings, amplitude: float) -> DetectorSettings:
-    """The same settings with an absolute level added (both criteria hold)."""
-    return replace(settings, min_amplitude=amplitude)
-
-
 def format_table(rows: list[CaseResult]) -> list[str]:
     """Markdown table of the evaluation (the report and the benchmark print it)."""
     def f(v, fmt):
@@ -146,7 +138,3 @@ def format_table(rows: list[CaseResult]) -> list[str]:
                      f"{f(r.amplitude, '.0f')} |")
     return lines
 
-
-def table_as_arrays(rows: list[CaseResult]) -> dict[str, np.ndarray]:
-    """The table's latency columns as arrays."""
-    return {k: np.array([getattr(r, k) for r in rows]) for k in ("start_latency_periods", "confirmation_delay_s")}

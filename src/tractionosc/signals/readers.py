@@ -417,17 +417,19 @@ class NetcdfReader(Reader):
                 if da.dims[:1] != ("time",) or da.ndim > 2 or da.dtype.kind not in "fiub":
                     untimed.append(name)
                     continue
-                unit = str(da.attrs.get("units", ""))
                 if da.ndim == 1:
-                    series = {name: da.values}
+                    names = [name]
                 else:
                     dim = da.dims[1]
                     labels = [str(v) for v in ds[dim].values] if dim in ds.coords else [str(i) for i in range(da.shape[1])]
-                    series = {f"{name}.{label}": da.values[:, i] for i, label in enumerate(labels)}
-                for cname, values in series.items():
-                    if wanted and cname not in wanted and cname.partition(".")[0] not in wanted:
-                        continue
-                    rec.channels[cname] = Channel(cname, t, np.asarray(values, float), unit, src)
+                    names = [f"{name}.{label}" for label in labels]
+                keep = [i for i, c in enumerate(names) if not wanted or c in wanted or name in wanted]
+                if not keep:
+                    continue  # not asked for: its data is never read
+                values = np.asarray(da.values, float).reshape(len(t), -1)
+                unit = str(da.attrs.get("units", ""))
+                for i in keep:
+                    rec.channels[names[i]] = Channel(names[i], t, values[:, i].copy(), unit, src)
             if untimed:
                 rec.skipped.append(_named(untimed, "variable(s) not over time alone or over time and one label"))
         finally:
