@@ -1,0 +1,102 @@
+"""The twin's results pinned: a change of its structure must not change its physics.
+
+``tests/reference/bus_regression.json`` was written by ``tests/reference/make_bus_regression.py`` from the
+twin before it was made of composable parts (issue 10). For the same parameters every shipped scenario
+must give the same §6.2 claims, modal table and power balance. Tolerances, and why:
+
+* modal table at t = 0 (a linearisation, no integration): frequency 1e-6 relative, damping ratio 1e-6
+  absolute, the same dominant state;
+* power balance: work and dissipation 1e-4 relative (reordered floating-point sums change the adaptive steps
+  a little), the residual below the twin's limit 1e-4;
+* end state, means: 1e-3 of the quantity's scale;
+* oscillation metric and §6.2 numbers: 1 % (band RMS over 1 s windows of runs that slide, where a step
+  taken elsewhere moves a sample), zones: same count, ends within 20 ms; verdicts identical.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tractionosc.bus import paper
+
+REFERENCE = json.loads((Path(__file__).parent / "reference" / "bus_regression.json").read_text())
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def recorded():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("make_bus_regression",
+                                                  Path(__file__).parent / "reference" / "make_bus_regression.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.record(paper.run_all())
+
+
+def _close(actual, expected, rel, where):
+    if expected is None:
+        assert actual is None, where
+    elif isinstance(expected, str):
+        assert actual == expected, where
+    elif isinstance(expected, list):
+        assert len(actual) == len(expected), where
+        for i, (a, e) in enumerate(zip(actual, expected)):
+            _close(a, e, rel, f"{where}[{i}]")
+    elif isinstance(expected, dict):
+        assert set(actual) == set(expected), where
+        for k in expected:
+            _close(actual[k], expected[k], rel, f"{where}.{k}")
+    else:
+        assert actual == pytest.approx(expected, rel=rel, abs=rel * 1e-3), where
+
+
+@pytest.mark.parametrize("sid", sorted(REFERENCE["scenarios"]))
+def test_modal_table_is_unchanged(recorded, sid):
+    got, ref = recorded["scenarios"][sid]["modes"], REFERENCE["scenarios"][sid]["modes"]
+    assert len(got) == len(ref)
+    for g, r in zip(got, ref):
+        assert g["frequency_hz"] == pytest.approx(r["frequency_hz"], rel=1e-6, abs=1e-9)
+        assert g["damping_ratio"] == pytest.approx(r["damping_ratio"], abs=1e-6)
+        assert g["dominant"] == r["dominant"]
+
+
+@pytest.mark.parametrize("sid", sorted(REFERENCE["scenarios"]))
+def test_power_balance_and_end_state_are_unchanged(recorded, sid):
+    got, ref = recorded["scenarios"][sid], REFERENCE["scenarios"][sid]
+    for key in ("work_J", "dissipated_J"):
+        assert got["balance"][key] == pytest.approx(ref["balance"][key], rel=1e-4, abs=1.0), key
+    assert got["balance"]["power_balance_residual"] < 1e-4
+    assert got["t_final"] == pytest.approx(ref["t_final"], abs=1e-9)
+    for key, value in ref["final"].items():
+        scale = max(1.0, float(np.max(np.abs(value))))
+        assert np.allclose(got["final"][key], value, rtol=0, atol=1e-3 * scale), key
+    for key, value in ref["mean"].items():
+        scale = max(1.0, float(np.max(np.abs(value))))
+        assert np.allclose(got["mean"][key], value, rtol=0, atol=1e-3 * scale), key
+
+
+@pytest.mark.parametrize("sid", sorted(REFERENCE["scenarios"]))
+def test_oscillation_metric_is_unchanged(recorded, sid):
+    got, ref = recorded["scenarios"][sid]["metric"], REFERENCE["scenarios"][sid]["metric"]
+    _close(got["band_hz"], ref["band_hz"], 1e-6, "band")
+    for key in ("max_torque_rms_Nm", "max_torque_p2p_Nm", "max_speed_rms_rad_s"):
+        _close(got[key], ref[key], 0.01, key)
+    assert len(got["zones"]) == len(ref["zones"])
+    for g, r in zip(got["zones"], ref["zones"]):
+        assert g["wheel"] == r["wheel"]
+        assert g["start_s"] == pytest.approx(r["start_s"], abs=0.02)
+        assert g["end_s"] == pytest.approx(r["end_s"], abs=0.02)
+        assert g["peak_torque_rms_Nm"] == pytest.approx(r["peak_torque_rms_Nm"], rel=0.01)
+
+
+def test_section_6_2_claims_are_unchanged(recorded):
+    got, ref = recorded["claims"], REFERENCE["claims"]
+    assert [(c["scenario"], c["paper"], c["verdict"]) for c in got] == [(c["scenario"], c["paper"], c["verdict"])
+                                                                         for c in ref]
+    for g, r in zip(got, ref):
+        _close(g["numbers"], r["numbers"], 0.01, f"{r['scenario']}: {r['paper']}")
