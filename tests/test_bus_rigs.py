@@ -13,7 +13,7 @@ from scipy.optimize import brentq
 from scipy.signal import find_peaks
 
 from tractionosc.bus import brakes, chassis, controls, drive, suspension, tire
-from tractionosc.bus.layout import P, S
+from tractionosc.bus.layout import M, P, S, motor_row
 from tractionosc.bus.twin import BusTwin
 from tractionosc.laws.pacejka.magic_formula import MagicFormulaTire
 
@@ -30,6 +30,11 @@ def p(twin):
     return twin.p
 
 
+def _m(p):
+    """Row of the first motor (the paper's rear-left drive) in the motor table."""
+    return motor_row(p, 0)
+
+
 def _coeffs(p):
     return p[int(p[P.MF_OFF]):]
 
@@ -38,11 +43,11 @@ def _coeffs(p):
 def test_drive_line_free_vibration_on_a_locked_wheel(p):
     """θ̇ = ω_m/i, J_m ω̇_m = −T_shaft/i: a damped oscillator with ω_n² = c_m/(J_m i²)."""
     q = p.copy()
-    q[P.ETA_GEAR] = 1.0  # the classic lossless two-mass oscillator
+    q[_m(q) + M.ETA_GEAR] = 1.0  # the classic lossless two-mass oscillator
     p = q
 
     def f(t, s):
-        d_twist, d_omega, *_ = drive.rates(p, s[0], s[1], 0.0, 0.0, 0.0)
+        d_twist, d_omega, *_ = drive.rates(p, _m(p), s[0], s[1], 0.0, 0.0, 0.0)
         return [d_twist, d_omega]
 
     sol = solve_ivp(f, (0, 2.0), [0.01, 0.0], rtol=1e-10, atol=1e-12, dense_output=True, max_step=1e-3)
@@ -50,24 +55,24 @@ def test_drive_line_free_vibration_on_a_locked_wheel(p):
     twist = sol.sol(t)[0]
     peaks, _ = find_peaks(twist)
     period = np.diff(t[peaks]).mean()
-    j_eq = p[P.J_ROTOR] * p[P.RATIO] ** 2
-    wn = math.sqrt(p[P.C_SHAFT] / j_eq)
-    zeta = p[P.D_SHAFT] / (2 * math.sqrt(p[P.C_SHAFT] * j_eq))
+    j_eq = p[_m(p) + M.J_ROTOR] * p[_m(p) + M.RATIO] ** 2
+    wn = math.sqrt(p[_m(p) + M.C_SHAFT] / j_eq)
+    zeta = p[_m(p) + M.D_SHAFT] / (2 * math.sqrt(p[_m(p) + M.C_SHAFT] * j_eq))
     assert 2 * math.pi / period == pytest.approx(wn * math.sqrt(1 - zeta**2), rel=1e-4)
     decrement = np.log(twist[peaks[0]] / twist[peaks[1]])
     assert decrement == pytest.approx(2 * math.pi * zeta / math.sqrt(1 - zeta**2), rel=1e-3)
 
 
 def test_motor_envelope_and_regeneration_limits(p):
-    base = p[P.P_PEAK] / p[P.T_PEAK]
-    assert drive.traction_limit(p, 0.0) == p[P.T_PEAK]
-    assert drive.traction_limit(p, base) == pytest.approx(p[P.T_PEAK])
-    for w in (1.2 * base, 2 * base, 0.99 * p[P.W_MAX]):
-        assert drive.traction_limit(p, w) * w == pytest.approx(p[P.P_PEAK])
-    assert drive.traction_limit(p, 1.06 * p[P.W_MAX]) == 0.0
-    assert drive.regen_limit(p, 0.0) == 0.0  # no regeneration at standstill
-    assert drive.regen_limit(p, 0.5 * p[P.W_FADE]) == pytest.approx(0.5 * p[P.T_REGEN])
-    assert drive.regen_limit(p, 3 * base) * 3 * base == pytest.approx(p[P.P_REGEN])
+    base = p[_m(p) + M.P_PEAK] / p[_m(p) + M.T_PEAK]
+    assert drive.traction_limit(p, _m(p), 0.0) == p[_m(p) + M.T_PEAK]
+    assert drive.traction_limit(p, _m(p), base) == pytest.approx(p[_m(p) + M.T_PEAK])
+    for w in (1.2 * base, 2 * base, 0.99 * p[_m(p) + M.W_MAX]):
+        assert drive.traction_limit(p, _m(p), w) * w == pytest.approx(p[_m(p) + M.P_PEAK])
+    assert drive.traction_limit(p, _m(p), 1.06 * p[_m(p) + M.W_MAX]) == 0.0
+    assert drive.regen_limit(p, _m(p), 0.0) == 0.0  # no regeneration at standstill
+    assert drive.regen_limit(p, _m(p), 0.5 * p[_m(p) + M.W_FADE]) == pytest.approx(0.5 * p[_m(p) + M.T_REGEN])
+    assert drive.regen_limit(p, _m(p), 3 * base) * 3 * base == pytest.approx(p[_m(p) + M.P_REGEN])
 
 
 # ---- wheel on a drum ----------------------------------------------------------------------------
@@ -121,11 +126,11 @@ def _quarter_car(p, road, rate):
     """Front-left corner: body share m_b = F_s0/g on the air spring, unsprung mass on the tyre."""
     w = 0
     mb = p[P.FS0 + w] / G
-    mu = p[P.M_UF]
+    mu = p[P.M_U]  # the front axle is independent: the corner's own mass
 
     def f(t, s):
         y = np.zeros(S.SIZE)
-        y[S.HEAVE], y[S.HEAVE_RATE], y[S.ZU_F], y[S.WU_F] = s
+        y[S.HEAVE], y[S.HEAVE_RATE], y[S.ZU], y[S.WU] = s
         fs, _, _ = suspension.spring_force(p, y, w)
         fz, _ = tire.vertical(p, w, road(t) - s[2], rate(t) - s[3])
         return [s[1], (fs - mb * G) / mb, s[3], (fz - fs - mu * G) / mu]
@@ -185,12 +190,12 @@ def test_body_rolls_out_of_a_left_turn_to_the_static_roll_angle(p):
     """With unsprung parts held: (Σ k_i y_i² + K_f + K_r − m_s g h_s) φ = m_s h_s a_y, φ > 0 (left side up)."""
     ay = 2.0
     ms, hs = p[P.SPRUNG_MASS], p[P.H_SPRUNG]
-    k_roll = sum(p[P.K_SUSP + w] * p[P.SY + w] ** 2 for w in range(4)) + p[P.ARB_F] + p[P.ARB_R]
+    k_roll = sum(p[P.K_SUSP + w] * p[P.SY + w] ** 2 for w in range(4)) + p[P.ARB] + p[P.ARB + 1]
     phi = ms * hs * ay / (k_roll - ms * G * hs)
     y = np.zeros(S.SIZE)
     y[S.ROLL] = phi
     fs = np.array([suspension.spring_force(p, y, w)[0] for w in range(4)])
-    m_arb, *_ = suspension.antiroll(p, y)
+    m_arb = suspension.antiroll(p, y, np.zeros(4), np.zeros(2))
     ddh, ddth, ddphi = chassis.ride(p, fs, m_arb, 0.0, phi, 0.0, ay)
     assert phi > 0 and (ddh, ddth, ddphi) == pytest.approx((0, 0, 0), abs=1e-9)
     # the left springs extend: their force on the body drops, the inner wheels unload
@@ -202,16 +207,22 @@ def test_blending_splits_the_rear_demand_between_motor_and_friction(p):
     q = p.copy()
     q[P.BRAKE_MODE] = brakes.BLENDED
     omega_m = 200.0
+    available, at_wheel = brakes.regen_available(q, _m(q), omega_m)
+    assert at_wheel == pytest.approx(available * q[_m(q) + M.RATIO])
+    assert available == drive.regen_limit(q, _m(q), omega_m)
     for pedal in (0.05, 0.5, 1.0):
-        fric, regen = brakes.demands(q, pedal, 2, omega_m)
-        assert fric + regen * q[P.RATIO] == pytest.approx(pedal * q[P.TB_MAX + 2])
-        assert regen <= drive.regen_limit(q, omega_m) + 1e-9
-    assert brakes.demands(q, 0.5, 0, omega_m) == (0.5 * q[P.TB_MAX], 0.0)
+        fric, regen = brakes.demands(q, pedal, 2, at_wheel)
+        assert fric + regen == pytest.approx(pedal * q[P.TB_MAX + 2])
+        assert regen <= at_wheel + 1e-9
+    assert brakes.demands(q, 0.5, 0, 0.0) == (0.5 * q[P.TB_MAX], 0.0)  # an undriven wheel: friction only
     q[P.BRAKE_MODE] = brakes.REGEN
-    assert brakes.demands(q, 0.5, 2, omega_m) == (0.0, pytest.approx(0.5 * drive.regen_limit(q, omega_m)))
-    assert brakes.demands(q, 0.5, 0, omega_m) == (0.0, 0.0)
+    assert brakes.demands(q, 0.5, 2, at_wheel) == (0.0, pytest.approx(0.5 * at_wheel))
+    assert brakes.demands(q, 0.5, 0, 0.0) == (0.0, 0.0)
     q[P.BRAKE_MODE] = brakes.MECHANICAL
-    assert brakes.demands(q, 0.5, 3, omega_m) == (0.5 * q[P.TB_MAX + 3], 0.0)
+    assert brakes.demands(q, 0.5, 3, at_wheel) == (0.5 * q[P.TB_MAX + 3], 0.0)
+    # two motors on a wheel share its regenerative torque in proportion to their limits
+    assert brakes.motor_regen(900.0, 100.0, 300.0) == pytest.approx(300.0)
+    assert brakes.motor_regen(900.0, 0.0, 0.0) == 0.0
     # friction torque opposes the spin and is continuous through zero
     assert brakes.friction_torque(q, 1000.0, 5.0) == -1000.0
     assert brakes.friction_torque(q, 1000.0, 0.0) == 0.0
@@ -221,7 +232,7 @@ def test_blending_splits_the_rear_demand_between_motor_and_friction(p):
 def test_traction_control_cuts_torque_above_the_slip_threshold(p):
     q = p.copy()
     q[P.TCS_ON] = 1.0
-    y = np.zeros(S.SIZE)
+    y = np.zeros(S.SIZE + 6)
     y[S.OMEGA:S.OMEGA + 4] = 20.0
     assert controls.traction_factor(q, y, 2) == 1.0
     y[S.OMEGA + 2] = 20.0 * (1 + q[P.TCS_THRESHOLD] + 0.1)
@@ -305,17 +316,17 @@ def test_reducer_efficiency_follows_the_power_flow(p):
     omega_w = 20.0
     for torque in (300.0, -300.0):
         def f(t, s):
-            d_twist, d_omega, *_ = drive.rates(p, s[0], s[1], torque, omega_w, torque)
+            d_twist, d_omega, *_ = drive.rates(p, _m(p), s[0], s[1], torque, omega_w, torque)
             return [d_twist, d_omega]
 
-        sol = solve_ivp(f, (0, 20.0), [0.0, omega_w * p[P.RATIO]], method="LSODA", rtol=1e-11, atol=1e-12)
+        sol = solve_ivp(f, (0, 20.0), [0.0, omega_w * p[_m(p) + M.RATIO]], method="LSODA", rtol=1e-11, atol=1e-12)
         twist, omega_m = sol.y[:, -1]
-        t_shaft = drive.shaft_torque(p, twist, omega_m, omega_w)
-        eta = p[P.ETA_GEAR]
-        expected = eta * p[P.RATIO] * torque if torque > 0 else p[P.RATIO] * torque / eta
+        t_shaft = drive.shaft_torque(p, _m(p), twist, omega_m, omega_w)
+        eta = p[_m(p) + M.ETA_GEAR]
+        expected = eta * p[_m(p) + M.RATIO] * torque if torque > 0 else p[_m(p) + M.RATIO] * torque / eta
         assert t_shaft == pytest.approx(expected, rel=1e-6)
-        factor, loss = drive.efficiency_factor(p, t_shaft, omega_m)
-        assert loss == pytest.approx(abs(t_shaft * omega_m / p[P.RATIO]) * (1 - eta) / (eta if torque > 0 else 1.0),
+        factor, loss = drive.efficiency_factor(p, _m(p), t_shaft, omega_m)
+        assert loss == pytest.approx(abs(t_shaft * omega_m / p[_m(p) + M.RATIO]) * (1 - eta) / (eta if torque > 0 else 1.0),
                                      rel=1e-6)
         assert loss > 0
 
@@ -369,18 +380,18 @@ def test_wheel_with_its_drive_on_a_drum(p, twin):
 
     def f(t, s):
         twist, omega_m, omega, u = s
-        d_twist, d_omega_m, _, t_shaft, _ = drive.rates(p, twist, omega_m, t_motor, omega, t_motor)
+        d_twist, d_omega_m, _, t_shaft, _ = drive.rates(p, _m(p), twist, omega_m, t_motor, omega, t_motor)
         du, _ = tire.slip_rates(p, u, 0.0, sk, sa, omega * r - V, V, 0.0)
         fx, _ = tire.forces(p, w, u / sk, 0.0, fz, mf_in, mf_out, coeffs, V)
         return [d_twist, d_omega_m, (t_shaft - r * fx) / p[P.J_WHEEL + w], du]
 
     omega0 = V / r
-    sol = solve_ivp(f, (0, 15.0), [0.0, omega0 * p[P.RATIO], omega0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
+    sol = solve_ivp(f, (0, 15.0), [0.0, omega0 * p[_m(p) + M.RATIO], omega0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
     twist, omega_m, omega, u = sol.y[:, -1]
-    t_shaft = drive.shaft_torque(p, twist, omega_m, omega)
-    assert t_shaft == pytest.approx(p[P.ETA_GEAR] * p[P.RATIO] * t_motor, rel=1e-6)
+    t_shaft = drive.shaft_torque(p, _m(p), twist, omega_m, omega)
+    assert t_shaft == pytest.approx(p[_m(p) + M.ETA_GEAR] * p[_m(p) + M.RATIO] * t_motor, rel=1e-6)
     n = p[P.N_TIRES + w]
     mf = MagicFormulaTire(twin.params.values.tire.tir_file, mu_road=0.8)
     kappa = brentq(lambda k: n * float(mf.fx(k, 0.0, 0.0, fz / n)) - t_shaft / r, 0.0, 0.3)
     assert u / sk == pytest.approx(kappa, rel=1e-5)
-    assert omega_m == pytest.approx(p[P.RATIO] * omega, rel=1e-9)
+    assert omega_m == pytest.approx(p[_m(p) + M.RATIO] * omega, rel=1e-9)

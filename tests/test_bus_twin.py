@@ -124,7 +124,7 @@ def test_reversing_and_braking_to_rest_backwards():
     y0 = twin.y0.copy()
     y0[S.VX] = -3.0
     y0[S.OMEGA:S.OMEGA + 4] = -3.0 / twin.params.values.tire.rolling_radius
-    y0[S.ROTOR:S.ROTOR + 2] = y0[S.OMEGA + 2] * twin.params.values.drive.gear_ratio
+    y0[twin.layout.motor_slice("ROTOR")] = y0[S.OMEGA + 2] * twin.params.values.drive.gear_ratio
     t, y, *_ = twin.integrate(y0=y0)
     assert np.all(np.isfinite(y))
     assert y[t < 2, S.VX].max() < -2.5 and abs(y[-1, S.VX]) < 0.05 and y[-1, S.X] < y0[S.X] - 5

@@ -22,7 +22,7 @@ def test_every_value_has_a_source():
     for row in pset.rows():
         if row["key"] in ("name", "description"):
             continue
-        assert row["source"].startswith(("Klimov 2023", "estimate", "published", "computed", "Project Chrono",
+        assert row["source"].startswith(("Klimov 2023", "estimate", "published", "computed", "Project Chrono", "numerical",
                                          "arbitrary")), row
 
 

@@ -134,6 +134,10 @@ def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of 
         typer.echo(f"report: {result.summary} ({len(result.figures)} figures, {result.seconds:.1f} s)")
 
 
+PARAMS_HELP = ("Parameter file (TOML) laid over the scenario's preset: a full preset or a partial one (its [axles] "
+               "and [motors] replace the preset's whole); the scenario's [parameters] and --set apply on top.")
+
+
 # ---- simulate -------------------------------------------------------------------------------------
 @app.command()
 def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tractionosc scenarios list`, or a "
@@ -142,6 +146,7 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
              out: Path = typer.Option(..., "--out", help="netCDF file to write (written atomically)."),
              set_: List[str] = typer.Option([], "--set", help="Bus scenarios: override a parameter KEY=VALUE "
                                                               "(units allowed, e.g. vehicle.mass=\"19 t\"), repeatable."),
+             params: Optional[Path] = typer.Option(None, "--params", help=PARAMS_HELP),
              t_end: Optional[float] = typer.Option(None, "--t-end", help="Override the end time (s)."),
              progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar (bus runs)."),
              as_json: bool = typer.Option(False, "--json", help="Print a JSON summary of the run.")) -> None:
@@ -161,10 +166,10 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
             with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed:.1f}/{task.total:.1f} s"),
                           TimeElapsedColumn(), transient=True) as bar:
                 task = bar.add_task(f"simulate {config}", total=1.0)
-                summary = simulate_scenario(config, out, overrides=overrides, t_end=t_end,
+                summary = simulate_scenario(config, out, overrides=overrides, t_end=t_end, params_file=params,
                                             progress=lambda t, total: bar.update(task, completed=t, total=total))
         else:
-            summary = simulate_scenario(config, out, overrides=overrides, t_end=t_end)
+            summary = simulate_scenario(config, out, overrides=overrides, t_end=t_end, params_file=params)
         if as_json:
             _print_json(summary)
         else:
@@ -176,8 +181,9 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
 
         raise UserInputError(f"no scenario or file named {config!r}", allowed="a run file or a scenario: "
                              + ", ".join(scenario_ids()))
-    if set_:
-        raise UserInputError("--set applies to bus scenarios only; edit the run file instead", field="--set")
+    if set_ or params is not None:
+        option = "--set" if set_ else "--params"
+        raise UserInputError(f"{option} applies to bus scenarios only; edit the run file instead", field=option)
     summary = simulate_file(Path(config), out, t_end=t_end)
     if as_json:
         _print_json(summary)
@@ -204,6 +210,7 @@ def scenarios_list(as_json: bool = typer.Option(False, "--json", help=JSON_HELP)
 def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario TOML file."),
           at: float = typer.Option(0.0, "--at", help="Time (s) of the operating point; the scenario is run up to it."),
           set_: List[str] = typer.Option([], "--set", help="Override a parameter KEY=VALUE (units allowed), repeatable."),
+          params: Optional[Path] = typer.Option(None, "--params", help=PARAMS_HELP),
           oscillatory: bool = typer.Option(False, "--oscillatory", help="Only modes with a non-zero frequency."),
           as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """Linearise the bus twin at an operating point and print its modes (frequency, damping, dominant states)."""
@@ -211,7 +218,7 @@ def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario 
 
     if not math.isfinite(at):
         raise UserInputError(f"--at must be a finite time, got {at}", field="--at")
-    rows = scenario_modes(scenario, at=at, overrides=_key_values(set_, "--set"))
+    rows = scenario_modes(scenario, at=at, overrides=_key_values(set_, "--set"), params_file=params)
     if oscillatory:
         rows = [r for r in rows if r["frequency_hz"] > 0]
     if as_json:

@@ -51,6 +51,7 @@ def record(runs: dict) -> dict:
                      ("wheel_torque", "fx", "fz", "motor_torque")},
             "metric": run.metric.summary(),
             "modes": [{"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio,
+                       "eigenvalue": [m.eigenvalue.real, m.eigenvalue.imag],
                        "dominant": m.dominant_states[0]} for m in run.modal],
         }
     claims = [{"scenario": c.scenario, "paper": c.paper, "verdict": c.verdict, "numbers": c.numbers}

@@ -41,28 +41,31 @@ def is_scenario(id_or_path: str | Path) -> bool:
 
 
 def simulate_scenario(id_or_path: str | Path, out: str | Path, *, overrides: Mapping[str, Any] | None = None,
-                      t_end: float | None = None, progress: Callable[[float, float], None] | None = None) -> dict:
+                      t_end: float | None = None, progress: Callable[[float, float], None] | None = None,
+                      params_file: str | Path | None = None) -> dict:
     """Run a scenario and write the §9.1 netCDF file ``out``; nothing is written on failure."""
     from .twin import BusTwin
 
     out = Path(out)
     if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
         raise UserInputError(f"output must be a netCDF file (.nc), got {out.name!r}", field="--out")
-    twin = BusTwin.from_scenario(id_or_path, overrides=overrides, t_end=t_end)
+    twin = BusTwin.from_scenario(id_or_path, overrides=overrides, t_end=t_end, params_file=params_file)
     total = twin.scenario.t_end
     ds = twin.run(progress=(lambda t: progress(t, total)) if progress else None)
     write_netcdf(ds, out)
     return {"out": str(out), "scenario": twin.scenario.id, "samples": int(ds.sizes["time"]),
             "t_final": ds.attrs["t_final"], "terminated_by": ds.attrs["terminated_by"],
             "steps": ds.attrs["n_steps_accepted"], "wall_seconds": ds.attrs["wall_seconds"],
-            "final_speed_kmh": float(ds["vx"].values[-1] * 3.6)}
+            "final_speed_kmh": float(ds["vx"].values[-1] * 3.6), "motors": list(twin.layout.motors),
+            "power_balance_residual": ds.attrs["power_balance_residual"]}
 
 
-def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mapping[str, Any] | None = None) -> list:
+def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mapping[str, Any] | None = None,
+                   params_file: str | Path | None = None) -> list:
     """The modal table of the twin of ``scenario`` at the operating point of time ``at`` (rows of frequency,
     damping ratio, dominant states)."""
     from .modes import modes
     from .twin import BusTwin
 
-    twin = BusTwin.from_scenario(id_or_path, overrides=overrides)
+    twin = BusTwin.from_scenario(id_or_path, overrides=overrides, params_file=params_file)
     return [m.as_dict() for m in modes(twin, at)]

@@ -1,10 +1,11 @@
 """Brakes and their blending with regeneration (SPEC §6).
 
 The brake pedal ``b`` asks each wheel for ``b · T_max`` (front and rear maxima of the preset).
-Modes (scenario ``driver.brake_mode``): ``blended`` — the rear motors regenerate as much of the rear
-demand as their limit allows, friction brakes supply the rest, the front is friction only;
-``regen`` — the pedal commands regenerative torque only (``b`` × the regen limit), no friction
-brakes (Table 1 #3 of Klimov 2023); ``mechanical`` — friction brakes only. Friction torque builds
+Modes (scenario ``driver.brake_mode``): ``blended`` — the motors of a driven wheel regenerate as much of
+its demand as their limits allow together (shared in proportion to each motor's limit), friction brakes
+supply the rest, an undriven wheel is friction only; ``regen`` — the pedal commands regenerative torque
+only (``b`` × each motor's regen limit), no friction brakes (Table 1 #3 of Klimov 2023);
+``mechanical`` — friction brakes only. Friction torque builds
 with the actuator lag ``τ_b`` and acts as ``−T_b sat(ω/ω_ε)``: a continuous Coulomb torque whose
 holding region ``|ω| < ω_ε`` keeps the locked wheel an ordinary ODE.
 
@@ -20,7 +21,7 @@ from __future__ import annotations
 import numba as nb
 
 from .drive import regen_limit
-from .layout import P
+from .layout import M, P
 
 BLENDED = 0
 REGEN = 1
@@ -33,21 +34,34 @@ def sat(x):
 
 
 @nb.njit(cache=False)
-def demands(p, brake_pedal, w, omega_m):
-    """``(friction torque command, regenerative rotor torque command)`` of wheel ``w`` (magnitudes ≥ 0).
+def regen_available(p, m, omega_m):
+    """``(at the rotor, at the wheel)``: the regenerative torque motor row ``m`` can give at rotor speed
+    ``omega_m`` (magnitudes ≥ 0)."""
+    available = regen_limit(p, m, omega_m)
+    return available, available * p[m + M.RATIO]
 
-    ``omega_m`` is the rotor speed (rear wheels; ignored for the front)."""
+
+@nb.njit(cache=False)
+def demands(p, brake_pedal, w, available_at_wheel):
+    """``(friction torque command, regenerative torque at the wheel)`` of wheel ``w`` (magnitudes ≥ 0), whose
+    motors can regenerate ``available_at_wheel`` together (0 for an undriven wheel)."""
     mode = int(p[P.BRAKE_MODE])
     demand = brake_pedal * p[P.TB_MAX + w]
-    if w < 2:
-        return (0.0 if mode == REGEN else demand), 0.0
     if mode == MECHANICAL:
         return demand, 0.0
-    available = regen_limit(p, omega_m)  # at the rotor
     if mode == REGEN:
-        return 0.0, brake_pedal * available
-    regen_at_wheel = min(demand, available * p[P.RATIO])
-    return demand - regen_at_wheel, regen_at_wheel / p[P.RATIO]
+        return 0.0, brake_pedal * available_at_wheel
+    regen_at_wheel = min(demand, available_at_wheel)
+    return demand - regen_at_wheel, regen_at_wheel
+
+
+@nb.njit(cache=False)
+def motor_regen(regen_at_wheel, available, available_at_wheel):
+    """The regenerative rotor torque of one motor of a wheel: the wheel's regenerative torque shared in
+    proportion to the motors' limits (``available`` at this rotor, ``available_at_wheel`` of all)."""
+    if available_at_wheel <= 0.0:
+        return 0.0
+    return regen_at_wheel * available / available_at_wheel
 
 
 @nb.njit(cache=False)

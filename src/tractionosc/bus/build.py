@@ -4,10 +4,11 @@ From :class:`~tractionosc.params.schema.BusParameters` (SI) and a scenario: whee
 the total CG (``a = L m_r/m``), suspension points from the sprung CG (sprung axle shares = axle
 loads minus unsprung masses), static spring preloads and tyre loads (so the static tyre loads are
 the Table 2 axle loads), the Magic Formula coefficients scaled to the road μ, the road profile,
-the driver table and the path. Model constants that are numerical rather than physical are named
-here: ``OMEGA_EPS`` (holding band of the Coulomb brake torque), ``SIGMA_MIN`` (floor of the
-relaxation lengths), ``KAPPA_LIM``/``TANALPHA_LIM`` (transient-slip windup limits), ``V_LOW`` (the
-speed floor of the slip definition of §1), ``V_DAMP`` (window of the low-speed carcass damping).
+the driver table and the path; the axles, the motor table and the motors' state layout from the
+vehicle's ``[axles]`` and ``[motors]`` (:class:`.layout.Layout`). Model constants that are numerical rather
+than physical are parameters of their own, ``[numerics]`` (:class:`~tractionosc.params.schema.Numerics`:
+the Coulomb holding band, the relaxation-length floor, the transient-slip windup limits, the slip
+definition's speed floor, the low-speed damping window, the reducer's power switch width, the standstill speed).
 """
 
 from __future__ import annotations
@@ -25,15 +26,8 @@ from ..errors import UserInputError
 from ..params.schema import G, BusParameters
 from . import road as road_mod
 from .tire_law import LawTable
-from .layout import BRAKE_MODES, DRIVER_MODES, PROFILE_COLS, P, S
+from .layout import BRAKE_MODES, DRIVER_MODES, MOTOR_COLS, PROFILE_COLS, WHEELS, Layout, M, P, S
 
-OMEGA_EPS = 1.0  # rad/s
-SIGMA_MIN = 0.05  # m
-KAPPA_LIM = 1.5
-TANALPHA_LIM = 3.0
-V_LOW = 0.5  # m/s
-V_DAMP = 2.0  # m/s, below this the carcass low-speed damper fades in
-GEAR_POWER_EPS = 500.0  # W, width of the smooth switch of the reducer efficiency with the power flow
 RHO_AIR = 1.2  # kg/m³
 
 
@@ -112,12 +106,13 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
                      stop_at_standstill: bool, mf_combined: bool, tire_side: str) -> np.ndarray:
     """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables and the scenario's
     switches."""
-    v, s, t, d, m, br, tc, dr = (bp.vehicle, bp.suspension, bp.tire, bp.drive, bp.motor, bp.brake,
-                                 bp.traction_control, bp.driver)
+    v, s, t, br, tc, dr, nu = (bp.vehicle, bp.suspension, bp.tire, bp.brake, bp.traction_control, bp.driver,
+                               bp.numerics)
     geo = geometry(bp)
+    lay = Layout.of(bp)
     p = np.zeros(P.SIZE)
     p[P.G] = G
-    n_rear = 2.0 if t.rear_dual else 1.0
+    per_tyre = np.repeat([2.0 if bp.dual_tires(axle) else 1.0 for axle in ("front", "rear")], 2)
     hub_m = np.array([s.front_unsprung_mass, s.front_unsprung_mass, s.rear_axle_mass / 2, s.rear_axle_mass / 2])
     p[P.MASS] = v.mass
     p[P.MASS_BODY] = v.mass - hub_m.sum()
@@ -135,31 +130,33 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.C_SUSP:P.C_SUSP + 4] = [s.front_damping] * 2 + [s.rear_damping] * 2
     fs0 = np.array([geo.sprung_front / 2] * 2 + [geo.sprung_rear / 2] * 2) * G
     p[P.FS0:P.FS0 + 4] = fs0
-    p[P.ARB_F], p[P.ARB_R] = s.front_antiroll_stiffness, s.rear_antiroll_stiffness
-    p[P.TRACK_F], p[P.TRACK_R] = v.front_track, v.rear_track
-    p[P.M_UF], p[P.M_AXLE], p[P.I_AXLE] = s.front_unsprung_mass, s.rear_axle_mass, s.rear_axle_roll_inertia
-    n_tires = np.array([1.0, 1.0, n_rear, n_rear])
-    p[P.N_TIRES:P.N_TIRES + 4] = n_tires
-    p[P.KT:P.KT + 4] = t.vertical_stiffness * n_tires
-    p[P.CT:P.CT + 4] = t.vertical_damping * n_tires
+    p[P.BEAM:P.BEAM + 2] = [1.0 if beam else 0.0 for beam in lay.beam]
+    p[P.ARB:P.ARB + 2] = s.front_antiroll_stiffness, s.rear_antiroll_stiffness
+    # unsprung: an independent axle's corner mass, or a beam's whole mass and roll inertia
+    p[P.M_U] = 2 * s.front_unsprung_mass if lay.beam[0] else s.front_unsprung_mass
+    p[P.M_U + 1] = s.rear_axle_mass if lay.beam[1] else s.rear_axle_mass / 2
+    p[P.I_U:P.I_U + 2] = s.front_axle_roll_inertia or 0.0, s.rear_axle_roll_inertia
+    p[P.ROAD_AHEAD:P.ROAD_AHEAD + 4] = [v.wheelbase, v.wheelbase, 0.0, 0.0]
+    steered = (bp.axles.front.steered, bp.axles.rear.steered)
+    p[P.STEERED:P.STEERED + 4] = [1.0 if steered[w // 2] else 0.0 for w in range(4)]
+    p[P.DRIVEN:P.DRIVEN + 4] = [lay.motor_wheels.count(w) for w in range(4)]
+    p[P.N_TIRES:P.N_TIRES + 4] = per_tyre
+    p[P.KT:P.KT + 4] = t.vertical_stiffness * per_tyre
+    p[P.CT:P.CT + 4] = t.vertical_damping * per_tyre
     p[P.FZ0:P.FZ0 + 4] = fs0 + np.array([s.front_unsprung_mass] * 2 + [s.rear_axle_mass / 2] * 2) * G
     p[P.HUB_M:P.HUB_M + 4] = hub_m
-    p[P.HUB_K:P.HUB_K + 4] = t.longitudinal_stiffness * n_tires
-    p[P.HUB_C:P.HUB_C + 4] = s.longitudinal_damping * n_tires
+    p[P.HUB_K:P.HUB_K + 4] = t.longitudinal_stiffness * per_tyre
+    p[P.HUB_C:P.HUB_C + 4] = s.longitudinal_damping * per_tyre
     p[P.J_WHEEL:P.J_WHEEL + 4] = [t.front_wheel_inertia] * 2 + [t.rear_wheel_inertia] * 2
     p[P.R_ROLL] = t.rolling_radius
     p[P.F_RR] = t.rolling_resistance
-    p[P.OMEGA_EPS] = OMEGA_EPS
+    p[P.OMEGA_EPS] = nu.brake_holding_speed
     p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if tire_side == "LEFT" else [1.0, 0.0, 1.0, 0.0]
-    p[P.SIGMA_MIN], p[P.KAPPA_LIM], p[P.TANALPHA_LIM] = SIGMA_MIN, KAPPA_LIM, TANALPHA_LIM
-    p[P.C_LOWSPEED:P.C_LOWSPEED + 4] = t.low_speed_damping * n_tires
-    p[P.V_DAMP] = V_DAMP
-    p[P.RATIO], p[P.J_ROTOR] = d.gear_ratio, d.rotor_inertia
-    p[P.C_SHAFT], p[P.D_SHAFT] = d.shaft_stiffness, d.shaft_damping
-    p[P.ETA_GEAR], p[P.P_EPS_GEAR] = d.gear_efficiency, GEAR_POWER_EPS
-    p[P.T_PEAK], p[P.P_PEAK], p[P.W_MAX] = m.peak_torque, m.peak_power, m.max_speed
-    p[P.T_REGEN], p[P.P_REGEN], p[P.W_FADE] = m.regen_torque, m.regen_power, m.regen_fade_speed
-    p[P.TAU_I], p[P.KT_MOTOR] = m.current_loop_time_constant, m.torque_constant
+    p[P.SIGMA_MIN], p[P.KAPPA_LIM], p[P.TANALPHA_LIM] = (nu.relaxation_length_floor, nu.slip_windup_limit,
+                                                         nu.slip_angle_windup_limit)
+    p[P.C_LOWSPEED:P.C_LOWSPEED + 4] = t.low_speed_damping * per_tyre
+    p[P.V_DAMP] = nu.low_speed_damping_window
+    p[P.N_MOTORS] = lay.n_motors
     p[P.TB_MAX:P.TB_MAX + 4] = [br.front_max_torque] * 2 + [br.rear_max_torque] * 2
     p[P.TAU_B] = br.actuator_time_constant
     p[P.BRAKE_MODE] = BRAKE_MODES[brake_mode]
@@ -171,14 +168,14 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
         p[P.BLAW_ON], p[P.BLAW_W1], p[P.BLAW_W2], p[P.BLAW_G3], p[P.BLAW_G4] = 1.0, w1, w2, g3, g4
         p[P.BLAW_NORM] = w1 * (1 - g3 * w1**2 + g4 * w1**4)
     p[P.TCS_ON] = 1.0 if tc.enabled else 0.0
-    p[P.TCS_THRESHOLD], p[P.TCS_GAIN], p[P.V_LOW] = tc.slip_threshold, tc.gain, V_LOW
+    p[P.TCS_THRESHOLD], p[P.TCS_GAIN], p[P.V_LOW] = tc.slip_threshold, tc.gain, nu.slip_speed_floor
     p[P.DRIVER_MODE] = DRIVER_MODES[driver_mode]
     p[P.KP_SPEED], p[P.KI_SPEED] = dr.speed_kp, dr.speed_ki
     p[P.TAU_STEER], p[P.STEER_MAX] = dr.steer_time_constant, dr.max_steer
     p[P.LOOKAHEAD_MIN], p[P.LOOKAHEAD_TIME] = dr.lookahead_min, dr.lookahead_time
     p[P.WHEELBASE] = v.wheelbase
     p[P.STEER_ON] = 1.0 if steer else 0.0
-    p[P.V_STOP], p[P.STOP_ON] = 0.05, 1.0 if stop_at_standstill else 0.0
+    p[P.V_STOP], p[P.STOP_ON] = nu.standstill_speed, 1.0 if stop_at_standstill else 0.0
     p[P.MF_COMBINED] = 1.0 if mf_combined else 0.0
     blocks = []
     offset = P.SIZE
@@ -195,11 +192,15 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.PROFILE_OFF], p[P.PROFILE_N] = offset, tables.profile.shape[0]
     blocks.append(tables.profile.ravel())
     offset += tables.profile.size
+    p[P.MOTOR_OFF] = offset
+    blocks.append(motor_table(bp))
+    offset += lay.n_motors * MOTOR_COLS
     if tables.law is not None:
         law = tables.law
         p[P.LAW_ON], p[P.LAW_KIND], p[P.LAW_OFF], p[P.LAW_N] = 1.0, law.kind, offset, law.force.size
         p[P.LAW_X0], p[P.LAW_DX], p[P.LAW_PEAK] = law.x0, law.dx, law.peak
-        p[P.LAW_FZREF] = law.reference_load if law.reference_load else p[P.FZ0 + 2]
+        # without a stated reference load the law is the driven wheel's at its static load (the first motor's)
+        p[P.LAW_FZREF] = law.reference_load if law.reference_load else p[P.FZ0 + lay.motor_wheels[0]]
         blocks.append(law.as_vector())
         offset += 2 * law.force.size
     p[P.MF_OFF] = offset
@@ -207,15 +208,34 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     return np.concatenate([p] + [np.asarray(b, float) for b in blocks])
 
 
+def motor_table(bp: BusParameters) -> np.ndarray:
+    """The rows of the motor table (columns ``M``), one per motor, its own values where it has them."""
+    rows = []
+    for spec in bp.motor_specs():
+        d, m = spec.drive, spec.motor
+        row = np.zeros(MOTOR_COLS)
+        row[M.WHEEL] = WHEELS.index(spec.wheel)
+        row[M.RATIO], row[M.J_ROTOR], row[M.C_SHAFT], row[M.D_SHAFT] = (d.gear_ratio, d.rotor_inertia,
+                                                                        d.shaft_stiffness, d.shaft_damping)
+        row[M.ETA_GEAR], row[M.P_EPS_GEAR] = d.gear_efficiency, bp.numerics.reducer_power_switch
+        row[M.T_PEAK], row[M.P_PEAK], row[M.W_MAX] = m.peak_torque, m.peak_power, m.max_speed
+        row[M.T_REGEN], row[M.P_REGEN], row[M.W_FADE] = m.regen_torque, m.regen_power, m.regen_fade_speed
+        row[M.TAU_I], row[M.KT_MOTOR] = m.current_loop_time_constant, m.torque_constant
+        rows.append(row)
+    return np.concatenate(rows)
+
+
 def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0) -> np.ndarray:
     """Rest in static equilibrium (or rolling freely at ``speed``), rear axle at the path start."""
     geo = geometry(bp)
-    y = np.zeros(S.SIZE)
+    lay = Layout.of(bp)
+    y = np.zeros(lay.n_states)
     y[S.X] = geo.b * np.cos(yaw)
     y[S.Y] = geo.b * np.sin(yaw)
     y[S.YAW] = yaw
     y[S.VX] = speed
     omega = speed / bp.tire.rolling_radius
     y[S.OMEGA:S.OMEGA + 4] = omega
-    y[S.ROTOR:S.ROTOR + 2] = omega * bp.drive.gear_ratio
+    for j, spec in enumerate(bp.motor_specs()):
+        y[lay.state_index("ROTOR", j)] = omega * spec.drive.gear_ratio
     return y

@@ -7,9 +7,12 @@ stops while ``|u| ≥ 1`` pushes further: anti-windup). Lateral: pure pursuit (C
 path polyline from the rear axle, look-ahead ``max(l_min, T_la |vx|)``, steer ``atan(2 L y_t / l²)``
 with ``y_t`` the target's lateral offset, then a first-order steering lag.
 
-Traction control: slip of each driven wheel against the reference speed of the undriven front
-wheels, ``κ = (ω r_e − v_ref)/max(|v_ref|, v_low)``; above the threshold the torque command is cut
-by ``gain · (κ − κ_th)`` (fraction, down to zero).
+Traction control: slip of each driven wheel against a reference speed, ``κ = (ω r_e − v_ref)/
+max(|v_ref|, v_low)``; above the threshold the torque command is cut by ``gain · (κ − κ_th)``
+(fraction, down to zero). The reference is the mean of the undriven wheels' ``ω r_e`` (the paper's bus:
+the front wheels); when every wheel is driven there is no such wheel and the reference is the body's
+longitudinal speed, an ideal vehicle-speed estimate (a real controller fuses wheel speeds and
+acceleration for it).
 """
 
 from __future__ import annotations
@@ -68,7 +71,7 @@ def steer_command(p, y):
     n = int(p[P.PATH_N])
     ds = p[P.PATH_DS]
     psi = y[S.YAW]
-    b = -p[P.WX + 2]  # CG to rear axle
+    b = -p[P.WX + 2]  # CG to rear axle (the path is followed from the rear axle, wheels RL RR)
     xr = y[S.X] - b * math.cos(psi)
     yr = y[S.Y] - b * math.sin(psi)
     centre = int(y[S.DIST] / ds)
@@ -95,7 +98,8 @@ def steer_command(p, y):
 
 @nb.njit(cache=False)
 def ackermann(p, delta):
-    """Road-wheel angles ``(δ_FL, δ_FR)`` of the bicycle-equivalent angle ``delta`` (left positive)."""
+    """Road-wheel angles ``(δ_left, δ_right)`` of the steered front axle for the bicycle-equivalent angle
+    ``delta`` (left positive); wheel ``w`` turns by its side's angle where ``STEERED`` is set."""
     tan_d = math.tan(delta)
     L = p[P.WHEELBASE]
     half = 0.5 * (p[P.WY + 0] - p[P.WY + 1])
@@ -108,7 +112,13 @@ def traction_factor(p, y, w):
     if p[P.TCS_ON] < 0.5:
         return 1.0
     r = p[P.R_ROLL]
-    v_ref = 0.5 * r * (y[S.OMEGA + 0] + y[S.OMEGA + 1])
+    v_ref = 0.0
+    n_free = 0
+    for k in range(4):
+        if p[P.DRIVEN + k] < 0.5:
+            v_ref += y[S.OMEGA + k]
+            n_free += 1
+    v_ref = r * v_ref / n_free if n_free > 0 else y[S.VX]
     kappa = (y[S.OMEGA + w] * r - v_ref) / max(abs(v_ref), p[P.V_LOW])
     excess = kappa - p[P.TCS_THRESHOLD]
     if excess <= 0.0:

@@ -1,6 +1,8 @@
-"""Rear drives: PMSM torque envelope, regenerative limits, current loop, reducer and drive line.
+"""Traction drives: PMSM torque envelope, regenerative limits, current loop, reducer and drive line.
 
-Each rear wheel has its own motor (Klimov 2023, §3.1). Rotor ↔ wheel through the reducer ratio
+One drive per motor of the layout (the paper's bus: one in each rear wheel, Klimov 2023, §3.1); every
+function takes ``m``, the offset of the motor's row in the parameter vector (:func:`.layout.motor_row`),
+and reads that motor's own values. Rotor ↔ wheel through the reducer ratio
 ``i`` (rotor speed = i × wheel speed) and the drive line's torsional stiffness ``c_m`` and damping
 ``d_m``, both referred to the wheel (the paper's "reduced stiffness of all elements from the rotor
 shaft to the wheel")::
@@ -25,7 +27,7 @@ import math
 
 import numba as nb
 
-from .layout import P
+from .layout import M
 
 
 @nb.njit(cache=False)
@@ -35,44 +37,45 @@ def _torque_or_power(t_max, p_max, w):
 
 
 @nb.njit(cache=False)
-def traction_limit(p, omega_m):
-    """Largest motoring torque (N·m, ≥ 0) at rotor speed ``omega_m``."""
+def traction_limit(p, m, omega_m):
+    """Largest motoring torque (N·m, ≥ 0) of motor row ``m`` at rotor speed ``omega_m``."""
     w = abs(omega_m)
-    t = _torque_or_power(p[P.T_PEAK], p[P.P_PEAK], w)
-    w_max = p[P.W_MAX]
+    t = _torque_or_power(p[m + M.T_PEAK], p[m + M.P_PEAK], w)
+    w_max = p[m + M.W_MAX]
     if w > w_max:
         t *= max(0.0, (1.05 * w_max - w) / (0.05 * w_max))
     return t
 
 
 @nb.njit(cache=False)
-def regen_limit(p, omega_m):
-    """Largest regenerative torque magnitude (N·m, ≥ 0) at rotor speed ``omega_m``."""
+def regen_limit(p, m, omega_m):
+    """Largest regenerative torque magnitude (N·m, ≥ 0) of motor row ``m`` at rotor speed ``omega_m``."""
     w = abs(omega_m)
-    return _torque_or_power(p[P.T_REGEN], p[P.P_REGEN], w) * min(1.0, w / p[P.W_FADE])
+    return _torque_or_power(p[m + M.T_REGEN], p[m + M.P_REGEN], w) * min(1.0, w / p[m + M.W_FADE])
 
 
 @nb.njit(cache=False)
-def shaft_torque(p, twist, omega_m, omega_w):
-    return p[P.C_SHAFT] * twist + p[P.D_SHAFT] * (omega_m / p[P.RATIO] - omega_w)
+def shaft_torque(p, m, twist, omega_m, omega_w):
+    """Torque of the drive line on the wheel (N·m): ``c_m θ + d_m (ω_m / i − ω_w)``."""
+    return p[m + M.C_SHAFT] * twist + p[m + M.D_SHAFT] * (omega_m / p[m + M.RATIO] - omega_w)
 
 
 @nb.njit(cache=False)
-def efficiency_factor(p, t_shaft, omega_m):
+def efficiency_factor(p, m, t_shaft, omega_m):
     """``(f, mesh loss in W)``: the rotor sees ``f T_shaft / i`` (see module docstring)."""
-    power = t_shaft * omega_m / p[P.RATIO]
-    eta = p[P.ETA_GEAR]
-    s = math.tanh(power / p[P.P_EPS_GEAR])
+    power = t_shaft * omega_m / p[m + M.RATIO]
+    eta = p[m + M.ETA_GEAR]
+    s = math.tanh(power / p[m + M.P_EPS_GEAR])
     f = 0.5 * (1.0 + s) / eta + 0.5 * (1.0 - s) * eta
     return f, power * (f - 1.0)
 
 
 @nb.njit(cache=False)
-def rates(p, twist, omega_m, torque, omega_w, torque_cmd):
-    """``(θ̇, ω̇_m, Ṫ_m, T_shaft, mesh loss)`` of one drive."""
-    t_shaft = shaft_torque(p, twist, omega_m, omega_w)
-    f, loss = efficiency_factor(p, t_shaft, omega_m)
-    d_twist = omega_m / p[P.RATIO] - omega_w
-    d_omega = (torque - f * t_shaft / p[P.RATIO]) / p[P.J_ROTOR]
-    d_torque = (torque_cmd - torque) / p[P.TAU_I]
+def rates(p, m, twist, omega_m, torque, omega_w, torque_cmd):
+    """``(θ̇, ω̇_m, Ṫ_m, T_shaft, mesh loss)`` of the drive of motor row ``m``."""
+    t_shaft = shaft_torque(p, m, twist, omega_m, omega_w)
+    f, loss = efficiency_factor(p, m, t_shaft, omega_m)
+    d_twist = omega_m / p[m + M.RATIO] - omega_w
+    d_omega = (torque - f * t_shaft / p[m + M.RATIO]) / p[m + M.J_ROTOR]
+    d_torque = (torque_cmd - torque) / p[m + M.TAU_I]
     return d_twist, d_omega, d_torque, t_shaft, loss

@@ -1,22 +1,37 @@
-"""Named indices of the bus twin's state, parameter and output vectors.
+"""The twin's layout: the named indices of its state, parameter and output vectors, generated from the vehicle.
 
-Model code reads ``y[S.VX]``, ``p[P.MASS]`` and, for the four wheels (order ``FL FR RL RR``, §1),
-``y[S.OMEGA + w]``: never bare numbers. The enums are :class:`enum.IntEnum`, which numba compiles
-as integer constants. Blocks of several entries are declared with their length; the enum member is
-the first index of the block.
+The vehicle has two axles and four wheels (order ``FL FR RL RR``, §1); which axle steers, how each is
+suspended, and how many motors drive which wheels are data (``[axles]`` and ``[motors]`` of the parameter
+file, :class:`Layout`). Model code reads ``y[S.VX]``, ``p[P.MASS]``, ``y[S.OMEGA + w]`` for the fixed
+part, and reaches motor ``j`` only through :func:`motor_row`, :func:`twist`, :func:`rotor`, :func:`torque`:
+never bare numbers, and no module outside this one knows how many wheels are driven or which.
+
+Vector layouts (the enums are :class:`enum.IntEnum`, which numba compiles as integer constants; a block's
+member is its first index):
+
+* state: the fixed blocks of :data:`STATE_BLOCKS`, then per motor ``TWIST[n]``, ``ROTOR[n]``, ``TORQUE[n]``;
+* parameters: the scalars and per-wheel blocks of ``P``, then tables (road, path, driver profile, the motor
+  table of ``n`` rows of :class:`M` columns at ``P.MOTOR_OFF``, the tyre law, the Magic Formula);
+* outputs: the fixed blocks of ``O``, then per motor the blocks of :data:`MOTOR_OUTPUT_BLOCKS`.
+
+Unsprung states: axle ``a`` owns ``ZU[2a], ZU[2a+1]`` (and rates ``WU``): an independent axle's two corner
+heaves, left then right; a beam axle's heave and roll (left side up).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from enum import IntEnum
 
-WHEELS = ("FL", "FR", "RL", "RR")
-MOTORS = ("RL", "RR")
-FRONT = (0, 1)
-REAR = (2, 3)
+import numba as nb
+
+from ..params.schema import MAX_MOTORS, WHEEL_POSITIONS, BusParameters
+
+WHEELS = WHEEL_POSITIONS
+AXLES = ("front", "rear")
 
 
-DOCS_OF = {"S": "state", "P": "parameter", "O": "output"}
+DOCS_OF = {"S": "state", "P": "parameter", "O": "output", "M": "motor-table column"}
 
 
 def _enum(name: str, blocks: tuple[tuple[str, int], ...]) -> type[IntEnum]:
@@ -31,7 +46,7 @@ def _enum(name: str, blocks: tuple[tuple[str, int], ...]) -> type[IntEnum]:
     return enum
 
 
-# name, length, unit, description: the single source of the state list
+# name, length, unit, description: the single source of the fixed state list
 STATE_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("X", 1, "m", "global x position of the centre of gravity"),
     ("Y", 1, "m", "global y position of the centre of gravity"),
@@ -45,20 +60,13 @@ STATE_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("PITCH_RATE", 1, "rad/s", "pitch rate"),
     ("ROLL", 1, "rad", "sprung-mass roll (positive left side up)"),
     ("ROLL_RATE", 1, "rad/s", "roll rate"),
-    ("ZU_F", 2, "m", "front unsprung heave FL, FR from static"),
-    ("WU_F", 2, "m/s", "front unsprung heave velocity FL, FR"),
-    ("ZU_R", 1, "m", "rear beam axle heave from static"),
-    ("WU_R", 1, "m/s", "rear beam axle heave velocity"),
-    ("PHI_R", 1, "rad", "rear beam axle roll"),
-    ("PHI_R_RATE", 1, "rad/s", "rear beam axle roll rate"),
+    ("ZU", 4, "", "unsprung coordinates of the axles from static (corner heaves, or axle heave and roll)"),
+    ("WU", 4, "", "their rates"),
     ("HUB_X", 4, "m", "longitudinal wheel-centre displacement relative to the body (paper's c)"),
     ("HUB_V", 4, "m/s", "longitudinal wheel-centre velocity relative to the body"),
     ("OMEGA", 4, "rad/s", "wheel spin speed"),
     ("TIRE_U", 4, "m", "longitudinal contact deflection (transient slip kappa' = u / sigma_kappa)"),
     ("TIRE_V", 4, "m", "lateral contact deflection (transient slip tan alpha' = v / sigma_alpha)"),
-    ("TWIST", 2, "rad", "torsion of the rotor-wheel drive line at the wheel, RL, RR"),
-    ("ROTOR", 2, "rad/s", "rotor speed RL, RR"),
-    ("TORQUE", 2, "N*m", "air-gap torque RL, RR (after the current-loop lag)"),
     ("BRAKE", 4, "N*m", "mechanical brake torque magnitude per wheel (after the actuator lag)"),
     ("STEER", 1, "rad", "road-wheel steer angle (bicycle-equivalent, after the steering lag)"),
     ("SPEED_INT", 1, "m", "integral of the speed error of the driver's PI controller"),
@@ -66,43 +74,34 @@ STATE_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("WORK", 1, "J", "work done on the vehicle by motors, road profile and ride coupling"),
     ("DISSIPATED", 1, "J", "energy dissipated (tyres, brakes, dampers, drag, rolling resistance)"),
 )
-
 S = _enum("S", tuple((n, k) for n, k, _, _ in STATE_BLOCKS))
+S.MOTORS = S.SIZE  # type: ignore[attr-defined]  # first motor state
 
+# per-motor states, in this order of blocks of n (one entry per motor)
+MOTOR_STATE_BLOCKS: tuple[tuple[str, str, str], ...] = (
+    ("TWIST", "rad", "torsion of the rotor-wheel drive line at the wheel"),
+    ("ROTOR", "rad/s", "rotor speed"),
+    ("TORQUE", "N*m", "air-gap torque (after the current-loop lag)"),
+)
 
-def state_names() -> list[str]:
-    """Names of the state vector's entries in order (per-wheel blocks suffixed FL FR RL RR, per-motor RL RR)."""
-    names = []
-    for key, count, _, _ in STATE_BLOCKS:
-        if count == 1:
-            names.append(key.lower())
-        else:
-            labels = WHEELS if count == 4 else (("FL", "FR") if key.endswith("_F") else MOTORS)
-            names.extend(f"{key.lower()}_{w}" for w in labels)
-    return names
-
-
-def state_units() -> list[str]:
-    """Units of the state vector's entries, in the order of :func:`state_names`."""
-    return [unit for _, count, unit, _ in STATE_BLOCKS for _ in range(count)]
-
-
-# Parameter vector. Per-wheel blocks have 4 entries (FL FR RL RR), per-motor blocks 2 (RL RR).
+# Parameter vector: per-wheel blocks have 4 entries (FL FR RL RR), per-axle blocks 2 (front, rear).
 P = _enum("P", (
     ("G", 1), ("MASS", 1), ("MASS_BODY", 1), ("SPRUNG_MASS", 1), ("IZ", 1), ("IY", 1), ("IX", 1),
     ("H_SPRUNG", 1), ("RHO_CDA", 1),
     ("WX", 4), ("WY", 4),                       # wheel positions from the CG (planar), m
     ("SX", 4), ("SY", 4),                       # suspension points from the sprung CG, m
     ("K_SUSP", 4), ("C_SUSP", 4), ("FS0", 4),   # spring rate, damper rate, static spring force per corner
-    ("ARB_F", 1), ("ARB_R", 1), ("TRACK_F", 1), ("TRACK_R", 1),
-    ("M_UF", 1), ("M_AXLE", 1), ("I_AXLE", 1),
+    ("BEAM", 2), ("ARB", 2), ("M_U", 2), ("I_U", 2),  # per axle: beam (1) or independent (0), anti-roll bar,
+    #                                              unsprung mass per corner (independent) or of the axle (beam),
+    #                                              roll inertia of a beam axle
+    ("ROAD_AHEAD", 4),                          # how far ahead of the rear axle the wheel meets the road, m
+    ("STEERED", 4),                             # 1 where the wheel steers
+    ("DRIVEN", 4),                              # number of motors on the wheel
     ("KT", 4), ("CT", 4), ("FZ0", 4), ("N_TIRES", 4),  # tyre radial rate and damping per wheel position
     ("HUB_M", 4), ("HUB_K", 4), ("HUB_C", 4),
     ("J_WHEEL", 4), ("R_ROLL", 1), ("F_RR", 1), ("OMEGA_EPS", 1), ("MIRROR", 4), ("SIGMA_MIN", 1),
     ("KAPPA_LIM", 1), ("TANALPHA_LIM", 1), ("C_LOWSPEED", 4), ("V_DAMP", 1),
-    ("RATIO", 1), ("J_ROTOR", 1), ("C_SHAFT", 1), ("D_SHAFT", 1), ("ETA_GEAR", 1), ("P_EPS_GEAR", 1),
-    ("T_PEAK", 1), ("P_PEAK", 1), ("W_MAX", 1), ("T_REGEN", 1), ("P_REGEN", 1), ("W_FADE", 1), ("TAU_I", 1),
-    ("KT_MOTOR", 1),
+    ("N_MOTORS", 1), ("MOTOR_OFF", 1),
     ("TB_MAX", 4), ("TAU_B", 1), ("BRAKE_MODE", 1),
     ("BLAW_ON", 1), ("BLAW_W1", 1), ("BLAW_W2", 1), ("BLAW_G3", 1), ("BLAW_G4", 1), ("BLAW_NORM", 1),
     ("TCS_ON", 1), ("TCS_THRESHOLD", 1), ("TCS_GAIN", 1), ("V_LOW", 1),
@@ -117,12 +116,19 @@ P = _enum("P", (
     ("SCALARS_END", 0),
 ))
 
+# Columns of one row of the motor table (its own values: ratio, inertia, drive line, envelope, current loop)
+M = _enum("M", (
+    ("WHEEL", 1), ("RATIO", 1), ("J_ROTOR", 1), ("C_SHAFT", 1), ("D_SHAFT", 1), ("ETA_GEAR", 1), ("P_EPS_GEAR", 1),
+    ("T_PEAK", 1), ("P_PEAK", 1), ("W_MAX", 1), ("T_REGEN", 1), ("P_REGEN", 1), ("W_FADE", 1), ("TAU_I", 1),
+    ("KT_MOTOR", 1),
+))
+
 # Driver profile table columns (time-major rows): t, pedal, brake, target speed
 PROFILE_COLS = 4
 BRAKE_MODES = {"blended": 0, "regen": 1, "mechanical": 2}
 DRIVER_MODES = {"profile": 0, "speed": 1}
 
-# Outputs of model.outputs, in this order (per-wheel blocks of 4, per-motor of 2)
+# Fixed outputs of model.outputs, in this order (per-wheel blocks of 4)
 OUTPUT_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("sideslip", 1, "rad", "vehicle sideslip angle atan(vy/|vx|)"),
     ("wheel_torque", 4, "N*m", "drive or brake torque acting on the wheel"),
@@ -133,16 +139,166 @@ OUTPUT_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("slip_angle", 4, "rad", "slip angle atan(v_y/|v_x|) of the wheel (ISO, as the .tir file)"),
     ("sliding_velocity", 4, "m/s", "V2sk = V2 - omega r_e, contact point velocity relative to the road"),
     ("tire_deflection", 4, "m", "radial tyre deflection, positive when compressed"),
-    ("motor_torque", 2, "N*m", "air-gap torque at the rotor"),
-    ("motor_torque_at_wheel", 2, "N*m", "air-gap torque times the reducer ratio"),
-    ("phase_current", 2, "A", "q-axis phase current (rms), motor_torque / torque_constant"),
     ("pedal", 1, "1", "accelerator pedal 0-1"),
     ("brake_pedal", 1, "1", "brake pedal 0-1"),
     ("steer_angle", 1, "rad", "road-wheel steer angle (bicycle-equivalent)"),
 )
 O = _enum("O", tuple((n.upper(), k) for n, k, _, _ in OUTPUT_BLOCKS))
+O.MOTORS = O.SIZE  # type: ignore[attr-defined]  # first motor output
+
+# per-motor outputs, blocks of n after the fixed ones
+MOTOR_OUTPUT_BLOCKS: tuple[tuple[str, str, str], ...] = (
+    ("motor_torque", "N*m", "air-gap torque at the rotor"),
+    ("motor_torque_at_wheel", "N*m", "air-gap torque times the reducer ratio"),
+    ("phase_current", "A", "q-axis phase current (rms), motor_torque / torque_constant"),
+)
 
 # plain integers for compiled code (numba reads enum members, not class attributes)
-N_STATES = S.SIZE
-N_OUTPUTS = O.SIZE
+N_FIXED_STATES = S.SIZE
+N_FIXED_OUTPUTS = O.SIZE
 N_SCALARS = P.SIZE
+MOTOR_COLS = M.SIZE
+MOTOR_STATES = len(MOTOR_STATE_BLOCKS)
+MOTOR_OUTPUTS = len(MOTOR_OUTPUT_BLOCKS)
+MAX_MOTOR_SLOTS = MAX_MOTORS
+
+
+# ---- compiled accessors of the motor part -----------------------------------------------------------
+@nb.njit(cache=False)
+def n_motors(p):
+    """Number of motors of the parameter vector ``p``."""
+    return int(p[P.N_MOTORS])
+
+
+@nb.njit(cache=False)
+def motor_row(p, j):
+    """Offset in ``p`` of motor ``j``'s row of the motor table (add an ``M`` column)."""
+    return int(p[P.MOTOR_OFF]) + j * MOTOR_COLS
+
+
+@nb.njit(cache=False)
+def motor_wheel(p, j):
+    """The wheel (0–3) motor ``j`` drives."""
+    return int(p[motor_row(p, j) + M.WHEEL])
+
+
+@nb.njit(cache=False)
+def twist(p, j):
+    """State index of motor ``j``'s drive-line twist."""
+    return N_FIXED_STATES + j
+
+
+@nb.njit(cache=False)
+def rotor(p, j):
+    """State index of motor ``j``'s rotor speed."""
+    return N_FIXED_STATES + int(p[P.N_MOTORS]) + j
+
+
+@nb.njit(cache=False)
+def torque(p, j):
+    """State index of motor ``j``'s air-gap torque."""
+    return N_FIXED_STATES + 2 * int(p[P.N_MOTORS]) + j
+
+
+@nb.njit(cache=False)
+def motor_output(p, block, j):
+    """Output index of motor ``j`` in per-motor output block ``block`` (0: torque, 1: at wheel, 2: current)."""
+    return N_FIXED_OUTPUTS + block * int(p[P.N_MOTORS]) + j
+
+
+@nb.njit(cache=False)
+def n_outputs(p):
+    """Length of the output vector of ``p``'s layout."""
+    return N_FIXED_OUTPUTS + MOTOR_OUTPUTS * int(p[P.N_MOTORS])
+
+
+# ---- the layout of one vehicle -------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class Layout:
+    """What the vehicle description makes of the vectors: the motors (names, wheels), the axles' suspension
+    kinds, and from them the names, units and sizes of the state and output vectors."""
+
+    motors: tuple[str, ...]
+    motor_wheels: tuple[int, ...]
+    beam: tuple[bool, bool]  # front, rear
+
+    @classmethod
+    def of(cls, bp: BusParameters) -> "Layout":
+        """The layout of a parameter set."""
+        specs = bp.motor_specs()
+        return cls(tuple(m.name for m in specs), tuple(WHEELS.index(m.wheel) for m in specs),
+                   (bp.axles.front.suspension == "beam", bp.axles.rear.suspension == "beam"))
+
+    @property
+    def n_motors(self) -> int:
+        """Number of traction motors."""
+        return len(self.motors)
+
+    @property
+    def n_states(self) -> int:
+        """Length of the state vector."""
+        return N_FIXED_STATES + MOTOR_STATES * self.n_motors
+
+    @property
+    def n_outputs(self) -> int:
+        """Length of the output vector."""
+        return N_FIXED_OUTPUTS + MOTOR_OUTPUTS * self.n_motors
+
+    def driven_wheels(self) -> tuple[str, ...]:
+        """Names of the wheels with at least one motor, in wheel order."""
+        return tuple(w for i, w in enumerate(WHEELS) if i in self.motor_wheels)
+
+    def _unsprung(self) -> list[tuple[str, str, str]]:
+        """Names, units and descriptions of the ``ZU`` block (the ``WU`` block is their rates)."""
+        out = []
+        for a, axle in enumerate(AXLES):
+            tag = axle[0]
+            if self.beam[a]:
+                out += [(f"zu_{tag}", "m", f"{axle} beam axle heave from static"),
+                        (f"phi_{tag}", "rad", f"{axle} beam axle roll (left side up)")]
+            else:
+                out += [(f"zu_{tag}_{w}", "m", f"{axle} unsprung heave {w} from static") for w in WHEELS[2 * a:2 * a + 2]]
+        return out
+
+    def states(self) -> list[tuple[str, str, str]]:
+        """``(name, unit, description)`` of every state in order (per-wheel blocks suffixed FL FR RL RR,
+        per-motor blocks by motor name)."""
+        out = []
+        for key, count, unit, desc in STATE_BLOCKS:
+            if key == "ZU":
+                out += self._unsprung()
+            elif key == "WU":
+                for name, u, d in self._unsprung():
+                    rate = (name.replace("zu_", "wu_") if name.startswith("zu_") else name + "_rate")
+                    out.append((rate, u + "/s", d.replace(" from static", "") + " rate"))
+            elif count == 1:
+                out.append((key.lower(), unit, desc))
+            else:
+                out += [(f"{key.lower()}_{w}", unit, f"{desc}, {w}") for w in WHEELS]
+        for key, unit, desc in MOTOR_STATE_BLOCKS:
+            out += [(f"{key.lower()}_{m}", unit, f"{desc}, motor {m}") for m in self.motors]
+        return out
+
+    def state_names(self) -> list[str]:
+        """Names of the state vector's entries, in order."""
+        return [n for n, _, _ in self.states()]
+
+    def state_units(self) -> list[str]:
+        """Units of the state vector's entries, in the order of :meth:`state_names`."""
+        return [u for _, u, _ in self.states()]
+
+    def output_blocks(self) -> list[tuple[str, str, int, str, str]]:
+        """``(name, dimension, length, unit, description)`` of each output block in order; dimension is
+        ``""`` (one value), ``"wheel"`` or ``"motor"``."""
+        out = [(n, "" if k == 1 else "wheel", k, u, d) for n, k, u, d in OUTPUT_BLOCKS]
+        return out + [(n, "motor", self.n_motors, u, d) for n, u, d in MOTOR_OUTPUT_BLOCKS]
+
+    def state_index(self, block: str, j: int) -> int:
+        """Index of motor ``j``'s state of ``block`` (``"TWIST"``, ``"ROTOR"``, ``"TORQUE"``)."""
+        k = [b for b, _, _ in MOTOR_STATE_BLOCKS].index(block)
+        return N_FIXED_STATES + k * self.n_motors + j
+
+    def motor_slice(self, block: str) -> slice:
+        """The slice of the state vector holding ``block`` of every motor."""
+        start = self.state_index(block, 0)
+        return slice(start, start + self.n_motors)

@@ -30,11 +30,17 @@ DRIVE_STATES = ("rotor", "twist")
 
 
 def free_drive_line_frequency(p) -> float:
-    """``f_free`` (Hz) of the rear drive line with the wheel free of the road (see module docstring)."""
-    from .layout import P
+    """``f_free`` (Hz) of a drive line with its wheel free of the road (see module docstring): the highest of the
+    layout's motors (each on its own wheel's inertia)."""
+    from .layout import M, P, motor_row, motor_wheel, n_motors
 
-    j_rotor = p[P.J_ROTOR] * p[P.RATIO] ** 2
-    return float(np.sqrt(p[P.C_SHAFT] * (1.0 / p[P.J_WHEEL + 2] + 1.0 / j_rotor)) / (2 * np.pi))
+    freqs = []
+    for j in range(n_motors(p)):
+        m = motor_row(p, j)
+        j_rotor = p[m + M.J_ROTOR] * p[m + M.RATIO] ** 2
+        j_wheel = p[P.J_WHEEL + motor_wheel(p, j)]
+        freqs.append(float(np.sqrt(p[m + M.C_SHAFT] * (1.0 / j_wheel + 1.0 / j_rotor)) / (2 * np.pi)))
+    return max(freqs)
 
 
 def grip_drive_line_frequency(mode_list) -> float:

@@ -19,8 +19,8 @@ import math
 import numba as nb
 import numpy as np
 
-from . import brakes, chassis, controls, drive, suspension, tire
-from .layout import N_OUTPUTS, O, P, S
+from . import brakes, chassis, controls, drive, layout, suspension, tire
+from .layout import MAX_MOTOR_SLOTS, M, O, P, S
 from .road_kernel import road_height
 
 
@@ -30,8 +30,9 @@ def _core(t, y, p, dy, out):
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]
+    n_m = layout.n_motors(p)
     # one scratch allocation, sliced (heap allocations were a third of the cost of an evaluation)
-    scratch = np.empty(48)
+    scratch = np.empty(60 + 3 * MAX_MOTOR_SLOTS)
     mf_in = scratch[0:4]
     mf_out = scratch[4:6]
     fxb = scratch[6:10]
@@ -41,8 +42,13 @@ def _core(t, y, p, dy, out):
     fz = scratch[22:26]
     fs = scratch[26:30]
     wheel_torque = scratch[30:34]
-    torque_cmd = scratch[34:36]
-    brake_cmd = scratch[36:40]
+    brake_cmd = scratch[34:38]
+    regen_wheel = scratch[38:42]  # regenerative torque each wheel's motors are asked for, at the wheel
+    avail_wheel = scratch[42:46]  # what they can give together, at the wheel
+    f_arb = scratch[46:50]
+    m_arb_axle = scratch[50:52]
+    torque_cmd = scratch[60:60 + MAX_MOTOR_SLOTS]
+    avail = scratch[60 + MAX_MOTOR_SLOTS:60 + 2 * MAX_MOTOR_SLOTS]
     mf_off = int(p[P.MF_OFF])
     coeffs = p[mf_off:]
     work = 0.0
@@ -51,17 +57,17 @@ def _core(t, y, p, dy, out):
     # ---- driver, steering ---------------------------------------------------------------
     pedal, brake_pedal, d_int = controls.pedals(p, t, y)
     delta = y[S.STEER]
-    d_fl, d_fr = controls.ackermann(p, delta)
+    d_left, d_right = controls.ackermann(p, delta)
 
     # ---- suspension, anti-roll, radial tyres -------------------------------------------------
-    m_arb, f_arb_fl, f_arb_fr, m_arb_axle = suspension.antiroll(p, y)
+    m_arb = suspension.antiroll(p, y, f_arb, m_arb_axle)
     for w in range(4):
         f, d, dd = suspension.spring_force(p, y, w)
         fs[w] = f
         diss += p[P.C_SUSP + w] * dd * dd
     for w in range(4):
         track = w % 2
-        s_road = y[S.DIST] + (p[P.WHEELBASE] if w < 2 else 0.0)
+        s_road = y[S.DIST] + p[P.ROAD_AHEAD + w]
         zr, slope = road_height(p, track, s_road)
         dzr = slope * vx
         zw, vw = suspension.unsprung_at_tire(p, y, w)
@@ -73,21 +79,31 @@ def _core(t, y, p, dy, out):
         diss += (f_total - f_spring) * de
         out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
 
-    # ---- drives: commands ------------------------------------------------------------------
+    # ---- drives: commands (brake demand per wheel, shared among its motors; pedal through the TCS) ----------
     for w in range(4):
-        omega_m = y[S.ROTOR + w - 2] if w >= 2 else 0.0
-        fric, regen = brakes.demands(p, brake_pedal, w, omega_m)
-        brake_cmd[w] = fric
-        if w >= 2:
-            j = w - 2
-            traction = pedal * drive.traction_limit(p, omega_m) * controls.traction_factor(p, y, w)
-            sgn = 1.0 if omega_m >= 0.0 else -1.0
-            torque_cmd[j] = traction - sgn * regen
+        avail_wheel[w] = 0.0
+    for j in range(n_m):
+        m = layout.motor_row(p, j)
+        a_rotor, a_wheel = brakes.regen_available(p, m, y[layout.rotor(p, j)])
+        avail[j] = a_rotor
+        avail_wheel[layout.motor_wheel(p, j)] += a_wheel
+    for w in range(4):
+        brake_cmd[w], regen_wheel[w] = brakes.demands(p, brake_pedal, w, avail_wheel[w])
+    for j in range(n_m):
+        m = layout.motor_row(p, j)
+        w = layout.motor_wheel(p, j)
+        omega_m = y[layout.rotor(p, j)]
+        traction = pedal * drive.traction_limit(p, m, omega_m) * controls.traction_factor(p, y, w)
+        regen = brakes.motor_regen(regen_wheel[w], avail[j], avail_wheel[w])
+        sgn = 1.0 if omega_m >= 0.0 else -1.0
+        torque_cmd[j] = traction - sgn * regen
 
     # ---- tyres, wheels, drive lines -------------------------------------------------------
     r_e = p[P.R_ROLL]
     for w in range(4):
-        delta_w = d_fl if w == 0 else (d_fr if w == 1 else 0.0)
+        delta_w = 0.0
+        if p[P.STEERED + w] > 0.5:
+            delta_w = d_left if w % 2 == 0 else d_right
         vxw, vyw = tire.contact_velocity(p, y, w, delta_w)
         n_t = p[P.N_TIRES + w]
         sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n_t)
@@ -110,22 +126,28 @@ def _core(t, y, p, dy, out):
         s = math.sin(delta_w)
         fxb[w] = fx * c - fy * s
         fyb[w] = fx * s + fy * c
-        # wheel spin
+        # wheel spin, driven by the drive lines of the wheel's motors
         t_shaft = 0.0
-        if w >= 2:
-            j = w - 2
-            dtw, dom, dtq, t_shaft, mesh_loss = drive.rates(p, y[S.TWIST + j], y[S.ROTOR + j], y[S.TORQUE + j],
-                                                            omega, torque_cmd[j])
-            diss += mesh_loss
-            dy[S.TWIST + j] = dtw
-            dy[S.ROTOR + j] = dom
-            dy[S.TORQUE + j] = dtq
-            work += y[S.TORQUE + j] * y[S.ROTOR + j]
-            rel = y[S.ROTOR + j] / p[P.RATIO] - omega
-            diss += p[P.D_SHAFT] * rel * rel
-            out[O.MOTOR_TORQUE + j] = y[S.TORQUE + j]
-            out[O.MOTOR_TORQUE_AT_WHEEL + j] = y[S.TORQUE + j] * p[P.RATIO]
-            out[O.PHASE_CURRENT + j] = y[S.TORQUE + j] / p[P.KT_MOTOR]
+        if p[P.DRIVEN + w] > 0.5:
+            for j in range(n_m):
+                if layout.motor_wheel(p, j) != w:
+                    continue
+                m = layout.motor_row(p, j)
+                i_tw = layout.twist(p, j)
+                i_ro = layout.rotor(p, j)
+                i_tq = layout.torque(p, j)
+                dtw, dom, dtq, t_j, mesh_loss = drive.rates(p, m, y[i_tw], y[i_ro], y[i_tq], omega, torque_cmd[j])
+                t_shaft += t_j
+                diss += mesh_loss
+                dy[i_tw] = dtw
+                dy[i_ro] = dom
+                dy[i_tq] = dtq
+                work += y[i_tq] * y[i_ro]
+                rel = y[i_ro] / p[m + M.RATIO] - omega
+                diss += p[m + M.D_SHAFT] * rel * rel
+                out[layout.motor_output(p, 0, j)] = y[i_tq]
+                out[layout.motor_output(p, 1, j)] = y[i_tq] * p[m + M.RATIO]
+                out[layout.motor_output(p, 2, j)] = y[i_tq] / p[m + M.KT_MOTOR]
         t_brake = brakes.friction_torque(p, y[S.BRAKE + w], omega)
         t_roll = -p[P.F_RR] * fz[w] * r_e * brakes.sat(omega / p[P.OMEGA_EPS])
         diss -= (t_brake + t_roll) * omega
@@ -167,15 +189,9 @@ def _core(t, y, p, dy, out):
     dy[S.PITCH_RATE] = ddth
     dy[S.ROLL] = y[S.ROLL_RATE]
     dy[S.ROLL_RATE] = ddphi
-    dy[S.ZU_F] = y[S.WU_F]
-    dy[S.ZU_F + 1] = y[S.WU_F + 1]
-    dy[S.WU_F] = suspension.front_corner_acceleration(p, 0, fz[0], fs[0], f_arb_fl)
-    dy[S.WU_F + 1] = suspension.front_corner_acceleration(p, 1, fz[1], fs[1], f_arb_fr)
-    ddz_r, ddphi_r = suspension.rear_axle_accelerations(p, fz, fs, m_arb_axle)
-    dy[S.ZU_R] = y[S.WU_R]
-    dy[S.WU_R] = ddz_r
-    dy[S.PHI_R] = y[S.PHI_R_RATE]
-    dy[S.PHI_R_RATE] = ddphi_r
+    for k in range(4):
+        dy[S.ZU + k] = y[S.WU + k]
+    suspension.unsprung_accelerations(p, fz, fs, f_arb, m_arb_axle, dy)
     dy[S.STEER] = (controls.steer_command(p, y) - delta) / p[P.TAU_STEER]
     dy[S.SPEED_INT] = d_int
     dy[S.DIST] = vx
@@ -189,7 +205,7 @@ def _core(t, y, p, dy, out):
 
 @nb.njit(cache=False)
 def rhs(t, y, p, dy):
-    out = np.empty(N_OUTPUTS)
+    out = np.empty(layout.n_outputs(p))
     _core(t, y, p, dy, out)
 
 
@@ -236,17 +252,17 @@ def energy(y, p):
     for w in range(4):
         e += 0.5 * p[P.HUB_M + w] * (vx + y[S.HUB_V + w]) ** 2 + 0.5 * p[P.HUB_K + w] * y[S.HUB_X + w] ** 2
         e += 0.5 * p[P.J_WHEEL + w] * y[S.OMEGA + w] ** 2
-    for j in range(2):
-        e += 0.5 * p[P.J_ROTOR] * y[S.ROTOR + j] ** 2 + 0.5 * p[P.C_SHAFT] * y[S.TWIST + j] ** 2
+    for j in range(layout.n_motors(p)):
+        m = layout.motor_row(p, j)
+        e += 0.5 * p[m + M.J_ROTOR] * y[layout.rotor(p, j)] ** 2 + 0.5 * p[m + M.C_SHAFT] * y[layout.twist(p, j)] ** 2
     ms = p[P.SPRUNG_MASS]
     e += 0.5 * ms * y[S.HEAVE_RATE] ** 2 + 0.5 * p[P.IY] * y[S.PITCH_RATE] ** 2 + 0.5 * p[P.IX] * y[S.ROLL_RATE] ** 2
     e += ms * g * y[S.HEAVE] - 0.5 * ms * g * p[P.H_SPRUNG] * (y[S.PITCH] ** 2 + y[S.ROLL] ** 2)
-    e += 0.5 * p[P.M_UF] * (y[S.WU_F] ** 2 + y[S.WU_F + 1] ** 2) + p[P.M_UF] * g * (y[S.ZU_F] + y[S.ZU_F + 1])
-    e += 0.5 * p[P.M_AXLE] * y[S.WU_R] ** 2 + 0.5 * p[P.I_AXLE] * y[S.PHI_R_RATE] ** 2 + p[P.M_AXLE] * g * y[S.ZU_R]
+    e += suspension.unsprung_energy(p, y)
     for w in range(4):
         f, d, dd = suspension.spring_force(p, y, w)
         e += 0.5 * p[P.K_SUSP + w] * d * d - p[P.FS0 + w] * d
-        s_road = y[S.DIST] + (p[P.WHEELBASE] if w < 2 else 0.0)
+        s_road = y[S.DIST] + p[P.ROAD_AHEAD + w]
         zr, slope = road_height(p, w % 2, s_road)
         zw, vw = suspension.unsprung_at_tire(p, y, w)
         e += tire.radial_energy(p, w, zr - zw)

@@ -19,7 +19,6 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from .layout import S, state_names
 from .twin import BusTwin
 
 EXCLUDED = ("x", "y", "yaw", "dist", "steer", "speed_int", "work", "dissipated")
@@ -61,7 +60,8 @@ def jacobian(twin: BusTwin, t: float, y: np.ndarray) -> np.ndarray:
     """∂f/∂y of the twin's right-hand side at (t, y), from the compiled entry point."""
     from .compiled import compiled
 
-    J = np.empty((S.SIZE, S.SIZE))
+    n = twin.layout.n_states
+    J = np.empty((n, n))
     compiled().jac(t, y, twin.p, J)
     return J
 
@@ -69,7 +69,7 @@ def jacobian(twin: BusTwin, t: float, y: np.ndarray) -> np.ndarray:
 def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3) -> list[Mode]:
     """Modes of the linearised twin at time ``at``, oscillatory ones first by frequency, then real ones."""
     y = operating_point(twin, at)
-    names = state_names()
+    names = twin.layout.state_names()
     keep = [i for i, n in enumerate(names) if n not in EXCLUDED]
     A = jacobian(twin, at, y)[np.ix_(keep, keep)]
     lam, vl, vr = scipy.linalg.eig(A, left=True, right=True)

@@ -14,11 +14,25 @@ import numpy as np
 
 from ..signals.spectra import coherence, dominant_frequency, welch
 from .metrics import SPEED_THRESHOLD, OscillationMetric, drive_band, oscillation_metric
+from .layout import WHEELS
 from .modes import modes
 from .scenario import scenario_ids
 from .twin import BusTwin
 
-RL, RR = 2, 3
+#: The paper's inner and outer rear wheels of its left turns (columns of the per-wheel arrays)
+RL, RR = WHEELS.index("RL"), WHEELS.index("RR")
+REAR = [RL, RR]
+
+
+def motor_of(ds, wheel: str) -> int:
+    """Column of the first motor that drives ``wheel`` in a run's per-motor arrays."""
+    return list(ds["motor_wheel"].values).index(wheel)
+
+
+def driven_columns(ds) -> list[int]:
+    """Wheel columns of the wheels that carry a motor in the run ``ds``."""
+    driven = set(ds["motor_wheel"].values)
+    return [i for i, w in enumerate(WHEELS) if w in driven]
 
 
 @dataclass
@@ -121,9 +135,10 @@ def turn_accel_ice(run: Run) -> Claim:
     p2p = m.torque_p2p[turn].max(axis=0)
     both = bool(_zones(m, "RL")) and bool(_zones(m, "RR"))
     big = min(p2p[RL], p2p[RR]) >= 4000
-    alpha_f = np.abs(run.ds["slip_angle"].values[turn, :2]).max()
-    alpha_r = np.abs(run.ds["slip_angle"].values[turn, 2:]).max()
-    rear_slip = np.abs(run.ds["slip"].values[turn, 2:]).max(axis=0)
+    front = [WHEELS.index("FL"), WHEELS.index("FR")]
+    alpha_f = np.abs(run.ds["slip_angle"].values[turn][:, front]).max()
+    alpha_r = np.abs(run.ds["slip_angle"].values[turn][:, REAR]).max()
+    rear_slip = np.abs(run.ds["slip"].values[turn][:, REAR]).max(axis=0)
     verdict = "reproduced" if both and big else ("partly" if _zones(m, "RL") or _zones(m, "RR") else "differs")
     return Claim("turn-accel-ice", "rear axle skids; intense oscillations of both rear wheels, torque amplitudes "
                  "4,000–6,000 N·m",
@@ -139,7 +154,7 @@ def turn_regen_ice(run: Run) -> Claim:
     m = run.metric
     t_rl, t_rr = _lock_time(run.ds, RL), _lock_time(run.ds, RR)
     torque_zones = len(m.zones)
-    speed_rms = m.speed_rms.max(axis=0)[2:].max()
+    speed_rms = m.speed_rms.max(axis=0)[REAR].max()
     first = t_rl < t_rr
     ok = first and torque_zones > 0
     return Claim("turn-regen-ice", "rear axle skids; the inner rear wheel locks before the outer; wheel speeds show "
@@ -158,7 +173,7 @@ def straight_accel_dry(run: Run) -> Claim:
     fs = 1.0 / float(np.median(np.diff(t)))
     keep = t > 2.0
     band = (2.0, 25.0)
-    torque = ds["motor_torque"].values[keep, 0]
+    torque = ds["motor_torque"].values[keep, motor_of(ds, "RL")]
     speed = ds["wheel_speed"].values[keep, RL]
     defl = ds["tire_deflection"].values[keep, RL]
     peaks = {name: dominant_frequency(x, fs, band, df=0.25).frequency
@@ -222,15 +237,16 @@ def slip_and_frequency(runs: dict[str, Run]) -> list[Claim]:
     rms_by_bin = [[] for _ in range(len(bins) - 1)]
     freq_slide = []
     for run in runs.values():
-        slip = np.abs(run.ds["slip"].values[:, 2:])
-        rms = run.metric.torque_rms[:, 2:]
+        driven = driven_columns(run.ds)
+        slip = np.abs(run.ds["slip"].values[:, driven])
+        rms = run.metric.torque_rms[:, driven]
         idx = np.digitize(slip, bins) - 1
         for b in range(len(bins) - 1):
             rms_by_bin[b].extend(rms[idx == b].tolist())
         t = run.ds["time"].values
         fs = 1.0 / float(np.median(np.diff(t)))
         for z in run.metric.zones:
-            w = 2 if z.wheel == "RL" else 3
+            w = WHEELS.index(z.wheel)
             sel = (t >= z.start) & (t <= z.end)
             if z.end - z.start < 0.8:
                 continue
@@ -284,6 +300,6 @@ def welch_curves(run: Run, keep_after: float = 2.0):
     fs = 1.0 / float(np.median(np.diff(t)))
     keep = t > keep_after
     return [(name, welch(x, fs, df=0.25, name=name)) for name, x in
-            (("motor torque RL", ds["motor_torque"].values[keep, 0]),
+            (("motor torque RL", ds["motor_torque"].values[keep, motor_of(ds, "RL")]),
              ("wheel speed RL", ds["wheel_speed"].values[keep, RL]),
              ("tyre deflection RL", ds["tire_deflection"].values[keep, RL]))]

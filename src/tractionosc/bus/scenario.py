@@ -52,14 +52,17 @@ RATE_MAX = 5000.0  # Hz
 MAX_RESULT_VALUES = 250_000_000
 
 
-def check_result_size(t_end: float, rate: float, source: str | None = None, field: str = "scenario.sample_rate") -> None:
-    """Refuse, before any work, a run whose result would not fit (the count and the limit said)."""
-    from .layout import N_OUTPUTS, N_STATES
+def check_result_size(t_end: float, rate: float, source: str | None = None, field: str = "scenario.sample_rate",
+                      values_per_sample: int | None = None) -> None:
+    """Refuse, before any work, a run whose result would not fit (the count and the limit said). Without
+    ``values_per_sample`` (the layout not known yet) the fixed part of the layout is counted."""
+    from .layout import N_FIXED_OUTPUTS, N_FIXED_STATES
 
+    per_sample = values_per_sample or N_FIXED_STATES + N_FIXED_OUTPUTS
     samples = t_end * rate + 1
-    values = samples * (N_STATES + N_OUTPUTS)
+    values = samples * per_sample
     if values > MAX_RESULT_VALUES:
-        raise UserInputError(f"{t_end:g} s at {rate:g} Hz is {samples:.3g} samples × {N_STATES + N_OUTPUTS} values = "
+        raise UserInputError(f"{t_end:g} s at {rate:g} Hz is {samples:.3g} samples × {per_sample} values = "
                              f"{values:.3g} values ({values * 8 / 2**30:.0f} GiB)", source=source, field=field,
                              allowed=f"at most {MAX_RESULT_VALUES:.3g} values: a lower sample_rate or a shorter t_end")
 

@@ -1,10 +1,12 @@
-"""Suspension and unsprung masses: front independent corners, rear beam axle (SPEC §6).
+"""Suspension and unsprung masses: each axle independent or a beam, as the layout says (SPEC §6).
 
 Spring-damper per corner, acting between the body point ``z_b = h − x θ + y φ`` and the unsprung
 point below it; force on the body ``F_s = F_s0 − k Δ − c Δ̇`` with ``Δ = z_b − z_u`` (preload
-``F_s0`` = static share of the sprung weight). Anti-roll bars as torsion springs on the roll
-difference: front ``½ K_f (φ − (z_FL − z_FR)/s_f)²``, rear ``½ K_r (φ − φ_R)²``. Unsprung: front
-corners heave alone; the rear beam axle heaves and rolls, carrying both rear tyre sets.
+``F_s0`` = static share of the sprung weight). Axle ``a`` has two unsprung coordinates ``ZU[2a]``,
+``ZU[2a+1]`` (:mod:`.layout`): an independent axle's corners heave alone (left, right); a beam axle heaves
+and rolls as one body carrying both wheels (the paper's rear axle). Anti-roll bar of an axle: a torsion spring
+on the roll difference between body and axle, ``½ K (φ − φ_a)²``, with the axle's roll
+``φ_a = (z_L − z_R)/s`` (``s`` the spring track) for independent corners and the beam's own roll otherwise.
 """
 
 from __future__ import annotations
@@ -15,18 +17,21 @@ from .layout import P, S
 
 
 @nb.njit(cache=False)
-def unsprung_point(y, w, lateral):
+def unsprung_point(p, y, w, lateral):
     """Height and vertical velocity of the unsprung point of corner ``w`` at ``lateral`` m from the
-    centre line (front: the corner itself; rear: the beam axle, heave plus roll)."""
-    if w < 2:
-        return y[S.ZU_F + w], y[S.WU_F + w]
-    return y[S.ZU_R] + lateral * y[S.PHI_R], y[S.WU_R] + lateral * y[S.PHI_R_RATE]
+    centre line (independent: the corner itself; beam: the axle's heave plus roll)."""
+    a = w // 2
+    if p[P.BEAM + a] > 0.5:
+        k = S.ZU + 2 * a
+        q = S.WU + 2 * a
+        return y[k] + lateral * y[k + 1], y[q] + lateral * y[q + 1]
+    return y[S.ZU + w], y[S.WU + w]
 
 
 @nb.njit(cache=False)
 def unsprung_at_tire(p, y, w):
-    """Height and vertical velocity of wheel centre ``w`` (rear: on the beam axle at the tyre track)."""
-    return unsprung_point(y, w, p[P.WY + w])
+    """Height and vertical velocity of wheel centre ``w`` (on a beam axle: at the tyre track)."""
+    return unsprung_point(p, y, w, p[P.WY + w])
 
 
 @nb.njit(cache=False)
@@ -36,42 +41,85 @@ def spring_force(p, y, w):
     sy = p[P.SY + w]
     zb = y[S.HEAVE] - sx * y[S.PITCH] + sy * y[S.ROLL]
     vb = y[S.HEAVE_RATE] - sx * y[S.PITCH_RATE] + sy * y[S.ROLL_RATE]
-    zu, vu = unsprung_point(y, w, sy)
+    zu, vu = unsprung_point(p, y, w, sy)
     d = zb - zu
     dd = vb - vu
     return p[P.FS0 + w] - p[P.K_SUSP + w] * d - p[P.C_SUSP + w] * dd, d, dd
 
 
 @nb.njit(cache=False)
-def antiroll(p, y):
-    """``(M_body, F_FL, F_FR, M_axle)``: moment on the body, forces on the front corners, moment on the rear axle."""
-    s_f = p[P.SY + 0] - p[P.SY + 1]
-    twist_f = y[S.ROLL] - (y[S.ZU_F] - y[S.ZU_F + 1]) / s_f
-    twist_r = y[S.ROLL] - y[S.PHI_R]
-    m_f = -p[P.ARB_F] * twist_f
-    m_r = -p[P.ARB_R] * twist_r
-    return m_f + m_r, -m_f / s_f, m_f / s_f, -m_r
+def _bar_twist(p, y, a):
+    """Twist of axle ``a``'s anti-roll bar and the spring track of the axle."""
+    s = p[P.SY + 2 * a] - p[P.SY + 2 * a + 1]
+    if p[P.BEAM + a] > 0.5:
+        return y[S.ROLL] - y[S.ZU + 2 * a + 1], s
+    return y[S.ROLL] - (y[S.ZU + 2 * a] - y[S.ZU + 2 * a + 1]) / s, s
+
+
+@nb.njit(cache=False)
+def antiroll(p, y, f_corner, m_axle):
+    """Moment of the anti-roll bars on the body; fills ``f_corner`` (4, forces on independent corners, up)
+    and ``m_axle`` (2, moments on beam axles)."""
+    m_body = 0.0
+    for a in range(2):
+        tw, s = _bar_twist(p, y, a)
+        m = -p[P.ARB + a] * tw
+        m_body += m
+        if p[P.BEAM + a] > 0.5:
+            f_corner[2 * a] = 0.0
+            f_corner[2 * a + 1] = 0.0
+            m_axle[a] = -m
+        else:
+            f_corner[2 * a] = -m / s
+            f_corner[2 * a + 1] = m / s
+            m_axle[a] = 0.0
+    return m_body
 
 
 @nb.njit(cache=False)
 def antiroll_energy(p, y):
-    s_f = p[P.SY + 0] - p[P.SY + 1]
-    twist_f = y[S.ROLL] - (y[S.ZU_F] - y[S.ZU_F + 1]) / s_f
-    twist_r = y[S.ROLL] - y[S.PHI_R]
-    return 0.5 * p[P.ARB_F] * twist_f**2 + 0.5 * p[P.ARB_R] * twist_r**2
+    """Energy stored in the anti-roll bars (J)."""
+    e = 0.0
+    for a in range(2):
+        tw, s = _bar_twist(p, y, a)
+        e += 0.5 * p[P.ARB + a] * tw**2
+    return e
 
 
 @nb.njit(cache=False)
-def front_corner_acceleration(p, w, fz, fs, f_arb):
-    return (fz - fs + f_arb) / p[P.M_UF] - p[P.G]
+def unsprung_accelerations(p, fz, fs, f_corner, m_axle, dy):
+    """Writes ``d(WU)/dt`` into ``dy`` from the tyre loads ``fz``, spring forces ``fs`` (arrays of 4) and the
+    anti-roll bars' corner forces and axle moments."""
+    g = p[P.G]
+    for a in range(2):
+        left = 2 * a
+        right = left + 1
+        mass = p[P.M_U + a]
+        if p[P.BEAM + a] > 0.5:
+            force = -mass * g
+            moment = m_axle[a]
+            for w in (left, right):
+                force += fz[w] - fs[w]
+                moment += p[P.WY + w] * fz[w] - p[P.SY + w] * fs[w]
+            dy[S.WU + left] = force / mass
+            dy[S.WU + right] = moment / p[P.I_U + a]
+        else:
+            for w in (left, right):
+                dy[S.WU + w] = (fz[w] - fs[w] + f_corner[w]) / mass - g
 
 
 @nb.njit(cache=False)
-def rear_axle_accelerations(p, fz, fs, m_arb_axle):
-    """``(ẅ_R, φ̈_R)`` of the beam axle from the rear tyre loads and spring forces (arrays of 4)."""
-    force = -p[P.M_AXLE] * p[P.G]
-    moment = m_arb_axle
-    for w in (2, 3):
-        force += fz[w] - fs[w]
-        moment += p[P.WY + w] * fz[w] - p[P.SY + w] * fs[w]
-    return force / p[P.M_AXLE], moment / p[P.I_AXLE]
+def unsprung_energy(p, y):
+    """Kinetic and gravitational energy of the unsprung coordinates (J, zero at static equilibrium's datum)."""
+    g = p[P.G]
+    e = 0.0
+    for a in range(2):
+        left = 2 * a
+        mass = p[P.M_U + a]
+        if p[P.BEAM + a] > 0.5:
+            e += 0.5 * mass * y[S.WU + left] ** 2 + 0.5 * p[P.I_U + a] * y[S.WU + left + 1] ** 2
+            e += mass * g * y[S.ZU + left]
+        else:
+            for w in (left, left + 1):
+                e += 0.5 * mass * y[S.WU + w] ** 2 + mass * g * y[S.ZU + w]
+    return e

@@ -19,7 +19,7 @@ from ..params.loader import ParameterSet
 from ..simulate.solvers import SolverError, failure_message, run_segment
 from . import road as road_mod
 from .build import Tables, initial_state, parameter_vector, tire_data
-from .layout import O, OUTPUT_BLOCKS, MOTORS, S, STATE_BLOCKS, WHEELS, state_names, state_units
+from .layout import WHEELS, Layout, S
 from .scenario import PATH_DS, Scenario, check_result_size, load_scenario, path_polyline
 
 SCHEMA_VERSION = 1
@@ -42,9 +42,17 @@ class BusTwin:
     y0: np.ndarray
     road: road_mod.RoadProfile
 
+    @property
+    def layout(self) -> Layout:
+        """The state, parameter and output layout of this twin's vehicle (its axles and motors)."""
+        return Layout.of(self.params.values)
+
     @classmethod
     def from_scenario(cls, scenario: str | Scenario, *, overrides: Mapping[str, Any] | None = None,
-                      preset: str | None = None, t_end: float | None = None) -> "BusTwin":
+                      preset: str | None = None, t_end: float | None = None,
+                      params_file: str | None = None) -> "BusTwin":
+        """The twin of a scenario: its preset (or ``preset``), the parameter file ``params_file`` laid over it
+        (``--params``), the scenario's ``[parameters]``, then ``overrides`` (``--set``)."""
         sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
         if t_end is not None:
             from .scenario import T_END_MAX
@@ -55,11 +63,16 @@ class BusTwin:
             sc = dataclasses.replace(sc, t_end=float(t_end))
         merged = dict(sc.overrides)
         merged.update(overrides or {})
-        params = load_parameters(preset or sc.preset, merged)
+        params = load_parameters(preset or sc.preset, merged, layer=params_file)
         user = set(overrides or {})
         params = dataclasses.replace(params, sources={
             k: (f"scenario {sc.id}" if k in sc.overrides and k not in user else v) for k, v in params.sources.items()})
         bp = params.values
+        lay = Layout.of(bp)
+        check_result_size(sc.t_end, sc.sample_rate, source=sc.source, values_per_sample=lay.n_states + lay.n_outputs)
+        if sc.steer and not bp.axles.front.steered:
+            raise UserInputError(f"scenario {sc.id} follows a path but no axle steers", field="axles.front.steered",
+                                 allowed="a steered front axle, or a scenario without [path]")
         v_cap = max(sc.initial_speed, float(sc.table[:, 3].max()), 25.0)
         length = v_cap * sc.t_end + 60.0
         road_class = bp.road.iso8608_class if sc.road_profile == "iso8608" else None
@@ -86,7 +99,7 @@ class BusTwin:
         dt = 1.0 / rate
         n = int(np.floor(t_end * rate + 1e-9)) + 1
         out_t = np.zeros(n)
-        out_y = np.zeros((n, S.SIZE))
+        out_y = np.zeros((n, self.layout.n_states))
         y = (self.y0 if y0 is None else y0).astype(float).copy()
         rtol = rtol or self.scenario.rtol
         max_step = max_step or self.scenario.max_step
@@ -111,7 +124,7 @@ class BusTwin:
                     field="--set" if self._suspects() else None,
                     allowed="masses, stiffnesses and dampings within a bus's ranges")
             if status < 0:
-                raise SolverError(failure_message(status, t, y, state_names(), "dopri5") + self._suspects())
+                raise SolverError(failure_message(status, t, y, self.layout.state_names(), "dopri5") + self._suspects())
             if progress is not None:
                 progress(t)
             if status == 1:
@@ -122,7 +135,7 @@ class BusTwin:
     def outputs(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
         from .compiled import compiled
 
-        out = np.empty((len(t), O.SIZE))
+        out = np.empty((len(t), self.layout.n_outputs))
         compiled().outputs_all(np.ascontiguousarray(t, float), np.ascontiguousarray(y, float), self.p, out)
         if not np.all(np.isfinite(out)):
             bad = int(np.argwhere(~np.isfinite(out))[0, 0])
@@ -182,8 +195,8 @@ class BusTwin:
         from .. import __version__
 
         out = self.outputs(t, y)
-        idx = {n: i for i, n in enumerate(state_names())}
-        units = dict(zip(state_names(), state_units()))
+        lay = self.layout
+        states = {n: (i, u, d) for i, (n, u, d) in enumerate(lay.states())}
         data: dict[str, Any] = {}
 
         def scalar(name, values, unit, long):
@@ -191,25 +204,25 @@ class BusTwin:
 
         planar = {"vx": "vx", "vy": "vy", "yaw_rate": "yaw_rate", "X": "x", "Y": "y", "yaw": "yaw"}
         for name, key in planar.items():
-            desc = next(d for n, c, u, d in STATE_BLOCKS if n.lower() == key)
-            scalar(name, y[:, idx[key]], units[key], desc)
+            i, unit, desc = states[key]
+            scalar(name, y[:, i], unit, desc)
         oi = 0
-        for name, count, unit, desc in OUTPUT_BLOCKS:
+        for name, dim, count, unit, desc in lay.output_blocks():
             block = out[:, oi:oi + count]
             oi += count
-            if count == 1:
+            if not dim:
                 scalar(name, block[:, 0], unit, desc)
-            elif count == 4:
-                data[name] = (("time", "wheel"), block.copy(), {"units": unit, "long_name": desc})
             else:
-                data[name] = (("time", "motor"), block.copy(), {"units": unit, "long_name": desc})
+                data[name] = (("time", dim), block.copy(), {"units": unit, "long_name": desc})
         data["wheel_speed"] = (("time", "wheel"), y[:, S.OMEGA:S.OMEGA + 4].copy(),
                                {"units": "rad/s", "long_name": "wheel spin speed"})
-        data["rotor_speed"] = (("time", "motor"), y[:, S.ROTOR:S.ROTOR + 2].copy(),
+        data["rotor_speed"] = (("time", "motor"), y[:, lay.motor_slice("ROTOR")].copy(),
                                {"units": "rad/s", "long_name": "rotor speed"})
         coords = {"time": ("time", t.copy(), {"units": "s", "long_name": "time"}),
                   "wheel": ("wheel", list(WHEELS), {"long_name": "wheel position (SPEC §1 order)"}),
-                  "motor": ("motor", list(MOTORS), {"long_name": "traction motor (rear wheels)"})}
+                  "motor": ("motor", list(lay.motors), {"long_name": "traction motor (by name, [motors])"}),
+                  "motor_wheel": ("motor", [WHEELS[w] for w in lay.motor_wheels],
+                                  {"long_name": "the wheel each motor drives"})}
         sc = self.scenario
         attrs = {
             "schema_version": SCHEMA_VERSION, "model": "ebus-twin", "scenario": sc.id, "scenario_title": sc.title,

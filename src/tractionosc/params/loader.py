@@ -18,14 +18,14 @@ import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any, Mapping, get_args, get_origin
 
 from pydantic import BaseModel, ValidationError
 
 from ..errors import UserInputError
 from ..units import to_si, unit_label
 from .fields import kind_of
-from .schema import BusParameters
+from .schema import PER_MOTOR_KEYS, PER_MOTOR_SECTIONS, BusParameters
 
 PRESET_PACKAGE = "tractionosc.params.presets"
 _PROVENANCE_KEYS = {"value", "source", "note"}
@@ -49,6 +49,12 @@ class ParameterSet:
                 key = f"{prefix}{name}"
                 if isinstance(value, BaseModel):
                     walk(value, key + ".")
+                    continue
+                if isinstance(value, dict):  # a table of named sections ([motors.RL], ...)
+                    for entry, section in value.items():
+                        walk(section, f"{key}.{entry}.")
+                    continue
+                if value is None:  # an optional value left out (a motor's own value: the shared one applies)
                     continue
                 kind = kind_of(info)
                 out.append({"key": key, "value": value,
@@ -110,25 +116,58 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise UserInputError(f"TOML syntax error: {exc}", source=src) from None
 
 
-def load_parameters(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None) -> ParameterSet:
-    """Load a preset by name (``"ebus-18t"``) or a parameter file by path, apply overrides, validate."""
+#: Tables a parameter file replaces as a whole when it is laid over a preset (``--params``): a file that lists
+#: two front motors means those two, not those plus the preset's rear ones.
+WHOLE_TABLES = ("axles", "motors")
+
+
+def _read_parameter_file(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
     text_name = str(name_or_path)
     if text_name in preset_names() and not Path(text_name).exists():
         resource = resources.files(PRESET_PACKAGE) / f"{text_name}.toml"
-        raw = tomllib.loads(resource.read_text(encoding="utf-8"))
-        origin = f"preset {text_name}"
-    elif Path(text_name).suffix == ".toml" or Path(text_name).exists():
-        raw = read_toml(text_name)
-        origin = text_name
-    else:
-        raise UserInputError(f"no preset or file named {text_name!r}", allowed=", ".join(preset_names()))
-    return build_parameters(raw, origin=origin, overrides=overrides)
+        return tomllib.loads(resource.read_text(encoding="utf-8")), f"preset {text_name}"
+    if Path(text_name).suffix == ".toml" or Path(text_name).exists():
+        return read_toml(text_name), text_name
+    raise UserInputError(f"no preset or file named {text_name!r}", allowed=", ".join(preset_names()))
+
+
+def load_parameters(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None, *,
+                    layer: str | Path | None = None) -> ParameterSet:
+    """Load a preset by name (``"ebus-18t"``) or a parameter file by path, lay the parameter file ``layer``
+    over it (``--params``: a full preset or a partial one; its ``[axles]`` and ``[motors]`` replace the base's
+    whole), apply overrides, validate."""
+    raw, origin = _read_parameter_file(name_or_path)
+    if layer is None:
+        return build_parameters(raw, origin=origin, overrides=overrides)
+    values, sources = _split_provenance(raw, origin)
+    top_raw, top_origin = _read_parameter_file(layer)
+    top_values, top_sources = _split_provenance(top_raw, top_origin)
+    for table in WHOLE_TABLES:
+        if table in top_values:
+            values.pop(table, None)
+            sources = {k: v for k, v in sources.items() if not k.startswith(table + ".")}
+    _merge(values, top_values)
+    sources.update(top_sources)
+    return _validated(values, sources, f"{top_origin} (over {origin})", overrides)
+
+
+def _merge(base: dict[str, Any], top: Mapping[str, Any]) -> None:
+    for key, value in top.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _merge(base[key], value)
+        else:
+            base[key] = value
 
 
 def build_parameters(raw: Mapping[str, Any], *, origin: str,
                      overrides: Mapping[str, Any] | None = None) -> ParameterSet:
     """Validated parameters from raw TOML data: provenance split off, overrides applied, units converted."""
     values, sources = _split_provenance(raw, origin)
+    return _validated(values, sources, origin, overrides)
+
+
+def _validated(values: dict[str, Any], sources: dict[str, str], origin: str,
+               overrides: Mapping[str, Any] | None) -> ParameterSet:
     overrides = dict(overrides or {})
     for key, value in overrides.items():
         _apply_override(values, key, value)
@@ -176,26 +215,54 @@ def _split_provenance(raw: Mapping[str, Any], origin: str, prefix: str = "") -> 
     return values, sources
 
 
+def _section_model(annotation: Any) -> tuple[str, type[BaseModel]] | None:
+    """``("section", M)`` for a field holding one section, ``("table", M)`` for a table of named sections
+    (``dict[str, M]``, as ``[motors.RL]``), None for a value."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return "section", annotation
+    args = get_args(annotation)
+    if get_origin(annotation) is dict and len(args) == 2 and isinstance(args[1], type) and issubclass(args[1], BaseModel):
+        return "table", args[1]
+    return None
+
+
 def _apply_override(values: dict[str, Any], key: str, value: Any) -> None:
+    """Set dotted ``key`` in the raw ``values``; a shared drive or motor key (``motor.peak_torque``) sets every
+    motor's value, so the motors' own values of that key are dropped."""
     parts = key.split(".")
     node = values
     model: type[BaseModel] = BusParameters
-    for i, part in enumerate(parts):
+    i = 0
+    while i < len(parts):
+        part = parts[i]
         fields = model.model_fields
         if part not in fields:
             where = ".".join(parts[:i]) or "top level"
             raise UserInputError(f"unknown parameter key {key!r}", field="--set",
                                  allowed=f"keys of {where}: {', '.join(fields)}")
-        annotation = fields[part].annotation
+        child = _section_model(fields[part].annotation)
         if i == len(parts) - 1:
-            if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+            if child is not None:
                 raise UserInputError(f"{key!r} is a section, not a value", field="--set")
             node[part] = value
-            return
-        if not (isinstance(annotation, type) and issubclass(annotation, BaseModel)):
+            break
+        if child is None:
             raise UserInputError(f"{'.'.join(parts[:i + 1])!r} is a value, not a section", field="--set")
         node = node.setdefault(part, {})
-        model = annotation
+        if not isinstance(node, dict):
+            raise UserInputError(f"{'.'.join(parts[:i + 1])!r} is not a table in the file", field="--set")
+        kind, model = child
+        if kind == "table":  # the next part names the entry (a new name adds one)
+            i += 1
+            if i == len(parts) - 1:
+                raise UserInputError(f"{key!r} is a section, not a value", field="--set",
+                                     allowed=f"{key}.<key> with a key of {', '.join(model.model_fields)}")
+            node = node.setdefault(parts[i], {})
+        i += 1
+    if len(parts) == 2 and parts[0] in PER_MOTOR_SECTIONS and PER_MOTOR_KEYS.get(parts[1]) == parts[0]:
+        for block in (values.get("motors") or {}).values():
+            if isinstance(block, dict):
+                block.pop(parts[1], None)
 
 
 def _convert_units(values: Any, model: type[BaseModel], origin: str, prefix: str) -> Any:
@@ -205,9 +272,16 @@ def _convert_units(values: Any, model: type[BaseModel], origin: str, prefix: str
     for name, info in model.model_fields.items():
         if name not in out:
             continue
-        annotation = info.annotation
-        if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-            out[name] = _convert_units(out[name], annotation, origin, f"{prefix}{name}.")
+        child = _section_model(info.annotation)
+        if child is not None and child[0] == "section":
+            out[name] = _convert_units(out[name], child[1], origin, f"{prefix}{name}.")
+            continue
+        if child is not None:
+            table = out[name]
+            if not isinstance(table, dict):
+                raise UserInputError("expected a table", source=origin, field=f"{prefix}{name}")
+            out[name] = {entry: _convert_units(section, child[1], origin, f"{prefix}{name}.{entry}.")
+                         for entry, section in table.items()}
             continue
         kind = kind_of(info)
         if kind and isinstance(out[name], str):
@@ -251,9 +325,15 @@ def _one_line(exc: ValidationError, origin: str) -> UserInputError:
 
 def _model_at(loc: tuple) -> type[BaseModel] | None:
     model: type[BaseModel] = BusParameters
-    for part in loc:
-        info = model.model_fields.get(str(part))
-        if info is None or not (isinstance(info.annotation, type) and issubclass(info.annotation, BaseModel)):
+    parts = list(loc)
+    while parts:
+        info = model.model_fields.get(str(parts.pop(0)))
+        child = _section_model(info.annotation) if info is not None else None
+        if child is None:
             return None
-        model = info.annotation
+        kind, model = child
+        if kind == "table":
+            if not parts:
+                return None
+            parts.pop(0)
     return model

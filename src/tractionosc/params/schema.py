@@ -10,8 +10,10 @@ engineering estimate whose reasoning is stored beside it in the preset file.
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
+from typing import Annotated, Literal
 
-from pydantic import BaseModel, Field, field_validator, model_validator
+from pydantic import BaseModel, Field, ValidationError, create_model, field_validator, model_validator
 
 from .fields import FROZEN, quantity
 
@@ -65,8 +67,12 @@ class Suspension(BaseModel):
     rear_stiffness: float = quantity("stiffness", "rear air-spring rate per side of the beam axle", gt=0)
     rear_damping: float = quantity("damping", "rear damper rate per side", ge=0)
     front_unsprung_mass: float = quantity("mass", "unsprung mass per front wheel", gt=0)
-    rear_axle_mass: float = quantity("mass", "rear beam axle with motors and wheels", gt=0)
+    rear_axle_mass: float = quantity("mass", "rear unsprung mass: the beam axle with motors and wheels (an "
+                                     "independent rear axle: both corners together)", gt=0)
     rear_axle_roll_inertia: float = quantity("inertia", "roll inertia of the rear beam axle", gt=0)
+    front_axle_roll_inertia: float | None = quantity("inertia", "roll inertia of the front axle if it is a beam "
+                                                     "(axles.front.suspension = \"beam\"); unused otherwise",
+                                                     default=None, gt=0)
     front_spring_track: float = quantity("length", "lateral distance between the front air springs", gt=0)
     rear_spring_track: float = quantity("length", "lateral distance between the rear air springs", gt=0)
     front_antiroll_stiffness: float = quantity("torsional_stiffness", "front anti-roll bar, body roll", ge=0)
@@ -122,7 +128,8 @@ class Drive(BaseModel):
 class Motor(BaseModel):
     """The traction motor's torque and power envelope, regeneration limits and current loop."""
     model_config = FROZEN
-    count: int = Field(description="number of traction motors (one per rear wheel)", ge=1)
+    count: int | None = Field(None, description="number of traction motors; when given it must equal the number "
+                              "of [motors] tables", ge=1)
     motor_type: str = Field(description="machine type")
     peak_torque: float = quantity("torque", "peak torque at the rotor", gt=0)
     peak_power: float = quantity("power", "peak mechanical power", gt=0)
@@ -189,6 +196,99 @@ class Driver(BaseModel):
     lookahead_time: float = quantity("time", "pure-pursuit look-ahead time (look-ahead = time x speed)", ge=0)
 
 
+class Numerics(BaseModel):
+    """The twin's numerical constants: floors and smoothing widths that keep its right-hand side an ordinary,
+    smooth ODE (none is a property of the bus; defaults are the values the validation was run with)."""
+    model_config = FROZEN
+    brake_holding_speed: float = quantity("angular_speed", "ω_ε: the Coulomb brake and rolling-resistance torques "
+                                          "are T sat(ω/ω_ε), holding a locked wheel inside |ω| < ω_ε", default=1.0, gt=0)
+    relaxation_length_floor: float = quantity("length", "floor of the relaxation lengths σκ, σα", default=0.05, gt=0)
+    slip_windup_limit: float = quantity("dimensionless", "|κ'| at which the longitudinal contact deflection stops "
+                                        "growing (deep sliding)", default=1.5, gt=0)
+    slip_angle_windup_limit: float = quantity("dimensionless", "|tan α'| at which the lateral contact deflection "
+                                              "stops growing", default=3.0, gt=0)
+    slip_speed_floor: float = quantity("speed", "v_low: the slip κ = (ω r − v)/max(|v|, v_low) of §1 and the "
+                                       "traction control's", default=0.5, gt=0)
+    low_speed_damping_window: float = quantity("speed", "below this speed the carcass damper fades in",
+                                               default=2.0, gt=0)
+    reducer_power_switch: float = quantity("power", "P_ε: the reducer efficiency switches with the power flow as "
+                                           "tanh(P/P_ε)", default=500.0, gt=0)
+    standstill_speed: float = quantity("speed", "a run that stops at standstill ends when vx falls through this",
+                                       default=0.05, gt=0)
+
+
+WHEEL_POSITIONS = ("FL", "FR", "RL", "RR")
+#: Most motors the compiled twin carries (two per wheel): its scratch buffers are sized by it.
+MAX_MOTORS = 8
+
+
+class Axle(BaseModel):
+    """One axle of the two-axle vehicle: whether it steers, its suspension kind, single or dual tyres."""
+    model_config = FROZEN
+    steered: bool = Field(description="the driver steers this axle (Ackermann, pure pursuit)")
+    suspension: Literal["independent", "beam"] = Field(
+        description="independent: each corner heaves alone; beam: the axle heaves and rolls as one body")
+    dual_tires: bool | None = Field(None, description="dual tyres on each wheel (omitted: tire.rear_dual for "
+                                    "the rear axle, single tyres at the front)")
+
+
+class Axles(BaseModel):
+    """The two axles, front and rear (wheels FL FR on the front, RL RR on the rear, SPEC §1)."""
+    model_config = FROZEN
+    front: Axle = Axle(steered=True, suspension="independent")
+    rear: Axle = Axle(steered=False, suspension="beam")
+
+    @model_validator(mode="after")
+    def _front_steers(self) -> "Axles":
+        if self.rear.steered:
+            raise ValueError("a steered rear axle is not modelled (the driver's pure pursuit steers the front "
+                             "axle): axles.rear.steered must be false")
+        return self
+
+
+#: Keys of a motor's own block: every key of [drive] and [motor] that is a number of that motor.
+PER_MOTOR_SECTIONS = {"drive": Drive, "motor": Motor}
+PER_MOTOR_KEYS = {name: section for section, model in PER_MOTOR_SECTIONS.items()
+                  for name, info in model.model_fields.items() if info.annotation is float}
+
+
+def _per_motor_field(section: str, name: str):
+    info = PER_MOTOR_SECTIONS[section].model_fields[name]
+    annotation = Annotated[float, *info.metadata] | None
+    return annotation, Field(None, description=f"this motor's {section}.{name} (omitted: the shared value) — "
+                             f"{info.description}", json_schema_extra=info.json_schema_extra)
+
+
+def _check_wheel(value: str | None) -> str | None:
+    if value is not None and value not in WHEEL_POSITIONS:
+        raise ValueError(f"wheel {value!r} is not one of {', '.join(WHEEL_POSITIONS)}")
+    return value
+
+
+MotorBlock = create_model(
+    "MotorBlock", __config__=FROZEN, __doc__="One traction motor: the wheel it drives and the values of its own "
+    "that differ from the shared [drive] and [motor] sections.",
+    __validators__={"_wheel": field_validator("wheel")(lambda cls, v: _check_wheel(v))},
+    wheel=(str | None, Field(None, description=f"the wheel it drives: {', '.join(WHEEL_POSITIONS)} (omitted: the "
+                             "motor's name, when that is a wheel position)")),
+    **{name: _per_motor_field(section, name) for name, section in PER_MOTOR_KEYS.items()})
+
+
+@dataclass(frozen=True)
+class MotorSpec:
+    """A motor resolved: its name, wheel, and its full drive-line and motor values (shared ones where it has none
+    of its own)."""
+
+    name: str
+    wheel: str
+    drive: Drive
+    motor: Motor
+
+
+def _paper_motors() -> dict:
+    return {w: MotorBlock() for w in ("RL", "RR")}
+
+
 class BusParameters(BaseModel):
     """The whole parameter file of the bus digital twin."""
 
@@ -204,3 +304,53 @@ class BusParameters(BaseModel):
     road: Road
     traction_control: TractionControl
     driver: Driver
+    axles: Axles = Axles()
+    numerics: Numerics = Numerics()
+    motors: dict[str, MotorBlock] = Field(default_factory=_paper_motors,  # type: ignore[valid-type]
+                                          description="the traction motors by name (omitted: one on each rear wheel)")
+
+    def motor_specs(self) -> list[MotorSpec]:
+        """Every motor with its values resolved: its own where its block gives them, else the shared section's."""
+        specs = []
+        for name, block in self.motors.items():
+            own = {k: v for k, v in block.model_dump().items() if k != "wheel" and v is not None}
+            values = {}
+            for section, model in PER_MOTOR_SECTIONS.items():
+                shared = getattr(self, section).model_dump()
+                shared.update({k: v for k, v in own.items() if PER_MOTOR_KEYS[k] == section})
+                try:
+                    values[section] = model.model_validate(shared)
+                except ValidationError as exc:
+                    first = exc.errors(include_url=False)[0]
+                    where = ".".join(str(part) for part in first["loc"])
+                    message = first["msg"].removeprefix("Value error, ")
+                    raise ValueError(f"motor {name}{' ' + where if where else ''}: {message}") from None
+            specs.append(MotorSpec(name, block.wheel or name, values["drive"], values["motor"]))
+        return specs
+
+    def dual_tires(self, axle: str) -> bool:
+        """Whether ``axle`` ("front"/"rear") carries dual tyres (its own key, else the legacy tire.rear_dual)."""
+        own = getattr(self.axles, axle).dual_tires
+        return own if own is not None else (self.tire.rear_dual if axle == "rear" else False)
+
+    @model_validator(mode="after")
+    def _layout(self) -> "BusParameters":
+        if not 1 <= len(self.motors) <= MAX_MOTORS:
+            raise ValueError(f"{len(self.motors)} motors listed in [motors]: between 1 and {MAX_MOTORS} are allowed")
+        for name in self.motors:
+            if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]{0,15}", name):
+                raise ValueError(f"motor name {name!r}: a letter, then letters, digits or _ (16 at most)")
+        for name, block in self.motors.items():
+            if block.wheel is None and name not in WHEEL_POSITIONS:
+                raise ValueError(f"motor {name}: give the wheel it drives (motors.{name}.wheel, one of "
+                                 f"{', '.join(WHEEL_POSITIONS)})")
+        per_wheel = [sum((b.wheel or n) == w for n, b in self.motors.items()) for w in WHEEL_POSITIONS]
+        if max(per_wheel) > 2:
+            raise ValueError("more than two motors on one wheel")
+        if self.motor.count is not None and self.motor.count != len(self.motors):
+            raise ValueError(f"motor.count = {self.motor.count} but {len(self.motors)} motors are listed in [motors] "
+                             f"({', '.join(self.motors)})")
+        if self.axles.front.suspension == "beam" and self.suspension.front_axle_roll_inertia is None:
+            raise ValueError("a beam front axle needs suspension.front_axle_roll_inertia")
+        self.motor_specs()  # each motor's resolved values pass their section's checks
+        return self

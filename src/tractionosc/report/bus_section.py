@@ -6,7 +6,9 @@ import math
 
 from pathlib import Path
 
+from ..bus.layout import WHEELS
 from ..bus.metrics import TORQUE_THRESHOLD
+from ..bus.paper import driven_columns, motor_of
 from .figures import _pyplot, save_figure
 from .signal_figures import plot_psds
 
@@ -30,8 +32,9 @@ def scenario_figure(sid: str, run, path: Path) -> Path:
     axes[0, 1].plot(t, ds["vx"].values * 3.6, lw=1)
     axes[0, 1].set_ylabel("vx [km/h]")
     axes[0, 1].set_title("speed", fontsize=9)
-    labels = {2: "1 — left rear (RL)", 3: "2 — right rear (RR)"}
-    for w, lab in labels.items():
+    paper_names = {"RL": "1 — left rear (RL)", "RR": "2 — right rear (RR)"}  # the paper's numbering
+    for w in driven_columns(ds):
+        lab = paper_names.get(WHEELS[w], WHEELS[w])
         axes[0, 2].plot(t, ds["wheel_speed"].values[:, w], lw=0.7, label=lab)
         axes[1, 0].plot(t, ds["wheel_torque"].values[:, w], lw=0.6, label=lab)
         axes[1, 1].plot(t, m.torque_rms[:, w], lw=0.9, label=lab)
@@ -65,9 +68,9 @@ def fragments_figure(run, path: Path, t0: float = 8.0, span: float = 3.0) -> Pat
     t = ds["time"].values
     sel = (t >= t0) & (t <= t0 + span)
     fig, axes = plt.subplots(3, 1, figsize=(9, 6.5), sharex=True)
-    for ax, (name, x, unit) in zip(axes, (("motor torque RL", ds["motor_torque"].values[:, 0], "N·m"),
-                                          ("wheel speed RL", ds["wheel_speed"].values[:, 2], "rad/s"),
-                                          ("tyre radial deflection RL", ds["tire_deflection"].values[:, 2] * 1e3,
+    for ax, (name, x, unit) in zip(axes, (("motor torque RL", ds["motor_torque"].values[:, motor_of(ds, "RL")], "N·m"),
+                                          ("wheel speed RL", ds["wheel_speed"].sel(wheel="RL").values, "rad/s"),
+                                          ("tyre radial deflection RL", ds["tire_deflection"].sel(wheel="RL").values * 1e3,
                                            "mm"))):
         ax.plot(t[sel], x[sel], lw=0.8)
         ax.set_ylabel(unit)
