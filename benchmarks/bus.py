@@ -1,17 +1,19 @@
-"""Bus twin benchmark (issue 5 item 7): compiled twin vs real time, cold start, and the uncompiled RHS.
+"""Bus twin benchmark (issues 5 and 10): compiled twin vs real time, cold start, and the uncompiled RHS.
 
 * **warm**: ``straight-accel-dry`` and ``turn-accel-ice`` run in this process after a warm-up run;
   wall time per simulated second (median of ``--repeat`` runs; the run includes sampling at 200 Hz
   and the computation of the §9.1 outputs is *not* included: it is timed separately).
 * **cold start**: a fresh interpreter with empty tractionosc and numba caches (the first run after an
   install) builds the twin, compiles it and simulates ``straight-accel-dry``; its wall time.
-* **uncompiled baseline**: the same right-hand side (``tractionosc.bus.model.rhs``) as plain Python
+* **uncompiled baseline**: the same right-hand side (plant and controllers as :mod:`tractionosc.bus.compiled`
+  composes them) as plain Python
   (``NUMBA_DISABLE_JIT=1``) under ``scipy.integrate.solve_ivp(method="RK45")`` — the same
   Dormand–Prince pair, same rtol/atol and max step — over the first ``--baseline-seconds`` of each
   scenario, in a subprocess; its wall time per simulated second.
 
-Targets (issue 5): ≥ 100× faster than real time after warm-up on one core, cold start < 60 s,
-≥ 50× faster than the uncompiled baseline. The last lines print the ratios.
+Targets (issue 10, item 7): ≥ 500× faster than real time after warm-up on one core for
+``straight-accel-dry``, cold start < 30 s; (issue 5) ≥ 50× faster than the uncompiled baseline. The last
+lines print the ratios.
 
 Run: ``python benchmarks/bus.py [--repeat N] [--baseline-seconds S]``
 """
@@ -46,14 +48,14 @@ import json, sys, time
 import numpy as np
 from scipy.integrate import solve_ivp
 from tractionosc.bus.twin import BusTwin
-from tractionosc.bus import model
 sid, span = sys.argv[1], float(sys.argv[2])
 twin = BusTwin.from_scenario(sid)
+rhs = twin.compiled().rhs
 p = twin.p
 n = twin.y0.size
 def f(t, y):
     dy = np.empty(n)
-    model.rhs(t, y, p, dy)
+    rhs(t, y, p, dy)
     return dy
 rtol = twin.scenario.rtol
 t0 = time.perf_counter()
@@ -116,9 +118,10 @@ def main() -> None:
     print()
     print("ratios:")
     for sid, per_s, out_per_s, base_per_s, stats, _ in rows:
-        print(f"  {sid}: {1.0 / per_s:.0f}x faster than real time (target >= 100), "
+        target = 500 if sid == "straight-accel-dry" else 100
+        print(f"  {sid}: {1.0 / per_s:.0f}x faster than real time (target >= {target}), "
               f"{base_per_s / per_s:.0f}x faster than the uncompiled baseline (target >= 50)")
-    print(f"  cold start {cold['wall']:.1f} s (target < 60 s)")
+    print(f"  cold start {cold['wall']:.1f} s (target < 30 s)")
 
 
 if __name__ == "__main__":

@@ -82,7 +82,8 @@ def test_modes_json(cli):
     res = cli("modes", "straight-accel-dry", "--json", "--oscillatory")
     assert res.code == 0
     rows = json.loads(res.out)
-    assert rows and all(set(r) == {"frequency_hz", "damping_ratio", "dominant_states"} for r in rows)
+    assert rows and all(set(r) == {"frequency_hz", "damping_ratio", "dominant_states", "loop"} for r in rows)
+    assert {r["loop"] for r in rows} == {"open"}
     assert any("rotor_RL" in r["dominant_states"] for r in rows)
     assert cli("modes", "straight-accel-dry", "--at", "99").code == 2
     assert cli("modes", "nope").code == 2

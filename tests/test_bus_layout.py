@@ -28,7 +28,10 @@ def test_the_paper_layout_is_the_preset_and_the_default():
     bp = load_parameters("ebus-18t").values
     lay = Layout.of(bp)
     assert lay.motors == ("RL", "RR") and lay.motor_wheels == (2, 3) and lay.beam == (False, True)
-    assert lay.n_states == 55 and lay.driven_wheels() == ("RL", "RR")
+    assert lay.n_states == 54 and lay.driven_wheels() == ("RL", "RR")  # the plant's; the driver adds one
+    from tractionosc.bus.controllers import registry
+
+    assert Layout.of(bp, [registry()["driver"]]).state_names()[-1] == "speed_int"
     names = lay.state_names()
     assert names[S.ZU:S.ZU + 4] == ["zu_f_FL", "zu_f_FR", "zu_r", "phi_r"]
     assert names[S.WU:S.WU + 4] == ["wu_f_FL", "wu_f_FR", "wu_r", "phi_r_rate"]
@@ -122,16 +125,18 @@ def test_a_front_wheel_drive_and_a_beam_front_axle_close_their_power_balance():
 
 
 def test_traction_control_with_every_wheel_driven_uses_the_vehicle_speed():
-    from tractionosc.bus import controls
-    from tractionosc.bus.layout import P
+    from tractionosc.bus.controllers import traction_control as tcs
+    from tractionosc.bus.layout import P, controller_slots
 
     twin = BusTwin.from_scenario("tcs-slip", params_file=FOUR)
+    c = controller_slots(twin.p, twin.chain.index("traction_control"))[0]
     y = twin.y0.copy()
     y[S.VX] = 10.0
     y[S.OMEGA:S.OMEGA + 4] = 10.0 / twin.p[P.R_ROLL]
-    assert controls.traction_factor(twin.p, y, 0) == 1.0
-    y[S.OMEGA] *= 1.0 + twin.p[P.TCS_THRESHOLD] + 0.1  # FL spins 10 % beyond the threshold
-    assert controls.traction_factor(twin.p, y, 0) == pytest.approx(1 - twin.p[P.TCS_GAIN] * 0.1)
+    assert tcs.reference_speed(twin.p, y) == 10.0
+    assert tcs.factor(twin.p, c, y, 0) == 1.0
+    y[S.OMEGA] *= 1.0 + twin.p[c + tcs.Q.THRESHOLD] + 0.1  # FL spins 10 % beyond the threshold
+    assert tcs.factor(twin.p, c, y, 0) == pytest.approx(1 - twin.p[c + tcs.Q.GAIN] * 0.1)
 
 
 def test_a_parameter_file_is_laid_over_the_preset(tmp_path):

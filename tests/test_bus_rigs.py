@@ -12,7 +12,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 from scipy.signal import find_peaks
 
-from tractionosc.bus import brakes, chassis, controls, drive, suspension, tire
+from tractionosc.bus import brakes, chassis, drive, suspension, tire
 from tractionosc.bus.layout import M, P, S, motor_row
 from tractionosc.bus.twin import BusTwin
 from tractionosc.laws.pacejka.magic_formula import MagicFormulaTire
@@ -205,21 +205,18 @@ def test_body_rolls_out_of_a_left_turn_to_the_static_roll_angle(p):
 # ---- brakes, regeneration, traction control, driver ------------------------------------------------
 def test_blending_splits_the_rear_demand_between_motor_and_friction(p):
     q = p.copy()
-    q[P.BRAKE_MODE] = brakes.BLENDED
     omega_m = 200.0
     available, at_wheel = brakes.regen_available(q, _m(q), omega_m)
     assert at_wheel == pytest.approx(available * q[_m(q) + M.RATIO])
     assert available == drive.regen_limit(q, _m(q), omega_m)
     for pedal in (0.05, 0.5, 1.0):
-        fric, regen = brakes.demands(q, pedal, 2, at_wheel)
+        fric, regen = brakes.demands(q, brakes.BLENDED, pedal, 2, at_wheel)
         assert fric + regen == pytest.approx(pedal * q[P.TB_MAX + 2])
         assert regen <= at_wheel + 1e-9
-    assert brakes.demands(q, 0.5, 0, 0.0) == (0.5 * q[P.TB_MAX], 0.0)  # an undriven wheel: friction only
-    q[P.BRAKE_MODE] = brakes.REGEN
-    assert brakes.demands(q, 0.5, 2, at_wheel) == (0.0, pytest.approx(0.5 * at_wheel))
-    assert brakes.demands(q, 0.5, 0, 0.0) == (0.0, 0.0)
-    q[P.BRAKE_MODE] = brakes.MECHANICAL
-    assert brakes.demands(q, 0.5, 3, at_wheel) == (0.5 * q[P.TB_MAX + 3], 0.0)
+    assert brakes.demands(q, brakes.BLENDED, 0.5, 0, 0.0) == (0.5 * q[P.TB_MAX], 0.0)  # an undriven wheel: friction only
+    assert brakes.demands(q, brakes.REGEN, 0.5, 2, at_wheel) == (0.0, pytest.approx(0.5 * at_wheel))
+    assert brakes.demands(q, brakes.REGEN, 0.5, 0, 0.0) == (0.0, 0.0)
+    assert brakes.demands(q, brakes.MECHANICAL, 0.5, 3, at_wheel) == (0.5 * q[P.TB_MAX + 3], 0.0)
     # two motors on a wheel share its regenerative torque in proportion to their limits
     assert brakes.motor_regen(900.0, 100.0, 300.0) == pytest.approx(300.0)
     assert brakes.motor_regen(900.0, 0.0, 0.0) == 0.0
@@ -229,20 +226,24 @@ def test_blending_splits_the_rear_demand_between_motor_and_friction(p):
     assert brakes.friction_torque(q, 1000.0, -0.5 * q[P.OMEGA_EPS]) == pytest.approx(500.0)
 
 
-def test_traction_control_cuts_torque_above_the_slip_threshold(p):
-    q = p.copy()
-    q[P.TCS_ON] = 1.0
-    y = np.zeros(S.SIZE + 6)
+def test_traction_control_cuts_torque_above_the_slip_threshold(twin):
+    from tractionosc.bus.controllers import traction_control as tcs
+    from tractionosc.bus.layout import controller_slots
+
+    p = twin.p
+    c = controller_slots(p, twin.chain.index("traction_control"))[0]
+    threshold, gain = p[c + tcs.Q.THRESHOLD], p[c + tcs.Q.GAIN]
+    y = twin.y0.copy()
     y[S.OMEGA:S.OMEGA + 4] = 20.0
-    assert controls.traction_factor(q, y, 2) == 1.0
-    y[S.OMEGA + 2] = 20.0 * (1 + q[P.TCS_THRESHOLD] + 0.1)
-    assert controls.traction_factor(q, y, 2) == pytest.approx(1 - q[P.TCS_GAIN] * 0.1)
-    q[P.TCS_ON] = 0.0
-    assert controls.traction_factor(q, y, 2) == 1.0
+    assert tcs.factor(p, c, y, 2) == 1.0
+    y[S.OMEGA + 2] = 20.0 * (1 + threshold + 0.1)
+    assert tcs.factor(p, c, y, 2) == pytest.approx(1 - gain * 0.1)
+    y[S.OMEGA + 2] = 20.0 * (1 + threshold + 2 / gain)
+    assert tcs.factor(p, c, y, 2) == 0.0  # cut to nothing, never negative
 
 
 def test_ackermann_turns_the_inner_wheel_more(p):
-    d_fl, d_fr = controls.ackermann(p, 0.1)
+    d_fl, d_fr = chassis.ackermann(p, 0.1)
     L, track = p[P.WHEELBASE], p[P.WY] - p[P.WY + 1]
     assert d_fl > 0.1 > d_fr > 0
     # both wheels aim at the same turn centre on the rear axle line

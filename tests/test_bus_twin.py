@@ -3,6 +3,8 @@
 import math
 
 import numpy as np
+
+from tractionosc.errors import UserInputError
 import pytest
 
 from tractionosc.bus.layout import S, WHEELS
@@ -23,11 +25,11 @@ def _scenario(**parts):
 
 
 def _energy_residual(twin, y):
-    """|ΔE − (W − D)| / (Σ|ΔW| + D), computed here from the energy function and the two accumulators."""
+    """|ΔE − (W − D)| / (Σ|ΔW| + Σ|ΔD|), computed here from the energy function and the two accumulators."""
     e = twin.energy(y)
     work = y[:, S.WORK] - y[0, S.WORK]
     diss = y[:, S.DISSIPATED] - y[0, S.DISSIPATED]
-    throughput = np.abs(np.diff(y[:, S.WORK])).sum() + diss[-1]
+    throughput = np.abs(np.diff(y[:, S.WORK])).sum() + np.abs(np.diff(y[:, S.DISSIPATED])).sum()
     residual = np.abs((e - e[0]) - (work - diss)).max() / throughput
     assert twin.power_balance(y)["power_balance_residual"] == pytest.approx(residual)
     return residual
@@ -107,13 +109,24 @@ def test_regenerative_braking_on_ice_locks_the_inner_rear_wheel_first():
     assert np.all(np.isfinite(omega)) and omega.min() > -1.0 and omega[t > t_rr + 1.0, 2:].mean() > -0.1
 
 
-def test_loss_of_contact_on_a_class_h_road_runs_without_nan():
+def test_loss_of_contact_on_a_class_f_road_runs_without_nan():
     sc = _scenario(scenario={"t_end": "4 s", "initial_speed": "40 km/h", "road_profile": "iso8608"},
-                   parameters={"road.iso8608_class": "H"}, driver={"table": [["0 s", 0.2, 0.0]]})
+                   parameters={"road.iso8608_class": "F"}, driver={"table": [["0 s", 0.2, 0.0]]})
     ds = BusTwin.from_scenario(sc).run()
     assert ds["fz"].values.min() == 0.0  # some wheel left the road
     for name in ("fz", "wheel_speed", "wheel_torque", "tire_deflection"):
         assert np.all(np.isfinite(ds[name].values))
+    assert ds.attrs["negative_dissipation"] == 0.0 and ds.attrs["power_balance_residual"] < 1e-4
+
+
+def test_a_class_h_road_at_speed_is_refused_as_outside_the_model():
+    """On a class H road at 40 km/h the tyres see up to 2 MN (70× their static load, deflected 0.3 m): the
+    transient-slip model with its load-dependent relaxation lengths then makes energy (its dissipation runs
+    backwards by two thirds of the throughput). Such a run is refused, not written."""
+    sc = _scenario(scenario={"t_end": "4 s", "initial_speed": "40 km/h", "road_profile": "iso8608"},
+                   parameters={"road.iso8608_class": "H"}, driver={"table": [["0 s", 0.2, 0.0]]})
+    with pytest.raises(UserInputError, match="made energy"):
+        BusTwin.from_scenario(sc).run()
 
 
 def test_reversing_and_braking_to_rest_backwards():
@@ -145,7 +158,8 @@ def test_results_follow_the_schema_9_1():
     scalars = ["vx", "vy", "yaw_rate", "X", "Y", "yaw", "sideslip", "pedal", "brake_pedal", "steer_angle"]
     per_wheel = ["wheel_speed", "wheel_torque", "fx", "fy", "fz", "slip", "slip_angle", "sliding_velocity",
                  "tire_deflection"]
-    per_motor = ["motor_torque", "motor_torque_at_wheel", "rotor_speed", "phase_current"]
+    per_motor = ["motor_torque", "motor_torque_at_wheel", "rotor_speed", "phase_current",
+                 "tcs_factor"]  # the last: an output of the traction control, a controller of this scenario
     assert set(ds.data_vars) == set(scalars + per_wheel + per_motor)
     for name in scalars:
         assert ds[name].dims == ("time",)

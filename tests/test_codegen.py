@@ -40,13 +40,14 @@ def test_the_twin_stamp_covers_every_module_its_compiled_code_uses():
     from tractionosc import codegen
 
     root = Path(codegen.__file__).parent
-    seen, todo = set(), ["tractionosc.bus.model"]
+    seen, todo = set(), ["tractionosc.bus.plant", "tractionosc.bus.controllers.driver",
+                         "tractionosc.bus.controllers.traction_control", "tractionosc.bus.controllers.powertrain"]
     while todo:
         name = todo.pop()
         if name not in seen:
             seen.add(name)
             todo += list(codegen._imports(codegen._module_file(name, root), name, root))
-    former = {f"tractionosc.bus.{m}" for m in ("model", "chassis", "suspension", "tire", "drive", "brakes",
-                                               "controls", "road", "road_kernel", "layout")}
+    former = {f"tractionosc.bus.{m}" for m in ("plant", "chassis", "suspension", "tire", "drive", "brakes",
+                                               "road", "road_kernel", "layout")}
     assert former <= seen and "tractionosc.laws.pacejka.formulas" in seen
     assert not any(m.startswith(("tractionosc.report", "tractionosc.cli", "tractionosc.signals")) for m in seen)

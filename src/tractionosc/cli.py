@@ -212,18 +212,23 @@ def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario 
           set_: List[str] = typer.Option([], "--set", help="Override a parameter KEY=VALUE (units allowed), repeatable."),
           params: Optional[Path] = typer.Option(None, "--params", help=PARAMS_HELP),
           oscillatory: bool = typer.Option(False, "--oscillatory", help="Only modes with a non-zero frequency."),
+          closed_loop: bool = typer.Option(False, "--closed-loop", help="Linearise plant and controllers together "
+                                           "(default: the plant with the controllers' signals held, the open loop)."),
           as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
-    """Linearise the bus twin at an operating point and print its modes (frequency, damping, dominant states)."""
+    """Linearise the bus twin at an operating point and print its modes (frequency, damping, dominant states),
+    of the open loop or, with --closed-loop, of plant and controllers together."""
     from .bus.api import scenario_modes
 
     if not math.isfinite(at):
         raise UserInputError(f"--at must be a finite time, got {at}", field="--at")
-    rows = scenario_modes(scenario, at=at, overrides=_key_values(set_, "--set"), params_file=params)
+    rows = scenario_modes(scenario, at=at, overrides=_key_values(set_, "--set"), params_file=params,
+                          closed_loop=closed_loop)
     if oscillatory:
         rows = [r for r in rows if r["frequency_hz"] > 0]
     if as_json:
-        _print_json([{k: r[k] for k in ("frequency_hz", "damping_ratio", "dominant_states")} for r in rows])
+        _print_json([{k: r[k] for k in ("frequency_hz", "damping_ratio", "dominant_states", "loop")} for r in rows])
         return
+    typer.echo(f"modes of the {'closed' if closed_loop else 'open'} loop at t = {at:g} s")
     for r in rows:
         typer.echo(f"{r['frequency_hz']:8.3f} Hz  damping {r['damping_ratio']:+7.3f}  {', '.join(r['dominant_states'])}")
 

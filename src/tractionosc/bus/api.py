@@ -61,11 +61,12 @@ def simulate_scenario(id_or_path: str | Path, out: str | Path, *, overrides: Map
 
 
 def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mapping[str, Any] | None = None,
-                   params_file: str | Path | None = None) -> list:
+                   params_file: str | Path | None = None, closed_loop: bool = False) -> list:
     """The modal table of the twin of ``scenario`` at the operating point of time ``at`` (rows of frequency,
-    damping ratio, dominant states)."""
+    damping ratio, dominant states, and ``loop``: "open" or "closed")."""
     from .modes import modes
     from .twin import BusTwin
 
     twin = BusTwin.from_scenario(id_or_path, overrides=overrides, params_file=params_file)
-    return [m.as_dict() for m in modes(twin, at)]
+    loop = "closed" if closed_loop else "open"
+    return [dict(m.as_dict(), loop=loop) for m in modes(twin, at, closed_loop=closed_loop)]

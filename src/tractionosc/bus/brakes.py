@@ -42,10 +42,10 @@ def regen_available(p, m, omega_m):
 
 
 @nb.njit(cache=False)
-def demands(p, brake_pedal, w, available_at_wheel):
-    """``(friction torque command, regenerative torque at the wheel)`` of wheel ``w`` (magnitudes ≥ 0), whose
-    motors can regenerate ``available_at_wheel`` together (0 for an undriven wheel)."""
-    mode = int(p[P.BRAKE_MODE])
+def demands(p, mode, brake_pedal, w, available_at_wheel):
+    """``(friction torque command, regenerative torque at the wheel)`` of wheel ``w`` (magnitudes ≥ 0) in
+    blending ``mode`` (:data:`BLENDED`, :data:`REGEN`, :data:`MECHANICAL`), whose motors can regenerate
+    ``available_at_wheel`` together (0 for an undriven wheel)."""
     demand = brake_pedal * p[P.TB_MAX + w]
     if mode == MECHANICAL:
         return demand, 0.0

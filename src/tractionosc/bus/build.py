@@ -26,7 +26,7 @@ from ..errors import UserInputError
 from ..params.schema import G, BusParameters
 from . import road as road_mod
 from .tire_law import LawTable
-from .layout import BRAKE_MODES, DRIVER_MODES, MOTOR_COLS, PROFILE_COLS, WHEELS, Layout, M, P, S
+from .layout import MOTOR_COLS, PROFILE_COLS, WHEELS, Layout, M, P, S
 
 RHO_AIR = 1.2  # kg/m³
 
@@ -102,14 +102,15 @@ def tire_data(bp: BusParameters, mu: float) -> TireData:
     return TireData(coefficient_vector(c), combined, side)
 
 
-def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driver_mode: str, steer: bool,
-                     stop_at_standstill: bool, mf_combined: bool, tire_side: str) -> np.ndarray:
-    """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables and the scenario's
-    switches."""
-    v, s, t, br, tc, dr, nu = (bp.vehicle, bp.suspension, bp.tire, bp.brake, bp.traction_control, bp.driver,
-                               bp.numerics)
+def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers, mf_combined: bool,
+                     tire_side: str) -> np.ndarray:
+    """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables, the scenario and
+    its chain of ``controllers`` (:func:`.controllers.chain`), whose parameter blocks and slots it holds."""
+    from .controllers import BuildContext, parameter_blocks
+
+    v, s, t, br, dr, nu = bp.vehicle, bp.suspension, bp.tire, bp.brake, bp.driver, bp.numerics
     geo = geometry(bp)
-    lay = Layout.of(bp)
+    lay = Layout.of(bp, [c.module for c in controllers])
     p = np.zeros(P.SIZE)
     p[P.G] = G
     per_tyre = np.repeat([2.0 if bp.dual_tires(axle) else 1.0 for axle in ("front", "rear")], 2)
@@ -157,9 +158,9 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     p[P.C_LOWSPEED:P.C_LOWSPEED + 4] = t.low_speed_damping * per_tyre
     p[P.V_DAMP] = nu.low_speed_damping_window
     p[P.N_MOTORS] = lay.n_motors
+    p[P.N_OUTPUTS] = lay.n_outputs
     p[P.TB_MAX:P.TB_MAX + 4] = [br.front_max_torque] * 2 + [br.rear_max_torque] * 2
     p[P.TAU_B] = br.actuator_time_constant
-    p[P.BRAKE_MODE] = BRAKE_MODES[brake_mode]
     if tables.brake_law is not None:
         law = tables.brake_law
         w1, w2 = law.omega1, law.omega2
@@ -167,15 +168,10 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
         g4 = 1 / (5 * w1**2 * w2**2)
         p[P.BLAW_ON], p[P.BLAW_W1], p[P.BLAW_W2], p[P.BLAW_G3], p[P.BLAW_G4] = 1.0, w1, w2, g3, g4
         p[P.BLAW_NORM] = w1 * (1 - g3 * w1**2 + g4 * w1**4)
-    p[P.TCS_ON] = 1.0 if tc.enabled else 0.0
-    p[P.TCS_THRESHOLD], p[P.TCS_GAIN], p[P.V_LOW] = tc.slip_threshold, tc.gain, nu.slip_speed_floor
-    p[P.DRIVER_MODE] = DRIVER_MODES[driver_mode]
-    p[P.KP_SPEED], p[P.KI_SPEED] = dr.speed_kp, dr.speed_ki
-    p[P.TAU_STEER], p[P.STEER_MAX] = dr.steer_time_constant, dr.max_steer
-    p[P.LOOKAHEAD_MIN], p[P.LOOKAHEAD_TIME] = dr.lookahead_min, dr.lookahead_time
+    p[P.V_LOW] = nu.slip_speed_floor
+    p[P.TAU_STEER] = dr.steer_time_constant  # the steering actuator's lag (the driver only commands)
     p[P.WHEELBASE] = v.wheelbase
-    p[P.STEER_ON] = 1.0 if steer else 0.0
-    p[P.V_STOP], p[P.STOP_ON] = nu.standstill_speed, 1.0 if stop_at_standstill else 0.0
+    p[P.V_STOP], p[P.STOP_ON] = nu.standstill_speed, 1.0 if scenario.stop_at_standstill else 0.0
     p[P.MF_COMBINED] = 1.0 if mf_combined else 0.0
     blocks = []
     offset = P.SIZE
@@ -184,12 +180,12 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
     for track in range(2):
         blocks += [rd.z[track], rd.dz[track]]
     offset += 4 * rd.z.shape[1]
-    p[P.PATH_OFF], p[P.PATH_N], p[P.PATH_DS] = offset, tables.path_xy.shape[0], tables.path_ds
+    placed = {"path": (offset, tables.path_xy.shape[0]), "path_ds": (tables.path_ds, 0)}
     blocks.append(tables.path_xy.ravel())
     offset += tables.path_xy.size
     if tables.profile.shape[1] != PROFILE_COLS:
         raise ValueError("driver table needs 4 columns")
-    p[P.PROFILE_OFF], p[P.PROFILE_N] = offset, tables.profile.shape[0]
+    placed["profile"] = (offset, tables.profile.shape[0])
     blocks.append(tables.profile.ravel())
     offset += tables.profile.size
     p[P.MOTOR_OFF] = offset
@@ -203,6 +199,15 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, brake_mode: str, driv
         p[P.LAW_FZREF] = law.reference_load if law.reference_load else p[P.FZ0 + lay.motor_wheels[0]]
         blocks.append(law.as_vector())
         offset += 2 * law.force.size
+    # the controllers: a table of (parameter block offset, first state, first output) rows, then their blocks
+    ctrl_blocks = parameter_blocks(list(controllers), BuildContext(bp, scenario, lay, placed))
+    p[P.N_CONTROLLERS], p[P.CTRL_OFF] = len(ctrl_blocks), offset
+    slots = np.zeros(3 * len(ctrl_blocks))
+    offset += slots.size
+    for k, (block, (first_state, first_output)) in enumerate(zip(ctrl_blocks, lay.controller_offsets)):
+        slots[3 * k:3 * k + 3] = offset, first_state, first_output
+        offset += block.size
+    blocks += [slots] + ctrl_blocks
     p[P.MF_OFF] = offset
     blocks.append(tables.mf)
     return np.concatenate([p] + [np.asarray(b, float) for b in blocks])
@@ -225,10 +230,11 @@ def motor_table(bp: BusParameters) -> np.ndarray:
     return np.concatenate(rows)
 
 
-def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0) -> np.ndarray:
-    """Rest in static equilibrium (or rolling freely at ``speed``), rear axle at the path start."""
+def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers=()) -> np.ndarray:
+    """Rest in static equilibrium (or rolling freely at ``speed``), rear axle at the path start; the controllers'
+    states at zero."""
     geo = geometry(bp)
-    lay = Layout.of(bp)
+    lay = Layout.of(bp, [c.module for c in controllers])
     y = np.zeros(lay.n_states)
     y[S.X] = geo.b * np.cos(yaw)
     y[S.Y] = geo.b * np.sin(yaw)

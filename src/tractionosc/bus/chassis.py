@@ -21,6 +21,8 @@ pitch and roll centres at the ground (all load transfer passes through the suspe
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 
 from .layout import P
@@ -69,3 +71,14 @@ def ride(p, fs, m_arb, pitch, roll, ax, ay):
         pitch_m -= p[P.SX + w] * fs[w]
         roll_m += p[P.SY + w] * fs[w]
     return heave_f / ms, pitch_m / p[P.IY], roll_m / p[P.IX]
+
+
+@nb.njit(cache=False)
+def ackermann(p, delta):
+    """Road-wheel angles ``(δ_left, δ_right)`` of the steered front axle for the bicycle-equivalent angle
+    ``delta`` (left positive): both wheels aim at one turn centre on the rear axle line; wheel ``w`` turns by
+    its side's angle where ``STEERED`` is set."""
+    tan_d = math.tan(delta)
+    L = p[P.WHEELBASE]
+    half = 0.5 * (p[P.WY + 0] - p[P.WY + 1])
+    return math.atan2(L * tan_d, L - half * tan_d), math.atan2(L * tan_d, L + half * tan_d)

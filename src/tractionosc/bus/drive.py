@@ -48,6 +48,13 @@ def traction_limit(p, m, omega_m):
 
 
 @nb.njit(cache=False)
+def generating_limit(p, m, omega_m):
+    """The machine's generating torque limit (N·m, ≥ 0): ``min(T_regen, P_regen/|ω_m|)``, without the low-speed
+    fade of :func:`regen_limit` (the fade is what the blending asks for, not what the machine can do)."""
+    return _torque_or_power(p[m + M.T_REGEN], p[m + M.P_REGEN], abs(omega_m))
+
+
+@nb.njit(cache=False)
 def regen_limit(p, m, omega_m):
     """Largest regenerative torque magnitude (N·m, ≥ 0) of motor row ``m`` at rotor speed ``omega_m``."""
     w = abs(omega_m)

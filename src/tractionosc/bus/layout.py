@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from enum import IntEnum
 
 import numba as nb
+import numpy as np
 
 from ..params.schema import MAX_MOTORS, WHEEL_POSITIONS, BusParameters
 
@@ -69,7 +70,6 @@ STATE_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("TIRE_V", 4, "m", "lateral contact deflection (transient slip tan alpha' = v / sigma_alpha)"),
     ("BRAKE", 4, "N*m", "mechanical brake torque magnitude per wheel (after the actuator lag)"),
     ("STEER", 1, "rad", "road-wheel steer angle (bicycle-equivalent, after the steering lag)"),
-    ("SPEED_INT", 1, "m", "integral of the speed error of the driver's PI controller"),
     ("DIST", 1, "m", "distance travelled (arc length)"),
     ("WORK", 1, "J", "work done on the vehicle by motors, road profile and ride coupling"),
     ("DISSIPATED", 1, "J", "energy dissipated (tyres, brakes, dampers, drag, rolling resistance)"),
@@ -101,16 +101,14 @@ P = _enum("P", (
     ("HUB_M", 4), ("HUB_K", 4), ("HUB_C", 4),
     ("J_WHEEL", 4), ("R_ROLL", 1), ("F_RR", 1), ("OMEGA_EPS", 1), ("MIRROR", 4), ("SIGMA_MIN", 1),
     ("KAPPA_LIM", 1), ("TANALPHA_LIM", 1), ("C_LOWSPEED", 4), ("V_DAMP", 1),
-    ("N_MOTORS", 1), ("MOTOR_OFF", 1),
-    ("TB_MAX", 4), ("TAU_B", 1), ("BRAKE_MODE", 1),
+    ("N_MOTORS", 1), ("MOTOR_OFF", 1), ("N_OUTPUTS", 1),
+    ("TB_MAX", 4), ("TAU_B", 1),
     ("BLAW_ON", 1), ("BLAW_W1", 1), ("BLAW_W2", 1), ("BLAW_G3", 1), ("BLAW_G4", 1), ("BLAW_NORM", 1),
-    ("TCS_ON", 1), ("TCS_THRESHOLD", 1), ("TCS_GAIN", 1), ("V_LOW", 1),
-    ("DRIVER_MODE", 1), ("KP_SPEED", 1), ("KI_SPEED", 1), ("TAU_STEER", 1), ("STEER_MAX", 1),
-    ("LOOKAHEAD_MIN", 1), ("LOOKAHEAD_TIME", 1), ("WHEELBASE", 1), ("STEER_ON", 1),
+    ("V_LOW", 1), ("TAU_STEER", 1), ("WHEELBASE", 1),
     ("V_STOP", 1), ("STOP_ON", 1),
     ("ROAD_OFF", 1), ("ROAD_N", 1), ("ROAD_S0", 1), ("ROAD_DX", 1),
-    ("PATH_OFF", 1), ("PATH_N", 1), ("PATH_DS", 1),
-    ("PROFILE_OFF", 1), ("PROFILE_N", 1),
+    ("N_CONTROLLERS", 1), ("CTRL_OFF", 1),       # the controller table: per controller, its parameter block's
+    #                                              offset, its first state index and its first output index
     ("MF_OFF", 1), ("MF_COMBINED", 1),
     ("LAW_ON", 1), ("LAW_KIND", 1), ("LAW_OFF", 1), ("LAW_N", 1), ("LAW_X0", 1), ("LAW_DX", 1), ("LAW_PEAK", 1), ("LAW_FZREF", 1),
     ("SCALARS_END", 0),
@@ -128,6 +126,22 @@ PROFILE_COLS = 4
 BRAKE_MODES = {"blended": 0, "regen": 1, "mechanical": 2}
 DRIVER_MODES = {"profile": 0, "speed": 1}
 
+# The signal vector u that the controllers write, in chain order, and the plant reads: the driver's pedals and
+# steering command, the friction brake commands per wheel, then per motor the requests that shape the torque
+# command (traction and regeneration factors, an additive torque) and the command itself (blocks of n).
+U = _enum("U", (("PEDAL", 1), ("BRAKE_PEDAL", 1), ("STEER_CMD", 1), ("FRICTION", 4)))
+U.MOTORS = U.SIZE  # type: ignore[attr-defined]
+MOTOR_SIGNAL_BLOCKS: tuple[tuple[str, float, str], ...] = (
+    ("traction_factor", 1.0, "fraction of the pedal's motoring torque let through (traction control, 1: all)"),
+    ("regen_factor", 1.0, "fraction of the regenerative torque asked for that is let through (1: all)"),
+    ("torque_offset", 0.0, "torque added to the command at the rotor, N*m (active damping)"),
+    ("motor_command", 0.0, "air-gap torque command at the rotor, N*m (the plant's input)"),
+)
+TRACTION_FACTOR, REGEN_FACTOR, TORQUE_OFFSET, MOTOR_COMMAND = range(len(MOTOR_SIGNAL_BLOCKS))
+MOTOR_SIGNAL_DEFAULTS = tuple(default for _, default, _ in MOTOR_SIGNAL_BLOCKS)
+N_FIXED_SIGNALS = U.SIZE
+N_MOTOR_SIGNALS = len(MOTOR_SIGNAL_BLOCKS)
+
 # Fixed outputs of model.outputs, in this order (per-wheel blocks of 4)
 OUTPUT_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("sideslip", 1, "rad", "vehicle sideslip angle atan(vy/|vx|)"),
@@ -139,8 +153,6 @@ OUTPUT_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("slip_angle", 4, "rad", "slip angle atan(v_y/|v_x|) of the wheel (ISO, as the .tir file)"),
     ("sliding_velocity", 4, "m/s", "V2sk = V2 - omega r_e, contact point velocity relative to the road"),
     ("tire_deflection", 4, "m", "radial tyre deflection, positive when compressed"),
-    ("pedal", 1, "1", "accelerator pedal 0-1"),
-    ("brake_pedal", 1, "1", "brake pedal 0-1"),
     ("steer_angle", 1, "rad", "road-wheel steer angle (bicycle-equivalent)"),
 )
 O = _enum("O", tuple((n.upper(), k) for n, k, _, _ in OUTPUT_BLOCKS))
@@ -208,26 +220,73 @@ def motor_output(p, block, j):
 
 @nb.njit(cache=False)
 def n_outputs(p):
-    """Length of the output vector of ``p``'s layout."""
-    return N_FIXED_OUTPUTS + MOTOR_OUTPUTS * int(p[P.N_MOTORS])
+    """Length of the output vector of ``p``'s layout (plant and controllers)."""
+    return int(p[P.N_OUTPUTS])
+
+
+@nb.njit(cache=False)
+def n_signals(p):
+    """Length of the signal vector ``u`` of ``p``'s layout."""
+    return N_FIXED_SIGNALS + N_MOTOR_SIGNALS * int(p[P.N_MOTORS])
+
+
+@nb.njit(cache=False)
+def signal(p, block, j):
+    """Index in ``u`` of motor ``j``'s signal of ``block`` (:data:`TRACTION_FACTOR` ... :data:`MOTOR_COMMAND`)."""
+    return N_FIXED_SIGNALS + block * int(p[P.N_MOTORS]) + j
+
+
+@nb.njit(cache=False)
+def new_signals(p):
+    """A signal vector before the chain runs: pedals, steering and brakes 0, factors 1, offsets 0."""
+    u = np.zeros(n_signals(p))
+    n = int(p[P.N_MOTORS])
+    for b in range(N_MOTOR_SIGNALS):
+        for j in range(n):
+            u[N_FIXED_SIGNALS + b * n + j] = MOTOR_SIGNAL_DEFAULTS[b]
+    return u
+
+
+@nb.njit(cache=False)
+def controller_slots(p, k):
+    """``(parameter block offset, first state index, first output index)`` of the ``k``-th controller."""
+    row = int(p[P.CTRL_OFF]) + 3 * k
+    return int(p[row]), int(p[row + 1]), int(p[row + 2])
 
 
 # ---- the layout of one vehicle -------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Layout:
-    """What the vehicle description makes of the vectors: the motors (names, wheels), the axles' suspension
-    kinds, and from them the names, units and sizes of the state and output vectors."""
+    """What the vehicle description and the chosen controllers make of the vectors: the motors (names, wheels),
+    the axles' suspension kinds, the controllers' states and outputs, and from them the names, units and sizes
+    of the state and output vectors."""
 
     motors: tuple[str, ...]
     motor_wheels: tuple[int, ...]
     beam: tuple[bool, bool]  # front, rear
+    controller_states: tuple[tuple[str, str, str], ...] = ()  # (name, unit, description), expanded per motor
+    controller_outputs: tuple[tuple[str, str, int, str, str], ...] = ()  # output blocks, as output_blocks()
+    controller_offsets: tuple[tuple[int, int], ...] = ()  # per controller: its first state, its first output
 
     @classmethod
-    def of(cls, bp: BusParameters) -> "Layout":
-        """The layout of a parameter set."""
+    def of(cls, bp: BusParameters, controllers=()) -> "Layout":
+        """The layout of a parameter set with ``controllers`` (modules of :mod:`.controllers`, chain order)."""
         specs = bp.motor_specs()
-        return cls(tuple(m.name for m in specs), tuple(WHEELS.index(m.wheel) for m in specs),
-                   (bp.axles.front.suspension == "beam", bp.axles.rear.suspension == "beam"))
+        motors = tuple(m.name for m in specs)
+        n = len(motors)
+        n_plant_states = N_FIXED_STATES + MOTOR_STATES * n
+        n_plant_outputs = N_FIXED_OUTPUTS + MOTOR_OUTPUTS * n
+        states, outputs, offsets = [], [], []
+        for ctrl in controllers:
+            offsets.append((n_plant_states + len(states), n_plant_outputs + sum(b[2] for b in outputs)))
+            for name, per, unit, desc in ctrl.STATES:
+                states += ([(f"{name}_{m}", unit, f"{desc}, motor {m}") for m in motors] if per == "motor"
+                           else [(name, unit, desc)])
+            for name, per, unit, desc in ctrl.OUTPUTS:
+                outputs.append((name, per, n if per == "motor" else 1, unit, desc))
+        return cls(motors, tuple(WHEELS.index(m.wheel) for m in specs),
+                   (bp.axles.front.suspension == "beam", bp.axles.rear.suspension == "beam"),
+                   tuple(states), tuple(outputs), tuple(offsets))
 
     @property
     def n_motors(self) -> int:
@@ -235,14 +294,19 @@ class Layout:
         return len(self.motors)
 
     @property
+    def n_plant_states(self) -> int:
+        """Length of the plant's part of the state vector (the controllers' states follow it)."""
+        return N_FIXED_STATES + MOTOR_STATES * self.n_motors
+
+    @property
     def n_states(self) -> int:
         """Length of the state vector."""
-        return N_FIXED_STATES + MOTOR_STATES * self.n_motors
+        return self.n_plant_states + len(self.controller_states)
 
     @property
     def n_outputs(self) -> int:
         """Length of the output vector."""
-        return N_FIXED_OUTPUTS + MOTOR_OUTPUTS * self.n_motors
+        return N_FIXED_OUTPUTS + MOTOR_OUTPUTS * self.n_motors + sum(b[2] for b in self.controller_outputs)
 
     def driven_wheels(self) -> tuple[str, ...]:
         """Names of the wheels with at least one motor, in wheel order."""
@@ -277,7 +341,7 @@ class Layout:
                 out += [(f"{key.lower()}_{w}", unit, f"{desc}, {w}") for w in WHEELS]
         for key, unit, desc in MOTOR_STATE_BLOCKS:
             out += [(f"{key.lower()}_{m}", unit, f"{desc}, motor {m}") for m in self.motors]
-        return out
+        return out + list(self.controller_states)
 
     def state_names(self) -> list[str]:
         """Names of the state vector's entries, in order."""
@@ -291,7 +355,8 @@ class Layout:
         """``(name, dimension, length, unit, description)`` of each output block in order; dimension is
         ``""`` (one value), ``"wheel"`` or ``"motor"``."""
         out = [(n, "" if k == 1 else "wheel", k, u, d) for n, k, u, d in OUTPUT_BLOCKS]
-        return out + [(n, "motor", self.n_motors, u, d) for n, u, d in MOTOR_OUTPUT_BLOCKS]
+        out += [(n, "motor", self.n_motors, u, d) for n, u, d in MOTOR_OUTPUT_BLOCKS]
+        return out + list(self.controller_outputs)
 
     def state_index(self, block: str, j: int) -> int:
         """Index of motor ``j``'s state of ``block`` (``"TWIST"``, ``"ROTOR"``, ``"TORQUE"``)."""

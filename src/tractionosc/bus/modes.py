@@ -2,9 +2,12 @@
 
 The Jacobian ``A = ∂f/∂y`` (central differences of the compiled right-hand side, :func:`.model.jac`)
 is taken at the state the scenario reaches at time ``T`` with the inputs of that instant held.
-Positions (X, Y, yaw, distance), the driver's states (steering, speed integral) and the energy
-accumulators do not feed back into the vehicle with the driver held, so they are left out: the
-eigenproblem is that of the remaining states. For each eigenvalue ``λ = σ ± iω_d`` a mode is
+Open loop (the default): the plant alone, the controllers' signals (pedals, steering and brake commands,
+motor torque commands) held at their values at that instant. Closed loop (``closed_loop=True``, ``modes
+--closed-loop``): plant and controllers together, the controllers' states included, so feedback such as the
+driver's speed PI or the traction control's torque cut enters the modes. In both, positions (X, Y, yaw,
+distance), the steering actuator, the driver's speed integral and the energy accumulators are left out: with
+the path held they do not feed back into the vehicle's modes. For each eigenvalue ``λ = σ ± iω_d`` a mode is
 reported with ``frequency_hz = |ω_d| / 2π`` (the damped frequency), ``damping_ratio = −σ/|λ|``
 (negative: the operating point is unstable in that mode — the linear signature of a
 self-excited oscillation) and its dominant states by participation factor
@@ -56,22 +59,30 @@ def operating_point(twin: BusTwin, at: float) -> np.ndarray:
     return y[-1]
 
 
-def jacobian(twin: BusTwin, t: float, y: np.ndarray) -> np.ndarray:
-    """∂f/∂y of the twin's right-hand side at (t, y), from the compiled entry point."""
-    from .compiled import compiled
-
-    n = twin.layout.n_states
+def jacobian(twin: BusTwin, t: float, y: np.ndarray, *, closed_loop: bool = False) -> np.ndarray:
+    """∂f/∂y at (t, y), from the compiled entry points: of the plant alone with the controllers' signals held
+    at their values there (open loop, the plant's states), or of plant and controllers together (closed loop,
+    the controllers' states included)."""
+    cm = twin.compiled()
+    if closed_loop:
+        n = twin.layout.n_states
+        J = np.empty((n, n))
+        cm.jac(t, y, twin.p, J)
+        return J
+    n = twin.layout.n_plant_states
     J = np.empty((n, n))
-    compiled().jac(t, y, twin.p, J)
+    cm.open_loop_jac(t, y, twin.p, n, J)
     return J
 
 
-def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3) -> list[Mode]:
-    """Modes of the linearised twin at time ``at``, oscillatory ones first by frequency, then real ones."""
+def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3, closed_loop: bool = False) -> list[Mode]:
+    """Modes of the linearised twin at time ``at``, oscillatory ones first by frequency, then real ones: of the
+    open loop (the plant with the controllers' signals held) or of the closed loop (``closed_loop``)."""
     y = operating_point(twin, at)
-    names = twin.layout.state_names()
+    A_full = jacobian(twin, at, y, closed_loop=closed_loop)
+    names = twin.layout.state_names()[:A_full.shape[0]]
     keep = [i for i, n in enumerate(names) if n not in EXCLUDED]
-    A = jacobian(twin, at, y)[np.ix_(keep, keep)]
+    A = A_full[np.ix_(keep, keep)]
     lam, vl, vr = scipy.linalg.eig(A, left=True, right=True)
     kept_names = [names[i] for i in keep]
     result = []

@@ -54,9 +54,10 @@ class Claim:
 
 
 def run_one(sid: str, overrides=None) -> Run:
-    """Run one scenario with its modal table and oscillation metric (band from the modes at t = 0)."""
+    """Run one scenario with its modal table (closed loop: the bus as driven) and oscillation metric (band from
+    the modes at t = 0)."""
     twin = BusTwin.from_scenario(sid, overrides=overrides)
-    modal = modes(twin, 0.0)
+    modal = modes(twin, 0.0, closed_loop=True)
     ds = twin.run()
     return Run(twin, ds, oscillation_metric(ds, drive_band(modal, twin.p)), modal)
 
@@ -184,7 +185,7 @@ def straight_accel_dry(run: Run) -> Claim:
     hop = [md.frequency_hz for md in run.modal if md.dominant_states[0] in ("zu_r", "wu_r")]
     drive = [md.frequency_hz for md in run.modal if md.frequency_hz > 0 and md.dominant_states[0].startswith("rotor")]
     # how much of the axle's vertical motion is in the drive-line modes (participation factors)
-    full = modes(run.twin, 0.0, top=len(run.twin.y0))
+    full = modes(run.twin, 0.0, top=len(run.twin.y0), closed_loop=True)
     vertical = ("zu_r", "wu_r", "phi_r", "phi_r_rate")
     shares = [sum(p for s_, p in zip(md.dominant_states, md.participation) if s_ in vertical)
               for md in full if md.frequency_hz > 0 and md.dominant_states[0].startswith("rotor")]

@@ -20,6 +20,8 @@ A scenario is a TOML file::
     law = "brake-poly"; k = 1.0; omega1 = "5 rad/s"; omega2 = "9 rad/s"
     [path]                                # omitted: straight ahead
     segments = [{ straight = "10 m" }, { radius = "30 m", angle = "180 deg" }]   # radius > 0: left
+    [controllers]                         # optional controllers in chain order (see bus/controllers)
+    traction_control = { slip_threshold = 0.1 }   # true: the preset's settings; false: off
 
 Every key is checked; errors name the file and the key. Command-line ``--set`` overrides are
 applied after the file's ``[parameters]``.
@@ -90,6 +92,7 @@ class Scenario:
     segments: tuple[tuple[str, float, float], ...] = field(default_factory=tuple)  # (kind, length/radius, angle)
     tire_law: Any = None  # a tire_law.LawTable, or None for the .tir file
     brake_law: Any = None  # a laws.BrakeTorque (eq. 20), or None for the Coulomb brake
+    controllers: Mapping[str, Any] = field(default_factory=dict)  # name → settings table, or None: off
 
     @property
     def steer(self) -> bool:
@@ -142,7 +145,7 @@ def _positive(value: Any, kind: str, source: str, key: str) -> float:
 def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Scenario:
     """A :class:`Scenario` from the TOML of a scenario file; every section and value checked, errors name
     ``source``."""
-    _unknown("", raw, {"scenario", "parameters", "driver", "path", "tire_law", "brake_law"}, source)
+    _unknown("", raw, {"scenario", "parameters", "driver", "path", "tire_law", "brake_law", "controllers"}, source)
     sc = raw.get("scenario")
     if not isinstance(sc, dict):
         raise UserInputError("missing [scenario] table", source=source, field="scenario")
@@ -216,12 +219,17 @@ def parse_scenario(raw: Mapping[str, Any], *, source: str, text: str = "") -> Sc
             raise UserInputError(f"brake law {family!r} is not eq. (20)", source=source, field="brake_law.law",
                                  allowed="brake-poly")
         brake_law = make_law("brake-poly", data, source=source, prefix="brake_law")
+    controllers = {}
+    if "controllers" in raw:
+        from .controllers import parse_table
+
+        controllers = parse_table(raw["controllers"], source)
     return Scenario(id=str(sc["id"]), title=str(sc.get("title", sc["id"])), paper=str(sc.get("paper", "")),
                     description=str(sc.get("description", "")), source=source, text=text, t_end=t_end,
                     initial_speed=speed, sample_rate=rate, road_profile=road_profile, stop_at_standstill=stop,
                     rtol=rtol, max_step=max_step, preset=str(sc.get("preset", "ebus-18t")),
                     overrides=dict(overrides), driver_mode=mode, brake_mode=brake_mode, table=table,
-                    segments=segments, tire_law=law, brake_law=brake_law)
+                    segments=segments, tire_law=law, brake_law=brake_law, controllers=controllers)
 
 
 def _driver_table(rows: Any, mode: str, source: str) -> np.ndarray:

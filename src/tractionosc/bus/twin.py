@@ -41,11 +41,23 @@ class BusTwin:
     p: np.ndarray
     y0: np.ndarray
     road: road_mod.RoadProfile
+    controllers: tuple = ()  # the chain (controllers.Choice), driver first, powertrain last
 
     @property
     def layout(self) -> Layout:
-        """The state, parameter and output layout of this twin's vehicle (its axles and motors)."""
-        return Layout.of(self.params.values)
+        """The state, parameter and output layout of this twin's vehicle (its axles and motors) and controllers."""
+        return Layout.of(self.params.values, [c.module for c in self.controllers])
+
+    @property
+    def chain(self) -> tuple[str, ...]:
+        """Names of the controllers in chain order."""
+        return tuple(c.name for c in self.controllers)
+
+    def compiled(self):
+        """The compiled plant composed with this twin's controllers (:func:`.compiled.compiled`)."""
+        from .compiled import compiled
+
+        return compiled(self.chain)
 
     @classmethod
     def from_scenario(cls, scenario: str | Scenario, *, overrides: Mapping[str, Any] | None = None,
@@ -68,7 +80,10 @@ class BusTwin:
         params = dataclasses.replace(params, sources={
             k: (f"scenario {sc.id}" if k in sc.overrides and k not in user else v) for k, v in params.sources.items()})
         bp = params.values
-        lay = Layout.of(bp)
+        from .controllers import chain
+
+        controllers = tuple(chain(bp, sc))
+        lay = Layout.of(bp, [c.module for c in controllers])
         check_result_size(sc.t_end, sc.sample_rate, source=sc.source, values_per_sample=lay.n_states + lay.n_outputs)
         if sc.steer and not bp.axles.front.steered:
             raise UserInputError(f"scenario {sc.id} follows a path but no axle steers", field="axles.front.steered",
@@ -81,19 +96,16 @@ class BusTwin:
         tyre = tire_data(bp, bp.road.mu)
         tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=tyre.coefficients, law=sc.tire_law,
                         brake_law=sc.brake_law)
-        p = parameter_vector(bp, tables, brake_mode=sc.brake_mode, driver_mode=sc.driver_mode, steer=sc.steer,
-                             stop_at_standstill=sc.stop_at_standstill, mf_combined=tyre.combined,
+        p = parameter_vector(bp, tables, scenario=sc, controllers=controllers, mf_combined=tyre.combined,
                              tire_side=tyre.side)
-        return cls(params, sc, p, initial_state(bp, sc.initial_speed), road)
+        return cls(params, sc, p, initial_state(bp, sc.initial_speed, controllers=controllers), road, controllers)
 
     # ---- running ---------------------------------------------------------------------------
     def integrate(self, *, t_end: float | None = None, y0: np.ndarray | None = None, rtol: float | None = None,
                   max_step: float | None = None, sample_rate: float | None = None,
                   progress: Callable[[float], None] | None = None):
         """Run the compiled twin; returns ``(t, y, stats, status, wall_seconds)`` (samples at the rate)."""
-        from .compiled import compiled
-
-        cm = compiled()
+        cm = self.compiled()
         t_end = self.scenario.t_end if t_end is None else t_end
         rate = sample_rate or self.scenario.sample_rate
         dt = 1.0 / rate
@@ -133,41 +145,56 @@ class BusTwin:
         return out_t[:k], out_y[:k], stats, status, wall
 
     def outputs(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
-        from .compiled import compiled
-
+        """The outputs (plant and controllers) at the samples ``(t, y)``."""
         out = np.empty((len(t), self.layout.n_outputs))
-        compiled().outputs_all(np.ascontiguousarray(t, float), np.ascontiguousarray(y, float), self.p, out)
+        self.compiled().outputs_all(np.ascontiguousarray(t, float), np.ascontiguousarray(y, float), self.p, out)
         if not np.all(np.isfinite(out)):
             bad = int(np.argwhere(~np.isfinite(out))[0, 0])
             raise SolverError(f"non-finite output at t = {t[bad]:.6g} s")
         return out
 
     def energy(self, y: np.ndarray) -> np.ndarray:
-        from .compiled import compiled
-
-        return compiled().energy_all(np.ascontiguousarray(np.atleast_2d(y), float), self.p)
+        """Mechanical energy (J) of each state in ``y``."""
+        return self.compiled().energy_all(np.ascontiguousarray(np.atleast_2d(y), float), self.p)
 
     def power_balance(self, y: np.ndarray) -> dict[str, float]:
         """Work in, dissipation and the change of mechanical energy over the samples ``y`` (J), and the
-        largest residual ``|ΔE − (W − D)|`` relative to the energy throughput ``Σ|ΔW| + D``."""
+        largest residual ``|ΔE − (W − D)|`` relative to the energy throughput ``Σ|ΔW| + D``, or to the bus's
+        kinetic energy at 1 m/s where less went through (a bus standing still settles with a few joules; its
+        residual is not a fraction of nothing)."""
         e = self.energy(y)
         work = y[:, S.WORK] - y[0, S.WORK]
         diss = y[:, S.DISSIPATED] - y[0, S.DISSIPATED]
-        throughput = float(np.abs(np.diff(y[:, S.WORK])).sum() + diss[-1]) if len(y) > 1 else 0.0
-        residual = float(np.abs((e - e[0]) - (work - diss)).max() / throughput) if throughput > 0 else 0.0
+        steps = np.diff(y[:, S.DISSIPATED])
+        throughput = float(np.abs(np.diff(y[:, S.WORK])).sum() + np.abs(steps).sum())
+        scale = max(throughput, 0.5 * self.params.values.vehicle.mass * 1.0**2)
+        residual = float(np.abs((e - e[0]) - (work - diss)).max() / scale)
+        generated = float(-steps[steps < 0].sum()) / scale
         return {"work_J": float(work[-1]), "dissipated_J": float(diss[-1]),
-                "mechanical_energy_change_J": float(e[-1] - e[0]), "power_balance_residual": residual}
+                "mechanical_energy_change_J": float(e[-1] - e[0]), "power_balance_residual": residual,
+                "negative_dissipation": generated}
 
     def run(self, *, t_end: float | None = None, progress: Callable[[float], None] | None = None):
         """Simulate the scenario and return the §9.1 dataset."""
         t, y, stats, status, wall = self.integrate(t_end=t_end, progress=progress)
         balance = self.power_balance(y)
-        self._check_plausible(t, y, balance["power_balance_residual"])
+        self._check_plausible(t, y, balance)
         return self.dataset(t, y, stats, status, wall, balance=balance)
 
-    def _check_plausible(self, t: np.ndarray, y: np.ndarray, residual: float) -> None:
-        """Refuse a run that no bus could make (an extreme parameter set integrates, but to nonsense) and
-        one whose own power balance does not close (the integration is not to be trusted)."""
+    def _check_plausible(self, t: np.ndarray, y: np.ndarray, balance: Mapping[str, float]) -> None:
+        """Refuse a run that no bus could make (an extreme parameter set integrates, but to nonsense), one whose
+        own power balance does not close (the integration is not to be trusted), and one whose dissipation
+        runs backwards (the model made energy: a tyre loaded far beyond its file, squashed to the rim, is
+        outside what the transient-slip model represents; the shipped scenarios: at most 2e-6)."""
+        residual = balance["power_balance_residual"]
+        generated = balance["negative_dissipation"]
+        if not generated <= POWER_BALANCE_LIMIT:
+            raise UserInputError(
+                f"the run's dissipation decreased by {generated:.2g} of its energy throughput (the shipped scenarios: "
+                f"at most 2e-6): the model made energy, so the scenario is outside what the twin represents (tyre "
+                f"loads or slips far beyond the tyre file){self._suspects()}",
+                field="--set" if self._suspects() else None,
+                allowed=f"a run whose dissipation decreases by at most {POWER_BALANCE_LIMIT:g} of its throughput")
         if not residual <= POWER_BALANCE_LIMIT:
             raise UserInputError(
                 f"the run's power balance does not close (residual {residual:.2g} of the energy throughput; the "

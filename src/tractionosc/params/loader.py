@@ -178,7 +178,7 @@ def _validated(values: dict[str, Any], sources: dict[str, str], origin: str,
     try:
         model = BusParameters.model_validate(converted)
     except ValidationError as exc:
-        raise _one_line(exc, origin) from None
+        raise one_line_error(exc, origin) from None
     return ParameterSet(values=model, sources=sources, origin=origin)
 
 
@@ -265,6 +265,12 @@ def _apply_override(values: dict[str, Any], key: str, value: Any) -> None:
                 block.pop(parts[1], None)
 
 
+def convert_units(values: Any, model: type[BaseModel], origin: str, prefix: str) -> Any:
+    """``values`` (raw TOML) with every quantity string of ``model``'s fields converted to SI; errors name
+    ``origin`` and the key under ``prefix``."""
+    return _convert_units(values, model, origin, prefix)
+
+
 def _convert_units(values: Any, model: type[BaseModel], origin: str, prefix: str) -> Any:
     if not isinstance(values, dict):
         raise UserInputError("expected a table", source=origin, field=prefix.rstrip(".") or "top level")
@@ -292,10 +298,13 @@ def _convert_units(values: Any, model: type[BaseModel], origin: str, prefix: str
 _CONSTRAINT_WORDS = {"greater_than": ">", "greater_than_equal": ">=", "less_than": "<", "less_than_equal": "<="}
 
 
-def _one_line(exc: ValidationError, origin: str) -> UserInputError:
+def one_line_error(exc: ValidationError, origin: str, *, prefix: str = "",
+                   model: type[BaseModel] = BusParameters) -> UserInputError:
+    """The first problem of a pydantic validation of ``model`` as one :class:`UserInputError` naming ``origin``
+    and the dotted key (under ``prefix``), with what is allowed; the count of further problems said."""
     errors = exc.errors(include_url=False)
     first = errors[0]
-    key = ".".join(str(p) for p in first["loc"]) or "top level"
+    key = ".".join([prefix] * bool(prefix) + [str(p) for p in first["loc"]]) or "top level"
     kind = first["type"]
     ctx = first.get("ctx", {}) or {}
     more = f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
@@ -305,7 +314,7 @@ def _one_line(exc: ValidationError, origin: str) -> UserInputError:
         message = f"value {first.get('input')!r} is out of range"
         allowed = f"{_CONSTRAINT_WORDS[kind]} {bound}"
     elif kind == "extra_forbidden":
-        parent = _model_at(first["loc"][:-1])
+        parent = _model_at(first["loc"][:-1], model)
         message = "unknown key"
         allowed = ", ".join(parent.model_fields) if parent else None
     elif kind == "missing":
@@ -323,8 +332,7 @@ def _one_line(exc: ValidationError, origin: str) -> UserInputError:
     return UserInputError(message + more, source=origin, field=key, allowed=allowed)
 
 
-def _model_at(loc: tuple) -> type[BaseModel] | None:
-    model: type[BaseModel] = BusParameters
+def _model_at(loc: tuple, model: type[BaseModel] = BusParameters) -> type[BaseModel] | None:
     parts = list(loc)
     while parts:
         info = model.model_fields.get(str(parts.pop(0)))

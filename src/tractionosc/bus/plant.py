@@ -1,15 +1,17 @@
-"""The bus twin's right-hand side: the subsystems of this package assembled (SPEC §6).
+"""The bus twin's plant ``f(t, x, u, p)``: the subsystems of this package assembled (SPEC §6).
 
-``rhs(t, y, p, dy)``, ``outputs(t, y, p, out)``, ``events(t, y, p, g)`` and ``jac(t, y, p, J)``
-have the signatures the integration loop of :mod:`tractionosc.simulate.loop_template` calls;
-:mod:`.compiled` appends that loop to them. States, parameters and outputs are addressed through
+:func:`plant` fills the derivatives ``dy`` and the plant's outputs from the state ``y``, the parameters ``p``
+and the signal vector ``u`` (:data:`.layout.U`: steering command, friction brake commands per wheel, air-gap
+torque command per motor) that the controllers of :mod:`.controllers` write; :mod:`.compiled` composes them
+into the ``rhs``, ``jac`` and ``outputs`` the integration loop of :mod:`tractionosc.simulate.loop_template`
+calls. :func:`events` and :func:`energy` are the plant's. States, parameters and outputs are addressed through
 :mod:`.layout`. Two states accumulate energy: ``WORK`` (motor shaft power, work of the road
 profile on the tyres, and the power of the ride model's inertial coupling terms) and
 ``DISSIPATED`` (tyre slip, brakes, rolling resistance, drag, all dampers, reducer mesh losses), so the power balance
 ``ΔE = W − D`` is checked to the solver's tolerance (:func:`energy`).
 
-Flow inside one evaluation: driver → wheel loads (suspension, road, radial tyre) → contact
-kinematics and transient slip → tyre forces → motors, brakes, drive lines, wheel spin → chassis.
+Flow inside one evaluation: wheel loads (suspension, road, radial tyre) → contact kinematics and transient
+slip → tyre forces → motors (current loop on the command), brakes, drive lines, wheel spin → chassis.
 """
 
 from __future__ import annotations
@@ -19,20 +21,21 @@ import math
 import numba as nb
 import numpy as np
 
-from . import brakes, chassis, controls, drive, layout, suspension, tire
-from .layout import MAX_MOTOR_SLOTS, M, O, P, S
+from . import brakes, chassis, drive, layout, suspension, tire
+from .layout import MOTOR_COMMAND, M, O, P, S, U
 from .road_kernel import road_height
 
 
 @nb.njit(cache=False)
-def _core(t, y, p, dy, out):
+def plant(t, y, u, p, dy, out):
+    """Derivatives ``dy`` and plant outputs ``out`` at ``(t, y)`` with the controllers' signals ``u``."""
     g = p[P.G]
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]
     n_m = layout.n_motors(p)
     # one scratch allocation, sliced (heap allocations were a third of the cost of an evaluation)
-    scratch = np.empty(60 + 3 * MAX_MOTOR_SLOTS)
+    scratch = np.empty(60)
     mf_in = scratch[0:4]
     mf_out = scratch[4:6]
     fxb = scratch[6:10]
@@ -42,22 +45,16 @@ def _core(t, y, p, dy, out):
     fz = scratch[22:26]
     fs = scratch[26:30]
     wheel_torque = scratch[30:34]
-    brake_cmd = scratch[34:38]
-    regen_wheel = scratch[38:42]  # regenerative torque each wheel's motors are asked for, at the wheel
-    avail_wheel = scratch[42:46]  # what they can give together, at the wheel
     f_arb = scratch[46:50]
     m_arb_axle = scratch[50:52]
-    torque_cmd = scratch[60:60 + MAX_MOTOR_SLOTS]
-    avail = scratch[60 + MAX_MOTOR_SLOTS:60 + 2 * MAX_MOTOR_SLOTS]
     mf_off = int(p[P.MF_OFF])
     coeffs = p[mf_off:]
     work = 0.0
     diss = 0.0
 
-    # ---- driver, steering ---------------------------------------------------------------
-    pedal, brake_pedal, d_int = controls.pedals(p, t, y)
+    # ---- steering ------------------------------------------------------------------------
     delta = y[S.STEER]
-    d_left, d_right = controls.ackermann(p, delta)
+    d_left, d_right = chassis.ackermann(p, delta)
 
     # ---- suspension, anti-roll, radial tyres -------------------------------------------------
     m_arb = suspension.antiroll(p, y, f_arb, m_arb_axle)
@@ -79,25 +76,6 @@ def _core(t, y, p, dy, out):
         diss += (f_total - f_spring) * de
         out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
 
-    # ---- drives: commands (brake demand per wheel, shared among its motors; pedal through the TCS) ----------
-    for w in range(4):
-        avail_wheel[w] = 0.0
-    for j in range(n_m):
-        m = layout.motor_row(p, j)
-        a_rotor, a_wheel = brakes.regen_available(p, m, y[layout.rotor(p, j)])
-        avail[j] = a_rotor
-        avail_wheel[layout.motor_wheel(p, j)] += a_wheel
-    for w in range(4):
-        brake_cmd[w], regen_wheel[w] = brakes.demands(p, brake_pedal, w, avail_wheel[w])
-    for j in range(n_m):
-        m = layout.motor_row(p, j)
-        w = layout.motor_wheel(p, j)
-        omega_m = y[layout.rotor(p, j)]
-        traction = pedal * drive.traction_limit(p, m, omega_m) * controls.traction_factor(p, y, w)
-        regen = brakes.motor_regen(regen_wheel[w], avail[j], avail_wheel[w])
-        sgn = 1.0 if omega_m >= 0.0 else -1.0
-        torque_cmd[j] = traction - sgn * regen
-
     # ---- tyres, wheels, drive lines -------------------------------------------------------
     r_e = p[P.R_ROLL]
     for w in range(4):
@@ -107,15 +85,15 @@ def _core(t, y, p, dy, out):
         vxw, vyw = tire.contact_velocity(p, y, w, delta_w)
         n_t = p[P.N_TIRES + w]
         sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n_t)
-        u = y[S.TIRE_U + w]
-        v = y[S.TIRE_V + w]
+        u_c = y[S.TIRE_U + w]  # contact deflections
+        v_c = y[S.TIRE_V + w]
         omega = y[S.OMEGA + w]
         slip_v = omega * r_e - vxw
-        du, dv = tire.slip_rates(p, u, v, sk, sa, slip_v, vxw, vyw)
+        du, dv = tire.slip_rates(p, u_c, v_c, sk, sa, slip_v, vxw, vyw)
         dy[S.TIRE_U + w] = du
         dy[S.TIRE_V + w] = dv
-        kappa_t = u / sk
-        alpha_t = math.atan(v / sa)
+        kappa_t = u_c / sk
+        alpha_t = math.atan(v_c / sa)
         fx, fy = tire.forces(p, w, kappa_t, alpha_t, fz[w], mf_in, mf_out, coeffs, vxw)
         if fz[w] > 0.0:
             dfx, dfy = tire.low_speed_damping(p, w, vxw, du, dv)
@@ -136,7 +114,8 @@ def _core(t, y, p, dy, out):
                 i_tw = layout.twist(p, j)
                 i_ro = layout.rotor(p, j)
                 i_tq = layout.torque(p, j)
-                dtw, dom, dtq, t_j, mesh_loss = drive.rates(p, m, y[i_tw], y[i_ro], y[i_tq], omega, torque_cmd[j])
+                dtw, dom, dtq, t_j, mesh_loss = drive.rates(p, m, y[i_tw], y[i_ro], y[i_tq], omega,
+                                                             u[layout.signal(p, MOTOR_COMMAND, j)])
                 t_shaft += t_j
                 diss += mesh_loss
                 dy[i_tw] = dtw
@@ -152,7 +131,7 @@ def _core(t, y, p, dy, out):
         t_roll = -p[P.F_RR] * fz[w] * r_e * brakes.sat(omega / p[P.OMEGA_EPS])
         diss -= (t_brake + t_roll) * omega
         dy[S.OMEGA + w] = (t_shaft + t_brake + t_roll - r_e * fx) / p[P.J_WHEEL + w]
-        dy[S.BRAKE + w] = (brake_cmd[w] - y[S.BRAKE + w]) / p[P.TAU_B]
+        dy[S.BRAKE + w] = (u[U.FRICTION + w] - y[S.BRAKE + w]) / p[P.TAU_B]
         wheel_torque[w] = t_shaft + t_brake
         # wheel-centre compliance
         hub_v[w] = y[S.HUB_V + w]
@@ -192,51 +171,18 @@ def _core(t, y, p, dy, out):
     for k in range(4):
         dy[S.ZU + k] = y[S.WU + k]
     suspension.unsprung_accelerations(p, fz, fs, f_arb, m_arb_axle, dy)
-    dy[S.STEER] = (controls.steer_command(p, y) - delta) / p[P.TAU_STEER]
-    dy[S.SPEED_INT] = d_int
+    dy[S.STEER] = (u[U.STEER_CMD] - delta) / p[P.TAU_STEER]
     dy[S.DIST] = vx
     dy[S.WORK] = work
     dy[S.DISSIPATED] = diss
     out[O.SIDESLIP] = math.atan2(vy, max(abs(vx), p[P.V_LOW]))
-    out[O.PEDAL] = pedal
-    out[O.BRAKE_PEDAL] = brake_pedal
     out[O.STEER_ANGLE] = delta
-
-
-@nb.njit(cache=False)
-def rhs(t, y, p, dy):
-    out = np.empty(layout.n_outputs(p))
-    _core(t, y, p, dy, out)
-
-
-@nb.njit(cache=False)
-def outputs(t, y, p, out):
-    dy = np.empty(y.shape[0])
-    _core(t, y, p, dy, out)
 
 
 @nb.njit(cache=False)
 def events(t, y, p, g):
     """Event 0: the bus comes to rest (``vx`` falls through ``V_STOP``), when the scenario asks."""
     g[0] = y[S.VX] - p[P.V_STOP] if p[P.STOP_ON] > 0.5 else 1.0
-
-
-@nb.njit(cache=False)
-def jac(t, y, p, J):
-    """Central finite-difference Jacobian (for the stiff solver and the modal analysis)."""
-    n = y.shape[0]
-    f1 = np.empty(n)
-    f2 = np.empty(n)
-    yp = y.copy()
-    for j in range(n):
-        h = 1e-7 * max(1.0, abs(y[j]))
-        yp[j] = y[j] + h
-        rhs(t, yp, p, f1)
-        yp[j] = y[j] - h
-        rhs(t, yp, p, f2)
-        yp[j] = y[j]
-        for i in range(n):
-            J[i, j] = (f1[i] - f2[i]) / (2.0 * h)
 
 
 @nb.njit(cache=False)

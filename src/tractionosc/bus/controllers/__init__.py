@@ -1,0 +1,138 @@
+"""Controllers of the twin: parts with their own states, parameters and outputs, composed with the plant.
+
+The plant is ``f(t, x, u, p)`` (:func:`tractionosc.bus.plant.plant`); the signal vector ``u``
+(:data:`tractionosc.bus.layout.U`) is written by a chain of controllers, each a module of this package that
+defines
+
+* ``NAME`` — its key in a scenario's ``[controllers]`` table;
+* ``ROLE`` — ``"first"`` (the driver), ``"last"`` (the powertrain, which turns the pedals and the other
+  controllers' requests into the motor and brake commands) or ``"optional"`` (chosen by the scenario);
+* ``SECTION`` — the preset section holding its default parameters, or None; ``Settings`` — the pydantic
+  schema of its parameters (what its ``[controllers.NAME]`` table may give), or None;
+* ``STATES``, ``OUTPUTS`` — ``(name, per, unit, description)`` with ``per`` ``""`` (one value) or
+  ``"motor"`` (one per motor);
+* ``parameter_block(settings, ctx)`` — its block of the parameter vector (a NumPy array);
+* ``control(t, y, p, c, x, o, u, dy, out)`` — numba-compiled: reads the state ``y`` (ideal sensors), the
+  parameters (its own block at ``p[c:]``) and the signals so far; writes signals, the rates of its own states
+  ``dy[x:]`` and its outputs ``out[o:]``.
+
+The chain runs the driver, the optional controllers in the order of the ``[controllers]`` table, then the
+powertrain; :mod:`tractionosc.bus.compiled` composes it with the plant in one place. Adding a controller is
+one module here (found by :func:`registry`), its ``Settings`` schema and a line in the conformance test.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+from dataclasses import dataclass
+from functools import lru_cache
+from types import ModuleType
+from typing import Any, Mapping
+
+import numpy as np
+
+from ...errors import UserInputError
+
+ROLES = ("first", "optional", "last")
+
+
+@lru_cache(maxsize=1)
+def registry() -> dict[str, ModuleType]:
+    """Every controller module of this package by ``NAME``."""
+    found = {}
+    for info in pkgutil.iter_modules(__path__):
+        module = importlib.import_module(f"{__name__}.{info.name}")
+        if hasattr(module, "NAME") and hasattr(module, "control"):
+            found[module.NAME] = module
+    return found
+
+
+def optional_names() -> list[str]:
+    """Names a scenario's ``[controllers]`` table may give."""
+    return sorted(n for n, m in registry().items() if m.ROLE == "optional")
+
+
+@dataclass(frozen=True)
+class Choice:
+    """One controller of a chain: its module and its validated settings (None for a controller without)."""
+
+    name: str
+    module: ModuleType
+    settings: Any = None
+
+
+@dataclass(frozen=True)
+class BuildContext:
+    """What a controller's parameter block may be built from: the parameters, the scenario, the layout, and the
+    offsets ``(offset, rows)`` of the tables already in the parameter vector (``"profile"``, ``"path"``)."""
+
+    params: Any
+    scenario: Any
+    layout: Any
+    tables: Mapping[str, tuple[int, int]]
+
+
+def parse_table(raw: Any, source: str) -> dict[str, dict | None]:
+    """A scenario's ``[controllers]`` table → ``{name: settings table}`` for the chosen ones, ``None`` for those
+    switched off (``name = false``); names checked against the registry."""
+    if not isinstance(raw, dict):
+        raise UserInputError("expected a table of controller = true | false | {settings}", source=source,
+                             field="controllers")
+    out: dict[str, dict | None] = {}
+    for name, value in raw.items():
+        if name not in optional_names():
+            raise UserInputError("unknown controller", source=source, field=f"controllers.{name}",
+                                 allowed=", ".join(optional_names()))
+        if isinstance(value, bool):
+            out[name] = {} if value else None
+        elif isinstance(value, dict):
+            out[name] = dict(value)
+        else:
+            raise UserInputError(f"expected true, false or a table of settings, got {value!r}", source=source,
+                                 field=f"controllers.{name}")
+    return out
+
+
+def _settings(module: ModuleType, bp, table: Mapping[str, Any] | None, source: str):
+    if module.Settings is None:
+        if table:
+            raise UserInputError("this controller takes no settings", source=source, field=f"controllers.{module.NAME}")
+        return None
+    from ...params.loader import convert_units, one_line_error
+    from pydantic import ValidationError
+
+    values = getattr(bp, module.SECTION).model_dump() if module.SECTION else {}
+    values.update(convert_units(dict(table or {}), module.Settings, source, f"controllers.{module.NAME}."))
+    try:
+        return module.Settings.model_validate(values)
+    except ValidationError as exc:
+        raise one_line_error(exc, source, prefix=f"controllers.{module.NAME}", model=module.Settings) from None
+
+
+def chain(bp, scenario) -> list[Choice]:
+    """The controllers of a run in chain order: the driver, the optional ones the scenario's ``[controllers]``
+    chooses (a controller whose preset section says ``enabled = true`` is chosen unless the table switches it
+    off), the powertrain."""
+    reg = registry()
+    table = dict(getattr(scenario, "controllers", {}) or {})
+    for name in optional_names():
+        section = reg[name].SECTION
+        if name not in table and section and getattr(getattr(bp, section), "enabled", False):
+            table[name] = {}
+    out = [Choice(n, m, _settings(m, bp, {}, scenario.source)) for n, m in reg.items() if m.ROLE == "first"]
+    for name, settings in table.items():
+        if settings is None:
+            continue
+        module = reg[name]
+        chosen = _settings(module, bp, settings, scenario.source)
+        if getattr(chosen, "enabled", True) is False:
+            continue
+        out.append(Choice(name, module, chosen))
+    out += [Choice(n, m, _settings(m, bp, {}, scenario.source)) for n, m in reg.items() if m.ROLE == "last"]
+    return out
+
+
+def parameter_blocks(choices: list[Choice], ctx: BuildContext) -> list[np.ndarray]:
+    """Each controller's parameter block, in chain order."""
+    return [np.asarray(c.module.parameter_block(c.settings, ctx), float) for c in choices]

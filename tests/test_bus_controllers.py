@@ -1,0 +1,151 @@
+"""Controllers as parts: the conformance every controller passes, the chain, open and closed loop.
+
+Adding a controller is one module in ``tractionosc/bus/controllers`` and one line in :data:`CASES`: a scenario
+in which it acts, and settings under which it must let everything through unchanged.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from tractionosc.bus.controllers import optional_names, parse_table, registry
+from tractionosc.bus.layout import MOTOR_COMMAND, S, U, motor_row, signal
+from tractionosc.bus.scenario import load_scenario, parse_scenario
+from tractionosc.bus.twin import BusTwin
+from tractionosc.errors import UserInputError
+
+#: one line per optional controller: (a scenario where it acts, settings under which it passes everything through)
+CASES = {
+    "traction_control": ("tcs-slip", {"gain": 1e-300}),  # 1 - 1e-300 x rounds to 1
+}
+
+
+def test_every_optional_controller_has_a_conformance_line():
+    assert set(CASES) == set(optional_names())
+    assert {m.ROLE for m in registry().values()} <= {"first", "optional", "last"}
+    assert [n for n, m in registry().items() if m.ROLE == "first"] == ["driver"]
+    assert [n for n, m in registry().items() if m.ROLE == "last"] == ["powertrain"]
+
+
+def _twin(sid, controllers):
+    sc = load_scenario(sid)
+    raw_sc = {k: v for k, v in vars(sc).items()}
+    raw_sc["controllers"] = parse_table(controllers, "test")
+    return BusTwin.from_scenario(type(sc)(**raw_sc))
+
+
+def _envelope(twin, j, omega_m, command):
+    """The motor's envelope at ``omega_m``, computed here from the parameter set (not from the compiled code)."""
+    spec = twin.params.values.motor_specs()[j].motor
+    w = abs(omega_m)
+    if command * omega_m >= 0:
+        limit = min(spec.peak_torque, spec.peak_power / w) if w > 0 else spec.peak_torque
+        if w > spec.max_speed:
+            limit *= max(0.0, (1.05 * spec.max_speed - w) / (0.05 * spec.max_speed))
+    else:
+        limit = min(spec.regen_torque, spec.regen_power / w) if w > 0 else spec.regen_torque
+    return limit
+
+
+@pytest.mark.parametrize("name", sorted(registry()))
+def test_conformance(name):
+    """Finite at standstill; the motor commands stay inside the envelope over random operating points; an optional
+    controller with its pass-through settings changes nothing, and switched off is not in the chain."""
+    sid, passive = CASES.get(name, ("straight-accel-dry", None))
+    twin = _twin(sid, {name: {}} if name in CASES else {})
+    assert name in twin.chain
+    cm = twin.compiled()
+    n = twin.layout.n_states
+    # at standstill, full pedal: everything finite
+    y = twin.y0.copy()
+    y[S.VX] = 0.0
+    y[S.OMEGA:S.OMEGA + 4] = 0.0
+    y[twin.layout.motor_slice("ROTOR")] = 0.0
+    dy = np.empty(n)
+    cm.rhs(1.0, y, twin.p, dy)
+    u = cm.signals(1.0, y, twin.p)
+    assert np.all(np.isfinite(dy)) and np.all(np.isfinite(u))
+    # random operating points: the commands respect the envelope
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        y = twin.y0.copy()
+        y[S.VX] = rng.uniform(-2, 25)
+        y[S.OMEGA:S.OMEGA + 4] = y[S.VX] / 0.466 * rng.uniform(0.0, 3.0, 4)
+        y[twin.layout.motor_slice("ROTOR")] = rng.uniform(-100, 1300, twin.layout.n_motors)
+        u = cm.signals(rng.uniform(0, twin.scenario.t_end), y, twin.p)
+        assert np.all(np.isfinite(u))
+        for j in range(twin.layout.n_motors):
+            command = u[signal(twin.p, MOTOR_COMMAND, j)]
+            omega_m = y[twin.layout.state_index("ROTOR", j)]
+            assert abs(command) <= _envelope(twin, j, omega_m, command) * (1 + 1e-12) + 1e-9
+        assert np.all(u[U.FRICTION:U.FRICTION + 4] >= 0)
+    if passive is None:
+        return
+    # pass-through settings: the same run as without the controller
+    active = twin.run()
+    quiet = _twin(sid, {name: passive}).run()
+    off = _twin(sid, {name: False})
+    assert name not in off.chain
+    off_ds = off.run()
+    for var in ("wheel_torque", "wheel_speed", "vx"):
+        assert np.array_equal(quiet[var].values, off_ds[var].values), var
+    assert not np.allclose(active["wheel_torque"].values, off_ds["wheel_torque"].values, rtol=0, atol=100.0)
+
+
+def test_a_scenario_chooses_and_sets_its_controllers(tmp_path):
+    body = ('[scenario]\nid = "x"\nt_end = "2 s"\n[controllers]\ntraction_control = { slip_threshold = 0.08, '
+            'gain = "5" }\n')
+    sc = parse_scenario(__import__("tomllib").loads(body), source="x.toml")
+    twin = BusTwin.from_scenario(sc)
+    from tractionosc.bus.controllers import traction_control as tcs
+    from tractionosc.bus.layout import controller_slots
+
+    c = controller_slots(twin.p, twin.chain.index("traction_control"))[0]
+    assert (twin.p[c + tcs.Q.THRESHOLD], twin.p[c + tcs.Q.GAIN]) == (0.08, 5.0)
+    ds = twin.run()
+    assert ds["tcs_factor"].dims == ("time", "motor") and float(ds["tcs_factor"].min()) >= 0.0
+    # the preset's enabled = true chooses it; the table switches it off
+    off = parse_scenario(__import__("tomllib").loads(body.replace("{ slip_threshold = 0.08, gain = \"5\" }",
+                                                                   "false")), source="x.toml")
+    assert BusTwin.from_scenario(off).chain == ("driver", "powertrain")
+
+
+@pytest.mark.parametrize("table, needle", [
+    ('nope = true', "controllers.nope"),
+    ('traction_control = 3', "controllers.traction_control"),
+    ('traction_control = { slip_threshold = 2.0 }', "controllers.traction_control.slip_threshold"),
+    ('traction_control = { nope = 1 }', "controllers.traction_control.nope"),
+    ('traction_control = { gain = "3 m" }', "controllers.traction_control.gain"),
+])
+def test_bad_controller_tables(table, needle):
+    import tomllib
+
+    body = f'[scenario]\nid = "x"\nt_end = "2 s"\n[controllers]\n{table}\n'
+    with pytest.raises(UserInputError, match=needle.replace(".", r"\.")):
+        BusTwin.from_scenario(parse_scenario(tomllib.loads(body), source="x.toml"))
+
+
+def test_closed_loop_modes_see_the_drivers_speed_feedback(cli):
+    """urban-route follows a speed with a PI driver. Open loop (pedal held): the speed mode is real and slow,
+    drag and rolling resistance only (|λ| ~ 5e-4 /s). Closed loop: the PI with the brake actuator's lag makes it
+    a damped oscillation of about 0.5 Hz — the driver's speed loop."""
+    from tractionosc.bus.modes import modes
+
+    twin = BusTwin.from_scenario("urban-route")
+    open_ = modes(twin, 20.0)
+    closed = modes(twin, 20.0, closed_loop=True)
+    slow = [m for m in open_ if m.dominant_states[0] == "vx"]
+    assert len(slow) == 1 and slow[0].frequency_hz == 0 and abs(slow[0].eigenvalue) < 0.01
+    loop = [m for m in closed if m.dominant_states[0] == "vx"]
+    assert len(loop) == 1 and 0.2 < loop[0].frequency_hz < 1.0 and 0.3 < loop[0].damping_ratio < 1.0
+    # the ride modes hardly feel the speed loop (pitch couples to the drive force by 1e-6)
+    pitch = [next(m for m in ms if m.dominant_states[0] == "pitch_rate").frequency_hz for ms in (open_, closed)]
+    assert pitch[0] == pytest.approx(pitch[1], rel=1e-5)
+    res = cli("modes", "urban-route", "--closed-loop", "--json", "--at", "20")
+    assert res.code == 0, res.err
+    assert {r["loop"] for r in json.loads(res.out)} == {"closed"}
+    res = cli("modes", "urban-route", "--closed-loop", "--at", "20")
+    assert res.out.startswith("modes of the closed loop")
