@@ -36,7 +36,7 @@ def test_stamp_follows_module_level_imports_and_nothing_else(tmp_path):
 
 
 def test_the_twin_stamp_covers_every_module_its_compiled_code_uses():
-    """The former hand-kept list, and what it missed (the Magic Formula formulas the kernel is made of)."""
+    """The former hand-kept list, and what it missed (the Magic Formula kernel)."""
     from tractionosc import codegen
 
     root = Path(codegen.__file__).parent
@@ -49,5 +49,29 @@ def test_the_twin_stamp_covers_every_module_its_compiled_code_uses():
             todo += list(codegen._imports(codegen._module_file(name, root), name, root))
     former = {f"tractionosc.bus.{m}" for m in ("plant", "chassis", "suspension", "tire", "drive", "brakes",
                                                "road", "road_kernel", "layout")}
-    assert former <= seen and "tractionosc.laws.pacejka.formulas" in seen
+    # the kernel's shipped text; that it is what the formulas print is test_the_shipped_magic_formula_kernel...
+    assert former <= seen and "tractionosc.laws.pacejka.mf_kernel" in seen
     assert not any(m.startswith(("tractionosc.report", "tractionosc.cli", "tractionosc.signals")) for m in seen)
+
+
+def test_the_shipped_magic_formula_kernel_is_what_the_formulas_print():
+    """laws/pacejka/mf_kernel.py is generated text kept in the package (no code generation at import); it must be
+    what the SymPy formulas print today — regenerate with `python -m tractionosc.laws.pacejka.kernel`."""
+    from tractionosc.laws.pacejka.kernel import SHIPPED, kernel_source
+
+    assert SHIPPED.read_text() == kernel_source(), "run: python -m tractionosc.laws.pacejka.kernel"
+
+
+def test_importing_the_twin_generates_and_writes_nothing(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    cache, numba_cache = tmp_path / "gen", tmp_path / "numba"
+    cache.mkdir()
+    numba_cache.mkdir()
+    env = {**os.environ, "TRACTIONOSC_CACHE": str(cache), "NUMBA_CACHE_DIR": str(numba_cache)}
+    code = "import tractionosc.bus.twin, tractionosc.bus.plant, tractionosc.cli\n"
+    subprocess.run([sys.executable, "-c", code], env=env, check=True)
+    # numba makes its (empty) cache folders when a cache=True function is decorated; no file is written
+    assert not [f for f in cache.rglob("*") if f.is_file()] and not [f for f in numba_cache.rglob("*") if f.is_file()]

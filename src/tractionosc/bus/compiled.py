@@ -27,12 +27,11 @@ import numpy as np
 
 
 def _stamp(modules: tuple[str, ...]) -> str:
-    """The hash of the plant, the controllers and everything they import (the Magic Formula kernel's generated
-    text included), found from the sources — no hand-kept list to go stale."""
+    """The hash of the plant, the controllers and everything they import (the shipped Magic Formula kernel
+    included), found from the sources — no hand-kept list to go stale."""
     from ..codegen import source_stamp
-    from ..laws.pacejka.kernel import kernel_source
 
-    text = "".join(source_stamp(m) for m in modules) + kernel_source()
+    text = "".join(source_stamp(m) for m in modules)
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 

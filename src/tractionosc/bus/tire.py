@@ -27,15 +27,9 @@ import math
 
 import numba as nb
 
-from ..laws.pacejka.kernel import kernel
+from ..laws.pacejka.mf_kernel import mf_combined, mf_pure, mf_relax, mf_stiffness  # noqa: F401
 from .layout import P, S
 from .road import hermite
-
-_MF = kernel()
-mf_combined = _MF.mf_combined
-mf_pure = _MF.mf_pure
-mf_relax = _MF.mf_relax
-mf_stiffness = _MF.mf_stiffness
 
 
 @nb.njit(cache=False)

@@ -4,7 +4,10 @@
 needs one compiled function for every file and road friction, so here the same equations of
 :mod:`.formulas` are taken with every coefficient as a SymPy symbol, printed by
 :mod:`tractionosc.codegen` as numba functions reading ``c[j]`` (the order of
-:data:`COEFFICIENT_ORDER`) and compiled once (cached on disk by the hash of the source).
+:data:`COEFFICIENT_ORDER`). The printed text is shipped as :mod:`.mf_kernel` (so importing the twin
+generates nothing and writes nothing; numba compiles it on first call and caches it); a test checks it is
+what :func:`kernel_source` prints now, and ``python -m tractionosc.laws.pacejka.kernel`` rewrites it after a
+change of the formulas.
 
 Functions of the generated module (all ``njit``; ``y = (kappa, alpha, gamma, fz)``; ``out`` length 2):
 
@@ -18,7 +21,7 @@ They assume ``fz > 0`` and the file's own side (TYRESIDE); callers handle ``fz <
 
 from __future__ import annotations
 
-from functools import lru_cache
+from pathlib import Path
 from types import ModuleType
 from typing import Mapping
 
@@ -50,16 +53,25 @@ def kernel_source() -> str:
     pure = [mf.fx_pure(kappa, fz, gamma, c, SYMPY), mf.fy_pure(alpha, fz, gamma, c, SYMPY)]
     relax = [mf.relaxation_length_x(fz, c, SYMPY), mf.relaxation_length_y(fz, gamma, c, SYMPY)]
     stiffness = [mf.kx(fz, c, SYMPY), mf.ky(fz, gamma, c, SYMPY)]
-    parts = [HEADER.replace("SymPy definitions", "the Magic Formula equations of laws/pacejka/formulas.py")]
+    parts = [HEADER.replace("SymPy definitions; do not edit",
+                            "the Magic Formula equations of laws/pacejka/formulas.py; do not edit:\n"
+                            "# regenerate with `python -m tractionosc.laws.pacejka.kernel`")]
     for name, exprs in (("mf_combined", combined), ("mf_pure", pure), ("mf_relax", relax),
                         ("mf_stiffness", stiffness)):
         parts.append(numba_function(name, "y, p, out", exprs, "out", None, _VARS, c_syms, dummy_t))
     return "".join(parts)
 
 
-@lru_cache(maxsize=1)
-def kernel() -> ModuleType:
-    """The compiled module (generated on first use, then loaded from the on-disk cache)."""
-    from ...codegen import load_generated
+SHIPPED = Path(__file__).with_name("mf_kernel.py")
 
-    return load_generated(kernel_source(), "magic_formula")
+
+def kernel() -> ModuleType:
+    """The kernel module (:mod:`.mf_kernel`, the shipped text of :func:`kernel_source`)."""
+    from . import mf_kernel
+
+    return mf_kernel
+
+
+if __name__ == "__main__":
+    SHIPPED.write_text(kernel_source())
+    print(f"wrote {SHIPPED}")
