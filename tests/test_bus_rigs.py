@@ -1,10 +1,12 @@
 """Each subsystem of the bus twin alone, on a rig, against a known answer (SPEC §6).
 
-The compiled subsystem functions are called directly and integrated with SciPy, so a wrong sign or
-factor inside one of them shows here rather than somewhere in a 55-state vehicle.
+The rigs of :mod:`tractionosc.bus.rigs` (also ``tractionosc rig ...``) drive the compiled subsystem functions
+with SciPy; the remaining tests call single functions (envelope, brakes, chassis) directly. A wrong sign or
+factor inside one of them shows here rather than somewhere in a 54-state vehicle.
 """
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,12 +14,16 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
 from scipy.signal import find_peaks
 
-from tractionosc.bus import brakes, chassis, drive, suspension, tire
+from tractionosc.bus import brakes, chassis, drive, rigs, suspension, tire
+from tractionosc.errors import UserInputError
 from tractionosc.bus.layout import M, P, S, motor_row
 from tractionosc.bus.twin import BusTwin
-from tractionosc.laws.pacejka.magic_formula import MagicFormulaTire
+from tractionosc.laws.pacejka.magic_formula import MagicFormulaTire  # noqa: F401
+
+from .conftest import assert_one_line_error
 
 G = 9.80665
+FOUR = Path(__file__).resolve().parents[1] / "examples" / "bus-4-hub-motors.toml"
 
 
 @pytest.fixture(scope="module")
@@ -39,30 +45,6 @@ def _coeffs(p):
     return p[int(p[P.MF_OFF]):]
 
 
-# ---- drive line on a locked wheel ------------------------------------------------------------
-def test_drive_line_free_vibration_on_a_locked_wheel(p):
-    """θ̇ = ω_m/i, J_m ω̇_m = −T_shaft/i: a damped oscillator with ω_n² = c_m/(J_m i²)."""
-    q = p.copy()
-    q[_m(q) + M.ETA_GEAR] = 1.0  # the classic lossless two-mass oscillator
-    p = q
-
-    def f(t, s):
-        d_twist, d_omega, *_ = drive.rates(p, _m(p), s[0], s[1], 0.0, 0.0, 0.0)
-        return [d_twist, d_omega]
-
-    sol = solve_ivp(f, (0, 2.0), [0.01, 0.0], rtol=1e-10, atol=1e-12, dense_output=True, max_step=1e-3)
-    t = np.linspace(0, 2.0, 200001)
-    twist = sol.sol(t)[0]
-    peaks, _ = find_peaks(twist)
-    period = np.diff(t[peaks]).mean()
-    j_eq = p[_m(p) + M.J_ROTOR] * p[_m(p) + M.RATIO] ** 2
-    wn = math.sqrt(p[_m(p) + M.C_SHAFT] / j_eq)
-    zeta = p[_m(p) + M.D_SHAFT] / (2 * math.sqrt(p[_m(p) + M.C_SHAFT] * j_eq))
-    assert 2 * math.pi / period == pytest.approx(wn * math.sqrt(1 - zeta**2), rel=1e-4)
-    decrement = np.log(twist[peaks[0]] / twist[peaks[1]])
-    assert decrement == pytest.approx(2 * math.pi * zeta / math.sqrt(1 - zeta**2), rel=1e-3)
-
-
 def test_motor_envelope_and_regeneration_limits(p):
     base = p[_m(p) + M.P_PEAK] / p[_m(p) + M.T_PEAK]
     assert drive.traction_limit(p, _m(p), 0.0) == p[_m(p) + M.T_PEAK]
@@ -73,31 +55,6 @@ def test_motor_envelope_and_regeneration_limits(p):
     assert drive.regen_limit(p, _m(p), 0.0) == 0.0  # no regeneration at standstill
     assert drive.regen_limit(p, _m(p), 0.5 * p[_m(p) + M.W_FADE]) == pytest.approx(0.5 * p[_m(p) + M.T_REGEN])
     assert drive.regen_limit(p, _m(p), 3 * base) * 3 * base == pytest.approx(p[_m(p) + M.P_REGEN])
-
-
-# ---- wheel on a drum ----------------------------------------------------------------------------
-def test_wheel_on_a_drum_reaches_the_magic_formula_slip(p, twin):
-    """A driven rear wheel on a drum at V: steady state r Fx(κ) = T, with κ the MF root of the file."""
-    w, V, fz, torque = 2, 10.0, 50_000.0, 6_000.0
-    coeffs = _coeffs(p)
-    mf_in, mf_out = np.empty(4), np.empty(2)
-    r = p[P.R_ROLL]
-    n = p[P.N_TIRES + w]
-    sk, sa = tire.relaxation(p, fz / n, mf_in, mf_out, coeffs)
-
-    def f(t, s):
-        omega, u = s
-        du, _ = tire.slip_rates(p, u, 0.0, sk, sa, omega * r - V, V, 0.0)
-        fx, _ = tire.forces(p, w, u / sk, 0.0, fz, mf_in, mf_out, coeffs)
-        return [(torque - r * fx) / p[P.J_WHEEL + w], du]
-
-    sol = solve_ivp(f, (0, 5.0), [V / r, 0.0], method="LSODA", rtol=1e-9, atol=1e-12)
-    kappa = sol.y[1, -1] / sk
-    mf = MagicFormulaTire(twin.params.values.tire.tir_file, mu_road=0.8)
-    expected = brentq(lambda k: n * float(mf.fx(k, 0.0, 0.0, fz / n)) - torque / r, 0.0, 0.3)
-    assert kappa == pytest.approx(expected, rel=1e-6)
-    # and the wheel turns at ω r = V (1 + κ): the transient slip is the ISO slip in steady state
-    assert sol.y[0, -1] * r == pytest.approx(V * (1 + expected), rel=1e-6)
 
 
 def test_contact_deflection_relaxes_over_the_relaxation_length(p):
@@ -121,47 +78,115 @@ def test_right_side_tyres_mirror_the_lateral_force(p):
     assert tire.forces(p, 0, 0.1, 0.0, 0.0, mf_in, mf_out, coeffs) == (0.0, 0.0)  # no load, no force
 
 
-# ---- quarter car on a road ---------------------------------------------------------------------
-def _quarter_car(p, road, rate):
-    """Front-left corner: body share m_b = F_s0/g on the air spring, unsprung mass on the tyre."""
-    w = 0
-    mb = p[P.FS0 + w] / G
-    mu = p[P.M_U]  # the front axle is independent: the corner's own mass
+# ---- the rigs -----------------------------------------------------------------------------------
+@pytest.mark.parametrize("wheel", ["locked", "free"])
+def test_drive_line_rings_as_the_two_inertia_oscillator(twin, wheel):
+    """θ̇ = ω_m/i − ω_w, J_m ω̇_m = −T_shaft/i (, J_w ω̇_w = T_shaft): ω_n² = c_m/J_eq, ζ = d_m/(2√(c_m J_eq))."""
+    res = rigs.drive_line(twin, wheel=wheel)
+    err = res.relative_error()
+    assert err["frequency_hz"] < 1e-4 and err["log_decrement"] < 1e-3
+    if wheel == "free":  # the frequency the metric's band is built on (metrics.free_drive_line_frequency)
+        from tractionosc.bus.metrics import free_drive_line_frequency
 
-    def f(t, s):
-        y = np.zeros(S.SIZE)
-        y[S.HEAVE], y[S.HEAVE_RATE], y[S.ZU], y[S.WU] = s
-        fs, _, _ = suspension.spring_force(p, y, w)
-        fz, _ = tire.vertical(p, w, road(t) - s[2], rate(t) - s[3])
-        return [s[1], (fs - mb * G) / mb, s[3], (fz - fs - mu * G) / mu]
+        delta = res.expected["log_decrement"]
+        zeta = delta / math.hypot(2 * math.pi, delta)
+        assert res.expected["frequency_hz"] == pytest.approx(free_drive_line_frequency(twin.p) * math.sqrt(1 - zeta**2))
 
-    return f, mb, mu
+
+def test_wheel_on_a_drum_reaches_the_magic_formula_slip(twin):
+    """A driven rear wheel on a drum at V: steady state r Fx(κ) = T, κ the MF root of the .tir file; the wheel
+    turns at ω r = V (1 + κ): the transient slip is the ISO slip in steady state."""
+    res = rigs.wheel_drum(twin, wheel="RL", speed=10.0, load=50_000.0, torque=6_000.0)
+    assert res.relative_error()["slip"] < 1e-6 and res.relative_error()["wheel_slip"] < 1e-6
+    braking = rigs.wheel_drum(twin, wheel="FL", speed=10.0, load=30_000.0, torque=-3_000.0)
+    assert braking.measured["slip"] < 0 and braking.relative_error()["slip"] < 1e-6
+
+
+def test_wheel_held_at_a_slip_gives_the_file_force(twin):
+    for slip in (0.02, -0.05, 0.2):
+        res = rigs.wheel_drum(twin, wheel="RR", speed=12.0, load=60_000.0, slip=slip)
+        assert res.relative_error()["slip"] < 1e-8 and res.relative_error()["fx_N"] < 1e-6
+
+
+def test_wheel_with_its_drive_on_a_drum(twin):
+    """Rotor, reducer, drive line, wheel and tyre on a drum at 8 m/s with a constant air-gap torque:
+    steady state T_shaft = η i T_m and r F_x(κ) = T_shaft, κ the Magic Formula root."""
+    res = rigs.wheel_drum(twin, wheel="RL", speed=8.0, load=56_000.0, motor_torque=250.0)
+    err = res.relative_error()
+    assert err["shaft_torque_Nm"] < 1e-6 and err["slip"] < 1e-5 and err["rotor_to_wheel_speed"] < 1e-9
+    regen = rigs.wheel_drum(twin, wheel="RR", speed=8.0, load=56_000.0, motor_torque=-200.0)
+    assert regen.measured["shaft_torque_Nm"] < 0 and regen.relative_error()["shaft_torque_Nm"] < 1e-6
+
+
+def test_wheel_on_a_drum_with_a_section_2_law():
+    """rational law (eq. 7 corrected) as the tyre: steady state r (F_z/F_z0) F_law(κ) = T."""
+    from tractionosc.bus.scenario import parse_scenario
+    from tractionosc.laws import make_law
+
+    sc = parse_scenario({"scenario": {"id": "law", "t_end": "1 s", "road_profile": "flat"},
+                         "tire_law": {"law": "rational", "mu_p": 0.6, "s_p": 0.08, "fz": "57 kN"}}, source="test")
+    twin = BusTwin.from_scenario(sc)
+    assert twin.p[P.LAW_ON] == 1.0
+    res = rigs.wheel_drum(twin, wheel="RL", speed=10.0, load=50_000.0, torque=6_000.0)
+    law = make_law("rational", {"mu_p": 0.6, "s_p": 0.08, "fz": 57_000.0})
+    expected = brentq(lambda k: 50_000.0 / 57_000.0 * float(law(k)) - 6_000.0 / twin.p[P.R_ROLL], 0.0, 0.08)
+    assert res.measured["slip"] == pytest.approx(expected, rel=1e-5)
+    assert res.relative_error()["slip"] < 1e-5
+    # the friction ellipse removes lateral force at the law's peak
+    p = twin.p
+    coeffs = _coeffs(p)
+    mf_in, mf_out = np.empty(4), np.empty(2)
+    _, fy_free = tire.forces(p, 2, 0.0, 0.05, 50_000.0, mf_in, mf_out, coeffs, 10.0)
+    _, fy_peak = tire.forces(p, 2, 0.08, 0.05, p[P.FZ0 + 2], mf_in, mf_out, coeffs, 10.0)
+    assert abs(fy_free) > 1000 and abs(fy_peak) < 1e-3 * abs(fy_free)
 
 
 @pytest.mark.parametrize("freq", [1.0, 7.0])
-def test_quarter_car_transmissibility_matches_the_linear_transfer_function(p, freq):
-    amp, w = 1e-3, 2 * math.pi * freq
-    f, mb, mu = _quarter_car(p, lambda t: amp * math.sin(w * t), lambda t: amp * w * math.cos(w * t))
-    t_end = 12.0
-    sol = solve_ivp(f, (0, t_end), [0, 0, 0, 0], rtol=1e-9, atol=1e-12, dense_output=True, max_step=0.002)
-    t = np.linspace(t_end - 4.0, t_end, 40001)
-    body = sol.sol(t)[0]
-    ks, cs, kt, ct = p[P.K_SUSP], p[P.C_SUSP], p[P.KT], p[P.CT]
-    M = np.diag([mb, mu])
-    K = np.array([[ks, -ks], [-ks, ks + kt]])
-    C = np.array([[cs, -cs], [-cs, cs + ct]])
-    x = np.linalg.solve(-w**2 * M + 1j * w * C + K, np.array([0, kt + 1j * w * ct]))
-    assert (body.max() - body.min()) / 2 == pytest.approx(abs(x[0]) * amp, rel=0.01)
+def test_quarter_car_transmissibility_matches_the_linear_transfer_function(twin, freq):
+    res = rigs.quarter_car(twin, corner="FL", frequency=freq, amplitude=1e-3)
+    assert res.measured["contact_lost_share"] == 0 and res.relative_error()["body_transmissibility"] < 0.01
 
 
-def test_quarter_car_loses_contact_without_pulling(p):
+def test_quarter_car_loses_contact_without_pulling(twin):
     """A 5 cm road wave at the wheel-hop frequency lifts the tyre: F_z reaches zero, never below."""
-    amp, w = 0.05, 2 * math.pi * 7.5
-    f, _, _ = _quarter_car(p, lambda t: amp * math.sin(w * t), lambda t: amp * w * math.cos(w * t))
-    sol = solve_ivp(f, (0, 3.0), [0, 0, 0, 0], rtol=1e-8, atol=1e-11, max_step=5e-4)
-    fz = np.array([tire.vertical(p, 0, amp * math.sin(w * t) - s[2], amp * w * math.cos(w * t) - s[3])[0]
-                   for t, s in zip(sol.t, sol.y.T)])
-    assert np.all(np.isfinite(sol.y)) and fz.min() == 0.0 and np.mean(fz == 0.0) > 0.05
+    res = rigs.quarter_car(twin, corner="FR", frequency=7.5, amplitude=0.05, duration=6.0)
+    assert res.measured["min_fz_N"] == 0.0 and res.measured["contact_lost_share"] > 0.05
+    assert not res.expected  # no linear reference once the tyre leaves the road
+
+
+def test_rigs_refuse_what_they_cannot_measure(twin):
+    with pytest.raises(UserInputError, match="beam axle"):
+        rigs.quarter_car(twin, corner="RL")
+    with pytest.raises(UserInputError, match="exactly one"):
+        rigs.wheel_drum(twin, torque=100.0, slip=0.1)
+    with pytest.raises(UserInputError, match="no motor drives wheel FL"):
+        rigs.wheel_drum(twin, wheel="FL", motor_torque=100.0)
+    with pytest.raises(UserInputError, match="beyond the tyre's peak"):
+        rigs.wheel_drum(twin, wheel="RL", load=10_000.0, torque=50_000.0)
+    with pytest.raises(UserInputError, match="--motor"):
+        rigs.drive_line(twin, motor="FL")
+
+
+def test_rig_cli(cli):
+    import json
+
+    res = cli("rig", "drive-line", "--wheel", "free", "--json")
+    assert res.code == 0, res.err
+    free = json.loads(res.out)
+    assert free["rig"] == "drive-line" and free["relative_error"]["frequency_hz"] < 1e-4
+    res = cli("rig", "wheel-drum", "--motor-torque", "250 N*m", "--speed", "8 m/s", "--load", "56 kN", "--set",
+              "road.mu=0.8", "--json")
+    assert res.code == 0, res.err
+    assert json.loads(res.out)["relative_error"]["shaft_torque_Nm"] < 1e-6
+    # the four-motor bus: a front hub motor's stiffer drive line rings higher than a rear one
+    front = cli("rig", "drive-line", "--motor", "FL", "--wheel", "free", "--params", FOUR, "--json")
+    rear = cli("rig", "drive-line", "--motor", "RL", "--wheel", "free", "--params", FOUR, "--json")
+    assert front.code == 0 and rear.code == 0, front.err + rear.err
+    assert json.loads(front.out)["measured"]["frequency_hz"] > json.loads(rear.out)["measured"]["frequency_hz"]
+    assert_one_line_error(cli("rig", "quarter-car", "--frequency", "7 m"))
+    assert_one_line_error(cli("rig", "wheel-drum", "--torque", "1", "--slip", "0.1"))
+    text = cli("rig", "quarter-car")
+    assert text.code == 0 and "body_transmissibility" in text.out and "expected" in text.out
 
 
 # ---- chassis under given forces --------------------------------------------------------------------
@@ -250,40 +275,6 @@ def test_ackermann_turns_the_inner_wheel_more(p):
     assert L / math.tan(d_fl) + track / 2 == pytest.approx(L / math.tan(d_fr) - track / 2)
 
 
-# ---- a §2 law in place of the .tir file ----------------------------------------------------------
-def test_wheel_on_a_drum_with_a_section_2_law():
-    """rational law (eq. 7 corrected) as the tyre: steady state r (F_z/F_z0) F_law(κ) = T."""
-    from tractionosc.bus.scenario import parse_scenario
-    from tractionosc.laws import make_law
-
-    sc = parse_scenario({"scenario": {"id": "law", "t_end": "1 s", "road_profile": "flat"},
-                         "tire_law": {"law": "rational", "mu_p": 0.6, "s_p": 0.08, "fz": "57 kN"}}, source="test")
-    twin = BusTwin.from_scenario(sc)
-    p = twin.p
-    assert p[P.LAW_ON] == 1.0
-    w, V, fz, torque = 2, 10.0, 50_000.0, 6_000.0
-    coeffs = _coeffs(p)
-    mf_in, mf_out = np.empty(4), np.empty(2)
-    r = p[P.R_ROLL]
-    sk = 0.5
-
-    def f(t, s):
-        omega, u = s
-        du, _ = tire.slip_rates(p, u, 0.0, sk, 0.5, omega * r - V, V, 0.0)
-        fx, _ = tire.forces(p, w, u / sk, 0.0, fz, mf_in, mf_out, coeffs, V)
-        return [(torque - r * fx) / p[P.J_WHEEL + w], du]
-
-    sol = solve_ivp(f, (0, 5.0), [V / r, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
-    law = make_law("rational", {"mu_p": 0.6, "s_p": 0.08, "fz": 57_000.0})
-    scale = fz / 57_000.0  # the law's own reference load
-    expected = brentq(lambda k: scale * float(law(k)) - torque / r, 0.0, 0.08)
-    assert sol.y[1, -1] / sk == pytest.approx(expected, rel=1e-5)
-    # the friction ellipse removes lateral force at the law's peak
-    _, fy_free = tire.forces(p, w, 0.0, 0.05, fz, mf_in, mf_out, coeffs, V)
-    _, fy_peak = tire.forces(p, w, 0.08, 0.05, p[P.FZ0 + w], mf_in, mf_out, coeffs, V)
-    assert abs(fy_free) > 1000 and abs(fy_peak) < 1e-3 * abs(fy_free)
-
-
 def test_a_speed_law_drives_the_whole_twin():
     from tractionosc.bus.layout import S as St
     from tractionosc.bus.scenario import parse_scenario
@@ -370,29 +361,3 @@ def test_only_eq_20_is_a_brake_law():
                         "brake_law": {"k": 1.0, "omega1": 5.0, "omega2": 20.0}}, source="f")
 
 
-def test_wheel_with_its_drive_on_a_drum(p, twin):
-    """Rotor, reducer, drive line, wheel and tyre on a drum at 8 m/s with a constant air-gap torque:
-    steady state T_shaft = η i T_m and r F_x(κ) = T_shaft, κ the Magic Formula root."""
-    w, V, fz, t_motor = 2, 8.0, 56_000.0, 250.0
-    coeffs = _coeffs(p)
-    mf_in, mf_out = np.empty(4), np.empty(2)
-    r = p[P.R_ROLL]
-    sk, sa = tire.relaxation(p, fz / p[P.N_TIRES + w], mf_in, mf_out, coeffs, p[P.HUB_K + w] / p[P.N_TIRES + w])
-
-    def f(t, s):
-        twist, omega_m, omega, u = s
-        d_twist, d_omega_m, _, t_shaft, _ = drive.rates(p, _m(p), twist, omega_m, t_motor, omega, t_motor)
-        du, _ = tire.slip_rates(p, u, 0.0, sk, sa, omega * r - V, V, 0.0)
-        fx, _ = tire.forces(p, w, u / sk, 0.0, fz, mf_in, mf_out, coeffs, V)
-        return [d_twist, d_omega_m, (t_shaft - r * fx) / p[P.J_WHEEL + w], du]
-
-    omega0 = V / r
-    sol = solve_ivp(f, (0, 15.0), [0.0, omega0 * p[_m(p) + M.RATIO], omega0, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
-    twist, omega_m, omega, u = sol.y[:, -1]
-    t_shaft = drive.shaft_torque(p, _m(p), twist, omega_m, omega)
-    assert t_shaft == pytest.approx(p[_m(p) + M.ETA_GEAR] * p[_m(p) + M.RATIO] * t_motor, rel=1e-6)
-    n = p[P.N_TIRES + w]
-    mf = MagicFormulaTire(twin.params.values.tire.tir_file, mu_road=0.8)
-    kappa = brentq(lambda k: n * float(mf.fx(k, 0.0, 0.0, fz / n)) - t_shaft / r, 0.0, 0.3)
-    assert u / sk == pytest.approx(kappa, rel=1e-5)
-    assert omega_m == pytest.approx(p[_m(p) + M.RATIO] * omega, rel=1e-9)

@@ -60,6 +60,9 @@ JSON_RUNS = {
     ("tire", "show"): ["tire", "show", "CityBus_Pac02Tire.tir"],
     ("tire", "eval"): ["tire", "eval", "CityBus_Pac02Tire.tir", "--fz", "30000"],
     ("reproduce",): ["reproduce", "--no-progress", "--out", "{tmp}/report"],
+    ("rig", "wheel-drum"): ["rig", "wheel-drum", "--slip", "0.05"],
+    ("rig", "quarter-car"): ["rig", "quarter-car", "--frequency", "2 Hz"],
+    ("rig", "drive-line"): ["rig", "drive-line"],
 }
 
 
@@ -70,7 +73,8 @@ def _has_json(cmd) -> bool:
 def test_the_walk_finds_every_verb():
     names = {" ".join(p) for p in COMMANDS}
     assert {"reproduce", "simulate", "modes", "sweep", "analyze", "hopf", "cycles", "psd", "detect", "compare",
-            "params show", "laws list", "laws plot", "tire show", "tire eval", "tire plot", "scenarios list"} <= names
+            "params show", "laws list", "laws plot", "tire show", "tire eval", "tire plot", "scenarios list",
+            "rig wheel-drum", "rig quarter-car", "rig drive-line"} <= names
     missing = [" ".join(p) for p, c in COMMANDS.items() if _has_json(c) and p not in JSON_RUNS]
     assert not missing, f"verbs with --json but no sample run here: {missing}"
 

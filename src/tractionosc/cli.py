@@ -27,6 +27,9 @@ tire_app = typer.Typer(no_args_is_help=True, help="Magic Formula tyres from .tir
 app.add_typer(params_app, name="params")
 app.add_typer(laws_app, name="laws")
 scenarios_app = typer.Typer(no_args_is_help=True, help="Scenarios of the bus digital twin (SPEC §6.1).")
+rig_app = typer.Typer(no_args_is_help=True, help="One subsystem of the bus twin on its test rig, against its "
+                      "known answer (measured, expected, relative error).")
+app.add_typer(rig_app, name="rig")
 app.add_typer(tire_app, name="tire")
 app.add_typer(scenarios_app, name="scenarios")
 
@@ -190,6 +193,79 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
     else:
         typer.echo(f"{summary['out']}: {summary['samples']} samples of {', '.join(summary['states'])} "
                    f"({summary['solver']}, {summary['steps']} steps, {summary['wall_seconds']:.2f} s)")
+
+
+RIG_SCENARIO = typer.Option("straight-accel-dry", "--scenario", help="Scenario whose parameters the rig uses "
+                                                                  "(road friction, tyre law, layout).")
+RIG_SET = typer.Option([], "--set", help="Override a parameter KEY=VALUE (units allowed), repeatable.")
+RIG_PARAMS = typer.Option(None, "--params", help="Parameter file laid over the scenario's preset.")
+RIG_JSON = typer.Option(False, "--json", help="Print the result as JSON.")
+
+
+def _quantity(value: Optional[str], kind: str, option: str) -> Optional[float]:
+    from .units import to_si
+
+    return None if value is None else to_si(value, kind, field=option)
+
+
+def _rig(name: str, scenario: str, set_: List[str], params: Optional[Path], as_json: bool, **settings: Any) -> None:
+    from .bus.api import run_rig
+
+    result = run_rig(name, scenario=scenario, overrides=_key_values(set_, "--set"), params_file=params, **settings)
+    if as_json:
+        _print_json(result)
+        return
+    typer.echo(f"{result['rig']}: " + ", ".join(f"{k} {v}" for k, v in result["settings"].items()))
+    for key, value in result["measured"].items():
+        ref = result["expected"].get(key)
+        tail = f"  expected {ref:.6g}  relative error {result['relative_error'][key]:.1e}" if ref is not None else ""
+        typer.echo(f"  {key:<24} {value:.6g}{tail}")
+
+
+@rig_app.command("wheel-drum")
+def rig_wheel_drum(wheel: Optional[str] = typer.Option(None, "--wheel", help="Wheel FL FR RL RR (default: the "
+                                                                               "first motor's)."),
+                   speed: str = typer.Option("10 m/s", "--speed", help="Drum surface speed."),
+                   load: str = typer.Option("50 kN", "--load", help="Vertical load on the wheel position."),
+                   torque: Optional[str] = typer.Option(None, "--torque", help="Drive torque at the wheel."),
+                   motor_torque: Optional[str] = typer.Option(None, "--motor-torque", help="Air-gap torque of the "
+                                                              "wheel's motor (through reducer and drive line)."),
+                   slip: Optional[float] = typer.Option(None, "--slip", help="Hold the wheel at this slip."),
+                   duration: str = typer.Option("5 s", "--duration", help="Time to the steady state."),
+                   scenario: str = RIG_SCENARIO, set_: List[str] = RIG_SET, params: Optional[Path] = RIG_PARAMS,
+                   as_json: bool = RIG_JSON) -> None:
+    """A wheel on a drum at a given torque, motor torque or slip: steady slip and force against the tyre file
+    (or the scenario's §2 law), shaft torque against η i T_m."""
+    _rig("wheel-drum", scenario, set_, params, as_json, wheel=wheel, speed=_quantity(speed, "speed", "--speed"),
+         load=_quantity(load, "force", "--load"), torque=_quantity(torque, "torque", "--torque"),
+         motor_torque=_quantity(motor_torque, "torque", "--motor-torque"), slip=slip,
+         duration=_quantity(duration, "time", "--duration"))
+
+
+@rig_app.command("quarter-car")
+def rig_quarter_car(corner: str = typer.Option("FL", "--corner", help="Corner of an independent axle."),
+                    frequency: str = typer.Option("1 Hz", "--frequency", help="Shaker frequency."),
+                    amplitude: str = typer.Option("1 mm", "--amplitude", help="Shaker (road height) amplitude."),
+                    duration: str = typer.Option("12 s", "--duration", help="Run time; the last 4 s are measured."),
+                    scenario: str = RIG_SCENARIO, set_: List[str] = RIG_SET, params: Optional[Path] = RIG_PARAMS,
+                    as_json: bool = RIG_JSON) -> None:
+    """A corner on a shaker: body transmissibility against the linear two-mass transfer function, contact loss."""
+    _rig("quarter-car", scenario, set_, params, as_json, corner=corner,
+         frequency=_quantity(frequency, "frequency", "--frequency"),
+         amplitude=_quantity(amplitude, "length", "--amplitude"), duration=_quantity(duration, "time", "--duration"))
+
+
+@rig_app.command("drive-line")
+def rig_drive_line(motor: Optional[str] = typer.Option(None, "--motor", help="Motor name (default: the first)."),
+                   wheel: str = typer.Option("locked", "--wheel", help="The wheel: locked or free of the road."),
+                   twist: float = typer.Option(0.01, "--twist", help="Initial twist of the drive line (rad)."),
+                   duration: str = typer.Option("2 s", "--duration", help="Run time."),
+                   scenario: str = RIG_SCENARIO, set_: List[str] = RIG_SET, params: Optional[Path] = RIG_PARAMS,
+                   as_json: bool = RIG_JSON) -> None:
+    """A motor's drive line ringing on a locked or free wheel: frequency and decrement against the two-inertia
+    oscillator."""
+    _rig("drive-line", scenario, set_, params, as_json, motor=motor, wheel=wheel, twist=twist,
+         duration=_quantity(duration, "time", "--duration"))
 
 
 @scenarios_app.command("list")

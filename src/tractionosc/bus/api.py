@@ -70,3 +70,17 @@ def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mappin
     twin = BusTwin.from_scenario(id_or_path, overrides=overrides, params_file=params_file)
     loop = "closed" if closed_loop else "open"
     return [dict(m.as_dict(), loop=loop) for m in modes(twin, at, closed_loop=closed_loop)]
+
+
+def run_rig(rig: str, *, scenario: str = "straight-accel-dry", overrides: Mapping[str, Any] | None = None,
+            params_file: str | Path | None = None, **settings: Any) -> dict:
+    """Run a subsystem rig (:mod:`.rigs`: ``wheel-drum``, ``quarter-car``, ``drive-line``) on the twin of
+    ``scenario`` with its parameters (``--params``, ``--set``); the result as plain data."""
+    from . import rigs
+    from .twin import BusTwin
+
+    functions = {"wheel-drum": rigs.wheel_drum, "quarter-car": rigs.quarter_car, "drive-line": rigs.drive_line}
+    if rig not in functions:
+        raise UserInputError(f"no rig {rig!r}", allowed=", ".join(functions))
+    twin = BusTwin.from_scenario(scenario, overrides=overrides, params_file=params_file)
+    return functions[rig](twin, **{k: v for k, v in settings.items() if v is not None}).as_dict()

@@ -40,8 +40,10 @@ class LawTable:
     slope: np.ndarray
     peak: float
     reference_load: float | None  # the law's own ``fz`` (N), if it has one
+    law: Any = None  # the law object itself (rigs compare the twin against it)
 
     def as_vector(self) -> np.ndarray:
+        """Values then slopes: the block of the parameter vector."""
         return np.concatenate([self.force, self.slope])
 
 
@@ -77,4 +79,4 @@ def tabulate(mapping: Mapping[str, Any], *, source: str) -> LawTable:
     if family == "pacejka":
         ref = law.load
     return LawTable(family, kind, float(x[0]), float(dx), force, slope, float(np.max(np.abs(force))),
-                    float(ref) if ref else None)
+                    float(ref) if ref else None, law)

@@ -1,0 +1,283 @@
+"""Test rigs: each subsystem of the twin alone, driven the way a test bench drives it, against its known answer.
+
+The compiled subsystem functions (the very ones the plant calls) are integrated with SciPy
+(``solve_ivp``, LSODA or RK45 at tight tolerances), so a wrong sign or factor inside one of them shows here
+rather than somewhere in a 54-state vehicle. Every rig returns a :class:`RigResult`: what it measured, the
+independent reference value of each measured quantity, and their relative differences.
+
+* :func:`drive_line` — the rotor, reducer and drive line of one motor on a locked wheel, or with the wheel
+  free of the road (lossless reducer: the linear two-inertia oscillator); reference: its damped frequency
+  and logarithmic decrement, ``ω_n² = c_m / J_eq`` with ``J_eq = J_m i²`` (locked) or
+  ``J_m i² J_w / (J_m i² + J_w)`` (free), ``ζ = d_m / (2 √(c_m J_eq))``.
+* :func:`wheel_drum` — one wheel on a drum at speed ``V`` and load ``F_z``: driven by a torque at the wheel,
+  by its motor's air-gap torque through reducer and drive line, or held at a slip; reference: the steady
+  slip that is the root of ``r F_x(κ) = T`` with ``F_x`` of :class:`~tractionosc.laws.pacejka.MagicFormulaTire`
+  (the ``.tir`` file, independently of the coefficient-vector kernel) or of the scenario's §2 law, and the
+  shaft torque ``η i T_m``.
+* :func:`quarter_car` — a corner (its share of the sprung mass on the spring, the unsprung mass on the radial
+  tyre) on a shaker of sinusoidal road height; reference: the body amplitude of the linear two-mass transfer
+  function while the tyre stays on the road; the share of time out of contact is measured.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from ..errors import UserInputError
+from ..params.schema import G
+from .layout import M, P, S, WHEELS, motor_row
+
+RIGS = ("wheel-drum", "quarter-car", "drive-line")
+
+
+@dataclass(frozen=True)
+class RigResult:
+    """One rig run: its settings, what it measured, the reference value of each measured quantity."""
+
+    rig: str
+    settings: dict[str, Any]
+    measured: dict[str, float]
+    expected: dict[str, float] = field(default_factory=dict)
+
+    def relative_error(self) -> dict[str, float]:
+        """``|measured − expected| / |expected|`` of every quantity with a reference."""
+        return {k: abs(self.measured[k] - e) / abs(e) if e else abs(self.measured[k])
+                for k, e in self.expected.items()}
+
+    def as_dict(self) -> dict[str, Any]:
+        """The result as plain data (the CLI's JSON)."""
+        return {"rig": self.rig, "settings": self.settings, "measured": self.measured, "expected": self.expected,
+                "relative_error": self.relative_error()}
+
+
+def _motor(twin, motor: str | None) -> tuple[int, int, int]:
+    """``(motor index, row offset, wheel index)`` of ``motor`` (default: the first)."""
+    names = twin.layout.motors
+    if motor is None:
+        motor = names[0]
+    if motor not in names:
+        raise UserInputError(f"no motor {motor!r}", field="--motor", allowed=", ".join(names))
+    j = names.index(motor)
+    return j, motor_row(twin.p, j), twin.layout.motor_wheels[j]
+
+
+def _wheel(wheel: str) -> int:
+    if wheel not in WHEELS:
+        raise UserInputError(f"no wheel {wheel!r}", field="--wheel", allowed=", ".join(WHEELS))
+    return WHEELS.index(wheel)
+
+
+def _positive(value: float, name: str) -> float:
+    if not (math.isfinite(value) and value > 0):
+        raise UserInputError(f"must be a finite number > 0, got {value}", field=name)
+    return float(value)
+
+
+# ---- drive line -----------------------------------------------------------------------------------------
+def drive_line(twin, *, motor: str | None = None, wheel: str = "locked", twist: float = 0.01,
+               duration: float = 2.0) -> RigResult:
+    """Free vibration of a motor's drive line from an initial twist (rad), the wheel ``"locked"`` or ``"free"``
+    of the road, the reducer lossless (η = 1: the classic linear two-inertia oscillator)."""
+    from scipy.integrate import solve_ivp
+    from scipy.signal import find_peaks
+
+    from . import drive
+
+    if wheel not in ("locked", "free"):
+        raise UserInputError(f"wheel {wheel!r}", field="--wheel", allowed="locked, free")
+    _positive(duration, "--duration")
+    j, m, w = _motor(twin, motor)
+    p = twin.p.copy()
+    p[m + M.ETA_GEAR] = 1.0
+    j_wheel = p[P.J_WHEEL + w]
+    free = wheel == "free"
+
+    def f(t, s):
+        d_twist, d_omega, _, t_shaft, _ = drive.rates(p, m, s[0], s[1], 0.0, s[2], 0.0)
+        return [d_twist, d_omega, t_shaft / j_wheel if free else 0.0]
+
+    sol = solve_ivp(f, (0.0, duration), [twist, 0.0, 0.0], rtol=1e-10, atol=1e-12, dense_output=True,
+                    max_step=1e-3)
+    t = np.linspace(0.0, duration, 200_001)
+    x = sol.sol(t)[0]
+    peaks, _ = find_peaks(x)
+    if peaks.size < 3:
+        raise UserInputError(f"fewer than 3 periods in {duration:g} s", field="--duration",
+                             allowed="a longer duration")
+    period = float(np.diff(t[peaks]).mean())
+    decrement = float(np.log(x[peaks[0]] / x[peaks[1]]))
+    j_rot = p[m + M.J_ROTOR] * p[m + M.RATIO] ** 2
+    j_eq = j_rot * j_wheel / (j_rot + j_wheel) if free else j_rot
+    c, d = p[m + M.C_SHAFT], p[m + M.D_SHAFT]
+    zeta = d / (2 * math.sqrt(c * j_eq))
+    wd = math.sqrt(c / j_eq) * math.sqrt(1 - zeta**2)
+    return RigResult("drive-line", {"motor": twin.layout.motors[j], "wheel": wheel, "twist_rad": twist,
+                                    "duration_s": duration},
+                     {"frequency_hz": 1.0 / period, "log_decrement": decrement},
+                     {"frequency_hz": wd / (2 * math.pi), "log_decrement": 2 * math.pi * zeta / math.sqrt(1 - zeta**2)})
+
+
+# ---- wheel on a drum ----------------------------------------------------------------------------------------
+def _expected_force(twin, w: int, kappa: float, fz: float, speed: float) -> float:
+    """The reference longitudinal force (N) of wheel position ``w`` at slip ``kappa`` and load ``fz``: the
+    scenario's §2 law scaled by load, or the ``.tir`` file's Magic Formula (each tyre of a dual position
+    carrying half)."""
+    law = twin.scenario.tire_law
+    if law is not None:
+        x = kappa if law.kind == 0 else kappa * max(abs(speed), twin.p[P.V_LOW])
+        ref = law.reference_load or twin.p[P.LAW_FZREF]
+        value = law.law.steady_state(x) if hasattr(law.law, "steady_state") else law.law(x)
+        return float(fz / ref * np.asarray(value, float))
+    from ..laws.pacejka.magic_formula import MagicFormulaTire
+
+    n = twin.p[P.N_TIRES + w]
+    mf = MagicFormulaTire(twin.params.values.tire.tir_file, mu_road=twin.params.values.road.mu)
+    return float(n * mf.fx(kappa, 0.0, 0.0, fz / n))
+
+
+def wheel_drum(twin, *, wheel: str | None = None, speed: float = 10.0, load: float = 50_000.0,
+               torque: float | None = None, motor_torque: float | None = None, slip: float | None = None,
+               duration: float = 5.0) -> RigResult:
+    """One wheel on a drum at ``speed`` (m/s) and ``load`` (N) until steady: driven by ``torque`` at the wheel
+    (N·m), by its motor's constant air-gap ``motor_torque`` (N·m, through the reducer and drive line), or held at
+    ``slip``. Measures the steady slip, the longitudinal force, the shaft torque (driven by the motor)."""
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import brentq
+
+    from . import drive, tire
+
+    given = [x is not None for x in (torque, motor_torque, slip)]
+    if sum(given) != 1:
+        raise UserInputError("give exactly one of a wheel torque, a motor torque or a slip",
+                             field="--torque / --motor-torque / --slip")
+    speed, load, duration = _positive(speed, "--speed"), _positive(load, "--load"), _positive(duration, "--duration")
+    p = twin.p
+    if motor_torque is not None:
+        j, m, w = _motor(twin, None) if wheel is None else _motor_on(twin, _wheel(wheel))
+    else:
+        w = _wheel(wheel or WHEELS[twin.layout.motor_wheels[0]])
+    coeffs = p[int(p[P.MF_OFF]):]
+    mf_in, mf_out = np.empty(4), np.empty(2)
+    r = p[P.R_ROLL]
+    n = p[P.N_TIRES + w]
+    sk, sa = tire.relaxation(p, load / n, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n)
+    settings = {"wheel": WHEELS[w], "speed_m_s": speed, "load_N": load, "duration_s": duration}
+
+    def fx_of(u):
+        return tire.forces(p, w, u / sk, 0.0, load, mf_in, mf_out, coeffs, speed)[0]
+
+    if slip is not None:
+        if not (math.isfinite(slip) and -1.0 < slip < 1.0):
+            raise UserInputError(f"slip {slip} outside -1 < κ < 1", field="--slip")
+        omega = speed * (1 + slip) / r
+        sol = solve_ivp(lambda t, s: [tire.slip_rates(p, s[0], 0.0, sk, sa, omega * r - speed, speed, 0.0)[0]],
+                        (0, duration), [0.0], method="LSODA", rtol=1e-10, atol=1e-12)
+        u = sol.y[0, -1]
+        return RigResult("wheel-drum", {**settings, "slip": slip}, {"slip": u / sk, "fx_N": fx_of(u)},
+                         {"slip": slip, "fx_N": _expected_force(twin, w, slip, load, speed)})
+
+    if torque is not None:
+        def f(t, s):
+            omega, u = s
+            du, _ = tire.slip_rates(p, u, 0.0, sk, sa, omega * r - speed, speed, 0.0)
+            return [(torque - r * fx_of(u)) / p[P.J_WHEEL + w], du]
+
+        sol = solve_ivp(f, (0, duration), [speed / r, 0.0], method="LSODA", rtol=1e-10, atol=1e-12)
+        omega, u = sol.y[:, -1]
+        drive_torque = torque
+        measured = {"slip": u / sk, "wheel_slip": omega * r / speed - 1.0, "fx_N": fx_of(u)}
+        expected_shaft = None
+        settings["torque_Nm"] = torque
+    else:
+        def f(t, s):
+            tw, om_m, omega, u = s
+            d_tw, d_om, _, t_shaft, _ = drive.rates(p, m, tw, om_m, motor_torque, omega, motor_torque)
+            du, _ = tire.slip_rates(p, u, 0.0, sk, sa, omega * r - speed, speed, 0.0)
+            return [d_tw, d_om, (t_shaft - r * fx_of(u)) / p[P.J_WHEEL + w], du]
+
+        omega0 = speed / r
+        sol = solve_ivp(f, (0, duration), [0.0, omega0 * p[m + M.RATIO], omega0, 0.0], method="LSODA", rtol=1e-10,
+                        atol=1e-12)
+        tw, om_m, omega, u = sol.y[:, -1]
+        t_shaft = drive.shaft_torque(p, m, tw, om_m, omega)
+        eta = p[m + M.ETA_GEAR]
+        expected_shaft = (eta if motor_torque >= 0 else 1.0 / eta) * p[m + M.RATIO] * motor_torque
+        drive_torque = t_shaft
+        measured = {"slip": u / sk, "wheel_slip": omega * r / speed - 1.0, "fx_N": fx_of(u), "shaft_torque_Nm": t_shaft,
+                    "rotor_to_wheel_speed": om_m / omega}
+        settings.update(motor=twin.layout.motors[j], motor_torque_Nm=motor_torque)
+    # the steady slip is the root below the force peak (the stable branch), bracketed by 0 and the peak's slip
+    sign = 1.0 if drive_torque >= 0 else -1.0
+    grid = sign * np.linspace(0.0, 0.5, 2001)
+    forces = np.array([sign * _expected_force(twin, w, k, load, speed) for k in grid])
+    k_peak, peak = grid[int(np.argmax(forces))], float(forces.max())
+    if abs(drive_torque) / r >= peak:
+        raise UserInputError(f"{abs(drive_torque) / r:.0f} N at the contact is beyond the tyre's peak {peak:.0f} N at "
+                             f"this load: the wheel spins up, there is no steady slip", field="--torque / --motor-torque")
+    kappa = brentq(lambda k: _expected_force(twin, w, k, load, speed) - drive_torque / r, 0.0, k_peak, xtol=1e-14)
+    expected = {"slip": kappa, "wheel_slip": kappa, "fx_N": drive_torque / r}
+    if expected_shaft is not None:
+        expected.update(shaft_torque_Nm=expected_shaft, rotor_to_wheel_speed=p[m + M.RATIO])
+    return RigResult("wheel-drum", settings, {k: float(v) for k, v in measured.items()}, expected)
+
+
+def _motor_on(twin, w: int) -> tuple[int, int, int]:
+    for j, mw in enumerate(twin.layout.motor_wheels):
+        if mw == w:
+            return j, motor_row(twin.p, j), w
+    raise UserInputError(f"no motor drives wheel {WHEELS[w]}", field="--wheel",
+                         allowed=", ".join(twin.layout.driven_wheels()))
+
+
+# ---- a corner on a shaker ------------------------------------------------------------------------------------
+def quarter_car(twin, *, corner: str = "FL", frequency: float = 1.0, amplitude: float = 1e-3,
+                duration: float = 12.0) -> RigResult:
+    """An independent corner (its share ``F_s0/g`` of the sprung mass on the spring, the unsprung mass on the
+    radial tyre) on a shaker of road height ``amplitude sin(2π f t)``; body amplitude over the last 4 s."""
+    from scipy.integrate import solve_ivp
+
+    from . import suspension, tire
+
+    w = _wheel(corner)
+    p = twin.p
+    if p[P.BEAM + w // 2] > 0.5:
+        raise UserInputError(f"corner {corner} is on a beam axle: the quarter car needs an independent corner",
+                             field="--corner", allowed=", ".join(WHEELS[2 * a + k] for a in range(2) if p[P.BEAM + a] < 0.5
+                                                                  for k in range(2)))
+    frequency, amplitude = _positive(frequency, "--frequency"), _positive(amplitude, "--amplitude")
+    duration = _positive(duration, "--duration")
+    if duration < 4.0 + 3.0 / frequency:
+        raise UserInputError(f"{duration:g} s leaves no settled 4 s to measure", field="--duration",
+                             allowed=f">= {4.0 + 3.0 / frequency:g} s")
+    mb = p[P.FS0 + w] / G
+    mu = p[P.M_U + w // 2]
+    om = 2 * math.pi * frequency
+    y = np.zeros(S.SIZE)
+
+    def f(t, s):
+        y[S.HEAVE], y[S.HEAVE_RATE], y[S.ZU + w], y[S.WU + w] = s
+        fs, _, _ = suspension.spring_force(p, y, w)
+        fz, _ = tire.vertical(p, w, amplitude * math.sin(om * t) - s[2], amplitude * om * math.cos(om * t) - s[3])
+        return [s[1], (fs - mb * G) / mb, s[3], (fz - fs - mu * G) / mu]
+
+    sol = solve_ivp(f, (0, duration), [0, 0, 0, 0], rtol=1e-9, atol=1e-12, dense_output=True,
+                    max_step=min(0.002, 0.05 / frequency))
+    t = np.linspace(duration - 4.0, duration, 40_001)
+    s = sol.sol(t)
+    body = s[0]
+    fz = np.array([tire.vertical(p, w, amplitude * math.sin(om * tk) - zk, amplitude * om * math.cos(om * tk) - vk)[0]
+                   for tk, zk, vk in zip(t[::10], s[2][::10], s[3][::10])])
+    ks, cs, kt, ct = p[P.K_SUSP + w], p[P.C_SUSP + w], p[P.KT + w], p[P.CT + w]
+    mass = np.diag([mb, mu])
+    stiff = np.array([[ks, -ks], [-ks, ks + kt]])
+    damp = np.array([[cs, -cs], [-cs, cs + ct]])
+    x = np.linalg.solve(-om**2 * mass + 1j * om * damp + stiff, np.array([0, kt + 1j * om * ct]))
+    measured = {"body_transmissibility": float((body.max() - body.min()) / 2 / amplitude),
+                "min_fz_N": float(fz.min()), "contact_lost_share": float(np.mean(fz == 0.0))}
+    expected = {"body_transmissibility": float(abs(x[0]))} if measured["contact_lost_share"] == 0 else {}
+    return RigResult("quarter-car", {"corner": corner, "frequency_hz": frequency, "amplitude_m": amplitude,
+                                     "duration_s": duration}, measured, expected)
