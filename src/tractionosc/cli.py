@@ -655,7 +655,8 @@ def laws_plot(family: str = typer.Argument(..., help="Law family (see `tractiono
             nested.setdefault("parameters", {})[key.split(".", 1)[1]] = value
         else:
             nested[key] = value
-    values = {**LAWS[family].example, **nested} if not (family == "expression" and "kinetic" in nested) else nested
+    own_form = any(key in nested for key in LAWS[family].example_replaced_by)
+    values = nested if own_form else {**LAWS[family].example, **nested}
     law = make_law(family, values, prefix="--param")
     if range_ is not None and not range_[0] < range_[1]:
         raise UserInputError(f"LOW must be below HIGH, got {range_[0]} {range_[1]}", field="--range")

@@ -23,8 +23,7 @@ import numpy as np
 
 from .data import shipped_tires, tire_path
 from .io_utils import write_text_atomic
-from .laws import LAWS, Coulomb, LuGre, MagicFormulaTire, Pacejka, RationalAdhesion, StribeckPolynomial, make_law
-from .laws.stribeck import BrakeTorque
+from .laws import LAWS, MagicFormulaTire, make_law
 from .report.figures import law_curve, plot_law, plot_tire
 
 Progress = Callable[[str, int, int], None]
@@ -39,43 +38,9 @@ class ReproduceResult:
 
 
 def law_checks(law) -> list[str]:
-    """Measured checks of a law's defining property, as Markdown bullet text."""
-    out: list[str] = []
-    if isinstance(law, StribeckPolynomial):
-        v = np.linspace(0, 1.2 * law.V22, 200001)
-        f = law(v)
-        i_max = np.argmax(f[v < 0.5 * (law.V21 + law.V22)])
-        sel = v > 0.5 * (law.V21 + law.V22)
-        i_min = np.argmin(f[sel])
-        out.append(f"numerical local max at V = {v[i_max]:.5f} (V21 = {law.V21:g}); local min at "
-                   f"V = {v[sel][i_min]:.5f} (V22 = {law.V22:g}); F(V22) = {law(law.V22):.6g} "
-                   f"vs closed form {law.force_at_minimum:.6g}; D = {law.discriminant:.6g} vs "
-                   f"((V22²−V21²)/(V21²V22²))² = {((law.V22**2 - law.V21**2) / (law.V21**2 * law.V22**2))**2:.6g}")
-    elif isinstance(law, BrakeTorque):
-        w = np.linspace(0, 1.2 * law.omega2, 200001)
-        m = law(w)
-        out.append(f"numerical max at ω = {w[np.argmax(m[w < 0.5 * (law.omega1 + law.omega2)])]:.5f} "
-                   f"(ω1 = {law.omega1:g})")
-    elif isinstance(law, RationalAdhesion):
-        s = np.linspace(0, 1, 1000001)
-        mu = law.mu(s)
-        out.append(f"numerical peak μ = {mu.max():.6f} at s = {s[np.argmax(mu)]:.5f} "
-                   f"(μ_p = {law.mu_p:g}, s_p = {law.s_p:g})")
-    elif isinstance(law, Coulomb):
-        v = np.array([1e-2, 1e-1])
-        errs = [float(np.max(np.abs(Coulomb(law.static, law.kinetic, eps)(v) - law.sliding_force(v))))
-                for eps in (1e-2, 1e-3, 1e-4)]
-        out.append("max |regularised − exact| at v ∈ {0.01, 0.1} m/s for ε = 1e-2, 1e-3, 1e-4: "
-                   + ", ".join(f"{e:.3g}" for e in errs) + " N")
-    elif isinstance(law, LuGre):
-        v = np.linspace(-0.05, 0.05, 11)
-        v = v[v != 0]
-        gap = np.max(np.abs(law(v, law.steady_bristle(v)) - law.steady_state(v)))
-        out.append(f"max |F(v, z_ss) − Stribeck curve| = {gap:.3g} N over 10 speeds")
-    elif isinstance(law, Pacejka):
-        kx, _ = law.tire.slip_stiffness(law.load)
-        out.append(f"slip stiffness K_x = {kx:.6g} N at Fz = {law.load:g} N")
-    return out
+    """Measured checks of a law's defining property, as Markdown bullet text (the law's own
+    :meth:`~tractionosc.laws.base.Law.self_check`)."""
+    return law.self_check()
 
 
 def run_reproduce(outdir: str | Path = "report", progress: Progress | None = None) -> ReproduceResult:

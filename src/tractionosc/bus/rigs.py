@@ -130,7 +130,7 @@ def _expected_force(twin, w: int, kappa: float, fz: float, speed: float) -> floa
     if law is not None:
         x = kappa if law.kind == 0 else kappa * max(abs(speed), twin.p[P.V_LOW])
         ref = law.reference_load or twin.p[P.LAW_FZREF]
-        value = law.law.steady_state(x) if hasattr(law.law, "steady_state") else law.law(x)
+        value = law.law.steady_force(x)
         return float(fz / ref * np.asarray(value, float))
     from ..laws.pacejka.magic_formula import MagicFormulaTire
 

@@ -54,9 +54,12 @@ def tabulate(mapping: Mapping[str, Any], *, source: str) -> LawTable:
     if not isinstance(family, str):
         raise UserInputError("missing key", source=source, field="tire_law.law",
                              allowed="a law family of `tractionosc laws list` except brake-poly")
-    if family == "brake-poly":
-        raise UserInputError("the brake law (eq. 20) is a torque of wheel speed, not a tyre force law",
-                             source=source, field="tire_law.law")
+    from ..laws import LAWS, ensure_registered
+
+    ensure_registered()
+    if family in LAWS and LAWS[family].role != "friction":
+        raise UserInputError(f"{family} is a {LAWS[family].role} law, not a tyre force law", source=source,
+                             field="tire_law.law", allowed="a law family of `tractionosc laws list` with role friction")
     law = make_law(family, data, source=source, prefix="tire_law")
     kind_name = law.variable_kinds[0]
     if kind_name == "dimensionless":
@@ -67,16 +70,11 @@ def tabulate(mapping: Mapping[str, Any], *, source: str) -> LawTable:
         raise UserInputError(f"law {family!r} has a {kind_name} variable", source=source, field="tire_law.law",
                              allowed="a law of slip or of sliding speed")
     x = np.linspace(-span, span, N_POINTS)
-    if family == "lugre":
-        force = law.steady_state(x)
-    else:
-        force = np.asarray(law(x), float) * np.ones_like(x)
+    force = np.asarray(law.steady_force(x), float) * np.ones_like(x)  # a law with states: in steady sliding
     if not np.all(np.isfinite(force)):
         raise UserInputError(f"law {family!r} is not finite over ±{span:g}", source=source, field="tire_law")
     dx = x[1] - x[0]
     slope = np.gradient(force, dx, edge_order=2)
-    ref = getattr(law, "fz", None)
-    if family == "pacejka":
-        ref = law.load
+    ref = law.reference_load
     return LawTable(family, kind, float(x[0]), float(dx), force, slope, float(np.max(np.abs(force))),
                     float(ref) if ref else None, law)

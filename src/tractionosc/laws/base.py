@@ -12,6 +12,13 @@ From it come
 
 Validity conditions are checked in ``__post_init__`` and raise :class:`LawDomainError`.
 Laws register themselves by family name with :func:`register_law`.
+
+A law also says what it means at a contact (:mod:`tractionosc.models.contact` reads only this, never the
+law's class): its :attr:`Law.role` (a friction force, or a brake torque that is no contact law), whether it
+has a static limit (:meth:`Law.static_limit`) and then its kinetic magnitude (:meth:`Law.kinetic_magnitude`)
+— which gives the exact stick-slip switch —, its extra states and their rates (:attr:`Law.states`,
+:meth:`Law.state_rates`), whether the model it makes is stiff (:attr:`Law.stiff`), its force in steady
+sliding (:meth:`Law.steady_force`) and its own reference load (:attr:`Law.reference_load`).
 """
 
 from __future__ import annotations
@@ -59,6 +66,14 @@ class Law:
     example: ClassVar[dict] = {}
     #: the variable range in which :attr:`example` is worth drawing
     example_range: ClassVar[tuple[float, float]] = (-1.0, 1.0)
+    #: keys that, when given, make :attr:`example` not apply (the example's other values belong to its form)
+    example_replaced_by: ClassVar[tuple[str, ...]] = ()
+    #: ``"friction"``: a force at a contact; ``"brake"``: a torque of wheel speed (eq. 20), not a contact law
+    role: ClassVar[str] = "friction"
+    #: the law's own states beside the model's (name, unit, description), in the order of :attr:`variables`
+    states: ClassVar[tuple[tuple[str, str, str], ...]] = ()
+    #: a model with this law is stiff (fast internal dynamics): the engine picks an implicit solver
+    stiff: ClassVar[bool] = False
 
     # ---- the one definition -------------------------------------------------------------
     @staticmethod
@@ -67,6 +82,34 @@ class Law:
 
     def check(self) -> None:
         """Raise :class:`LawDomainError` if the parameters violate the law's validity condition."""
+
+    # ---- contact semantics (see module docstring) --------------------------------------------
+    def static_limit(self, p: Mapping[str, Any]) -> Any | None:
+        """The static (breakaway) limit in terms of the parameter mapping ``p`` (values or symbols, the keys of
+        :meth:`parameters`), or None: the law has no stick phase."""
+        return None
+
+    def kinetic_magnitude(self, speed: Any, p: Mapping[str, Any], xp: Any) -> Any:
+        """The magnitude of the sliding force at sliding speed ``speed > 0`` (the kinetic curve the exact switch
+        uses while sliding); by default the formula at ``v = speed``."""
+        return self.formula({"v": speed}, p, xp)
+
+    def state_rates(self, x: Mapping[str, Any], p: Mapping[str, Any], xp: Any) -> dict[str, Any]:
+        """Time derivatives of the law's own :attr:`states` at the variables ``x``."""
+        return {}
+
+    def steady_force(self, v: Any) -> Any:
+        """The force in steady sliding at ``v`` (a law with states: with them at rest); by default the law."""
+        return self(v)
+
+    @property
+    def reference_load(self) -> float | None:
+        """The normal load the law's force is for (N), where it has one; None: a force law without a load."""
+        return None
+
+    def self_check(self) -> list[str]:
+        """Measured checks of the law's defining property (Markdown text for the report); none by default."""
+        return []
 
     # ---- generated forms ----------------------------------------------------------------
     def __post_init__(self) -> None:

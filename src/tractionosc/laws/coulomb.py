@@ -75,6 +75,23 @@ class Coulomb(Law):
         syms["atan"] = sp.Integer(1 if self.regularisation == "atan" else 0)
         return syms
 
+    # ---- contact semantics: the exact switch -----------------------------------------------
+    def static_limit(self, p: Mapping[str, Any]) -> Any:
+        """R1."""
+        return p["R1"]
+
+    def kinetic_magnitude(self, speed: Any, p: Mapping[str, Any], xp: Any) -> Any:
+        """R2 (the formula is the regularised curve; the kinetic force itself is constant)."""
+        return p["R2"]
+
+    def self_check(self) -> list[str]:
+        """The regularised curve's distance from the exact one for three ε."""
+        v = np.array([1e-2, 1e-1])
+        errs = [float(np.max(np.abs(Coulomb(self.static, self.kinetic, eps)(v) - self.sliding_force(v))))
+                for eps in (1e-2, 1e-3, 1e-4)]
+        return ["max |regularised − exact| at v ∈ {0.01, 0.1} m/s for ε = 1e-2, 1e-3, 1e-4: "
+                + ", ".join(f"{e:.3g}" for e in errs) + " N"]
+
     # ---- exact (switch) form ------------------------------------------------------------
     def sliding_force(self, v: Any) -> Any:
         """Exact kinetic force ``R2 sgn(v)`` (zero at ``v = 0``, where the stick branch applies)."""

@@ -32,6 +32,7 @@ class ExpressionLaw(Law):
     example: ClassVar[dict] = {"kinetic": "Fc + (Fs - Fc)*exp(-v/vs) + c*v", "static": 1.5,
                                "parameters": {"Fc": 1.0, "Fs": 1.5, "vs": 0.05, "c": 0.4}}
     example_range: ClassVar[tuple[float, float]] = (-0.5, 0.5)
+    example_replaced_by: ClassVar[tuple[str, ...]] = ("kinetic",)  # its parameters belong to its expression
 
     kinetic: str = dataclasses.field(metadata={"doc": "expression of the sliding speed v >= 0 (N)"})
     static: float | None = dataclasses.field(default=None, metadata={"doc": "static limit (N)"})
@@ -42,8 +43,8 @@ class ExpressionLaw(Law):
     def __post_init__(self) -> None:
         for name, value in self.constants.items():
             check_name(name, what="parameter", source=self.source)
-            if name == "v":
-                raise UserInputError("parameter name 'v' is reserved for the sliding speed",
+            if name in ("v", "static"):
+                raise UserInputError(f"parameter name {name!r} is reserved (the sliding speed, the static limit)",
                                      source=self.source, field="friction.parameters")
             if not isinstance(value, (int, float)) or isinstance(value, bool) or not np.isfinite(value):
                 raise UserInputError(f"parameter {name!r} must be a finite number, got {value!r}",
@@ -66,7 +67,24 @@ class ExpressionLaw(Law):
                                 symbols={"v": sp.Symbol("v", nonnegative=True)})
 
     def parameters(self) -> dict[str, float]:
-        return {k: float(v) for k, v in self.constants.items()}
+        """The user's named constants, and the static limit where one is given (as ``static``)."""
+        out = {k: float(v) for k, v in self.constants.items()}
+        if self.static is not None:
+            out["static"] = float(self.static)
+        return out
+
+    def parameter_kinds(self) -> dict[str, str]:
+        """No unit kinds for the user's constants; ``static`` is a force."""
+        return {n: ("force" if n == "static" else "") for n in self.parameters()}
+
+    def static_limit(self, p: Mapping[str, Any]) -> Any | None:
+        """The given ``static`` limit (no stick phase without one)."""
+        return p["static"] if self.static is not None else None
+
+    def kinetic_magnitude(self, speed: Any, p: Mapping[str, Any], xp: Any) -> Any:
+        """The user's expression ``f`` at ``speed`` with the constants of ``p`` (symbols or values)."""
+        magnitude = self._parsed.expr.subs({self._parsed.symbols[k]: p[k] for k in self.constants})
+        return magnitude.subs(sp.Symbol("v", nonnegative=True), speed)
 
     def expression(self, *, substitute: bool = True) -> sp.Expr:
         speed = sp.Symbol("v", nonnegative=True)

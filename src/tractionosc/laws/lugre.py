@@ -43,6 +43,23 @@ class LuGre(Law):
     Fs: float = param("force", "static force F_s (N)")
     vs: float = param("speed", "Stribeck speed v_s (m/s)")
     delta: float = param("dimensionless", "Stribeck exponent δ", 2.0)
+    states: ClassVar[tuple[tuple[str, str, str], ...]] = (("z", "m", "LuGre bristle deflection"),)
+    stiff: ClassVar[bool] = True  # σ0 ~ 1e5 N/m: the bristle relaxes in microseconds
+
+    def state_rates(self, x: Mapping[str, Any], p: Mapping[str, Any], xp: Any) -> dict[str, Any]:
+        """``dz/dt``."""
+        return {"z": self.z_rate(x, p, xp)}
+
+    def steady_force(self, v: Any) -> Any:
+        """The steady-sliding curve (bristle at rest): :meth:`steady_state`."""
+        return self.steady_state(v)
+
+    def self_check(self) -> list[str]:
+        """The force with the bristle at its steady deflection against the Stribeck curve."""
+        v = np.linspace(-0.05, 0.05, 11)
+        v = v[v != 0]
+        gap = np.max(np.abs(self(v, self.steady_bristle(v)) - self.steady_state(v)))
+        return [f"max |F(v, z_ss) − Stribeck curve| = {gap:.3g} N over 10 speeds"]
 
     def check(self) -> None:
         check_stribeck(self.Fs, self.Fc, self.vs, self.delta, self.sigma2)

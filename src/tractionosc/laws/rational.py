@@ -15,6 +15,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Any, ClassVar, Mapping
 
+import numpy as np
+
 from ..errors import LawDomainError
 from .base import Law, param, register_law
 
@@ -49,3 +51,15 @@ class RationalAdhesion(Law):
     def mu(self, s: Any) -> Any:
         """Adhesion coefficient μ(s) (the law divided by F_z)."""
         return self(s) / self.fz
+
+    @property
+    def reference_load(self) -> float:
+        """F_z, the load the law's force is for."""
+        return self.fz
+
+    def self_check(self) -> list[str]:
+        """The numerical peak of μ(s) against μ_p at s_p."""
+        s = np.linspace(0, 1, 1000001)
+        mu = self.mu(s)
+        return [f"numerical peak μ = {mu.max():.6f} at s = {s[np.argmax(mu)]:.5f} (μ_p = {self.mu_p:g}, "
+                f"s_p = {self.s_p:g})"]

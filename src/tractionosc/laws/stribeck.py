@@ -21,6 +21,8 @@ import dataclasses
 import math
 from typing import Any, ClassVar, Mapping
 
+import numpy as np
+
 from ..errors import LawDomainError
 from .base import Law, param, register_law
 
@@ -99,6 +101,18 @@ class StribeckPolynomial(Law):
         """``D = 9 g1² - 20 g2`` of eq. (15) (erratum 2: equals ((V22² - V21²)/(V21² V22²))²)."""
         return 9 * self.g1**2 - 20 * self.g2
 
+    def self_check(self) -> list[str]:
+        """The numerical extrema against V21, V22, the closed-form F(V22) and D (errata 1, 2)."""
+        v = np.linspace(0, 1.2 * self.V22, 200001)
+        f = self(v)
+        i_max = np.argmax(f[v < 0.5 * (self.V21 + self.V22)])
+        sel = v > 0.5 * (self.V21 + self.V22)
+        i_min = np.argmin(f[sel])
+        return [f"numerical local max at V = {v[i_max]:.5f} (V21 = {self.V21:g}); local min at "
+                f"V = {v[sel][i_min]:.5f} (V22 = {self.V22:g}); F(V22) = {self(self.V22):.6g} "
+                f"vs closed form {self.force_at_minimum:.6g}; D = {self.discriminant:.6g} vs "
+                f"((V22²−V21²)/(V21²V22²))² = {((self.V22**2 - self.V21**2) / (self.V21**2 * self.V22**2))**2:.6g}"]
+
 
 @register_law
 @dataclasses.dataclass(frozen=True)
@@ -109,6 +123,7 @@ class BrakeTorque(Law):
     variables: ClassVar[tuple[str, ...]] = ("omega",)
     variable_kinds: ClassVar[tuple[str, ...]] = ("angular_speed",)
     output: ClassVar[tuple[str, str]] = ("M_k", "torque")
+    role: ClassVar[str] = "brake"  # a torque of wheel speed: the twin's [brake_law], not a contact law
     summary: ClassVar[str] = "M_k = k w (1 - g3 w^2 + g4 w^4), max at w1, min at w2 (eq. 20)"
     example: ClassVar[dict] = {"k": 1.0, "omega1": 1.0, "omega2": 2.0}
     example_range: ClassVar[tuple[float, float]] = (-3.0, 3.0)
@@ -129,3 +144,10 @@ class BrakeTorque(Law):
         g3 = (p["omega1"] ** 2 + p["omega2"] ** 2) / (3 * p["omega1"] ** 2 * p["omega2"] ** 2)
         g4 = 1 / (5 * p["omega1"] ** 2 * p["omega2"] ** 2)
         return p["k"] * w * (1 - g3 * w**2 + g4 * w**4)
+
+    def self_check(self) -> list[str]:
+        """The numerical maximum against ω1."""
+        w = np.linspace(0, 1.2 * self.omega2, 200001)
+        m = self(w)
+        return [f"numerical max at ω = {w[np.argmax(m[w < 0.5 * (self.omega1 + self.omega2)])]:.5f} "
+                f"(ω1 = {self.omega1:g})"]

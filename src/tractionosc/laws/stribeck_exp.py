@@ -57,3 +57,7 @@ class StribeckExponential(Law):
     def formula(x: Mapping[str, Any], p: Mapping[str, Any], xp: Any) -> Any:
         v = x["v"]
         return xp.sign(v) * stribeck_magnitude(xp.abs(v), p, xp) + p["sigma2"] * v
+
+    def static_limit(self, p: Mapping[str, Any]) -> Any:
+        """F_s, the force at v = 0±."""
+        return p["Fs"]

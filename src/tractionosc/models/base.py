@@ -74,6 +74,7 @@ class Contact:
     kinetic_magnitude: sp.Expr | None
     static_limit: sp.Expr | None
     direction: sp.Symbol = sp.Symbol("slip_dir", real=True)
+    stiff: bool = False  # the law says its model is stiff (fast internal states)
 
 
 @dataclass(frozen=True)
@@ -240,6 +241,11 @@ class SymbolicModel:
             return fn(t, y, p)
 
         return f
+
+    @property
+    def stiff(self) -> bool:
+        """Whether the contact's law makes this model stiff (the engine's ``auto`` solver is then implicit)."""
+        return self.contact is not None and self.contact.stiff
 
     @property
     def has_stiction(self) -> bool:

@@ -4,10 +4,12 @@ The model supplies the law's argument as expressions of its states: the sliding 
 (signed so that the force on the body it acts on is ``F = law(w)``), and, for the slip-based
 laws, the slip ``s`` in the mode's definition with its sign factor, or the ISO slip ``kappa``.
 The law's parameters become model parameters named ``friction.<name>`` (SymPy symbols, so one
-compiled model serves every parameter value). Laws with stiction (Coulomb, exponential Stribeck,
-an expression law whose curve starts above zero) also get their exact kinetic magnitude and
-static limit; in the smooth variant their ``sgn(w)`` is replaced by ``tanh(w/ε)`` (Coulomb: its own
-ε; others: ``friction.eps_smooth``), which is stated in the results' metadata.
+compiled model serves every parameter value). What the law means at the contact is the law's own
+word (:mod:`tractionosc.laws.base`: ``role``, ``static_limit``, ``kinetic_magnitude``, ``states`` and
+``state_rates``, ``stiff``), never its class: a law with a static limit gets the exact stick-slip switch
+(its kinetic magnitude while sliding, its static limit for breakaway), its own states become model
+states, and where its smooth form contains ``sgn(w)`` the smooth variant replaces it by
+``tanh(w/ε)`` (``friction.eps_smooth``), which is stated in the results' metadata.
 """
 
 from __future__ import annotations
@@ -17,8 +19,8 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from ..errors import UserInputError
-from ..laws import Coulomb, ExpressionLaw, Law, LuGre, Pacejka, StribeckExponential
-from ..laws.stribeck import BrakeTorque
+from ..laws import Law
+from ..symbolic.namespaces import SYMPY
 from .base import Contact, StateSpec
 
 DEFAULT_EPS_SMOOTH = 1e-4  # m/s
@@ -59,94 +61,46 @@ def build_contact(law: Law, *, sliding_velocity: sp.Expr, force: sp.Symbol, slip
                   kappa: sp.Expr | None = None, prefix: str = "friction",
                   eps_smooth: float = DEFAULT_EPS_SMOOTH) -> ContactParts:
     """Contact for ``law`` acting through the force symbol ``force`` (see module docstring)."""
-    if isinstance(law, BrakeTorque):
-        raise UserInputError("brake-poly is a brake torque law (eq. 20), not a tyre/belt friction law",
-                             field=f"{prefix}.law")
+    if law.role != "friction":
+        raise UserInputError(f"{law.family} is a {law.role} law, not a tyre/belt friction law", field=f"{prefix}.law")
     w = sliding_velocity
     expr, mapping, symbols, params = _renamed(law, prefix)
     units = _units(law, [k.split(".", 1)[1] for k in params], prefix)
-    var = {n: law.variable_symbols()[n] for n in law.variables}
+    own = {k.split(".", 1)[1]: sym for k, sym in symbols.items()}  # the law's parameters as model symbols
+    var = law.variable_symbols()
     extra: list[tuple[StateSpec, sp.Symbol, sp.Expr]] = []
     kinetic = static = None
-
-    if isinstance(law, LuGre):
-        z = sp.Symbol("z", real=True)
-        dz = law.z_rate({"v": w, "z": z}, {k.split(".", 1)[1]: s for k, s in symbols.items()}, _sympy_ns())
-        smooth = expr.xreplace({var["v"]: w, var["z"]: z})
-        extra.append((StateSpec("z", "m", "LuGre bristle deflection"), z, dz))
-    elif law.variables == ("v",):
-        if isinstance(law, (Coulomb, StribeckExponential, ExpressionLaw)):
-            magnitude = _kinetic_magnitude(law, expr, var["v"])
-            kinetic = magnitude.xreplace({var["v"]: sp.Abs(w)}) if magnitude is not None else None
-            static = _static_limit(law, symbols, prefix)
-            if isinstance(law, ExpressionLaw) and static is not None:
-                params[static.name] = float(law.static)
-                units[static.name] = "N"
-        smooth = expr.xreplace({var["v"]: w})
-        if kinetic is not None and not isinstance(law, Coulomb):
+    first = law.variables[0]
+    if first == "v":  # a law of the sliding velocity, with its own states after it
+        states = {name: sp.Symbol(name, real=True) for name, _, _ in law.states}
+        smooth = expr.xreplace({var["v"]: w, **{var[n]: states[n] for n in states}})
+        rates = law.state_rates({"v": w, **states}, own, SYMPY)
+        extra = [(StateSpec(name, unit, desc), states[name], rates[name]) for name, unit, desc in law.states]
+        static = law.static_limit(own)
+        if static is not None:
+            speed = sp.Symbol("speed", positive=True)
+            kinetic = sp.sympify(law.kinetic_magnitude(speed, own, SYMPY)).xreplace({speed: sp.Abs(w)})
+        if smooth.has(sp.sign):
             eps = sp.Symbol(f"{prefix}.eps_smooth", positive=True)
             symbols[eps.name] = eps
             params[eps.name] = eps_smooth
             units[eps.name] = "m/s"
             smooth = smooth.replace(sp.sign, lambda a: sp.tanh(a / eps))
-        if kinetic is None or static is None:  # no static limit: no stick phase, smooth only
-            kinetic, static = None, None
-    elif law.variables == ("s",):
+    elif first == "s":
         if slip is None:
             raise UserInputError(f"law {law.family!r} needs a slip, which this model does not define",
                                  field=f"{prefix}.law")
         # the slips of eqs. (5), (6) are positive when the contact slides forward (braking side):
         # the force on the wheel is then backward, F = -law(s)
         smooth = -expr.xreplace({var["s"]: slip})
-    elif law.variables == ("kappa",):
+    elif first == "kappa":
         if kappa is None:
             raise UserInputError(f"law {law.family!r} needs the longitudinal slip, which this model does not define",
                                  field=f"{prefix}.law")
         smooth = expr.xreplace({var["kappa"]: kappa})
-    else:  # pragma: no cover - every registered law is covered above
-        raise UserInputError(f"law {law.family!r} cannot act as a contact", field=f"{prefix}.law")
+    else:
+        raise UserInputError(f"law {law.family!r} is a law of {first!r}: a contact takes a law of the sliding "
+                             f"velocity v, the slip s or kappa", field=f"{prefix}.law")
     contact = Contact(force=force, sliding_velocity=w, smooth_force=smooth, kinetic_magnitude=kinetic,
-                      static_limit=static)
+                      static_limit=static, stiff=law.stiff)
     return ContactParts(contact, params, units, symbols, extra, description=law.summary)
-
-
-def _kinetic_magnitude(law: Law, expr: sp.Expr, v: sp.Symbol) -> sp.Expr | None:
-    """The law's value for v > 0 as an expression of v (its kinetic curve), if it has stiction."""
-    speed = sp.Symbol("speed", positive=True)
-    if isinstance(law, Coulomb):
-        return _coulomb_kinetic(expr)
-    positive = expr.xreplace({v: speed})
-    positive = sp.simplify(positive.replace(sp.sign, lambda a: sp.Integer(1)).replace(sp.Abs, lambda a: a))
-    at_zero = sp.limit(positive, speed, 0, "+")
-    if at_zero.is_number and float(at_zero) <= 0 and not isinstance(law, ExpressionLaw):
-        return None
-    return positive.xreplace({speed: v})
-
-
-def _coulomb_kinetic(expr: sp.Expr) -> sp.Expr:
-    # the regularised Coulomb expression is R2 * tanh(v/eps) or R2 * 2/pi * atan(v/eps): its
-    # kinetic magnitude is the R2 symbol
-    for sym in expr.free_symbols:
-        if sym.name.endswith(".R2"):
-            return sym
-    raise AssertionError("Coulomb expression without R2")  # pragma: no cover
-
-
-def _static_limit(law: Law, symbols: dict[str, sp.Symbol], prefix: str) -> sp.Expr | None:
-    if isinstance(law, Coulomb):
-        return symbols[f"{prefix}.R1"]
-    if isinstance(law, StribeckExponential):
-        return symbols[f"{prefix}.Fs"]
-    if isinstance(law, ExpressionLaw):
-        if law.static is not None:
-            sym = sp.Symbol(f"{prefix}.static", positive=True)
-            symbols[sym.name] = sym
-            return sym
-        return None
-    return None
-
-
-def _sympy_ns():
-    from ..symbolic.namespaces import SYMPY
-
-    return SYMPY

@@ -8,7 +8,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..io_utils import atomic_path
-from ..laws import Coulomb, Law, LuGre, MagicFormulaTire
+from ..laws import Law, MagicFormulaTire
 
 _LABELS = {"v": "sliding velocity v [m/s]", "s": "slip s [-]", "kappa": "longitudinal slip κ [-]",
            "omega": "wheel speed ω [rad/s]"}
@@ -35,11 +35,9 @@ def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
 
 
 def law_curve(law: Law, low: float, high: float, n: int = 801) -> tuple[np.ndarray, np.ndarray]:
-    """Sample the law's curve: the force for one-variable laws, the steady state for LuGre."""
+    """Sample the law's curve: its force in steady sliding (a law with states: with them at rest)."""
     x = np.linspace(low, high, n)
-    if isinstance(law, LuGre):
-        return x, law.steady_state(x)
-    return x, np.asarray(law(x), dtype=float)
+    return x, np.asarray(law.steady_force(x), dtype=float) * np.ones_like(x)
 
 
 def plot_law(law: Law, path: str | Path, low: float | None = None, high: float | None = None,
@@ -50,15 +48,23 @@ def plot_law(law: Law, path: str | Path, low: float | None = None, high: float |
     x, y = law_curve(law, lo, hi)
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     name, kind = law.output
-    if isinstance(law, Coulomb):
-        ax.plot(x, y, label=f"regularised ({law.regularisation}, ε = {law.eps:g} m/s)")
-        xs = np.concatenate([x[x < 0], [0, 0], x[x > 0]])
-        ys = np.concatenate([law.sliding_force(x[x < 0]), [-law.static, law.static], law.sliding_force(x[x > 0])])
-        ax.plot(xs, ys, "k--", lw=1, label="exact: |F| ≤ R1 sticking, R2 sgn(v) sliding")
-    elif isinstance(law, LuGre):
-        ax.plot(x, y, label="steady state sgn(v) g(v) + σ2 v")
-        t, v, f = lugre_loop(law, amplitude=0.8 * hi, frequency=1.0)
+    static = law.static_limit(law.parameters()) if law.variables[0] == "v" else None
+    if law.states:
+        ax.plot(x, y, label="steady sliding (states at rest)")
+        t, v, f = hysteresis_loop(law, amplitude=0.8 * hi, frequency=1.0)
         ax.plot(v, f, lw=0.8, label="dynamic, v = A sin(2π t), 1 Hz")
+    elif static is not None:
+        import sympy as sp
+
+        from ..symbolic.namespaces import SYMPY
+
+        ax.plot(x, y, label=f"smooth form: {law.summary}")
+        speed = sp.Symbol("speed", positive=True)
+        curve = sp.lambdify(speed, sp.sympify(law.kinetic_magnitude(speed, law.parameters(), SYMPY)), "numpy")
+        kinetic = np.abs(np.asarray(curve(np.abs(x)), float) * np.ones_like(x))
+        xs = np.concatenate([x[x < 0], [0, 0], x[x > 0]])
+        ys = np.concatenate([-kinetic[x < 0], [-static, static], kinetic[x > 0]])
+        ax.plot(xs, ys, "k--", lw=1, label="exact: |F| ≤ static limit sticking, kinetic curve sliding")
     else:
         ax.plot(x, y, label=law.summary)
     ax.axhline(0, color="0.7", lw=0.5)
@@ -71,20 +77,25 @@ def plot_law(law: Law, path: str | Path, low: float | None = None, high: float |
     return save_figure(fig, path)
 
 
-def lugre_loop(law: LuGre, amplitude: float, frequency: float, periods: float = 2.0):
-    """Force of LuGre under an imposed ``v = A sin(2π f t)``, integrated with SciPy's Radau (stiff)."""
+def hysteresis_loop(law: Law, amplitude: float, frequency: float, periods: float = 2.0):
+    """Force of a law with states (LuGre) under an imposed ``v = A sin(2π f t)``, its states integrated from rest
+    with SciPy's Radau (such laws are stiff)."""
     from scipy.integrate import solve_ivp
 
+    from ..symbolic.namespaces import NUMPY
+
     w = 2 * np.pi * frequency
-    rate = law.compiled_bristle_rate
+    names = [name for name, _, _ in law.states]
+    p = law.parameters()
 
     def rhs(t: float, z: np.ndarray) -> list[float]:
-        return [rate(amplitude * np.sin(w * t), z[0])]
+        rates = law.state_rates({"v": amplitude * np.sin(w * t), **dict(zip(names, z))}, p, NUMPY)
+        return [float(rates[n]) for n in names]
 
     t = np.linspace(0.0, periods / frequency, 2001)
-    sol = solve_ivp(rhs, (t[0], t[-1]), [0.0], method="Radau", t_eval=t, rtol=1e-8, atol=1e-12)
+    sol = solve_ivp(rhs, (t[0], t[-1]), np.zeros(len(names)), method="Radau", t_eval=t, rtol=1e-8, atol=1e-12)
     v = amplitude * np.sin(w * sol.t)
-    return sol.t, v, law(v, sol.y[0])
+    return sol.t, v, law(v, *sol.y)
 
 
 def plot_tire(tire: MagicFormulaTire, path: str | Path, loads: Sequence[float] | None = None) -> Path:

@@ -75,11 +75,11 @@ class RunRecord:
 
 
 def choose_solver(model: SymbolicModel, settings: RunSettings) -> str:
-    """The solver for ``auto``: Rosenbrock for stiff models (LuGre's z, regularised stiction), Dormand–Prince
+    """The solver for ``auto``: Rosenbrock for models whose law says they are stiff (LuGre) and for regularised stiction, Dormand–Prince
     otherwise."""
     if settings.solver != "auto":
         return settings.solver
-    stiff = "z" in model.state_names or (model.has_stiction and settings.stick_slip == "regularised")
+    stiff = model.stiff or (model.has_stiction and settings.stick_slip == "regularised")
     return "ros2" if stiff else "dopri5"
 
 

@@ -163,6 +163,16 @@ class Pacejka(Law):
     def load(self) -> float:
         return self.tire.nominal_load if self.fz is None else self.fz
 
+    @property
+    def reference_load(self) -> float:
+        """The load the force curve is taken at (N)."""
+        return self.load
+
+    def self_check(self) -> list[str]:
+        """The file's slip stiffness at the law's load."""
+        kx, _ = self.tire.slip_stiffness(self.load)
+        return [f"slip stiffness K_x = {kx:.6g} N at Fz = {self.load:g} N"]
+
     def parameters(self) -> dict[str, float]:
         return {}
 
