@@ -113,6 +113,32 @@ def sweep_scaling(repeat, cases=16, t_end=30000.0):
     return t1 / t2
 
 
+def outputs_case(repeat, samples=1_000_000):
+    """Model outputs over ``samples`` samples of the traction model: the compiled loop of the generated module
+    (``outputs_range``, what the results writer calls) against the former Python loop calling the compiled
+    per-sample function; seconds per million samples."""
+    name, model, y0, p = traction_case()
+    compiled = model.compile("smooth")
+    n_out = len(model.outputs)
+    t = np.linspace(0.0, 1.0, samples)
+    y = np.tile(y0, (samples, 1))
+    out = np.empty((samples, n_out))
+    compiled.outputs_range(t[:2], y[:2], p, out, 0, 2)  # compile before timing
+
+    def python_loop():
+        buf = np.empty(n_out)
+        for k in range(samples):
+            compiled.outputs(t[k], y[k], p, buf)
+            out[k] = buf
+
+    loop_t, _ = median_time(lambda: compiled.outputs_range(t, y, p, out, 0, samples), repeat)
+    py_t, _ = median_time(python_loop, max(1, repeat // 2))
+    scale = 1e6 / samples
+    print(f"outputs of the {name}: compiled loop {loop_t * scale:.3f} s per million samples, per-sample Python "
+          f"loop {py_t * scale:.2f} s ({n_out} outputs)")
+    return py_t / loop_t
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="shorter runs (a smoke test, not the figures)")
@@ -122,8 +148,10 @@ def main() -> None:
     r_belt, *_ = compare(*belt_case(), belt_t, args.repeat)
     r_trac, *_ = compare(*traction_case(), trac_t, args.repeat)
     r_sweep = sweep_scaling(args.repeat, t_end=sweep_t)
+    r_out = outputs_case(args.repeat, samples=200_000 if args.quick else 1_000_000)
     print(f"RATIOS belt {r_belt:.0f}x, traction {r_trac:.0f}x faster than SciPy (target >= 50x); "
-          f"sweep 2 workers {r_sweep:.2f}x faster than 1 (target >= 1.8x)")
+          f"sweep 2 workers {r_sweep:.2f}x faster than 1 (target >= 1.8x); outputs compiled loop {r_out:.0f}x "
+          f"faster than the per-sample Python loop")
 
 
 if __name__ == "__main__":

@@ -268,3 +268,24 @@ def test_braking_stops_at_wheel_lock():
     final = json.loads(ds.attrs["final_state"])
     if ds.attrs["terminated_by"] == "wheel_lock":
         assert abs(final["omega_k"]) < 1e-9 and final["V2"] > 0  # locked while still moving
+
+
+def test_outputs_are_evaluated_by_the_compiled_loop_exactly_as_per_sample():
+    """The results writer's compiled loop over samples gives what the per-sample function gives, in every
+    segment's variant (exact stick-slip: stick and slip segments)."""
+    from tractionosc.simulate.results import evaluate_outputs
+
+    law = make_law("coulomb", {"static": 1.0, "kinetic": 0.6})
+    model = belt_oscillator(law, mass=1.0, stiffness=1.0, damping=0.0, belt_speed=0.2)
+    settings = RunSettings(t_end=20.0, sample_rate=100, stick_slip="exact")
+    p = model.parameter_vector()
+    n, t, y, record, stuck = run(model, model.initial_vector({"x": 1.0, "v": 0.2}), p, settings)
+    got = evaluate_outputs(model, t[:n], y[:n], p, record.segments)
+    assert len({v for _, _, v, _ in record.segments}) >= 2
+    buf = np.empty(len(model.outputs))
+    for k0, k1, variant, direction in record.segments:
+        compiled = model.compile(variant)
+        pv = np.append(p, direction) if variant == "slip" else p
+        for k in range(k0, min(k1, n)):
+            compiled.outputs(t[k], y[k], pv, buf)
+            assert np.array_equal(got[k], buf)

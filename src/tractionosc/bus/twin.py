@@ -16,13 +16,12 @@ import numpy as np
 from ..errors import UserInputError
 from ..params import load_parameters
 from ..params.loader import ParameterSet
+from ..simulate.results import SCHEMA_VERSION
 from ..simulate.solvers import SolverError, failure_message, run_segment
 from . import road as road_mod
 from .build import Tables, initial_state, parameter_vector, tire_data
 from .layout import WHEELS, Layout, S
 from .scenario import PATH_DS, Scenario, check_result_size, load_scenario, path_polyline
-
-SCHEMA_VERSION = 1
 
 
 #: A speed no bus reaches (216 km/h): a run beyond it comes from parameters the twin cannot represent.

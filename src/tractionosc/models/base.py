@@ -94,7 +94,8 @@ class CompiledModel:
     outputs: Callable
     events: Callable
     integrate: Callable
-    source: str = field(repr=False)
+    outputs_range: Callable = None  # outputs_range(t, y, p, out, k0, k1): compiled loop over samples
+    source: str = field(repr=False, default="")
 
 
 @dataclass
@@ -227,7 +228,7 @@ class SymbolicModel:
             event_direction=np.array([e.direction for e in events], dtype=np.int64),
             event_terminal=np.array([e.terminal for e in events], dtype=np.bool_),
             rhs=module.rhs, jac=module.jac, outputs=module.outputs, events=module.events,
-            integrate=module.integrate, source=source)
+            integrate=module.integrate, outputs_range=module.outputs_range, source=source)
         cache[key] = compiled
         return compiled
 

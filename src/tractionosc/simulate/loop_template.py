@@ -306,3 +306,14 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
             last_rejected = False
     stats = np.array([nfev, naccept, nreject, njac], dtype=np.int64)
     return status, t, y, k, n_events, stats
+
+
+@nb.njit(cache=True)
+def outputs_range(t, y, p, out, k0, k1):
+    """The model's outputs at samples ``k0 <= k < k1`` into ``out[k]`` (one compiled loop over the samples)."""
+    n = out.shape[1]
+    buf = np.empty(n)
+    for k in range(k0, k1):
+        outputs(t[k], y[k], p, buf)
+        for j in range(n):
+            out[k, j] = buf[j]

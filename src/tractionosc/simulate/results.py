@@ -16,19 +16,22 @@ import numpy as np
 from ..io_utils import atomic_path, deferred_interrupts
 from ..models.base import SymbolicModel
 
+#: The one schema version of every result file (engine runs and the bus twin's §9.1 datasets alike)
 SCHEMA_VERSION = 1
 
 
 def evaluate_outputs(model: SymbolicModel, t: np.ndarray, y: np.ndarray, p: np.ndarray, segments) -> np.ndarray:
-    """Model outputs at every sample, each computed in the variant (and slip direction) of its segment."""
+    """Model outputs at every sample, each computed in the variant (and slip direction) of its segment, by the
+    compiled loop of each variant (one call per segment)."""
     out = np.zeros((len(t), len(model.outputs)))
-    buf = np.empty(len(model.outputs))
+    if not model.outputs:
+        return out
+    t = np.ascontiguousarray(t, float)
+    y = np.ascontiguousarray(y, float)
     for k0, k1, variant, direction in segments:
         compiled = model.compile(variant)
         pv = np.append(p, direction) if variant == "slip" else p
-        for k in range(k0, min(k1, len(t))):
-            compiled.outputs(t[k], y[k], pv, buf)
-            out[k] = buf
+        compiled.outputs_range(t, y, np.ascontiguousarray(pv, float), out, int(k0), int(min(k1, len(t))))
     return out
 
 
