@@ -20,6 +20,7 @@ from tractionosc.errors import UserInputError
 #: one line per optional controller: (a scenario where it acts, settings under which it passes everything through)
 CASES = {
     "traction_control": ("tcs-slip", {"gain": 1e-300}),  # 1 - 1e-300 x rounds to 1
+    "speed_limiter": ("straight-accel-dry", {"max_speed": "60 m/s"}),  # the run stays below 59 m/s
 }
 
 
@@ -149,3 +150,11 @@ def test_closed_loop_modes_see_the_drivers_speed_feedback(cli):
     assert {r["loop"] for r in json.loads(res.out)} == {"closed"}
     res = cli("modes", "urban-route", "--closed-loop", "--at", "20")
     assert res.out.startswith("modes of the closed loop")
+
+
+def test_the_speed_limiter_governs_the_bus_at_its_set_speed():
+    twin = _twin("straight-accel-dry", {"speed_limiter": {"max_speed": "40 km/h", "band": "2 km/h"}})
+    ds = twin.run()
+    v = ds["vx"].values
+    assert v.max() < 40 / 3.6 and v[-1] > 38 / 3.6 * 0.98  # held just inside the band
+    assert float(ds["governor_factor"].values.min()) < 0.5 and ds["governor_factor"].dims == ("time",)

@@ -25,7 +25,16 @@ from .stribeck_exp import StribeckExponential
 
 
 def ensure_registered() -> None:
-    """Importing this package registers every law; kept as a function for :func:`make_law`."""
+    """Import every module of this package, so that each law in it is registered: adding a law is adding its
+    module (with ``@register_law``), nothing else."""
+    import importlib
+    import pkgutil
+
+    for info in pkgutil.iter_modules(__path__):
+        importlib.import_module(f"{__name__}.{info.name}")
+
+
+ensure_registered()
 
 
 __all__ = ["LAWS", "BrakeTorque", "Coulomb", "ExpressionLaw", "Law", "LuGre", "MagicFormulaTire", "Pacejka",
