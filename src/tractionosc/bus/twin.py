@@ -168,7 +168,7 @@ class BusTwin:
         throughput = float(np.abs(np.diff(y[:, S.WORK])).sum() + np.abs(steps).sum())
         scale = max(throughput, 0.5 * self.params.values.vehicle.mass * 1.0**2)
         residual = float(np.abs((e - e[0]) - (work - diss)).max() / scale)
-        generated = float(-steps[steps < 0].sum()) / scale
+        generated = float(np.clip(-steps, 0.0, None).sum()) / scale
         return {"work_J": float(work[-1]), "dissipated_J": float(diss[-1]),
                 "mechanical_energy_change_J": float(e[-1] - e[0]), "power_balance_residual": residual,
                 "negative_dissipation": generated}
