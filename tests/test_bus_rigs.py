@@ -361,3 +361,4 @@ def test_only_eq_20_is_a_brake_law():
                         "brake_law": {"k": 1.0, "omega1": 5.0, "omega2": 20.0}}, source="f")
 
 
+

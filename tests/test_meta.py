@@ -208,11 +208,12 @@ def test_deferred_interrupts_raise_after_the_block():
             time.sleep(0.05)
             done.append("the block finished first")
     assert done
+    before = signal.getsignal(signal.SIGINT)  # the default handler, or SIG_IGN in a job started with `&`
     with pytest.raises(KeyboardInterrupt):
         with deferred_interrupts():
             os.kill(os.getpid(), signal.SIGINT)
             time.sleep(0.05)
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored
+    assert signal.getsignal(signal.SIGINT) is before  # restored
 
 
 # ---- random valid-looking parameter sets on the bus twin ------------------------------------------
