@@ -4,7 +4,6 @@ import math
 
 import numpy as np
 import pytest
-import sympy as sp
 
 from tractionosc.analysis.bendixson import slice_divergence
 from tractionosc.analysis.cycles import continue_cycles, shoot

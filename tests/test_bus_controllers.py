@@ -6,13 +6,14 @@ in which it acts, and settings under which it must let everything through unchan
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
 import pytest
 
 from tractionosc.bus.controllers import optional_names, parse_table, registry
-from tractionosc.bus.layout import MOTOR_COMMAND, S, U, motor_row, signal
+from tractionosc.bus.layout import MOTOR_COMMAND, S, U, signal
 from tractionosc.bus.scenario import load_scenario, parse_scenario
 from tractionosc.bus.twin import BusTwin
 from tractionosc.errors import UserInputError
@@ -32,10 +33,8 @@ def test_every_optional_controller_has_a_conformance_line():
 
 
 def _twin(sid, controllers):
-    sc = load_scenario(sid)
-    raw_sc = {k: v for k, v in vars(sc).items()}
-    raw_sc["controllers"] = parse_table(controllers, "test")
-    return BusTwin.from_scenario(type(sc)(**raw_sc))
+    sc = dataclasses.replace(load_scenario(sid), controllers=parse_table(controllers, "test"))
+    return BusTwin.from_scenario(sc)
 
 
 def _envelope(twin, j, omega_m, command):

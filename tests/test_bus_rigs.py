@@ -12,13 +12,11 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
-from scipy.signal import find_peaks
 
 from tractionosc.bus import brakes, chassis, drive, rigs, suspension, tire
 from tractionosc.errors import UserInputError
 from tractionosc.bus.layout import M, P, S, motor_row
 from tractionosc.bus.twin import BusTwin
-from tractionosc.laws.pacejka.magic_formula import MagicFormulaTire  # noqa: F401
 
 from .conftest import assert_one_line_error
 

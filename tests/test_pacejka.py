@@ -1,11 +1,9 @@
 """Magic Formula: every shipped file loads; closed forms hold; values agree with an independent implementation."""
 
-import json
 import math
 
 import numpy as np
 import pytest
-import sympy as sp
 
 from tractionosc.errors import UserInputError
 from tractionosc.laws import MagicFormulaTire, make_law, read_tir

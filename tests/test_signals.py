@@ -1,7 +1,6 @@
 """Recordings, time bases, spectra, detection: against known signals and the real shipped recordings."""
 
 import json
-import math
 
 import numpy as np
 import pytest

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from tractionosc.laws import make_law
-from tractionosc.models import belt_oscillator, drive_model, locked_wheel
+from tractionosc.models import belt_oscillator, drive_model
 
 FRICTIONLESS = {"kinetic": "0"}  # expression law with zero force: the free harmonic oscillator
 

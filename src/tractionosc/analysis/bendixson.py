@@ -21,7 +21,7 @@ velocity, ω the slice's natural frequency √(−∂f/∂y₁); L < 0 read as s
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Mapping, Sequence
+from typing import Mapping
 
 import numpy as np
 import sympy as sp

@@ -180,7 +180,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     for track in range(2):
         blocks += [rd.z[track], rd.dz[track]]
     offset += 4 * rd.z.shape[1]
-    placed = {"path": (offset, tables.path_xy.shape[0]), "path_ds": (tables.path_ds, 0)}
+    placed = {"path": (offset, tables.path_xy.shape[0])}
     blocks.append(tables.path_xy.ravel())
     offset += tables.path_xy.size
     if tables.profile.shape[1] != PROFILE_COLS:
@@ -200,7 +200,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
         blocks.append(law.as_vector())
         offset += 2 * law.force.size
     # the controllers: a table of (parameter block offset, first state, first output) rows, then their blocks
-    ctrl_blocks = parameter_blocks(list(controllers), BuildContext(bp, scenario, lay, placed))
+    ctrl_blocks = parameter_blocks(list(controllers), BuildContext(bp, scenario, lay, placed, tables.path_ds))
     p[P.N_CONTROLLERS], p[P.CTRL_OFF] = len(ctrl_blocks), offset
     slots = np.zeros(3 * len(ctrl_blocks))
     offset += slots.size

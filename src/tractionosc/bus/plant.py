@@ -29,7 +29,6 @@ from .road_kernel import road_height
 @nb.njit(cache=False)
 def plant(t, y, u, p, dy, out):
     """Derivatives ``dy`` and plant outputs ``out`` at ``(t, y)`` with the controllers' signals ``u``."""
-    g = p[P.G]
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]

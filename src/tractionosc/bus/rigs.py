@@ -122,21 +122,20 @@ def drive_line(twin, *, motor: str | None = None, wheel: str = "locked", twist: 
 
 
 # ---- wheel on a drum ----------------------------------------------------------------------------------------
-def _expected_force(twin, w: int, kappa: float, fz: float, speed: float) -> float:
-    """The reference longitudinal force (N) of wheel position ``w`` at slip ``kappa`` and load ``fz``: the
-    scenario's §2 law scaled by load, or the ``.tir`` file's Magic Formula (each tyre of a dual position
-    carrying half)."""
+def _reference_force(twin, w: int, fz: float, speed: float):
+    """The reference longitudinal force (N) of wheel position ``w`` at load ``fz`` as a function of the slip
+    (vectorised): the scenario's §2 law scaled by load, or the ``.tir`` file's Magic Formula (each tyre of a dual
+    position carrying half). The file is read once per rig run, not once per slip."""
     law = twin.scenario.tire_law
     if law is not None:
-        x = kappa if law.kind == 0 else kappa * max(abs(speed), twin.p[P.V_LOW])
         ref = law.reference_load or twin.p[P.LAW_FZREF]
-        value = law.law.steady_force(x)
-        return float(fz / ref * np.asarray(value, float))
+        scale_x = 1.0 if law.kind == 0 else max(abs(speed), twin.p[P.V_LOW])
+        return lambda kappa: fz / ref * np.asarray(law.law.steady_force(np.asarray(kappa, float) * scale_x), float)
     from ..laws.pacejka.magic_formula import MagicFormulaTire
 
     n = twin.p[P.N_TIRES + w]
     mf = MagicFormulaTire(twin.params.values.tire.tir_file, mu_road=twin.params.values.road.mu)
-    return float(n * mf.fx(kappa, 0.0, 0.0, fz / n))
+    return lambda kappa: n * np.asarray(mf.fx(np.asarray(kappa, float), 0.0, 0.0, fz / n), float)
 
 
 def wheel_drum(twin, *, wheel: str | None = None, speed: float = 10.0, load: float = 50_000.0,
@@ -178,7 +177,7 @@ def wheel_drum(twin, *, wheel: str | None = None, speed: float = 10.0, load: flo
                         (0, duration), [0.0], method="LSODA", rtol=1e-10, atol=1e-12)
         u = sol.y[0, -1]
         return RigResult("wheel-drum", {**settings, "slip": slip}, {"slip": u / sk, "fx_N": fx_of(u)},
-                         {"slip": slip, "fx_N": _expected_force(twin, w, slip, load, speed)})
+                         {"slip": slip, "fx_N": float(_reference_force(twin, w, load, speed)(slip))})
 
     if torque is not None:
         def f(t, s):
@@ -212,13 +211,14 @@ def wheel_drum(twin, *, wheel: str | None = None, speed: float = 10.0, load: flo
         settings.update(motor=twin.layout.motors[j], motor_torque_Nm=motor_torque)
     # the steady slip is the root below the force peak (the stable branch), bracketed by 0 and the peak's slip
     sign = 1.0 if drive_torque >= 0 else -1.0
+    force = _reference_force(twin, w, load, speed)
     grid = sign * np.linspace(0.0, 0.5, 2001)
-    forces = np.array([sign * _expected_force(twin, w, k, load, speed) for k in grid])
+    forces = sign * force(grid) * np.ones_like(grid)
     k_peak, peak = grid[int(np.argmax(forces))], float(forces.max())
     if abs(drive_torque) / r >= peak:
         raise UserInputError(f"{abs(drive_torque) / r:.0f} N at the contact is beyond the tyre's peak {peak:.0f} N at "
                              f"this load: the wheel spins up, there is no steady slip", field="--torque / --motor-torque")
-    kappa = brentq(lambda k: _expected_force(twin, w, k, load, speed) - drive_torque / r, 0.0, k_peak, xtol=1e-14)
+    kappa = brentq(lambda k: float(force(k)) - drive_torque / r, 0.0, k_peak, xtol=1e-14)
     expected = {"slip": kappa, "wheel_slip": kappa, "fx_N": drive_torque / r}
     if expected_shaft is not None:
         expected.update(shaft_torque_Nm=expected_shaft, rotor_to_wheel_speed=p[m + M.RATIO])

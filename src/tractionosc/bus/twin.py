@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from functools import cached_property
 from dataclasses import dataclass
 from typing import Any, Callable, Mapping
 
@@ -42,7 +43,7 @@ class BusTwin:
     road: road_mod.RoadProfile
     controllers: tuple = ()  # the chain (controllers.Choice), driver first, powertrain last
 
-    @property
+    @cached_property
     def layout(self) -> Layout:
         """The state, parameter and output layout of this twin's vehicle (its axles and motors) and controllers."""
         return Layout.of(self.params.values, [c.module for c in self.controllers])

@@ -20,9 +20,7 @@ variants are generated from that one definition:
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
-from functools import cached_property
 from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np

@@ -13,7 +13,7 @@ from ..signals import read_recording
 from ..detector_checks import belt_onset
 from ..signals.detect import detect
 from ..signals.evaluation import car_recording_false_zones, evaluation_table, format_table, realistic_cases
-from ..signals.spectra import coherence, dominant_frequency, esd, welch
+from ..signals.spectra import dominant_frequency, esd, welch
 from ..signals.timebase import inspect, resample
 from ..simulate import RunSettings, simulate
 from .figures import _pyplot, save_figure

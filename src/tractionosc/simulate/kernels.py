@@ -31,7 +31,6 @@ from __future__ import annotations
 import math
 
 import numba as nb
-import numpy as np
 
 # ---- Dormand–Prince 5(4) coefficients -------------------------------------------------------
 C2, C3, C4, C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0

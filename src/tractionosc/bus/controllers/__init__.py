@@ -34,8 +34,6 @@ import numpy as np
 
 from ...errors import UserInputError
 
-ROLES = ("first", "optional", "last")
-
 
 @lru_cache(maxsize=1)
 def registry() -> dict[str, ModuleType]:
@@ -64,13 +62,15 @@ class Choice:
 
 @dataclass(frozen=True)
 class BuildContext:
-    """What a controller's parameter block may be built from: the parameters, the scenario, the layout, and the
-    offsets ``(offset, rows)`` of the tables already in the parameter vector (``"profile"``, ``"path"``)."""
+    """What a controller's parameter block may be built from: the parameters, the scenario, the layout, the
+    offsets ``(offset, rows)`` of the tables already in the parameter vector (``"profile"``, ``"path"``) and the
+    path's point spacing (m)."""
 
     params: Any
     scenario: Any
     layout: Any
     tables: Mapping[str, tuple[int, int]]
+    path_ds: float
 
 
 def parse_table(raw: Any, source: str) -> dict[str, dict | None]:

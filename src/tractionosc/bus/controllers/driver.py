@@ -41,7 +41,7 @@ def parameter_block(settings: Driver, ctx) -> np.ndarray:
                                                                 settings.lookahead_time)
     q[Q.STEER_ON] = 1.0 if ctx.scenario.steer else 0.0
     q[Q.PROFILE_OFF], q[Q.PROFILE_N] = ctx.tables["profile"]
-    (q[Q.PATH_OFF], q[Q.PATH_N]), q[Q.PATH_DS] = ctx.tables["path"], ctx.tables["path_ds"][0]
+    (q[Q.PATH_OFF], q[Q.PATH_N]), q[Q.PATH_DS] = ctx.tables["path"], ctx.path_ds
     return q
 
 
