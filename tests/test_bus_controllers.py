@@ -20,8 +20,10 @@ from tractionosc.errors import UserInputError
 
 #: one line per optional controller: (a scenario where it acts, settings under which it passes everything through)
 CASES = {
-    "traction_control": ("tcs-slip", {"gain": 1e-300}),  # 1 - 1e-300 x rounds to 1
+    "traction_control": ("tcs-slip", {"method": "threshold", "gain": 1e-300}),  # 1 - 1e-300 x rounds to 1
     "speed_limiter": ("straight-accel-dry", {"max_speed": "60 m/s"}),  # the run stays below 59 m/s
+    "active_damping": ("turn-accel-dry", {"gain": 0.0}),
+    "regen_limiter": ("turn-regen-ice", {"min_amplitude": "1e6 rad/s"}),  # never confirms a zone
 }
 
 
@@ -52,8 +54,9 @@ def _envelope(twin, j, omega_m, command):
 
 @pytest.mark.parametrize("name", sorted(registry()))
 def test_conformance(name):
-    """Finite at standstill; the motor commands stay inside the envelope over random operating points; an optional
-    controller with its pass-through settings changes nothing, and switched off is not in the chain."""
+    """Finite at standstill; the motor commands stay inside the envelope over random operating points (a sampled
+    controller's unit ticking there); an optional controller with its pass-through settings changes nothing, and
+    switched off is not in the chain."""
     sid, passive = CASES.get(name, ("straight-accel-dry", None))
     twin = _twin(sid, {name: {}} if name in CASES else {})
     assert name in twin.chain
@@ -68,14 +71,21 @@ def test_conformance(name):
     cm.rhs(1.0, y, twin.p, dy)
     u = cm.signals(1.0, y, twin.p)
     assert np.all(np.isfinite(dy)) and np.all(np.isfinite(u))
-    # random operating points: the commands respect the envelope
+    # random operating points (a sampled controller's unit ticking a few times there): the commands respect the
+    # envelope
     rng = np.random.default_rng(7)
+    memory = twin.memory.copy()
     for _ in range(200):
         y = twin.y0.copy()
         y[S.VX] = rng.uniform(-2, 25)
         y[S.OMEGA:S.OMEGA + 4] = y[S.VX] / 0.466 * rng.uniform(0.0, 3.0, 4)
         y[twin.layout.motor_slice("ROTOR")] = rng.uniform(-100, 1300, twin.layout.n_motors)
-        u = cm.signals(rng.uniform(0, twin.scenario.t_end), y, twin.p)
+        y[twin.layout.motor_slice("TORQUE")] = rng.uniform(-500, 500, twin.layout.n_motors)
+        t = rng.uniform(0, twin.scenario.t_end)
+        for tick in range(3):
+            cm.ecu(t, y, twin.p, memory)
+            assert np.all(np.isfinite(y)) and np.all(np.isfinite(memory))
+        u = cm.signals(t, y, twin.p)
         assert np.all(np.isfinite(u))
         for j in range(twin.layout.n_motors):
             command = u[signal(twin.p, MOTOR_COMMAND, j)]
@@ -84,15 +94,23 @@ def test_conformance(name):
         assert np.all(u[U.FRICTION:U.FRICTION + 4] >= 0)
     if passive is None:
         return
-    # pass-through settings: the same run as without the controller
+    # pass-through settings: the same run as without the controller (one with states to 2 % of each quantity's
+    # scale: its states join the step-size control's error norm, and a sampled one's clock ends the steps on its
+    # ticks; a wheel spinning on snow, tcs-slip without traction control, amplifies that to 1.6 % of the torque)
     active = twin.run()
-    quiet = _twin(sid, {name: passive}).run()
+    quiet_twin = _twin(sid, {name: passive})
+    quiet = quiet_twin.run()
     off = _twin(sid, {name: False})
     assert name not in off.chain
     off_ds = off.run()
     for var in ("wheel_torque", "wheel_speed", "vx"):
-        assert np.array_equal(quiet[var].values, off_ds[var].values), var
-    assert not np.allclose(active["wheel_torque"].values, off_ds["wheel_torque"].values, rtol=0, atol=100.0)
+        if registry()[name].STATES:
+            scale = float(np.abs(off_ds[var].values).max())
+            np.testing.assert_allclose(quiet[var].values, off_ds[var].values, rtol=0, atol=2e-2 * scale, err_msg=var)
+        else:
+            assert np.array_equal(quiet[var].values, off_ds[var].values), var
+    k = min(active.sizes["time"], off_ds.sizes["time"])
+    assert not np.allclose(active["wheel_torque"].values[:k], off_ds["wheel_torque"].values[:k], rtol=0, atol=100.0)
 
 
 def test_a_scenario_chooses_and_sets_its_controllers(tmp_path):

@@ -125,6 +125,7 @@ def test_a_front_wheel_drive_and_a_beam_front_axle_close_their_power_balance():
 
 
 def test_traction_control_with_every_wheel_driven_uses_the_vehicle_speed():
+    from tractionosc.bus.controllers import ecu
     from tractionosc.bus.controllers import traction_control as tcs
     from tractionosc.bus.layout import P, controller_slots
 
@@ -133,10 +134,11 @@ def test_traction_control_with_every_wheel_driven_uses_the_vehicle_speed():
     y = twin.y0.copy()
     y[S.VX] = 10.0
     y[S.OMEGA:S.OMEGA + 4] = 10.0 / twin.p[P.R_ROLL]
-    assert tcs.reference_speed(twin.p, y) == 10.0
-    assert tcs.factor(twin.p, c, y, 0) == 1.0
+    assert ecu.vehicle_speed_estimate(twin.p, y) == 10.0
+    assert tcs.threshold_factor(twin.p, c, y, 0) == 1.0
     y[S.OMEGA] *= 1.0 + twin.p[c + tcs.Q.THRESHOLD] + 0.1  # FL spins 10 % beyond the threshold
-    assert tcs.factor(twin.p, c, y, 0) == pytest.approx(1 - twin.p[c + tcs.Q.GAIN] * 0.1)
+    assert tcs.threshold_factor(twin.p, c, y, 0) == pytest.approx(1 - twin.p[c + tcs.Q.GAIN] * 0.1)
+    assert tcs.sensor_slip(twin.p, y, 0) == pytest.approx(twin.p[c + tcs.Q.THRESHOLD] + 0.1)
 
 
 def test_a_parameter_file_is_laid_over_the_preset(tmp_path):

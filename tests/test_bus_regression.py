@@ -2,7 +2,10 @@
 
 ``tests/reference/bus_regression.json`` was written by ``tests/reference/make_bus_regression.py`` from the
 twin before it was made of composable parts (issue 10). For the same parameters every shipped scenario
-must give the same §6.2 claims, modal table and power balance. Tolerances, and why:
+must give the same §6.2 claims, modal table and power balance. The reference has the traction control of that
+time, the static torque cut above a slip threshold; issue 11 made a PI slip controller the default, so the
+pin runs with ``traction_control.method = "threshold"`` (the PI's own figures are asserted by
+``tests/test_suppression.py``). Tolerances, and why:
 
 * modal table at t = 0 (a linearisation, no integration): every oscillatory mode's frequency 1e-6 relative and
   damping ratio 1e-6 absolute, its dominant state the same up to the side (a left/right pair of equal
@@ -41,7 +44,7 @@ def recorded():
                                                   Path(__file__).parent / "reference" / "make_bus_regression.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    return module.record(paper.run_all())
+    return module.record(paper.run_all(overrides={"traction_control.method": "threshold"}))
 
 
 def _close(actual, expected, rel, where):

@@ -249,7 +249,7 @@ def test_blending_splits_the_rear_demand_between_motor_and_friction(p):
     assert brakes.friction_torque(q, 1000.0, -0.5 * q[P.OMEGA_EPS]) == pytest.approx(500.0)
 
 
-def test_traction_control_cuts_torque_above_the_slip_threshold(twin):
+def test_the_threshold_traction_control_cuts_torque_above_the_slip_threshold(twin):
     from tractionosc.bus.controllers import traction_control as tcs
     from tractionosc.bus.layout import controller_slots
 
@@ -258,11 +258,11 @@ def test_traction_control_cuts_torque_above_the_slip_threshold(twin):
     threshold, gain = p[c + tcs.Q.THRESHOLD], p[c + tcs.Q.GAIN]
     y = twin.y0.copy()
     y[S.OMEGA:S.OMEGA + 4] = 20.0
-    assert tcs.factor(p, c, y, 2) == 1.0
+    assert tcs.threshold_factor(p, c, y, 2) == 1.0
     y[S.OMEGA + 2] = 20.0 * (1 + threshold + 0.1)
-    assert tcs.factor(p, c, y, 2) == pytest.approx(1 - gain * 0.1)
+    assert tcs.threshold_factor(p, c, y, 2) == pytest.approx(1 - gain * 0.1)
     y[S.OMEGA + 2] = 20.0 * (1 + threshold + 2 / gain)
-    assert tcs.factor(p, c, y, 2) == 0.0  # cut to nothing, never negative
+    assert tcs.threshold_factor(p, c, y, 2) == 0.0  # cut to nothing, never negative
 
 
 def test_ackermann_turns_the_inner_wheel_more(p):

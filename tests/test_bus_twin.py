@@ -92,7 +92,8 @@ def test_standstill_start_and_stop_run_clean():
     twin = BusTwin.from_scenario(sc)
     t, y, stats, status, wall = twin.integrate()
     assert status == 1 and np.all(np.isfinite(y))  # came to rest: the standstill event ended the run
-    assert y[:, S.VX].max() > 3.0 and abs(y[-1, S.VX]) < 0.06
+    # the last sample is the last one before the standstill event (0.05 m/s): at most one sample's change above it
+    assert y[:, S.VX].max() > 3.0 and abs(y[-1, S.VX]) < 0.05 + np.abs(np.diff(y[:, S.VX])).max()
 
 
 def test_regenerative_braking_on_ice_locks_the_inner_rear_wheel_first():
@@ -159,7 +160,7 @@ def test_results_follow_the_schema_9_1():
     per_wheel = ["wheel_speed", "wheel_torque", "fx", "fy", "fz", "slip", "slip_angle", "sliding_velocity",
                  "tire_deflection"]
     per_motor = ["motor_torque", "motor_torque_at_wheel", "rotor_speed", "phase_current",
-                 "tcs_factor"]  # the last: an output of the traction control, a controller of this scenario
+                 "tcs_factor", "tcs_measured_slip"]  # outputs of the traction control, a controller of this scenario
     assert set(ds.data_vars) == set(scalars + per_wheel + per_motor)
     for name in scalars:
         assert ds[name].dims == ("time",)

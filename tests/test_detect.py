@@ -337,7 +337,10 @@ def test_bus_metric_and_detector_agree_on_the_same_run(scenario):
     oscillation leaves the noise (50 N·m here), so no later than the metric's level is reached."""
     from tractionosc.detector_checks import bus_metric_against_detector
 
-    pairs = bus_metric_against_detector(scenario)
+    # tcs-slip with the paper-era traction control, whose 1 Hz limit cycle makes the zone this test is about
+    # (the PI slip controller of issue 11 leaves a 1-s burst the metric's 1-s window barely holds)
+    overrides = {"traction_control.method": "threshold"} if scenario == "tcs-slip" else None
+    pairs = bus_metric_against_detector(scenario, overrides)
     assert pairs
     for p in pairs:
         assert not math.isnan(p.metric_start) and not math.isnan(p.detector_start), p  # each side finds the other

@@ -63,6 +63,8 @@ JSON_RUNS = {
     ("rig", "wheel-drum"): ["rig", "wheel-drum", "--slip", "0.05"],
     ("rig", "quarter-car"): ["rig", "quarter-car", "--frequency", "2 Hz"],
     ("rig", "drive-line"): ["rig", "drive-line"],
+    ("suppress",): ["suppress", "straight-accel-dry", "--strategy", "active_damping", "--t-end", "3", "--no-linearise",
+                    "--no-progress"],
 }
 
 
@@ -74,7 +76,7 @@ def test_the_walk_finds_every_verb():
     names = {" ".join(p) for p in COMMANDS}
     assert {"reproduce", "simulate", "modes", "sweep", "analyze", "hopf", "cycles", "psd", "detect", "compare",
             "params show", "laws list", "laws plot", "tire show", "tire eval", "tire plot", "scenarios list",
-            "rig wheel-drum", "rig quarter-car", "rig drive-line"} <= names
+            "rig wheel-drum", "rig quarter-car", "rig drive-line", "suppress"} <= names
     missing = [" ".join(p) for p, c in COMMANDS.items() if _has_json(c) and p not in JSON_RUNS]
     assert not missing, f"verbs with --json but no sample run here: {missing}"
 

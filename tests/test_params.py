@@ -23,7 +23,7 @@ def test_every_value_has_a_source():
         if row["key"] in ("name", "description"):
             continue
         assert row["source"].startswith(("Klimov 2023", "estimate", "published", "computed", "Project Chrono", "numerical",
-                                         "arbitrary")), row
+                                         "arbitrary", "measured")), row
 
 
 def test_frozen():

@@ -310,6 +310,50 @@ def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario 
 
 
 @app.command()
+def suppress(scenarios: Optional[List[str]] = typer.Argument(None, help="Bus scenario ids or files (default: every "
+                                                                       "shipped scenario)."),
+             strategy: List[str] = typer.Option([], "--strategy", help="active_damping, regen_limiter or "
+                                                "traction_control (the PI slip controller against the threshold "
+                                                "map); repeatable (default: all)."),
+             set_: List[str] = typer.Option([], "--set", help="Override a parameter KEY=VALUE in both runs (units "
+                                                              "allowed), repeatable."),
+             params: Optional[Path] = typer.Option(None, "--params", help=PARAMS_HELP),
+             t_end: Optional[float] = typer.Option(None, "--t-end", help="Override the end time (s)."),
+             linearise: bool = typer.Option(True, "--linearise/--no-linearise", help="Add the linearised loop's "
+                                            "drive-line damping and gain margin (5 s into each run)."),
+             progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar."),
+             as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Run each scenario with each suppression strategy off and on; print, per driven wheel, the 3-15 Hz band
+    amplitude of the wheel torque off/on and its reduction, the oscillation zones, and the costs (final speed,
+    time to 30 km/h, stopping distance, energy, peak torque and torque rate)."""
+    from .bus.api import suppress_scenarios
+    from .bus.suppression import STRATEGIES, table
+
+    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
+        raise UserInputError(f"must be a finite time > 0, got {t_end}", field="--t-end")
+    kwargs = dict(overrides=_key_values(set_, "--set"), params_file=params, t_end=t_end, linearise=linearise)
+    if progress and not as_json:
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+        from .bus.scenario import scenario_ids
+
+        total = len(scenarios or scenario_ids()) * len(strategy or STRATEGIES)
+        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                      transient=True) as bar:
+            task = bar.add_task("suppress", total=total)
+            rows = suppress_scenarios(scenarios, strategy, **kwargs,
+                                      progress=lambda sid, name: bar.update(task, advance=1,
+                                                                            description=f"{sid} {name}"))
+    else:
+        rows = suppress_scenarios(scenarios, strategy, **kwargs)
+    if as_json:
+        _print_json(rows)
+        return
+    for line in table(rows):
+        typer.echo(line)
+
+
+@app.command()
 def sweep(file: Path = typer.Argument(..., help="Sweep file (TOML): base run file, [grid] or [[cases]], [sweep]."),
           out: Path = typer.Option(..., "--out", help="Summary table (.nc, or .parquet with the io extra)."),
           workers: Optional[int] = typer.Option(None, "--workers", help="Processes (default: the file's, or all cores)."),

@@ -109,8 +109,18 @@ def generate_source(rhs: Sequence[sp.Expr], jacobian: sp.Matrix, outputs: Sequen
     parts.append(numba_function("jac", "t, y, p, J", list(jacobian), "J", jacobian.shape[1], y_syms, p_syms, t_sym))
     parts.append(numba_function("outputs", "t, y, p, out", outputs, "out", None, y_syms, p_syms, t_sym))
     parts.append(numba_function("events", "t, y, p, g", events, "g", None, y_syms, p_syms, t_sym))
+    parts.append(NO_ECU)
     parts.append(loop_template())
     return "".join(parts)
+
+
+#: The sampled-data hook of a model without a control unit (the loop calls it only when ``ecu_dt > 0``).
+NO_ECU = '''@numba.njit(cache=True)
+def ecu(t, y, p, w):
+    pass
+
+
+'''
 
 
 def loop_template() -> str:

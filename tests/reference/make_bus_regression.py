@@ -60,5 +60,5 @@ def record(runs: dict) -> dict:
 
 
 if __name__ == "__main__":
-    OUT.write_text(json.dumps(record(paper.run_all(progress=print)), indent=1) + "\n")
+    OUT.write_text(json.dumps(record(paper.run_all(progress=print, overrides={"traction_control.method": "threshold"})), indent=1) + "\n")
     print(f"wrote {OUT}")

@@ -1,4 +1,4 @@
-"""File-level entry points of the bus twin used by the CLI: list scenarios, simulate, modes."""
+"""File-level entry points of the bus twin used by the CLI: list scenarios, simulate, modes, rigs, suppress."""
 
 from __future__ import annotations
 
@@ -84,3 +84,21 @@ def run_rig(rig: str, *, scenario: str = "straight-accel-dry", overrides: Mappin
         raise UserInputError(f"no rig {rig!r}", allowed=", ".join(functions))
     twin = BusTwin.from_scenario(scenario, overrides=overrides, params_file=params_file)
     return functions[rig](twin, **{k: v for k, v in settings.items() if v is not None}).as_dict()
+
+
+def suppress_scenarios(scenarios: list[str] | None = None, strategies: list[str] | None = None, *,
+                       overrides: Mapping[str, Any] | None = None, params_file: str | Path | None = None,
+                       t_end: float | None = None, linearise: bool = True,
+                       progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
+    """Each scenario (default: every shipped one) with each strategy (default: all) off and on: the rows of
+    :func:`.suppression.suppress`."""
+    from .suppression import STRATEGIES, check_strategies, suppress
+
+    chosen = check_strategies(strategies or list(STRATEGIES))
+    ids = list(scenarios or scenario_ids())
+    for sid in ids:
+        if not is_scenario(sid):
+            raise UserInputError(f"no scenario named {sid!r}", field="SCENARIO",
+                                 allowed="a scenario TOML file or one of " + ", ".join(scenario_ids()))
+    return suppress(ids, chosen, overrides=overrides, params_file=str(params_file) if params_file else None,
+                    t_end=t_end, linearise=linearise, progress=progress)

@@ -26,7 +26,7 @@ from ..errors import UserInputError
 from ..params.schema import G, BusParameters
 from . import road as road_mod
 from .tire_law import LawTable
-from .layout import MOTOR_COLS, PROFILE_COLS, WHEELS, Layout, M, P, S
+from .layout import CONTROLLER_COLS, MOTOR_COLS, PROFILE_COLS, WHEELS, Layout, M, P, S
 
 RHO_AIR = 1.2  # kg/m³
 
@@ -106,7 +106,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
                      tire_side: str) -> np.ndarray:
     """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables, the scenario and
     its chain of ``controllers`` (:func:`.controllers.chain`), whose parameter blocks and slots it holds."""
-    from .controllers import BuildContext, parameter_blocks
+    from .controllers import BuildContext, memories, parameter_blocks
 
     v, s, t, br, dr, nu = bp.vehicle, bp.suspension, bp.tire, bp.brake, bp.driver, bp.numerics
     geo = geometry(bp)
@@ -199,14 +199,20 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
         p[P.LAW_FZREF] = law.reference_load if law.reference_load else p[P.FZ0 + lay.motor_wheels[0]]
         blocks.append(law.as_vector())
         offset += 2 * law.force.size
-    # the controllers: a table of (parameter block offset, first state, first output) rows, then their blocks
-    ctrl_blocks = parameter_blocks(list(controllers), BuildContext(bp, scenario, lay, placed, tables.path_ds))
+    # the controllers: a table of (parameter block offset, first state, first output, first memory) rows, then
+    # their blocks
+    ctx = BuildContext(bp, scenario, lay, placed, tables.path_ds)
+    ctrl_blocks = parameter_blocks(list(controllers), ctx)
+    memory_sizes = [m.size for m in memories(list(controllers), ctx)]
     p[P.N_CONTROLLERS], p[P.CTRL_OFF] = len(ctrl_blocks), offset
-    slots = np.zeros(3 * len(ctrl_blocks))
+    p[P.ECU_DT], p[P.ECU_DELAY] = 1.0 / bp.ecu.sample_rate, bp.ecu.delay_samples
+    slots = np.zeros(CONTROLLER_COLS * len(ctrl_blocks))
     offset += slots.size
+    first_memory = 0
     for k, (block, (first_state, first_output)) in enumerate(zip(ctrl_blocks, lay.controller_offsets)):
-        slots[3 * k:3 * k + 3] = offset, first_state, first_output
+        slots[CONTROLLER_COLS * k:CONTROLLER_COLS * (k + 1)] = offset, first_state, first_output, first_memory
         offset += block.size
+        first_memory += memory_sizes[k]
     blocks += [slots] + ctrl_blocks
     p[P.MF_OFF] = offset
     blocks.append(tables.mf)

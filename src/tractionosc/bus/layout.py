@@ -108,7 +108,8 @@ P = _enum("P", (
     ("V_STOP", 1), ("STOP_ON", 1),
     ("ROAD_OFF", 1), ("ROAD_N", 1), ("ROAD_S0", 1), ("ROAD_DX", 1),
     ("N_CONTROLLERS", 1), ("CTRL_OFF", 1),       # the controller table: per controller, its parameter block's
-    #                                              offset, its first state index and its first output index
+    #                                              offset, its first state, first output and memory index
+    ("ECU_DT", 1), ("ECU_DELAY", 1),             # the control unit's tick (s) and computation delay (ticks)
     ("MF_OFF", 1), ("MF_COMBINED", 1),
     ("LAW_ON", 1), ("LAW_KIND", 1), ("LAW_OFF", 1), ("LAW_N", 1), ("LAW_X0", 1), ("LAW_DX", 1), ("LAW_PEAK", 1), ("LAW_FZREF", 1),
     ("SCALARS_END", 0),
@@ -247,11 +248,21 @@ def new_signals(p):
     return u
 
 
+#: Columns of a row of the controller table.
+CONTROLLER_COLS = 4
+
+
 @nb.njit(cache=False)
 def controller_slots(p, k):
     """``(parameter block offset, first state index, first output index)`` of the ``k``-th controller."""
-    row = int(p[P.CTRL_OFF]) + 3 * k
+    row = int(p[P.CTRL_OFF]) + CONTROLLER_COLS * k
     return int(p[row]), int(p[row + 1]), int(p[row + 2])
+
+
+@nb.njit(cache=False)
+def memory_slot(p, k):
+    """First index of the ``k``-th controller's part of the control unit's memory ``w`` (sampled controllers)."""
+    return int(p[int(p[P.CTRL_OFF]) + CONTROLLER_COLS * k + 3])
 
 
 # ---- the layout of one vehicle -------------------------------------------------------------------------------

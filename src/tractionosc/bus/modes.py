@@ -13,10 +13,26 @@ reported with ``frequency_hz = |ω_d| / 2π`` (the damped frequency), ``damping_
 self-excited oscillation) and its dominant states by participation factor
 ``p_ki = |l_k r_ki| / Σ_j |l_j r_ji|`` (right and left eigenvectors, Pérez-Arriaga et al. 1982),
 which does not depend on the units of the states.
+
+**Sampled controllers** (the control unit's, ``[ecu]``). Their commands are held between the unit's ticks, so
+the closed loop is a sampled-data system, not an ODE: its linearisation is the map over one tick ``T`` of the
+state ``z = (y, w_d)`` (the twin's state and the unit's dynamic memory: filter states, integrals, pending
+commands) — the tick, then the flow with the commands held::
+
+    z_{k+1} = diag(e^{A T}, I) · G · z_k,      A = ∂f/∂y (held commands are states of zero rate),
+                                                G = ∂(tick)/∂z (central differences of the compiled tick)
+
+whose eigenvalues ``μ`` are mapped to ``λ = ln μ / T`` (the continuous-time equivalent; ``|μ| < 1`` ⇔ stable).
+This is exact for the linearised loop with its zero-order hold and computation delay; a continuous-time
+Jacobian would miss both. The memory a controller marks as logic (flags, counters, the onset detector's state
+machine: ``linear_memory``) is held at its value, and its amplitude limits (``LIMITS``, the active damping's
+largest correction) are lifted: a small-signal model, valid while the loop stays inside them.
+:func:`gain_margin` scales a controller's gains in that map.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -75,10 +91,175 @@ def jacobian(twin: BusTwin, t: float, y: np.ndarray, *, closed_loop: bool = Fals
     return J
 
 
-def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3, closed_loop: bool = False) -> list[Mode]:
-    """Modes of the linearised twin at time ``at``, oscillatory ones first by frequency, then real ones: of the
-    open loop (the plant with the controllers' signals held) or of the closed loop (``closed_loop``)."""
+def _linear_memory(twin: BusTwin) -> np.ndarray:
+    """Indices of the control unit's memory that the linearisation perturbs (see module docstring)."""
+    from .controllers import BuildContext, is_sampled
+
+    ctx = BuildContext(twin.params.values, twin.scenario, twin.layout, {}, 0.0)
+    masks = []
+    for choice in twin.controllers:
+        if not is_sampled(choice.module):
+            continue
+        size = choice.module.memory(choice.settings, ctx).size
+        mask = (np.asarray(choice.module.linear_memory(choice.settings, ctx), bool)
+                if hasattr(choice.module, "linear_memory") else np.ones(size, bool))
+        masks.append(mask)
+    return np.flatnonzero(np.concatenate(masks)) if masks else np.zeros(0, int)
+
+
+def tick_map(twin: BusTwin, t: float, y: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """The one-tick map's Jacobian ``M`` over ``(y, w_d)`` at ``(t, y, w)`` and the names of its variables."""
+    cm = twin.compiled()
+    T = twin.ecu_dt
+    n = y.size
+    dyn = _linear_memory(twin)
+    z0 = np.concatenate([y, w[dyn]])
+
+    def tick(z):
+        yy = z[:n].copy()
+        ww = w.copy()
+        ww[dyn] = z[n:]
+        cm.ecu(t, yy, twin.p, ww)
+        return np.concatenate([yy, ww[dyn]])
+
+    limits = _amplitude_limits(twin)
+    saved = twin.p[limits].copy()
+    twin.p[limits] = 1e300  # small-signal: an amplitude limit is not a gain (see module docstring)
+    try:
+        G = _tick_jacobian(tick, z0)
+    finally:
+        twin.p[limits] = saved
+    J = np.empty((n, n))
+    cm.jac(t, y, twin.p, J)
+    flow = np.eye(z0.size)
+    flow[:n, :n] = scipy.linalg.expm(J * T)
+    names = twin.layout.state_names() + [f"ecu_memory[{i}]" for i in dyn]
+    return flow @ G, names
+
+
+def _amplitude_limits(twin: BusTwin) -> np.ndarray:
+    """Indices in the parameter vector of the sampled controllers' amplitude limits (their ``LIMITS``)."""
+    from .layout import controller_slots
+
+    out = []
+    for k, choice in enumerate(twin.controllers):
+        c = controller_slots(twin.p, k)[0]
+        out += [c + int(getattr(choice.module.Q, name)) for name in getattr(choice.module, "LIMITS", ())]
+    return np.array(out, int)
+
+
+def _tick_jacobian(tick, z0: np.ndarray) -> np.ndarray:
+    """Central differences of the tick map at ``z0``."""
+    G = np.empty((z0.size, z0.size))
+    for j in range(z0.size):
+        h = 1e-7 * max(1.0, abs(z0[j]))
+        zp, zm = z0.copy(), z0.copy()
+        zp[j] += h
+        zm[j] -= h
+        G[:, j] = (tick(zp) - tick(zm)) / (2 * h)
+    return G
+
+
+def _discrete_modes(M: np.ndarray, names: list[str], T: float, top: int) -> list[Mode]:
+    keep = [i for i, nm in enumerate(names) if nm not in EXCLUDED]
+    mu, vl, vr = scipy.linalg.eig(M[np.ix_(keep, keep)], left=True, right=True)
+    kept = [names[i] for i in keep]
+    out = []
+    for k in range(len(mu)):
+        if abs(mu[k]) < 1e-9 or mu[k].imag < -1e-12:
+            continue  # a pure delay (an unused slot of the command FIFO), or the second of a conjugate pair
+        lam = np.log(mu[k]) / T
+        part = np.abs(vl[:, k].conj() * vr[:, k])
+        part = part / part.sum() if part.sum() > 0 else part
+        order = np.argsort(part)[::-1][:top]
+        mag = abs(lam)
+        out.append(Mode(frequency_hz=float(abs(lam.imag) / (2 * np.pi)),
+                        damping_ratio=float(-lam.real / mag) if mag > 0 else 0.0, eigenvalue=complex(lam),
+                        dominant_states=[kept[i] for i in order], participation=[float(part[i]) for i in order]))
+    return out
+
+
+def spectral_radius(M: np.ndarray, names: list[str]) -> float:
+    """Largest |μ| of the tick map without the states left out of the modes (positions and accumulators are
+    integrators, |μ| = 1 whatever the loop does)."""
+    keep = [i for i, nm in enumerate(names) if nm not in EXCLUDED]
+    return float(np.abs(scipy.linalg.eigvals(M[np.ix_(keep, keep)])).max())
+
+
+def gain_margin(twin: BusTwin, controller: str, at: float, *, limit: float = 100.0) -> dict[str, float | None]:
+    """How far the gains of ``controller`` (its module's ``GAINS``: entries of its parameter block) can be scaled,
+    all by one factor k, before the linearised sampled-data loop at time ``at`` becomes unstable (spectral
+    radius of the tick map above 1): ``{"upper": k > 1 or None if stable up to limit, "lower": k < 1 or None if
+    stable down to 0, "upper_db", "lower_db"}``; None everywhere if the loop is unstable at k = 1 already."""
+    from .layout import controller_slots
+
+    module = dict((c.name, c.module) for c in twin.controllers)[controller]
+    c = controller_slots(twin.p, twin.chain.index(controller))[0]
+    idx = [c + int(getattr(module.Q, g)) for g in module.GAINS]
     y = operating_point(twin, at)
+    w = twin.last_memory if at > 0 else twin.memory.copy()
+    base = twin.p[idx].copy()
+
+    def radius(k):
+        twin.p[idx] = base * k
+        try:
+            return spectral_radius(*tick_map(twin, at, y, w))
+        finally:
+            twin.p[idx] = base
+
+    if radius(1.0) > 1.0 + 1e-9:
+        return {"upper": None, "lower": None, "upper_db": None, "lower_db": None, "stable": False}
+
+    def edge(lo, hi):  # lo stable, hi unstable: bisection in log k
+        for _ in range(30):
+            mid = math.sqrt(lo * hi)
+            if radius(mid) > 1.0 + 1e-9:
+                hi = mid
+            else:
+                lo = mid
+        return math.sqrt(lo * hi)
+
+    upper = lower = None
+    k = 1.0
+    while k < limit:
+        if radius(k * 2.0) > 1.0 + 1e-9:
+            upper = edge(k, k * 2.0)
+            break
+        k *= 2.0
+    k = 1.0
+    while k > 1.0 / limit:
+        if radius(k / 2.0) > 1.0 + 1e-9:
+            lower = _lower_edge(radius, k / 2.0, k)
+            break
+        k /= 2.0
+    return {"upper": upper, "lower": lower, "upper_db": 20 * math.log10(upper) if upper else None,
+            "lower_db": 20 * math.log10(lower) if lower else None, "stable": True}
+
+
+def _lower_edge(radius, lo, hi) -> float:
+    """The gain factor between ``lo`` (unstable) and ``hi`` (stable) where the loop loses stability."""
+    for _ in range(30):
+        mid = math.sqrt(lo * hi)
+        if radius(mid) > 1.0 + 1e-9:
+            lo = mid
+        else:
+            hi = mid
+    return math.sqrt(lo * hi)
+
+
+def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3, closed_loop: bool = False,
+          sampled: bool | None = None) -> list[Mode]:
+    """Modes of the linearised twin at time ``at``, oscillatory ones first by frequency, then real ones: of the
+    open loop (the plant with the controllers' signals held) or of the closed loop (``closed_loop``): with
+    sampled controllers in the chain the sampled-data loop's (see module docstring) unless ``sampled=False``
+    (their commands then held, the continuous controllers' loops closed)."""
+    y = operating_point(twin, at)
+    if closed_loop and (twin.ecu_dt > 0.0 if sampled is None else sampled):
+        w = twin.last_memory if at > 0 else twin.memory.copy()
+        M, names = tick_map(twin, at, y, w)
+        result = _discrete_modes(M, names, twin.ecu_dt, top)
+        result.sort(key=lambda m: (m.frequency_hz == 0.0, m.frequency_hz))
+        return result
     A_full = jacobian(twin, at, y, closed_loop=closed_loop)
     names = twin.layout.state_names()[:A_full.shape[0]]
     keep = [i for i, n in enumerate(names) if n not in EXCLUDED]
@@ -99,3 +280,26 @@ def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3, closed_loop: bool = F
                            participation=[float(part[i]) for i in order]))
     result.sort(key=lambda m: (m.frequency_hz == 0.0, m.frequency_hz))
     return result
+
+
+#: States whose participation makes a mode a drive-line mode: the motors' (rotor, twist, air-gap torque), and the
+#: control unit's that act on them (held commands, filter states, integrals).
+DRIVE_LINE_STATES = ("rotor", "twist", "torque_", "ad_torque", "tcs_cut", "regen_cut", "ecu_memory")
+DRIVE_LINE_BAND = (1.0, 30.0)
+
+
+def drive_line_modes(mode_list: list[Mode], *, share: float = 0.25) -> list[Mode]:
+    """The oscillatory modes in 1–30 Hz in which the drive line's states (:data:`DRIVE_LINE_STATES`) hold at
+    least ``share`` of the participation (of the ``top`` states the table kept)."""
+    out = []
+    for m in mode_list:
+        held = sum(p for s, p in zip(m.dominant_states, m.participation) if s.startswith(DRIVE_LINE_STATES))
+        if DRIVE_LINE_BAND[0] <= m.frequency_hz <= DRIVE_LINE_BAND[1] and held >= share:
+            out.append(m)
+    return out
+
+
+def drive_damping(mode_list: list[Mode]) -> float | None:
+    """The smallest damping ratio of the drive-line modes (:func:`drive_line_modes`), or None without one."""
+    found = drive_line_modes(mode_list)
+    return min(m.damping_ratio for m in found) if found else None

@@ -62,11 +62,11 @@ def run_one(sid: str, overrides=None) -> Run:
     return Run(twin, ds, oscillation_metric(ds, drive_band(modal, twin.p)), modal)
 
 
-def run_all(ids=None, progress: Callable[[str], None] | None = None) -> dict[str, Run]:
-    """Run every scenario (or ``ids``); ``progress(id)`` is called after each."""
+def run_all(ids=None, progress: Callable[[str], None] | None = None, overrides=None) -> dict[str, Run]:
+    """Run every scenario (or ``ids``) with ``overrides`` (``--set``); ``progress(id)`` is called after each."""
     runs = {}
     for sid in ids or scenario_ids():
-        runs[sid] = run_one(sid)
+        runs[sid] = run_one(sid, overrides)
         if progress:
             progress(sid)
     return runs

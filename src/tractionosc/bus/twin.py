@@ -21,7 +21,7 @@ from ..simulate.results import SCHEMA_VERSION
 from ..simulate.solvers import SolverError, failure_message, run_segment
 from . import road as road_mod
 from .build import Tables, initial_state, parameter_vector, tire_data
-from .layout import WHEELS, Layout, S
+from .layout import WHEELS, Layout, P, S
 from .scenario import PATH_DS, Scenario, check_result_size, load_scenario, path_polyline
 
 
@@ -42,11 +42,19 @@ class BusTwin:
     y0: np.ndarray
     road: road_mod.RoadProfile
     controllers: tuple = ()  # the chain (controllers.Choice), driver first, powertrain last
+    memory: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))  # the control unit's, at t = 0
 
     @cached_property
     def layout(self) -> Layout:
         """The state, parameter and output layout of this twin's vehicle (its axles and motors) and controllers."""
         return Layout.of(self.params.values, [c.module for c in self.controllers])
+
+    @property
+    def ecu_dt(self) -> float:
+        """The control unit's tick (s) when a sampled controller is in the chain, else 0 (no clock runs)."""
+        from .controllers import is_sampled
+
+        return float(self.p[P.ECU_DT]) if any(is_sampled(c.module, c.settings) for c in self.controllers) else 0.0
 
     @property
     def chain(self) -> tuple[str, ...]:
@@ -98,13 +106,19 @@ class BusTwin:
                         brake_law=sc.brake_law)
         p = parameter_vector(bp, tables, scenario=sc, controllers=controllers, mf_combined=tyre.combined,
                              tire_side=tyre.side)
-        return cls(params, sc, p, initial_state(bp, sc.initial_speed, controllers=controllers), road, controllers)
+        from .controllers import BuildContext, memories
+
+        parts = memories(list(controllers), BuildContext(bp, sc, lay, {}, PATH_DS))
+        memory = np.concatenate(parts) if parts else np.zeros(0)
+        return cls(params, sc, p, initial_state(bp, sc.initial_speed, controllers=controllers), road, controllers,
+                   memory)
 
     # ---- running ---------------------------------------------------------------------------
     def integrate(self, *, t_end: float | None = None, y0: np.ndarray | None = None, rtol: float | None = None,
                   max_step: float | None = None, sample_rate: float | None = None,
-                  progress: Callable[[float], None] | None = None):
-        """Run the compiled twin; returns ``(t, y, stats, status, wall_seconds)`` (samples at the rate)."""
+                  progress: Callable[[float], None] | None = None, memory: np.ndarray | None = None):
+        """Run the compiled twin; returns ``(t, y, stats, status, wall_seconds)`` (samples at the rate). The control
+        unit starts from ``memory`` (default: its state at t = 0); where it ends is left in ``last_memory``."""
         cm = self.compiled()
         t_end = self.scenario.t_end if t_end is None else t_end
         rate = sample_rate or self.scenario.sample_rate
@@ -118,6 +132,8 @@ class BusTwin:
         t = 0.0
         k = 0
         stats = np.zeros(4, dtype=np.int64)
+        w = (self.memory if memory is None else memory).astype(float).copy()
+        ecu_dt = self.ecu_dt
         start = time.perf_counter()
         status = 0
         chunk = max(1.0, t_end / 50.0)  # progress granularity; the loop itself is compiled
@@ -125,7 +141,7 @@ class BusTwin:
             t_next = min(t_end, t + chunk)
             seg = run_segment(cm, "dopri5", t, t_next, y, self.p, rtol=rtol, atol=rtol * 1e-2, max_step=max_step,
                               fixed_step=0.0, out_t=out_t, out_y=out_y, sample_dt=dt, k0=k, max_events=8,
-                              max_steps=int(STEP_BUDGET * (t_next - t)) + 1000)
+                              max_steps=int(STEP_BUDGET * (t_next - t)) + 1000, ecu_memory=w, ecu_dt=ecu_dt)
             stats += seg.stats
             k, t, y = seg.k, seg.t, seg.y
             status = seg.status
@@ -142,6 +158,7 @@ class BusTwin:
             if status == 1:
                 break
         wall = time.perf_counter() - start
+        self.last_memory = w
         return out_t[:k], out_y[:k], stats, status, wall
 
     def outputs(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:

@@ -178,11 +178,68 @@ class Road(BaseModel):
 
 
 class TractionControl(BaseModel):
-    """The slip-based traction control."""
+    """The slip traction control: a PI slip controller on the control unit (``method = "pi"``), or the static
+    torque cut above a slip threshold of the paper's era (``"threshold"``, which limit-cycles: issue 11)."""
     model_config = FROZEN
     enabled: bool = Field(description="slip-based torque reduction on")
-    slip_threshold: float = quantity("dimensionless", "κ above which torque is reduced", gt=0, lt=1)
-    gain: float = quantity("dimensionless", "torque reduction per unit κ above threshold (fraction)", gt=0)
+    method: Literal["pi", "threshold"] = Field(
+        "pi", description="pi: PI control of the slip measured from the rotor speed, with anti-windup, on the "
+        "control unit's clock; threshold: static torque cut above slip_threshold (ideal sensors, continuous)")
+    slip_threshold: float = quantity("dimensionless", "κ above which torque is reduced (pi method: where the "
+                                    "controller engages)", gt=0, lt=1)
+    gain: float = quantity("dimensionless", "threshold method: torque reduction per unit κ above threshold "
+                           "(fraction)", gt=0)
+    target_slip: float = quantity("dimensionless", "pi method: the slip the controller holds a spinning wheel at",
+                                  default=0.04, gt=0, lt=1)
+    kp: float = quantity("dimensionless", "pi method: fraction of the motoring torque cut per unit of slip above "
+                         "the target", default=4.0, gt=0)
+    ki: float = quantity("frequency", "pi method: fraction of the motoring torque cut per second per unit of slip "
+                         "above the target", default=40.0, ge=0)
+
+
+class Ecu(BaseModel):
+    """The control unit the sampled controllers run on (traction control, active damping, regeneration
+    limiter): its clock and its computation delay."""
+    model_config = FROZEN
+    sample_rate: float = quantity("frequency", "control-loop rate: sensors read and commands written once per "
+                                  "tick, held in between (zero-order hold)", default=1000.0, ge=50.0, le=20000.0)
+    delay_samples: int = Field(1, description="computation delay in ticks: a command computed from the "
+                               "measurements of tick k acts from tick k + delay", ge=0, le=4)
+
+
+class ActiveDamping(BaseModel):
+    """Active damping of the drive line: a torque correction of each motor from a measured speed (issue 11)."""
+    model_config = FROZEN
+    enabled: bool = Field(False, description="active damping on")
+    signal: Literal["speed_difference", "wheel_speed"] = Field(
+        "speed_difference", description="speed_difference: the rotor speed over the ratio minus the wheel speed "
+        "(the drive line's twist rate, a virtual damper across the shaft); wheel_speed: the band-passed wheel speed "
+        "(a damper from the wheel to the road's frame)")
+    gain: float = quantity("torsional_damping", "torque correction at the wheel per rad/s of the signal",
+                           default=5000.0, ge=0)
+    band_low: float = quantity("frequency", "wheel_speed signal: low edge of its band-pass", default=2.0, gt=0)
+    band_high: float = quantity("frequency", "wheel_speed signal: high edge of its band-pass", default=30.0, gt=0)
+    max_torque: float = quantity("torque", "largest correction at the wheel (either sign)", default=3000.0, gt=0)
+
+
+class RegenLimiter(BaseModel):
+    """Regeneration limited while the onset detector sees an oscillation zone (issue 11, the paper's
+    recommendation for intensive braking)."""
+    model_config = FROZEN
+    enabled: bool = Field(False, description="regeneration limiter on")
+    band_low: float = quantity("frequency", "detector band, low edge", default=3.0, gt=0)
+    band_high: float = quantity("frequency", "detector band, high edge", default=15.0, gt=0)
+    min_amplitude: float = quantity("angular_speed", "detector: smallest oscillation amplitude of the wheel speed "
+                                    "(measured at the rotor, over the ratio) that confirms a zone", default=0.3, gt=0)
+    noise_floor: float = quantity("angular_speed", "detector's starting noise floor (amplitude of the band-passed "
+                                  "measured wheel speed on a quiet road)", default=0.02, gt=0)
+    floor_factor: float = quantity("dimensionless", "fraction of the regenerative torque kept while a zone is open",
+                                   default=0.0, ge=0, lt=1)
+    ramp_down: float = quantity("frequency", "rate the regenerative fraction falls at in a zone (per second)",
+                                default=5.0, gt=0)
+    ramp_up: float = quantity("frequency", "rate it is restored at after the zone (per second)", default=0.5, gt=0)
+    backoff: float = quantity("dimensionless", "after a zone the fraction is restored only up to this share of "
+                              "the fraction at which the zone was confirmed (the limit learnt)", default=0.7, gt=0, le=1)
 
 
 class Driver(BaseModel):
@@ -304,6 +361,9 @@ class BusParameters(BaseModel):
     road: Road
     traction_control: TractionControl
     driver: Driver
+    ecu: Ecu = Ecu()
+    active_damping: ActiveDamping = ActiveDamping()
+    regen_limiter: RegenLimiter = RegenLimiter()
     axles: Axles = Axles()
     numerics: Numerics = Numerics()
     motors: dict[str, MotorBlock] = Field(default_factory=_paper_motors,  # type: ignore[valid-type]

@@ -7,7 +7,7 @@ model module, so the whole loop is compiled against that model and cached on dis
 (functions taking other compiled functions as arguments cannot be cached). Its entry point is
 
 ``integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h, ev_dir, ev_term,
-out_t, out_y, sample_t0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps)`` with method 0 = DP5(4),
+out_t, out_y, sample_t0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps, w, ecu_dt)`` with method 0 = DP5(4),
 1 = RK4 (fixed step), 2 = ROS2:
 
 * dense output: ``y(t0 + k·sample_dt)`` is written into ``out_t[k], out_y[k]`` for every sample
@@ -17,6 +17,8 @@ out_t, out_y, sample_t0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps)`` with meth
   located on the dense output by the Illinois method to ``|Δt| <= 1e-13·max(1, |t|)``; a terminal
   event (``ev_term[i]``) stops the integration there;
 * ``fixed_h > 0`` switches step-size control off (used by the convergence-order tests);
+* ``ecu_dt > 0``: a sampled-data controller, the model's ``ecu(t, y, p, w)``, runs at every multiple of
+  ``ecu_dt`` with its memory ``w``; steps end on its ticks (see :mod:`.loop_template`);
 * returns ``(status, t, y, k, n_events, stats)``: status 0 reached ``t_end``, 1 terminal event,
   −1 step-size underflow, −2 too many steps, −3 non-finite state; stats = (n_f, n_accepted,
   n_rejected, n_jac).

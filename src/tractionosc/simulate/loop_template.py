@@ -1,7 +1,13 @@
 """The integration loop, compiled inside each generated model module (see :mod:`.kernels`).
 
-``rhs``, ``jac`` and ``events`` are not defined here: they are the generated model functions of the
+``rhs``, ``jac``, ``events`` and ``ecu`` are not defined here: they are the generated model functions of the
 module this text is appended to. Do not import this module directly.
+
+Sampled-data control (``ecu_dt > 0``): ``ecu(t_k, y, p, w)`` is called at every tick ``t_k = k·ecu_dt`` of the
+control unit's clock (counted from t = 0, so the clock runs on across calls that continue a run), before the
+step that starts there; it may change the states the controller holds between ticks (their rates are zero) and
+its memory ``w``. Steps end on the ticks, and the first-same-as-last derivative is recomputed after each (the
+right-hand side jumps there): a zero-order hold integrated exactly, no step straddles a change of command.
 """
 # ruff: noqa: F821
 import math
@@ -89,8 +95,9 @@ def _events_in_step(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, p, g_old, g_
 
 @nb.njit(cache=True)
 def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
-              ev_dir, ev_term, out_t, out_y, sample_t0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps):
-    """The shared loop; ``method`` 0 = DP5(4), 1 = RK4 (fixed step), 2 = ROS2. See module docstring."""
+              ev_dir, ev_term, out_t, out_y, sample_t0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps, w, ecu_dt):
+    """The shared loop; ``method`` 0 = DP5(4), 1 = RK4 (fixed step), 2 = ROS2; ``w`` and ``ecu_dt``: the
+    sampled-data controller's memory and clock period (0: none). See module docstring."""
     n = y0.shape[0]
     n_ev = ev_dir.shape[0]
     y = y0.copy()
@@ -147,13 +154,28 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
     status = 0
     steps = 0
     kind = 0 if method == 0 else 1
+    tick = 0.0
+    next_tick = math.inf
+    if ecu_dt > 0.0:
+        tick = math.ceil(t0 / ecu_dt - 1e-9)
+        next_tick = tick * ecu_dt
     while t < t_end:
         if steps >= max_steps:
             status = -2
             break
         steps += 1
+        if t >= next_tick - 1e-12 * max(1.0, abs(t)):
+            ecu(next_tick, y, p, w)
+            rhs(t, y, p, k1)
+            nfev += 1
+            if n_ev > 0:
+                events(t, y, p, g_old)
+            tick += 1.0
+            next_tick = tick * ecu_dt
         if t + h > t_end:
             h = t_end - t
+        if t + h > next_tick:
+            h = next_tick - t
         if fixed_h <= 0.0 and h < 1e-14 * max(1.0, abs(t)):
             if t_end - t <= 1e-13 * max(1.0, abs(t)):
                 break  # what is left of the span is rounding of t_end - t0, not a step the solver failed

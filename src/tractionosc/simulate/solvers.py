@@ -26,6 +26,7 @@ from ..io_utils import deferred_interrupts
 METHODS = {"dopri5": 0, "rk4": 1, "ros2": 2}
 SOLVERS = ("auto", "dopri5", "rk4", "ros2", "radau")
 ORDERS = {"dopri5": 5, "rk4": 4, "ros2": 2, "radau": 5}
+_NO_MEMORY = np.zeros(0)
 
 
 class SolverError(TractionoscError):
@@ -46,13 +47,19 @@ class SegmentResult:
 
 def run_segment(compiled, method: str, t0: float, t_end: float, y0: np.ndarray, p: np.ndarray, *, rtol: float,
                 atol: float, max_step: float, fixed_step: float, out_t: np.ndarray, out_y: np.ndarray,
-                sample_dt: float, k0: int, max_steps: int = 50_000_000, max_events: int = 100_000) -> SegmentResult:
-    """Integrate ``compiled`` from t0 to t_end (or a terminal event) writing samples from index k0."""
+                sample_dt: float, k0: int, max_steps: int = 50_000_000, max_events: int = 100_000,
+                ecu_memory: np.ndarray | None = None, ecu_dt: float = 0.0) -> SegmentResult:
+    """Integrate ``compiled`` from t0 to t_end (or a terminal event) writing samples from index k0; with
+    ``ecu_dt > 0`` the model's sampled-data controller runs on that clock with its memory ``ecu_memory``
+    (changed in place, so a run continued by the next call carries it on)."""
     n = y0.shape[0]
     ev_t = np.empty(max_events)
     ev_i = np.empty(max_events, dtype=np.int64)
     ev_y = np.empty((max_events, n))
     if method == "radau":
+        if ecu_dt > 0.0:
+            raise UserInputError("a sampled-data controller runs only with the compiled solvers", field="run.solver",
+                                 allowed="dopri5, rk4, ros2")
         return _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, sample_dt, k0)
     # A signal handler that raises while numba-compiled code calls back into the interpreter crashes
     # it (SIGSEGV, or a SystemError): Ctrl-C and SIGTERM are held until the call returns, and callers
@@ -61,7 +68,8 @@ def run_segment(compiled, method: str, t0: float, t_end: float, y0: np.ndarray, 
         status, t, y, k, n_ev, stats = compiled.integrate(
             METHODS[method], t0, t_end, y0.astype(float), p, rtol, atol,
             0.0, max_step, fixed_step, compiled.event_direction, compiled.event_terminal, out_t, out_y,
-            0.0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps)
+            0.0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps,
+            _NO_MEMORY if ecu_memory is None else ecu_memory, float(ecu_dt))
     n_ev = min(n_ev, max_events)
     return SegmentResult(status, t, y, k, ev_t[:n_ev].copy(), ev_i[:n_ev].copy(), ev_y[:n_ev].copy(), stats)
 

@@ -16,6 +16,15 @@ defines
   parameters (its own block at ``p[c:]``) and the signals so far; writes signals, the rates of its own states
   ``dy[x:]`` and its outputs ``out[o:]``.
 
+A **sampled** controller (one that runs on the control unit, ``[ecu]``: the traction control, active damping,
+the regeneration limiter) also defines ``SAMPLED = True``, ``memory(settings, ctx)`` — the initial contents of its
+part of the control unit's memory ``w`` (filter states, the detector's state, pending commands) — and
+``sample(t, y, p, c, x, w, m)``, numba-compiled, called at every tick of the unit's clock with its memory at
+``w[m:]``: it reads only what the unit measures (:mod:`.ecu`: rotor and wheel speeds, phase currents, the
+vehicle-speed estimate) and writes the commands it holds until the next tick into its own states ``y[x:]``
+(which its ``control`` keeps constant, rate zero, and applies to the signals) through :func:`.ecu.publish`,
+which delays them by the unit's computation delay.
+
 The chain runs the driver, the optional controllers in the order of the ``[controllers]`` table, then the
 powertrain; :mod:`tractionosc.bus.compiled` composes it with the plant in one place. Adding a controller is
 one module here (found by :func:`registry`), its ``Settings`` schema and a line in the conformance test.
@@ -112,8 +121,9 @@ def _settings(module: ModuleType, bp, table: Mapping[str, Any] | None, source: s
 
 def chain(bp, scenario) -> list[Choice]:
     """The controllers of a run in chain order: the driver, the optional ones the scenario's ``[controllers]``
-    chooses (a controller whose preset section says ``enabled = true`` is chosen unless the table switches it
-    off), the powertrain."""
+    chooses (``name = true`` or a table of settings, which enables it unless the table says ``enabled = false``;
+    a controller whose preset section says ``enabled = true`` is chosen unless the table switches it off), the
+    powertrain."""
     reg = registry()
     table = dict(getattr(scenario, "controllers", {}) or {})
     for name in optional_names():
@@ -125,6 +135,8 @@ def chain(bp, scenario) -> list[Choice]:
         if settings is None:
             continue
         module = reg[name]
+        if "enabled" in module.Settings.model_fields if module.Settings else False:
+            settings = {"enabled": True, **settings}  # naming it in the table chooses it (unless enabled = false)
         chosen = _settings(module, bp, settings, scenario.source)
         if getattr(chosen, "enabled", True) is False:
             continue
@@ -136,3 +148,18 @@ def chain(bp, scenario) -> list[Choice]:
 def parameter_blocks(choices: list[Choice], ctx: BuildContext) -> list[np.ndarray]:
     """Each controller's parameter block, in chain order."""
     return [np.asarray(c.module.parameter_block(c.settings, ctx), float) for c in choices]
+
+
+def is_sampled(module: ModuleType, settings: Any = None) -> bool:
+    """Whether a controller runs on the control unit's clock (see the package docstring); with ``settings``,
+    whether it does with them (a module may say so per settings with ``ticks(settings)``: the traction control's
+    threshold method is continuous)."""
+    if not getattr(module, "SAMPLED", False):
+        return False
+    return settings is None or not hasattr(module, "ticks") or bool(module.ticks(settings))
+
+
+def memories(choices: list[Choice], ctx: BuildContext) -> list[np.ndarray]:
+    """Each controller's initial part of the control unit's memory, in chain order (empty for a continuous one)."""
+    return [np.asarray(c.module.memory(c.settings, ctx), float) if is_sampled(c.module) else np.zeros(0)
+            for c in choices]

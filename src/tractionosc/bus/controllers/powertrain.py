@@ -8,7 +8,9 @@ Runs last in the chain. Per motor ``j`` on wheel ``w`` at rotor speed ``ω_m`` (
 with ``T_regen`` the motor's share of the regenerative torque the brake blending asks of its wheel
 (scenario ``driver.brake_mode``: blended, regen, mechanical), then held inside the motor's envelope (motoring
 ``|T| ≤ T_max(ω_m)``, generating ``|T| ≤ min(T_regen, P_regen/|ω_m|)``, :func:`..drive.generating_limit`) so
-no controller can ask the machine for more than it has. The friction brake command of each wheel is the blending's remainder.
+no controller can ask the machine for more than it has. The friction brake command of each wheel is the blending's
+remainder plus the regenerative torque a controller held back (``regen_factor < 1``, the regeneration limiter):
+the driver's braking is kept whatever share the motors give.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import numba as nb
 import numpy as np
 
 from .. import brakes, drive
-from ..layout import (BRAKE_MODES, MAX_MOTOR_SLOTS, MOTOR_COMMAND, REGEN_FACTOR, TORQUE_OFFSET, TRACTION_FACTOR, U,
+from ..layout import (BRAKE_MODES, MAX_MOTOR_SLOTS, MOTOR_COMMAND, REGEN_FACTOR, TORQUE_OFFSET, TRACTION_FACTOR, U, M,
                       _enum, motor_row, motor_wheel, n_motors, rotor, signal)
 
 NAME = "powertrain"
@@ -68,7 +70,9 @@ def control(t, y, p, c, x, o, u, dy, out):
         w = motor_wheel(p, j)
         omega_m = y[rotor(p, j)]
         traction = pedal * drive.traction_limit(p, m, omega_m) * u[signal(p, TRACTION_FACTOR, j)]
-        regen = brakes.motor_regen(regen_wheel[w], avail[j], avail_wheel[w]) * u[signal(p, REGEN_FACTOR, j)]
+        asked = brakes.motor_regen(regen_wheel[w], avail[j], avail_wheel[w])
+        regen = asked * u[signal(p, REGEN_FACTOR, j)]
+        u[U.FRICTION + w] += (asked - regen) * p[m + M.RATIO]  # what regeneration does not give, friction does
         sgn = 1.0 if omega_m >= 0.0 else -1.0
         command = traction - sgn * regen + u[signal(p, TORQUE_OFFSET, j)]
         u[signal(p, MOTOR_COMMAND, j)] = envelope(p, m, command, omega_m)

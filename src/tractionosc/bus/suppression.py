@@ -1,0 +1,320 @@
+"""Suppression strategies measured (issue 11, SPEC §8): each scenario run with a strategy off and on.
+
+A *strategy* is a set of parameter overrides that switches it off and on (``STRATEGIES``):
+
+* ``active_damping`` — off: as shipped; on: ``active_damping.enabled = true``;
+* ``regen_limiter`` — off: as shipped; on: ``regen_limiter.enabled = true``;
+* ``traction_control`` — the slip controller against the paper-era controller it replaces: off:
+  ``traction_control.method = "threshold"`` (the static cut above the slip threshold), on: ``"pi"``; both with
+  the traction control as the scenario has it (only ``tcs-slip`` and the scenarios the preset's ``enabled`` reaches).
+
+Per scenario, strategy and driven wheel (:func:`compare`), from the off and on runs:
+
+* ``band_amplitude`` — √2 σ of the wheel torque band-passed to 3–15 Hz (4th-order Butterworth, zero phase,
+  :func:`.metrics.band_pass`) after the first second: the amplitude of a sinusoid of that power (N·m);
+  ``reduction = 1 − on/off``; ``slow_amplitude`` the same in 0.3–15 Hz after 2 s (the traction control's
+  limit cycle is at ~1 Hz);
+* ``zones`` — the §6.2 zones of the wheel (:func:`.metrics.oscillation_metric`; the band from the modal table
+  of the *off* run at t = 0, the same band for both runs);
+* costs: ``final_speed`` (km/h), ``time_to_30`` (s from the start to 30 km/h, acceleration), ``stopping_distance``
+  (m from the first brake-pedal sample to the end of the run) and ``mean_deceleration`` (m/s² over the same span:
+  braking; None where the bus did not come to rest), ``battery_energy`` (kJ: the air-gap power of every motor
+  integrated, motor and inverter losses not modelled; negative: recovered), ``peak_motor_torque`` (N·m at the
+  rotor) and ``peak_torque_rate`` (N·m/s, the largest |dT/dt| of the motor's air-gap torque over the samples);
+* linearised (:func:`linearised`): the smallest damping ratio of the drive-line modes off and on, and the gain
+  margin of the strategy's controller, at 5 s into the run (``linearised_at``);
+* regeneration limiter only: ``first_confirmation`` (s, the limiter's first zone) and ``regen_zones_after``
+  (zones the offline detector finds in the motor's regenerative torque at the wheel after it: the detector of
+  ``tractionosc detect`` with the limiter's band and a 300 N·m minimum amplitude, on the torque while the motor
+  generates, zero elsewhere).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable, Iterable, Mapping
+
+import numpy as np
+
+from ..errors import UserInputError
+from .layout import WHEELS
+
+#: strategy → (overrides that switch it off, overrides that switch it on)
+STRATEGIES: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
+    "active_damping": ({}, {"active_damping.enabled": True}),
+    "regen_limiter": ({}, {"regen_limiter.enabled": True}),
+    "traction_control": ({"traction_control.method": "threshold"}, {"traction_control.method": "pi"}),
+}
+BAND = (3.0, 15.0)
+SLOW_BAND = (0.3, 15.0)
+SETTLE = 1.0
+SLOW_SETTLE = 2.0
+#: A regenerative-torque zone is an oscillation of at least this amplitude at the wheel (the §6.2 threshold).
+REGEN_ZONE_AMPLITUDE = 300.0
+#: The linearised comparison's operating point (s into the run; half of a shorter run).
+LINEARISE_AT = 5.0
+#: The controller whose gains a strategy's gain margin scales.
+CONTROLLER_OF = {"active_damping": "active_damping", "traction_control": "traction_control",
+                 "regen_limiter": "regen_limiter"}
+
+
+def band_amplitude(ds, band: tuple[float, float], after: float) -> np.ndarray:
+    """√2 σ of each wheel's torque in ``band`` after ``after`` s (N·m, one per wheel)."""
+    from .metrics import band_pass
+
+    t = ds["time"].values
+    fs = 1.0 / float(np.median(np.diff(t)))
+    x = band_pass(ds["wheel_torque"].values, band, fs)
+    keep = t >= t[0] + after
+    return math.sqrt(2.0) * x[keep].std(axis=0)
+
+
+def _time_to(ds, speed: float) -> float | None:
+    above = np.flatnonzero(ds["vx"].values >= speed)
+    return float(ds["time"].values[above[0]]) if above.size else None
+
+
+def braking(ds) -> dict[str, float | None]:
+    """Stopping distance (m) and mean deceleration (m/s²) from the first brake-pedal sample to rest, or None."""
+    pedal = ds["brake_pedal"].values
+    on = np.flatnonzero(pedal > 0.0)
+    if not on.size or ds.attrs.get("terminated_by") != "standstill":
+        return {"stopping_distance": None, "mean_deceleration": None}
+    k = int(on[0])
+    t, dist, vx = ds["time"].values, ds["dist"].values if "dist" in ds else None, ds["vx"].values
+    if dist is None:
+        dist = np.concatenate([[0.0], np.cumsum(0.5 * (vx[1:] + vx[:-1]) * np.diff(t))])
+    span = float(t[-1] - t[k])
+    return {"stopping_distance": float(dist[-1] - dist[k]),
+            "mean_deceleration": float((vx[k] - vx[-1]) / span) if span > 0 else None}
+
+
+def motor_costs(ds, j: int) -> dict[str, float]:
+    """Peak air-gap torque (N·m) and torque rate (N·m/s) of motor ``j``."""
+    t = ds["time"].values
+    torque = ds["motor_torque"].values[:, j]
+    rate = np.abs(np.diff(torque)) / np.diff(t) if t.size > 1 else np.zeros(1)
+    return {"peak_motor_torque": float(np.abs(torque).max()), "peak_torque_rate": float(rate.max())}
+
+
+def battery_energy_kj(ds) -> float:
+    """∫ Σ T_m ω_m dt over the run (kJ; air-gap power, losses not modelled)."""
+    power = (ds["motor_torque"].values * ds["rotor_speed"].values).sum(axis=1)
+    return float(np.trapezoid(power, ds["time"].values) / 1e3)
+
+
+def regen_zones_after(ds, twin, j: int) -> tuple[float | None, int]:
+    """The limiter's first confirmation (s) and the regenerative-torque zones of motor ``j`` after it."""
+    from ..signals.detect import DetectorSettings, detect
+
+    if "regen_limit_zone" not in ds:
+        return None, 0
+    t = ds["time"].values
+    flag = np.flatnonzero(ds["regen_limit_zone"].values[:, j] > 0.5)
+    if not flag.size:
+        return None, 0
+    first = float(t[flag[0]])
+    torque = ds["motor_torque_at_wheel"].values[:, j]
+    generating = torque * ds["rotor_speed"].values[:, j] < 0.0
+    regen = np.where(generating, torque, 0.0)
+    st = twin.params.values.regen_limiter
+    fs = 1.0 / float(np.median(np.diff(t)))
+    if np.ptp(regen) == 0:
+        return first, 0
+    zones = detect(regen, fs, settings=DetectorSettings(band=(st.band_low, min(st.band_high, 0.45 * fs)),
+                                                        min_amplitude=REGEN_ZONE_AMPLITUDE))
+    return first, sum(1 for z in zones if z.confirmed_at > first)
+
+
+@dataclass(frozen=True)
+class Run:
+    """One run of a comparison: the twin, its dataset."""
+
+    twin: Any
+    ds: Any
+
+
+def _run(sid: str, overrides: Mapping[str, Any], params_file: str | None, t_end: float | None) -> Run:
+    from .twin import BusTwin
+
+    twin = BusTwin.from_scenario(sid, overrides=dict(overrides), params_file=params_file, t_end=t_end)
+    return Run(twin, twin.run())
+
+
+def check_strategies(names: Iterable[str]) -> list[str]:
+    """``names`` if each is a strategy, else a clear error."""
+    names = list(names)
+    for n in names:
+        if n not in STRATEGIES:
+            raise UserInputError(f"unknown strategy {n!r}", field="--strategy", allowed=", ".join(STRATEGIES))
+    return names
+
+
+def compare(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None = None, params_file: str | None = None,
+            t_end: float | None = None, baseline: Run | None = None, linearise: bool = True) -> list[dict[str, Any]]:
+    """The rows of ``strategy`` in scenario ``sid`` (one per driven wheel); ``overrides`` (``--set``) apply to both
+    runs, the strategy's own on top; ``baseline`` reuses an off run made with the same overrides; ``linearise``
+    adds the linearised loop's figures (:func:`linearised`)."""
+    from .metrics import drive_band, oscillation_metric
+    from .modes import modes
+
+    check_strategies([strategy])
+    off_set, on_set = STRATEGIES[strategy]
+    user = dict(overrides or {})
+    off = baseline if baseline is not None and not off_set else _run(sid, {**user, **off_set}, params_file, t_end)
+    on = _run(sid, {**user, **on_set}, params_file, t_end)
+    band = drive_band(modes(off.twin, 0.0, closed_loop=True, sampled=False), off.twin.p)
+    metric = {k: oscillation_metric(r.ds, band) for k, r in (("off", off), ("on", on))}
+    amp = {k: band_amplitude(r.ds, BAND, SETTLE) for k, r in (("off", off), ("on", on))}
+    slow = {k: band_amplitude(r.ds, SLOW_BAND, SLOW_SETTLE) for k, r in (("off", off), ("on", on))}
+    costs = {}
+    for k, r in (("off", off), ("on", on)):
+        costs[k] = {"final_speed": float(r.ds["vx"].values[-1] * 3.6), "time_to_30": _time_to(r.ds, 30 / 3.6),
+                    "battery_energy": battery_energy_kj(r.ds), **braking(r.ds)}
+    linear = linearised(off, on, strategy) if linearise else {}
+    lay = off.twin.layout
+    rows = []
+    for j, w in enumerate(lay.motor_wheels):
+        wheel = WHEELS[w]
+        row: dict[str, Any] = {"scenario": sid, "strategy": strategy, "wheel": wheel, "motor": lay.motors[j]}
+        row["band_amplitude_off"], row["band_amplitude_on"] = float(amp["off"][w]), float(amp["on"][w])
+        row["reduction"] = 1.0 - row["band_amplitude_on"] / row["band_amplitude_off"] if row["band_amplitude_off"] > 0 else 0.0
+        row["slow_amplitude_off"], row["slow_amplitude_on"] = float(slow["off"][w]), float(slow["on"][w])
+        for k in ("off", "on"):
+            row[f"zones_{k}"] = sum(1 for z in metric[k].zones if z.wheel == wheel)
+        for key in ("final_speed", "time_to_30", "stopping_distance", "mean_deceleration", "battery_energy"):
+            row[f"{key}_off"], row[f"{key}_on"] = costs["off"][key], costs["on"][key]
+        for k, r in (("off", off), ("on", on)):
+            for key, value in motor_costs(r.ds, j).items():
+                row[f"{key}_{k}"] = value
+        if strategy == "regen_limiter":
+            row["first_confirmation"], row["regen_zones_after"] = regen_zones_after(on.ds, on.twin, j)
+        row.update(linear)
+        rows.append(row)
+    return rows
+
+
+def linearisation_time(ds) -> float:
+    """The operating point of the linearised comparison: 5 s into the run, or half of a shorter run."""
+    return float(min(LINEARISE_AT, 0.5 * ds.attrs["t_final"]))
+
+
+def linearised(off: Run, on: Run, strategy: str) -> dict[str, Any]:
+    """The smallest drive-line damping ratio of the linearised closed loop off and on (each at its own state at
+    :func:`linearisation_time` of the off run; the sampled-data loop where the unit runs), and the gain margin of
+    the strategy's controller on (:func:`.modes.gain_margin`; None for a controller without gains)."""
+    from .modes import drive_damping, gain_margin, modes
+
+    at = linearisation_time(off.ds)
+    out: dict[str, Any] = {"linearised_at": at}
+    for k, r in (("off", off), ("on", on)):
+        out[f"drive_damping_{k}"] = drive_damping(modes(r.twin, at, closed_loop=True, top=6))
+    module = CONTROLLER_OF.get(strategy)
+    margin = {"upper_db": None, "lower_db": None}
+    if module in on.twin.chain and hasattr(dict((c.name, c.module) for c in on.twin.controllers)[module], "GAINS"):
+        margin = gain_margin(on.twin, module, at)
+    out["gain_margin_db"], out["gain_margin_lower_db"] = margin["upper_db"], margin["lower_db"]
+    return out
+
+
+def suppress(scenarios: Iterable[str], strategies: Iterable[str], *, overrides: Mapping[str, Any] | None = None,
+             params_file: str | None = None, t_end: float | None = None, linearise: bool = True,
+             progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
+    """Every scenario with every strategy off and on (:func:`compare`); ``progress(scenario, strategy)`` after each."""
+    strategies = check_strategies(strategies)
+    rows: list[dict[str, Any]] = []
+    for sid in scenarios:
+        baseline = None
+        if any(not STRATEGIES[s][0] for s in strategies):
+            baseline = _run(sid, dict(overrides or {}), params_file, t_end)
+        for strategy in strategies:
+            rows += compare(sid, strategy, overrides=overrides, params_file=params_file, t_end=t_end,
+                            baseline=baseline, linearise=linearise)
+            if progress:
+                progress(sid, strategy)
+    return rows
+
+
+def _fmt(value, spec: str, none: str = "-") -> str:
+    return none if value is None else format(value, spec)
+
+
+def table(rows: list[dict[str, Any]]) -> list[str]:
+    """The rows as text lines (``tractionosc suppress`` without ``--json``)."""
+    lines = [f"{'scenario':<20} {'strategy':<16} {'wheel':<5} {'3-15 Hz amplitude N*m':>24} {'zones':>6} "
+             f"{'final km/h':>14} {'to 30 km/h s':>13} {'stop m':>13} {'energy kJ':>15} {'peak rate kN*m/s':>17} "
+             f"{'drive zeta':>13} {'GM dB':>6}"]
+    for r in rows:
+        lines.append(
+            f"{r['scenario']:<20} {r['strategy']:<16} {r['wheel']:<5} "
+            f"{r['band_amplitude_off']:7.0f} -> {r['band_amplitude_on']:5.0f} ({-100 * r['reduction']:+4.0f}%) "
+            f"{r['zones_off']:>2}/{r['zones_on']:<2} "
+            f"{r['final_speed_off']:6.1f}/{r['final_speed_on']:<6.1f} "
+            f"{_fmt(r['time_to_30_off'], '5.2f'):>5}/{_fmt(r['time_to_30_on'], '<5.2f'):<6} "
+            f"{_fmt(r['stopping_distance_off'], '6.1f'):>6}/{_fmt(r['stopping_distance_on'], '<6.1f'):<6} "
+            f"{r['battery_energy_off']:7.0f}/{r['battery_energy_on']:<7.0f} "
+            f"{r['peak_torque_rate_off'] / 1e3:8.1f}/{r['peak_torque_rate_on'] / 1e3:<8.1f} "
+            f"{_fmt(r.get('drive_damping_off'), '6.3f'):>6}/{_fmt(r.get('drive_damping_on'), '<6.3f'):<6} "
+            f"{_fmt(r.get('gain_margin_db'), '6.1f'):>6}")
+        if r["strategy"] == "regen_limiter":
+            lines[-1] += (f"  first zone {_fmt(r.get('first_confirmation'), '.2f')} s, "
+                          f"{r.get('regen_zones_after', 0)} regenerative-torque zones after")
+    return lines
+
+
+#: The model errors a strategy tuned on the preset must survive (issue 11, item 3): name → how to change the
+#: preset's values (a factor on a key, or a value), applied to both runs of the comparison.
+VARIATIONS: dict[str, dict[str, tuple[str, float]]] = {
+    "c_m -50 %": {"drive.shaft_stiffness": ("x", 0.5)},
+    "c_m +50 %": {"drive.shaft_stiffness": ("x", 1.5)},
+    "mass 15 t": {"vehicle.mass": ("=", 15000.0)},
+    "mass 19 t": {"vehicle.mass": ("=", 19000.0)},
+    "mu 0.3": {"road.mu": ("=", 0.3)},
+    "mu 0.9": {"road.mu": ("=", 0.9)},
+    "tyre vertical -30 %": {"tire.vertical_stiffness": ("x", 0.7)},
+    "tyre vertical +30 %": {"tire.vertical_stiffness": ("x", 1.3)},
+    "tyre longitudinal -30 %": {"tire.longitudinal_stiffness": ("x", 0.7)},
+    "tyre longitudinal +30 %": {"tire.longitudinal_stiffness": ("x", 1.3)},
+    "current-loop lag x3": {"motor.current_loop_time_constant": ("x", 3.0)},
+}
+#: The scenarios the active damping's targets name (issue 11).
+TARGET_SCENARIOS = ("turn-accel-dry", "turn-accel-ice", "turn-regen-ice", "max-accel-slip", "tcs-slip")
+
+
+def variation_overrides(name: str, sid: str) -> dict[str, Any]:
+    """The ``--set`` overrides of variation ``name`` for scenario ``sid`` (factors on the scenario's own values;
+    a mass changes both axle loads in proportion, the bus's weight distribution kept)."""
+    from ..params import load_parameters
+    from .scenario import load_scenario
+
+    if name not in VARIATIONS:
+        raise UserInputError(f"unknown variation {name!r}", field="variation", allowed=", ".join(VARIATIONS))
+    sc = load_scenario(sid)
+    base = load_parameters(sc.preset, dict(sc.overrides)).values
+    out: dict[str, Any] = {}
+    for key, (how, value) in VARIATIONS[name].items():
+        section, field = key.split(".")
+        current = float(getattr(getattr(base, section), field))
+        out[key] = current * value if how == "x" else value
+        if key == "vehicle.mass":
+            scale = out[key] / current
+            out["vehicle.front_axle_load"] = base.vehicle.front_axle_load * scale
+            out["vehicle.rear_axle_load"] = base.vehicle.rear_axle_load * scale
+    return out
+
+
+def robustness(strategy: str = "active_damping", scenarios: Iterable[str] = TARGET_SCENARIOS,
+               variations: Iterable[str] = tuple(VARIATIONS), *, threshold: float = 300.0,
+               progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
+    """``strategy`` tuned on the preset, unchanged, on twins that differ (:data:`VARIATIONS`): per variation,
+    scenario and driven wheel the band amplitude off and on and the reduction (rows of :func:`compare` without the
+    linearisation, with ``variation`` and ``oscillates``: the off amplitude at least ``threshold`` N·m)."""
+    rows = []
+    for name in variations:
+        for sid in scenarios:
+            for row in compare(sid, strategy, overrides=variation_overrides(name, sid), linearise=False):
+                rows.append({"variation": name, **row, "oscillates": row["band_amplitude_off"] >= threshold})
+            if progress:
+                progress(name, sid)
+    return rows
