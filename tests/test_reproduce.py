@@ -7,7 +7,9 @@ def test_reproduce_writes_report(tmp_path):
     calls = []
     result = run_reproduce(tmp_path / "report", progress=lambda *a: calls.append(a))
     text = result.summary.read_text()
-    assert len(result.figures) == 18 + 10 + 2 and all(p.stat().st_size > 1000 for p in result.figures)
+    # laws and tyres, engine and analysis, bus, and the suppression section's before/after figures of the cases
+    # that oscillate (active damping in four scenarios, the slip controller, the regeneration limiter)
+    assert len(result.figures) == 18 + 10 + 2 + 6 and all(p.stat().st_size > 1000 for p in result.figures)
     assert "| 1 | 0.6 | 1 | 1 | 0.2 | 8.06888787" in text  # simulated stick-slip period, exact 8.068887872
     assert "local max at V = 1.00000" in text and "local min at V = 2.00000" in text
     assert "numerical peak μ = 0.800000 at s = 0.10000" in text
@@ -24,6 +26,11 @@ def test_reproduce_writes_report(tmp_path):
         assert f"figures/bus-{sid}.png" in text
     assert "| `turn-accel-dry` |" in text and "**reproduced**" in text
     assert "Over 8 road profiles" in text and "inner wheel locks first in" in text
+    # the suppression section: the comparison table with computed reductions, the robustness table, figures
+    assert "## Suppressing the oscillations (SPEC §8, issue 11)" in text and "### Robust to model error" in text
+    assert "| `tcs-slip` | traction_control | RL | 5,594 → " in text
+    assert text.count("| current-loop lag x3 | `") == 5
+    assert "figures/suppress-traction_control-tcs-slip.png" in text
     assert calls[-1][1] == calls[-1][2]  # progress reached its total
     assert not list((tmp_path / "report").rglob("*.part*"))  # nothing half-written left behind
 

@@ -11,18 +11,37 @@ import pytest
 from tractionosc.bus.layout import P, S
 from tractionosc.bus.twin import BusTwin
 
+from .conftest import assert_one_line_error
+
 
 # ---- the control unit: clock, hold, delay -------------------------------------------------------------------
-def test_held_commands_change_only_on_the_ticks():
-    """Sampled at 8 kHz, the active damping's held correction is constant inside each 1 ms tick interval and
-    changes across ticks: a zero-order hold, integrated with steps that end on the ticks."""
-    twin = BusTwin.from_scenario("turn-accel-dry", overrides={"active_damping.enabled": True}, t_end=1.5)
+@pytest.mark.parametrize("sid, overrides, state, t_end, active", [
+    ("turn-accel-dry", {"active_damping.enabled": True}, "ad_torque_RL", 1.5, 0.5),  # acts at every tick: eager
+    ("tcs-slip", {}, "tcs_cut_RL", 3.0, 0.2),  # waits, then regulates: lazy ticks that truncate steps
+])
+def test_held_commands_change_only_on_the_ticks(sid, overrides, state, t_end, active):
+    """Sampled at 8 kHz, a held command is constant inside each 1 ms tick interval (k T, (k + 1) T] and changes
+    across ticks: a zero-order hold, integrated with no step across a change of command (eager or lazy ticks)."""
+    twin = BusTwin.from_scenario(sid, overrides=overrides, t_end=t_end)
     t, y = twin.integrate(sample_rate=8000.0)[:2]
-    held = y[:, twin.layout.state_names().index("ad_torque_RL")]
-    tick = np.floor(t / twin.ecu_dt + 1e-9)
+    held = y[:, twin.layout.state_names().index(state)]
+    tick = np.ceil(t / twin.ecu_dt - 1e-6) - 1  # a sample at a tick is written before the tick acts
     same = tick[1:] == tick[:-1]
     assert np.all(held[1:][same] == held[:-1][same])
-    assert np.count_nonzero(held[1:][~same] != held[:-1][~same]) > 0.5 * np.count_nonzero(~same)
+    assert np.count_nonzero(held[1:][~same] != held[:-1][~same]) > active * np.count_nonzero(~same)
+
+
+def test_an_idle_control_unit_costs_next_to_no_steps():
+    """The traction control waiting on a dry road: its ticks change nothing, so the steps are the error's, as
+    with no control unit (within 5 %), and the run is the same to the integration's tolerance."""
+    idle = BusTwin.from_scenario("straight-accel-dry")
+    none = BusTwin.from_scenario("straight-accel-dry", overrides={"traction_control.enabled": False})
+    assert idle.ecu_dt > 0 and none.ecu_dt == 0
+    a, b = idle.integrate(), none.integrate()
+    assert a[2][1] <= 1.05 * b[2][1]
+    n = none.layout.n_plant_states
+    np.testing.assert_allclose(a[1][:, n - 1], b[1][:, n - 1], rtol=1e-3)  # a motor torque
+    np.testing.assert_allclose(a[1][:, S.VX], b[1][:, S.VX], rtol=1e-5, atol=1e-5)
 
 
 @pytest.mark.parametrize("delay", [0, 1, 2])
@@ -99,7 +118,7 @@ def test_gain_margin_of_active_damping_is_finite_and_the_loop_stable_at_the_pres
 
     twin = BusTwin.from_scenario("turn-accel-dry", overrides={"active_damping.enabled": True})
     margin = gain_margin(twin, "active_damping", 5.0)
-    assert margin["stable"] and margin["upper"] is not None and 2.0 < margin["upper"] < 100.0
+    assert margin["unstable_at_nominal"] == 0 and margin["upper"] is not None and 2.0 < margin["upper"] < 100.0
     assert margin["upper_db"] == pytest.approx(20 * np.log10(margin["upper"]))
 
 
@@ -175,7 +194,7 @@ def test_the_regeneration_limiter_leaves_no_regenerative_torque_zone_and_keeps_t
 
     rows = compare(sid, "regen_limiter", linearise=False)
     for r in rows:
-        assert r["regen_zones_after"] == 0, r
+        assert r["regen_zones_after_on"] == 0, r
         assert r["stopping_distance_on"] is not None and r["stopping_distance_off"] is not None
         assert r["stopping_distance_on"] <= 1.03 * r["stopping_distance_off"], r
 
@@ -198,8 +217,6 @@ def test_suppress_prints_rows_as_json(cli):
     (["suppress", "straight-accel-dry", "--t-end", "-1"], "--t-end"),
 ])
 def test_suppress_refuses_bad_input(cli, args, needle):
-    from conftest import assert_one_line_error
-
     result = cli(*args, "--no-progress")
     assert_one_line_error(result)
     assert needle in result.err

@@ -8,8 +8,9 @@ oscillator's limit cycles and a sweep of their amplitude over belt speed, and th
 then the analysis of §4: the paper's ten conclusions computed beside the rigorous answers, and the
 stability chart of the belt oscillator with its Hopf points and cycle amplitudes; then the spectra
 of a simulated run, the detector's zones on a simulated onset and a worked example on the shipped
-recordings; finally every bus scenario of §6.1 on the digital twin with its figures and the §6.2
-table of what the paper says beside what the twin shows.
+recordings; then every bus scenario of §6.1 on the digital twin with its figures and the §6.2
+table of what the paper says beside what the twin shows; finally the suppression strategies measured
+off and on, and under model error (issue 11).
 """
 
 from __future__ import annotations
@@ -56,7 +57,7 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     tires = shipped_tires()
     from .bus.scenario import scenario_ids
 
-    total = len(families) + len(tires) + 4 + len(scenario_ids())
+    total = len(families) + len(tires) + 5 + len(scenario_ids())
     done = 0
 
     def tick(label: str) -> None:
@@ -127,6 +128,12 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     bus_lines, bus_figures = bus_section(figdir, progress=lambda sid: tick(f"bus {sid}"))
     lines += bus_lines
     result.figures += bus_figures
+    from .report.suppression_section import suppression_section
+
+    suppression_lines, suppression_figures = suppression_section(figdir)
+    lines += suppression_lines
+    result.figures += suppression_figures
+    tick("suppression strategies")
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
     result.summary = write_text_atomic(outdir / "summary.md", "\n".join(lines))

@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.linalg
@@ -179,18 +180,20 @@ def _discrete_modes(M: np.ndarray, names: list[str], T: float, top: int) -> list
     return out
 
 
-def spectral_radius(M: np.ndarray, names: list[str]) -> float:
-    """Largest |μ| of the tick map without the states left out of the modes (positions and accumulators are
-    integrators, |μ| = 1 whatever the loop does)."""
+def unstable_count(M: np.ndarray, names: list[str]) -> int:
+    """How many eigenvalues of the tick map lie outside the unit circle, without the states left out of the modes
+    (positions and accumulators are integrators, |μ| = 1 whatever the loop does)."""
     keep = [i for i, nm in enumerate(names) if nm not in EXCLUDED]
-    return float(np.abs(scipy.linalg.eigvals(M[np.ix_(keep, keep)])).max())
+    return int(np.count_nonzero(np.abs(scipy.linalg.eigvals(M[np.ix_(keep, keep)])) > 1.0 + 1e-9))
 
 
-def gain_margin(twin: BusTwin, controller: str, at: float, *, limit: float = 100.0) -> dict[str, float | None]:
+def gain_margin(twin: BusTwin, controller: str, at: float, *, limit: float = 100.0) -> dict[str, Any]:
     """How far the gains of ``controller`` (its module's ``GAINS``: entries of its parameter block) can be scaled,
-    all by one factor k, before the linearised sampled-data loop at time ``at`` becomes unstable (spectral
-    radius of the tick map above 1): ``{"upper": k > 1 or None if stable up to limit, "lower": k < 1 or None if
-    stable down to 0, "upper_db", "lower_db"}``; None everywhere if the loop is unstable at k = 1 already."""
+    all by one factor k, before the linearised sampled-data loop at time ``at`` loses stability: the factor above
+    1 (``upper``) and below 1 (``lower``) at which one more eigenvalue of the tick map leaves the unit circle than
+    at k = 1 (an operating point may be unstable in a mode the controller does not touch — a wheel sliding on the
+    falling part of its tyre curve, the yaw of a bus spinning on ice: ``unstable_at_nominal`` counts them), None
+    where it stays as stable up to ``limit`` (down to 1/limit); with ``upper_db``, ``lower_db`` = 20 log10 k."""
     from .layout import controller_slots
 
     module = dict((c.name, c.module) for c in twin.controllers)[controller]
@@ -200,51 +203,35 @@ def gain_margin(twin: BusTwin, controller: str, at: float, *, limit: float = 100
     w = twin.last_memory if at > 0 else twin.memory.copy()
     base = twin.p[idx].copy()
 
-    def radius(k):
+    def count(k):
         twin.p[idx] = base * k
         try:
-            return spectral_radius(*tick_map(twin, at, y, w))
+            return unstable_count(*tick_map(twin, at, y, w))
         finally:
             twin.p[idx] = base
 
-    if radius(1.0) > 1.0 + 1e-9:
-        return {"upper": None, "lower": None, "upper_db": None, "lower_db": None, "stable": False}
+    nominal = count(1.0)
 
-    def edge(lo, hi):  # lo stable, hi unstable: bisection in log k
+    def edge(stable_k, unstable_k):  # bisection in log k between a factor as stable as nominal and one less
         for _ in range(30):
-            mid = math.sqrt(lo * hi)
-            if radius(mid) > 1.0 + 1e-9:
-                hi = mid
+            mid = math.sqrt(stable_k * unstable_k)
+            if count(mid) > nominal:
+                unstable_k = mid
             else:
-                lo = mid
-        return math.sqrt(lo * hi)
+                stable_k = mid
+        return math.sqrt(stable_k * unstable_k)
 
-    upper = lower = None
-    k = 1.0
-    while k < limit:
-        if radius(k * 2.0) > 1.0 + 1e-9:
-            upper = edge(k, k * 2.0)
-            break
-        k *= 2.0
-    k = 1.0
-    while k > 1.0 / limit:
-        if radius(k / 2.0) > 1.0 + 1e-9:
-            lower = _lower_edge(radius, k / 2.0, k)
-            break
-        k /= 2.0
-    return {"upper": upper, "lower": lower, "upper_db": 20 * math.log10(upper) if upper else None,
-            "lower_db": 20 * math.log10(lower) if lower else None, "stable": True}
-
-
-def _lower_edge(radius, lo, hi) -> float:
-    """The gain factor between ``lo`` (unstable) and ``hi`` (stable) where the loop loses stability."""
-    for _ in range(30):
-        mid = math.sqrt(lo * hi)
-        if radius(mid) > 1.0 + 1e-9:
-            lo = mid
-        else:
-            hi = mid
-    return math.sqrt(lo * hi)
+    found = {}
+    for name, factor in (("upper", 2.0), ("lower", 0.5)):
+        k, found[name] = 1.0, None
+        while (k < limit) if factor > 1 else (k > 1.0 / limit):
+            if count(k * factor) > nominal:
+                found[name] = edge(k, k * factor)
+                break
+            k *= factor
+    return {"upper": found["upper"], "lower": found["lower"], "unstable_at_nominal": nominal,
+            "upper_db": 20 * math.log10(found["upper"]) if found["upper"] else None,
+            "lower_db": 20 * math.log10(found["lower"]) if found["lower"] else None}
 
 
 def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3, closed_loop: bool = False,

@@ -23,10 +23,11 @@ Per scenario, strategy and driven wheel (:func:`compare`), from the off and on r
   rotor) and ``peak_torque_rate`` (N·m/s, the largest |dT/dt| of the motor's air-gap torque over the samples);
 * linearised (:func:`linearised`): the smallest damping ratio of the drive-line modes off and on, and the gain
   margin of the strategy's controller, at 5 s into the run (``linearised_at``);
-* regeneration limiter only: ``first_confirmation`` (s, the limiter's first zone) and ``regen_zones_after``
-  (zones the offline detector finds in the motor's regenerative torque at the wheel after it: the detector of
-  ``tractionosc detect`` with the limiter's band and a 300 N·m minimum amplitude, on the torque while the motor
-  generates, zero elsewhere).
+* ``max_sideslip`` (degrees) off and on: a bus that spun (above ~15°) stops sooner by scrubbing sideways, so a
+  shorter stop there is no gain;
+* regeneration limiter only: ``first_confirmation`` (s, the limiter's detector's first zone) and
+  ``regen_zones_after_off`` / ``_on`` (oscillation zones of the motor's regenerative torque at the wheel after
+  it, :func:`regen_zones_after`).
 """
 
 from __future__ import annotations
@@ -71,8 +72,10 @@ def band_amplitude(ds, band: tuple[float, float], after: float) -> np.ndarray:
 
 
 def _time_to(ds, speed: float) -> float | None:
-    above = np.flatnonzero(ds["vx"].values >= speed)
-    return float(ds["time"].values[above[0]]) if above.size else None
+    """When the bus first reaches ``speed`` from below (s), or None (it starts above, or never gets there)."""
+    vx = ds["vx"].values
+    above = np.flatnonzero(vx >= speed)
+    return float(ds["time"].values[above[0]]) if above.size and vx[0] < speed else None
 
 
 def braking(ds) -> dict[str, float | None]:
@@ -104,27 +107,39 @@ def battery_energy_kj(ds) -> float:
     return float(np.trapezoid(power, ds["time"].values) / 1e3)
 
 
-def regen_zones_after(ds, twin, j: int) -> tuple[float | None, int]:
-    """The limiter's first confirmation (s) and the regenerative-torque zones of motor ``j`` after it."""
-    from ..signals.detect import DetectorSettings, detect
-
+def first_limiter_zone(ds, j: int) -> float | None:
+    """When the regeneration limiter's detector first confirmed a zone on motor ``j`` (s), or None."""
     if "regen_limit_zone" not in ds:
-        return None, 0
-    t = ds["time"].values
+        return None
     flag = np.flatnonzero(ds["regen_limit_zone"].values[:, j] > 0.5)
-    if not flag.size:
-        return None, 0
-    first = float(t[flag[0]])
-    torque = ds["motor_torque_at_wheel"].values[:, j]
-    generating = torque * ds["rotor_speed"].values[:, j] < 0.0
-    regen = np.where(generating, torque, 0.0)
-    st = twin.params.values.regen_limiter
+    return float(ds["time"].values[flag[0]]) if flag.size else None
+
+
+def regen_zones_after(ds, settings, j: int, after: float, *, window: float = 1.0,
+                      min_duration: float = 0.5) -> int:
+    """Oscillation zones of motor ``j``'s regenerative torque at the wheel after ``after`` s: the §6.2 metric's
+    zone rule (:func:`.metrics.oscillation_metric`: 1-s RMS of the band-passed torque above
+    :data:`REGEN_ZONE_AMPLITUDE` for at least 0.5 s) on the motor's torque while the brake pedal is pressed
+    (regeneration asked; a locked wheel's rotor creeps either way, so the sign of its speed does not say), in the
+    limiter's band; a zone counts when it is still open one window (1 s: the RMS's memory) after ``after``."""
+    from scipy.ndimage import uniform_filter1d
+
+    from .metrics import band_pass
+
+    t = ds["time"].values
     fs = 1.0 / float(np.median(np.diff(t)))
-    if np.ptp(regen) == 0:
-        return first, 0
-    zones = detect(regen, fs, settings=DetectorSettings(band=(st.band_low, min(st.band_high, 0.45 * fs)),
-                                                        min_amplitude=REGEN_ZONE_AMPLITUDE))
-    return first, sum(1 for z in zones if z.confirmed_at > first)
+    braking = ds["brake_pedal"].values > 0.0
+    torque = np.where(braking, ds["motor_torque_at_wheel"].values[:, j], 0.0)
+    x = band_pass(torque, (settings.band_low, min(settings.band_high, 0.45 * fs)), fs)
+    rms = np.sqrt(np.maximum(uniform_filter1d(x**2, max(3, int(round(window * fs))), mode="nearest"), 0.0))
+    above = (rms > REGEN_ZONE_AMPLITUDE) & braking & (t >= after + window)
+    edges = np.flatnonzero(np.diff(np.r_[0, above.astype(int), 0]))
+    return sum(1 for a, b in zip(edges[::2], edges[1::2]) if t[b - 1] - t[a] >= min_duration)
+
+
+def max_sideslip_deg(ds) -> float:
+    """The largest |sideslip| of the run (degrees): above ~15° the bus spun, and its stop is no comparison."""
+    return float(np.degrees(np.abs(ds["sideslip"].values).max()))
 
 
 @dataclass(frozen=True)
@@ -156,6 +171,14 @@ def compare(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None = No
     """The rows of ``strategy`` in scenario ``sid`` (one per driven wheel); ``overrides`` (``--set``) apply to both
     runs, the strategy's own on top; ``baseline`` reuses an off run made with the same overrides; ``linearise``
     adds the linearised loop's figures (:func:`linearised`)."""
+    return comparison(sid, strategy, overrides=overrides, params_file=params_file, t_end=t_end, baseline=baseline,
+                      linearise=linearise)[0]
+
+
+def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None = None,
+               params_file: str | None = None, t_end: float | None = None, baseline: Run | None = None,
+               linearise: bool = True) -> tuple[list[dict[str, Any]], Run, Run]:
+    """:func:`compare`'s rows and its two runs ``(rows, off, on)`` (the report draws them)."""
     from .metrics import drive_band, oscillation_metric
     from .modes import modes
 
@@ -188,11 +211,15 @@ def compare(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None = No
         for k, r in (("off", off), ("on", on)):
             for key, value in motor_costs(r.ds, j).items():
                 row[f"{key}_{k}"] = value
+        row["max_sideslip_off"], row["max_sideslip_on"] = max_sideslip_deg(off.ds), max_sideslip_deg(on.ds)
         if strategy == "regen_limiter":
-            row["first_confirmation"], row["regen_zones_after"] = regen_zones_after(on.ds, on.twin, j)
+            first = row["first_confirmation"] = first_limiter_zone(on.ds, j)
+            settings = on.twin.params.values.regen_limiter
+            for k, r in (("off", off), ("on", on)):
+                row[f"regen_zones_after_{k}"] = regen_zones_after(r.ds, settings, j, first) if first is not None else 0
         row.update(linear)
         rows.append(row)
-    return rows
+    return rows, off, on
 
 
 def linearisation_time(ds) -> float:
@@ -258,8 +285,8 @@ def table(rows: list[dict[str, Any]]) -> list[str]:
             f"{_fmt(r.get('drive_damping_off'), '6.3f'):>6}/{_fmt(r.get('drive_damping_on'), '<6.3f'):<6} "
             f"{_fmt(r.get('gain_margin_db'), '6.1f'):>6}")
         if r["strategy"] == "regen_limiter":
-            lines[-1] += (f"  first zone {_fmt(r.get('first_confirmation'), '.2f')} s, "
-                          f"{r.get('regen_zones_after', 0)} regenerative-torque zones after")
+            lines[-1] += (f"  first zone {_fmt(r.get('first_confirmation'), '.2f')} s, regenerative-torque zones "
+                          f"after it {r['regen_zones_after_off']}/{r['regen_zones_after_on']}")
     return lines
 
 
@@ -309,12 +336,20 @@ def robustness(strategy: str = "active_damping", scenarios: Iterable[str] = TARG
                progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
     """``strategy`` tuned on the preset, unchanged, on twins that differ (:data:`VARIATIONS`): per variation,
     scenario and driven wheel the band amplitude off and on and the reduction (rows of :func:`compare` without the
-    linearisation, with ``variation`` and ``oscillates``: the off amplitude at least ``threshold`` N·m)."""
+    linearisation, with ``variation`` and ``oscillates``: the off amplitude at least ``threshold`` N·m); a case
+    the twin refuses to run is a row with its ``error``."""
+    from ..errors import TractionoscError
+
     rows = []
     for name in variations:
         for sid in scenarios:
-            for row in compare(sid, strategy, overrides=variation_overrides(name, sid), linearise=False):
-                rows.append({"variation": name, **row, "oscillates": row["band_amplitude_off"] >= threshold})
+            try:
+                found = compare(sid, strategy, overrides=variation_overrides(name, sid), linearise=False)
+            except TractionoscError as exc:  # a run the twin refuses (too stiff, made energy): recorded, not lost
+                rows.append({"variation": name, "scenario": sid, "strategy": strategy, "error": str(exc)})
+            else:
+                rows += [{"variation": name, **row, "oscillates": row["band_amplitude_off"] >= threshold}
+                         for row in found]
             if progress:
                 progress(name, sid)
     return rows

@@ -237,7 +237,7 @@ class RegenLimiter(BaseModel):
                                    default=0.0, ge=0, lt=1)
     ramp_down: float = quantity("frequency", "rate the regenerative fraction falls at in a zone (per second)",
                                 default=5.0, gt=0)
-    ramp_up: float = quantity("frequency", "rate it is restored at after the zone (per second)", default=0.5, gt=0)
+    ramp_up: float = quantity("frequency", "rate it is restored at after the zone (per second)", default=0.1, gt=0)
     backoff: float = quantity("dimensionless", "after a zone the fraction is restored only up to this share of "
                               "the fraction at which the zone was confirmed (the limit learnt)", default=0.7, gt=0, le=1)
 

@@ -4,10 +4,17 @@
 module this text is appended to. Do not import this module directly.
 
 Sampled-data control (``ecu_dt > 0``): ``ecu(t_k, y, p, w)`` is called at every tick ``t_k = k·ecu_dt`` of the
-control unit's clock (counted from t = 0, so the clock runs on across calls that continue a run), before the
-step that starts there; it may change the states the controller holds between ticks (their rates are zero) and
-its memory ``w``. Steps end on the ticks, and the first-same-as-last derivative is recomputed after each (the
-right-hand side jumps there): a zero-order hold integrated exactly, no step straddles a change of command.
+control unit's clock (counted from t = 0, so the clock runs on across calls that continue a run), exactly once,
+with the state at ``t_k``; it may change the states the controller holds between ticks (their rates are zero) and
+its memory ``w``. No step straddles a change of command — a zero-order hold integrated exactly:
+
+* *eager* (after a tick that changed a held state): steps end on the next tick, which is applied before the step
+  that starts there, and the first-same-as-last derivative is recomputed (the right-hand side jumps);
+* *lazy* (after a tick that changed nothing: an idle traction control): steps are as long as the error allows;
+  the ticks inside an accepted step are run on its dense output; the first one that changes a held state
+  discards the step (the memory restored) and the step is taken again up to that tick, which then acts as in
+  the eager mode. A unit that acts at every tick costs one step per tick; one that waits costs next to nothing.
+  (A terminal event inside a step ends the run there; the unit's memory is then that of the step's last tick.)
 """
 # ruff: noqa: F821
 import math
@@ -156,6 +163,10 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
     kind = 0 if method == 0 else 1
     tick = 0.0
     next_tick = math.inf
+    eager = True
+    stop_at = math.inf
+    w_saved = w.copy()
+    held = np.empty(n)
     if ecu_dt > 0.0:
         tick = math.ceil(t0 / ecu_dt - 1e-9)
         next_tick = tick * ecu_dt
@@ -165,17 +176,27 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
             break
         steps += 1
         if t >= next_tick - 1e-12 * max(1.0, abs(t)):
+            for i in range(n):
+                held[i] = y[i]
             ecu(next_tick, y, p, w)
-            rhs(t, y, p, k1)
-            nfev += 1
-            if n_ev > 0:
-                events(t, y, p, g_old)
+            eager = False
+            for i in range(n):
+                if y[i] != held[i]:
+                    eager = True
+            if eager:
+                rhs(t, y, p, k1)
+                nfev += 1
+                if n_ev > 0:
+                    events(t, y, p, g_old)
             tick += 1.0
             next_tick = tick * ecu_dt
+            stop_at = math.inf
         if t + h > t_end:
             h = t_end - t
-        if t + h > next_tick:
+        if eager and t + h > next_tick:
             h = next_tick - t
+        if t + h > stop_at:
+            h = stop_at - t
         if fixed_h <= 0.0 and h < 1e-14 * max(1.0, abs(t)):
             if t_end - t <= 1e-13 * max(1.0, abs(t)):
                 break  # what is left of the span is rounding of t_end - t0, not a step the solver failed
@@ -271,6 +292,33 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
                 r4[i] = r2[i] - h * k7[i] - r3[i]
                 r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
         t_new = t + h
+        if not eager and next_tick < t_new - 1e-12 * max(1.0, abs(t_new)):
+            # lazy ticks inside the step, on its dense output; the first that changes a held state discards it
+            first_tick = tick
+            for i in range(w.shape[0]):
+                w_saved[i] = w[i]
+            changed = False
+            while next_tick < t_new - 1e-12 * max(1.0, abs(t_new)):
+                _interp(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, next_tick, ytmp)
+                for i in range(n):
+                    held[i] = ytmp[i]
+                ecu(next_tick, ytmp, p, w)
+                for i in range(n):
+                    if ytmp[i] != held[i]:
+                        changed = True
+                if changed:
+                    break
+                tick += 1.0
+                next_tick = tick * ecu_dt
+            if changed:
+                for i in range(w.shape[0]):
+                    w[i] = w_saved[i]
+                stop_at = next_tick
+                tick = first_tick
+                next_tick = tick * ecu_dt
+                naccept -= 1
+                h = stop_at - t
+                continue
         stop = False
         if n_ev > 0:
             events(t_new, y1, p, g_new)

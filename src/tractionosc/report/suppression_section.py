@@ -1,0 +1,129 @@
+"""Report section of the suppression strategies (issue 11): before/after time histories and spectra, the
+comparison table of ``tractionosc suppress`` and the robustness table."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+from ..bus.layout import WHEELS
+from ..bus.suppression import TARGET_SCENARIOS
+from .figures import _pyplot, save_figure
+
+#: What the report compares: each strategy in the scenarios its targets name (``tractionosc suppress`` runs every
+#: strategy in every scenario).
+CASES = (("active_damping", "turn-accel-dry"), ("active_damping", "turn-accel-ice"), ("active_damping", "turn-regen-ice"),
+         ("active_damping", "max-accel-slip"), ("active_damping", "tcs-slip"), ("traction_control", "tcs-slip"),
+         ("regen_limiter", "turn-regen-ice"), ("regen_limiter", "accel-complex-brake"))
+#: The robustness table: active damping in the five scenarios its targets name, under every variation.
+ROBUSTNESS_SCENARIOS = TARGET_SCENARIOS
+
+
+def before_after_figure(strategy: str, sid: str, off, on, path: Path) -> Path:
+    """Wheel torque of the driven wheels off and on, and their spectra (Welch, after the first second)."""
+    from scipy.signal import welch
+
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4))
+    driven = sorted(set(off.twin.layout.motor_wheels))
+    for label, run, style in (("off", off, "-"), ("on", on, "-")):
+        ds = run.ds
+        t = ds["time"].values
+        fs = 1.0 / float(np.median(np.diff(t)))
+        for w in driven:
+            x = ds["wheel_torque"].values[:, w]
+            alpha = 0.55 if label == "off" else 0.95
+            axes[0].plot(t, x, lw=0.6, alpha=alpha, label=f"{WHEELS[w]} {label}")
+            keep = t >= t[0] + 1.0
+            f, pxx = welch(x[keep] - x[keep].mean(), fs=fs, nperseg=min(1024, int(keep.sum())))
+            axes[1].semilogy(f, pxx, lw=0.8, alpha=alpha, label=f"{WHEELS[w]} {label}")
+    axes[0].set_xlabel("t [s]")
+    axes[0].set_ylabel("wheel torque [N·m]")
+    axes[1].set_xlim(0, 30)
+    axes[1].axvspan(3, 15, color="k", alpha=0.06)
+    axes[1].set_xlabel("f [Hz]")
+    axes[1].set_ylabel("PSD [(N·m)²/Hz]")
+    for a in axes:
+        a.grid(alpha=0.3)
+        a.legend(fontsize=7, ncol=2)
+    fig.suptitle(f"{sid}: {strategy} off and on (band 3–15 Hz shaded)", fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def _f(x, spec: str) -> str:
+    return "—" if x is None else format(x, spec)
+
+
+def comparison_table(rows: list[dict[str, Any]]) -> list[str]:
+    """The comparison rows as a Markdown table."""
+    out = ["| scenario | strategy | wheel | 3–15 Hz amplitude off → on [N·m] | reduction | zones off / on | "
+           "final speed off / on [km/h] | to 30 km/h [s] | stop [m] | energy [kJ] | peak torque rate [kN·m/s] | "
+           "drive ζ off / on | gain margin [dB] | max sideslip [°] |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(
+            f"| `{r['scenario']}` | {r['strategy']} | {r['wheel']} | {r['band_amplitude_off']:,.0f} → "
+            f"{r['band_amplitude_on']:,.0f} | {100 * r['reduction']:.0f} % | {r['zones_off']} / {r['zones_on']} | "
+            f"{r['final_speed_off']:.1f} / {r['final_speed_on']:.1f} | {_f(r['time_to_30_off'], '.2f')} / "
+            f"{_f(r['time_to_30_on'], '.2f')} | {_f(r['stopping_distance_off'], '.1f')} / "
+            f"{_f(r['stopping_distance_on'], '.1f')} | {r['battery_energy_off']:,.0f} / {r['battery_energy_on']:,.0f} | "
+            f"{r['peak_torque_rate_off'] / 1e3:.1f} / {r['peak_torque_rate_on'] / 1e3:.1f} | "
+            f"{_f(r.get('drive_damping_off'), '.3f')} / {_f(r.get('drive_damping_on'), '.3f')} | "
+            f"{_f(r.get('gain_margin_db'), '.1f')} | {r['max_sideslip_off']:.0f} / {r['max_sideslip_on']:.0f} |")
+    return out
+
+
+def robustness_table(rows: list[dict[str, Any]]) -> list[str]:
+    """The robustness rows as a Markdown table (one line per variation and scenario, the driven wheels side by
+    side)."""
+    out = ["| variation | scenario | wheel: amplitude off → on [N·m] (reduction) | final speed off / on [km/h] |",
+           "|---|---|---|---|"]
+    grouped: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for r in rows:
+        grouped.setdefault((r["variation"], r["scenario"]), []).append(r)
+    for (variation, sid), found in grouped.items():
+        if "error" in found[0]:
+            out.append(f"| {variation} | `{sid}` | refused: {found[0]['error']} | — |")
+            continue
+        cells = "; ".join(f"{r['wheel']} {r['band_amplitude_off']:,.0f} → {r['band_amplitude_on']:,.0f} "
+                          f"({100 * r['reduction']:.0f} %{'' if r['oscillates'] else ', not oscillating'})"
+                          for r in found)
+        out.append(f"| {variation} | `{sid}` | {cells} | {found[0]['final_speed_off']:.1f} / "
+                   f"{found[0]['final_speed_on']:.1f} |")
+    return out
+
+
+def suppression_section(figdir: Path, progress: Callable[[str], None] | None = None) -> tuple[list[str], list[Path]]:
+    """The suppression part of the report."""
+    from ..bus.suppression import comparison, robustness
+
+    figures: list[Path] = []
+    rows: list[dict[str, Any]] = []
+    for strategy, sid in CASES:
+        found, off, on = comparison(sid, strategy)
+        rows += found
+        if any(r["band_amplitude_off"] >= 300.0 for r in found):
+            figures.append(before_after_figure(strategy, sid, off, on, figdir / f"suppress-{strategy}-{sid}.png"))
+        if progress:
+            progress(f"{strategy} {sid}")
+    robust = robustness(scenarios=ROBUSTNESS_SCENARIOS, progress=(lambda v, s: progress(f"robustness {v} {s}"))
+                        if progress else None)
+    lines = ["## Suppressing the oscillations (SPEC §8, issue 11)", "",
+             "Three strategies, each a controller on the control unit (1 kHz, one tick of computation delay, "
+             "commands held between ticks), each off by default: **active damping** (a torque correction from the "
+             "rotor speed over the ratio minus the wheel speed, band-passed 2–30 Hz), the **traction control** "
+             "redesigned as a PI slip controller on the rotor speed (against the threshold map it replaces), and "
+             "the **regeneration limiter** (the streaming onset detector inside the loop; the held-back "
+             "regeneration goes to the friction brakes). Amplitude: √2 σ of the wheel torque band-passed to "
+             "3–15 Hz after the first second; zones: the §6.2 metric's; drive ζ: the smallest damping ratio of the "
+             "drive-line modes of the linearised sampled-data loop 5 s into the run; gain margin: how far the "
+             "strategy's gains scale before one more mode of that loop is unstable. `tractionosc suppress` prints "
+             "the table for every scenario and strategy.", "", *comparison_table(rows), "",
+             "### Robust to model error", "",
+             "Active damping tuned on the preset, unchanged, on twins that differ (c_m, mass, μ, tyre stiffnesses, "
+             "current-loop lag):", "", *robustness_table(robust), "",
+             *[f"![{p.stem}](figures/{p.name})" for p in figures], ""]
+    return lines, figures
