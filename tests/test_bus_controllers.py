@@ -164,9 +164,12 @@ def test_closed_loop_modes_see_the_drivers_speed_feedback(cli):
     assert pitch[0] == pytest.approx(pitch[1], rel=1e-5)
     res = cli("modes", "urban-route", "--closed-loop", "--json", "--at", "20")
     assert res.code == 0, res.err
-    assert {r["loop"] for r in json.loads(res.out)} == {"closed"}
+    # the preset's traction control runs on the control unit: the closed loop is a sampled-data loop
+    assert {r["loop"] for r in json.loads(res.out)} == {"sampled-data"}
     res = cli("modes", "urban-route", "--closed-loop", "--at", "20")
-    assert res.out.startswith("modes of the closed loop")
+    assert res.out.startswith("modes of the sampled-data loop")
+    res = cli("modes", "urban-route", "--closed-loop", "--at", "20", "--set", "traction_control.enabled=false")
+    assert res.out.startswith("modes of the closed loop at")
 
 
 def test_the_speed_limiter_governs_the_bus_at_its_set_speed():

@@ -215,6 +215,13 @@ def test_suppress_prints_rows_as_json(cli):
     (["suppress", "straight-accel-dry", "--strategy", "nope"], "--strategy"),
     (["suppress", "no-such-scenario"], "no-such-scenario"),
     (["suppress", "straight-accel-dry", "--t-end", "-1"], "--t-end"),
+    (["suppress", "tcs-slip", "--strategy", "regen_limiter", "--set", "regen_limiter.band_high=600 Hz"],
+     "regen_limiter.band_high"),
+    (["suppress", "tcs-slip", "--strategy", "active_damping", "--set", "active_damping.band_low=40 Hz"],
+     "active_damping.band_low"),
+    (["suppress", "tcs-slip", "--set", "active_damping.signal=rotor"], "active_damping.signal"),
+    (["suppress", "tcs-slip", "--set", "ecu.sample_rate=10 Hz"], "ecu.sample_rate"),
+    (["suppress", "tcs-slip", "--set", "ecu.delay_samples=9"], "ecu.delay_samples"),
 ])
 def test_suppress_refuses_bad_input(cli, args, needle):
     result = cli(*args, "--no-progress")

@@ -289,7 +289,8 @@ def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario 
           params: Optional[Path] = typer.Option(None, "--params", help=PARAMS_HELP),
           oscillatory: bool = typer.Option(False, "--oscillatory", help="Only modes with a non-zero frequency."),
           closed_loop: bool = typer.Option(False, "--closed-loop", help="Linearise plant and controllers together "
-                                           "(default: the plant with the controllers' signals held, the open loop)."),
+                                           "(default: the plant with the controllers' signals held, the open loop); "
+                                           "with a sampled controller, the sampled-data loop's one-tick map."),
           as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """Linearise the bus twin at an operating point and print its modes (frequency, damping, dominant states),
     of the open loop or, with --closed-loop, of plant and controllers together."""
@@ -304,7 +305,9 @@ def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario 
     if as_json:
         _print_json([{k: r[k] for k in ("frequency_hz", "damping_ratio", "dominant_states", "loop")} for r in rows])
         return
-    typer.echo(f"modes of the {'closed' if closed_loop else 'open'} loop at t = {at:g} s")
+    loop = rows[0]["loop"] if rows else ("closed" if closed_loop else "open")
+    typer.echo(f"modes of the {loop} loop at t = {at:g} s"
+               + (" (the control unit's one-tick map, λ = ln μ / T)" if loop == "sampled-data" else ""))
     for r in rows:
         typer.echo(f"{r['frequency_hz']:8.3f} Hz  damping {r['damping_ratio']:+7.3f}  {', '.join(r['dominant_states'])}")
 

@@ -53,7 +53,8 @@ def parameter_block(settings: ActiveDamping, ctx) -> np.ndarray:
     rate = ctx.params.ecu.sample_rate
     lo, hi = settings.band_low, settings.band_high
     if not lo < hi < rate / 2:
-        raise UserInputError(f"band {lo:g}–{hi:g} Hz", field="active_damping.band_low",
+        raise UserInputError(f"band {lo:g}–{hi:g} Hz",
+                             field="active_damping.band_high" if hi >= rate / 2 else "active_damping.band_low",
                              allowed=f"band_low < band_high < half the control unit's rate ({rate / 2:g} Hz)")
     q = np.zeros(Q.SIZE)
     q[Q.SIGNAL], q[Q.GAIN], q[Q.MAX] = SIGNALS[settings.signal], settings.gain, settings.max_torque

@@ -60,8 +60,9 @@ def _detector(settings: RegenLimiter, ctx) -> detect.StreamingDetector:
     try:
         return detect.StreamingDetector(rate, detector_settings(settings), floor=settings.noise_floor**2 / 2.0)
     except UserInputError as exc:
-        raise UserInputError(f"{exc.message} at the control unit's rate {rate:g} Hz",
-                             field="regen_limiter.band_low", allowed=exc.allowed) from None
+        field = "regen_limiter.band_high" if settings.band_high >= rate / 2 else "regen_limiter.band_low"
+        raise UserInputError(f"{exc.message} at the control unit's rate {rate:g} Hz", field=field,
+                             allowed=exc.allowed) from None
 
 
 def _sizes(det: detect.StreamingDetector) -> tuple[int, int]:
