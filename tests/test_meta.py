@@ -63,6 +63,8 @@ JSON_RUNS = {
     ("rig", "wheel-drum"): ["rig", "wheel-drum", "--slip", "0.05"],
     ("rig", "quarter-car"): ["rig", "quarter-car", "--frequency", "2 Hz"],
     ("rig", "drive-line"): ["rig", "drive-line"],
+    ("calibrate",): ["calibrate", f"{EX}/road-test-straight-accel.csv", "--scenario", "straight-accel-dry", "--t-end",
+                     "12", "--map", f"{EX}/road-test-map.toml", "--free", "drive.shaft_stiffness", "--no-progress"],
     ("suppress",): ["suppress", "straight-accel-dry", "--strategy", "active_damping", "--t-end", "3", "--no-linearise",
                     "--no-progress"],
 }
@@ -76,7 +78,7 @@ def test_the_walk_finds_every_verb():
     names = {" ".join(p) for p in COMMANDS}
     assert {"reproduce", "simulate", "modes", "sweep", "analyze", "hopf", "cycles", "psd", "detect", "compare",
             "params show", "laws list", "laws plot", "tire show", "tire eval", "tire plot", "scenarios list",
-            "rig wheel-drum", "rig quarter-car", "rig drive-line", "suppress"} <= names
+            "rig wheel-drum", "rig quarter-car", "rig drive-line", "suppress", "calibrate"} <= names
     missing = [" ".join(p) for p, c in COMMANDS.items() if _has_json(c) and p not in JSON_RUNS]
     assert not missing, f"verbs with --json but no sample run here: {missing}"
 

@@ -635,6 +635,67 @@ def compare(recording: Path = typer.Argument(..., help=RECORDING_HELP),
 
 
 # ---- params ---------------------------------------------------------------------------------------
+@app.command()
+def calibrate(recording: Path = typer.Argument(..., help=RECORDING_HELP),
+              scenario: str = typer.Option(..., "--scenario", help="Bus scenario id or file whose run the recording "
+                                                                   "is of."),
+              free: List[str] = typer.Option(..., "--free", help="A parameter to fit, KEY or KEY=LOW:HIGH (units "
+                                                                 "allowed; default 0.5x to 2x its value), repeatable."),
+              channel_map: Optional[Path] = typer.Option(None, "--map", help=MAP_HELP),
+              dbc: Optional[Path] = typer.Option(None, "--dbc", help=DBC_HELP),
+              set_: List[str] = typer.Option([], "--set", help="Override a parameter KEY=VALUE (units allowed), "
+                                                               "repeatable."),
+              params: Optional[Path] = typer.Option(None, "--params", help=PARAMS_HELP),
+              t_end: Optional[float] = typer.Option(None, "--t-end", help="Override the scenario's end time (s)."),
+              band: Optional[tuple[float, float]] = typer.Option(None, "--band", help="LOW HIGH (Hz) of the spectra "
+                                                                 "compared (default 2 20)."),
+              out: Optional[Path] = typer.Option(None, "--out", help="Write the fitted values as a parameter file "
+                                                                     "(TOML) for --params."),
+              explain: bool = typer.Option(False, "--explain", help="Also print which parameter moves which "
+                                                                    "spectral feature."),
+              progress: bool = typer.Option(True, "--progress/--no-progress", help="Show the fit's progress."),
+              as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Fit uncertain parameters of the bus twin so that its run of the scenario reproduces the recording's spectral
+    shapes in the drive's band; report standard errors, correlations and which parameters the recording cannot
+    determine."""
+    from .bus.calibrate import BAND, calibrate as fit_twin, fitted_toml
+    from .io_utils import check_output, write_text_atomic
+
+    if out is not None:
+        check_output(out, suffixes=(".toml",))
+    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
+        raise UserInputError(f"must be a finite time > 0, got {t_end}", field="--t-end")
+    chosen = _band(band) or BAND
+    kwargs = dict(channel_map=channel_map, dbc=dbc, overrides=_key_values(set_, "--set"), params_file=params,
+                  t_end=t_end, band=chosen, explain=explain)
+    if progress and not as_json:
+        from rich.progress import Progress, TextColumn, TimeElapsedColumn
+
+        with Progress(TextColumn("{task.description}"), TimeElapsedColumn(), transient=True) as bar:
+            task = bar.add_task("calibrate")
+            fit = fit_twin(recording, scenario, free, **kwargs,
+                           progress=lambda k, cost: bar.update(task, description=f"run {k}, cost {cost:.4g}"))
+    else:
+        fit = fit_twin(recording, scenario, free, **kwargs)
+    if out is not None:
+        write_text_atomic(out, fitted_toml(fit, str(recording)))
+    if as_json:
+        _print_json(fit.as_dict())
+        return
+    typer.echo(f"{fit.objective}; channels {', '.join(fit.channels)}; cost {fit.cost_initial:.4g} -> "
+               f"{fit.cost_final:.4g} in {fit.evaluations} runs")
+    for p in fit.parameters:
+        err = f" ± {p['stderr']:.3g}" if p["stderr"] is not None else ""
+        flag = "" if p["identifiable"] else f"  NOT IDENTIFIABLE: {p['reason']}"
+        typer.echo(f"{p['key']:<34} {p['value']:.5g}{err} {p['unit']}  (from {p['initial']:.5g}, range "
+                   f"{p['low']:.4g}–{p['high']:.4g}){flag}")
+    for row in fit.sensitivity:
+        typer.echo(f"  +10 % {row['parameter']:<30} {row['channel']:<18} peak {row['peak_shift_hz']:+.3f} Hz, "
+                   f"RMS {100 * row['rms_change']:+.1f} %")
+    if out is not None:
+        typer.echo(f"written {out}")
+
+
 @params_app.command("show")
 def params_show(name: str = typer.Argument(..., help="Preset name (e.g. ebus-18t) or path of a parameter TOML file."),
                 set_: List[str] = typer.Option([], "--set", help="Override KEY=VALUE (units allowed), repeatable."),
