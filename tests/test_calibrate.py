@@ -19,10 +19,9 @@ EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 
 
 def _road_test(tmp_path: Path) -> tuple[Path, dict]:
-    spec = importlib.util.spec_from_file_location("make_road_test", EXAMPLES / "make_road_test.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module.main(tmp_path / "road.csv", seed=4), module.HIDDEN
+    from tractionosc.bus import road_test
+
+    return road_test.write(tmp_path / "road.csv", seed=4), road_test.HIDDEN
 
 
 # ---- identifiability from a Jacobian: the formulas against hand-made cases ---------------------------------

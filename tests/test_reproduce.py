@@ -7,9 +7,10 @@ def test_reproduce_writes_report(tmp_path):
     calls = []
     result = run_reproduce(tmp_path / "report", progress=lambda *a: calls.append(a))
     text = result.summary.read_text()
-    # laws and tyres, engine and analysis, bus, and the suppression section's before/after figures of the cases
-    # that oscillate (active damping in four scenarios, the slip controller, the regeneration limiter)
-    assert len(result.figures) == 18 + 10 + 2 + 6 and all(p.stat().st_size > 1000 for p in result.figures)
+    # laws and tyres, engine and analysis, bus, the suppression section's before/after figures of the cases
+    # that oscillate (active damping in four scenarios, the slip controller, the regeneration limiter), and the
+    # calibration's spectra
+    assert len(result.figures) == 18 + 10 + 2 + 6 + 1 and all(p.stat().st_size > 1000 for p in result.figures)
     assert "| 1 | 0.6 | 1 | 1 | 0.2 | 8.06888787" in text  # simulated stick-slip period, exact 8.068887872
     assert "local max at V = 1.00000" in text and "local min at V = 2.00000" in text
     assert "numerical peak μ = 0.800000 at s = 0.10000" in text
@@ -31,6 +32,10 @@ def test_reproduce_writes_report(tmp_path):
     assert "| `tcs-slip` | traction_control | RL | 5,594 → " in text
     assert text.count("| current-loop lag x3 | `") == 5
     assert "figures/suppress-traction_control-tcs-slip.png" in text
+    # the calibration section: the hidden values found, the brake unidentifiable
+    assert "## Calibrating the twin to a road test (issue 12)" in text and "figures/calibration-road-test.png" in text
+    assert "| `brake.front_max_torque` [N·m] | preset | 18,000 | 18,000 | — | no: " in text
+    assert "| `drive.shaft_stiffness` [N·m/rad] | 160,000 | 120,000 | 15" in text
     assert calls[-1][1] == calls[-1][2]  # progress reached its total
     assert not list((tmp_path / "report").rglob("*.part*"))  # nothing half-written left behind
 

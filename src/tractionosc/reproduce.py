@@ -9,8 +9,9 @@ then the analysis of §4: the paper's ten conclusions computed beside the rigoro
 stability chart of the belt oscillator with its Hopf points and cycle amplitudes; then the spectra
 of a simulated run, the detector's zones on a simulated onset and a worked example on the shipped
 recordings; then every bus scenario of §6.1 on the digital twin with its figures and the §6.2
-table of what the paper says beside what the twin shows; finally the suppression strategies measured
-off and on, and under model error (issue 11).
+table of what the paper says beside what the twin shows; then the suppression strategies measured
+off and on, and under model error (issue 11); finally the twin calibrated to a road test with known hidden
+values (issue 12).
 """
 
 from __future__ import annotations
@@ -57,7 +58,7 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     tires = shipped_tires()
     from .bus.scenario import scenario_ids
 
-    total = len(families) + len(tires) + 5 + len(scenario_ids())
+    total = len(families) + len(tires) + 6 + len(scenario_ids())
     done = 0
 
     def tick(label: str) -> None:
@@ -134,6 +135,12 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     lines += suppression_lines
     result.figures += suppression_figures
     tick("suppression strategies")
+    from .report.calibration_section import calibration_section
+
+    calibration_lines, calibration_figures = calibration_section(figdir)
+    lines += calibration_lines
+    result.figures += calibration_figures
+    tick("calibration")
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
     result.summary = write_text_atomic(outdir / "summary.md", "\n".join(lines))

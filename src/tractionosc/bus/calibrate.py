@@ -167,15 +167,21 @@ def target_from_recording(path, *, channel_map=None, dbc=None, band=BAND, settle
     return Target(names, grid, shapes, band, settle, str(path))
 
 
-def residuals(ds, target: Target) -> np.ndarray:
-    """Twin minus recording, shape by shape, each divided by √(bins)."""
-    out = []
+def twin_shapes(ds, target: Target) -> dict[str, np.ndarray]:
+    """The twin run's spectral shapes of the target's channels, on its grid."""
     t = ds["time"].values
     keep = t >= t[0] + target.settle
+    out = {}
     for name in target.channels:
         x, fs = twin_series(ds, name)
-        out.append((shape(x[keep], fs, target.grid) - target.shapes[name]) / math.sqrt(target.grid.size))
-    return np.concatenate(out)
+        out[name] = shape(x[keep], fs, target.grid)
+    return out
+
+
+def residuals(ds, target: Target) -> np.ndarray:
+    """Twin minus recording, shape by shape, each divided by √(bins)."""
+    shapes = twin_shapes(ds, target)
+    return np.concatenate([(shapes[n] - target.shapes[n]) / math.sqrt(target.grid.size) for n in target.channels])
 
 
 @dataclass

@@ -1,0 +1,76 @@
+"""Report section of the calibration (issue 12): the twin fitted to a road test with known hidden values — the
+spectra before and after, the parameter table with uncertainties, the sensitivity table."""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .figures import _pyplot, save_figure
+
+FREE = ("drive.shaft_stiffness", "tire.longitudinal_stiffness", "brake.front_max_torque")
+
+
+def _num(x: float) -> str:
+    return f"{x:,.0f}" if 100 <= abs(x) < 1e9 else f"{x:.4g}"
+
+
+def shapes_figure(target, before: dict, after: dict, path: Path) -> Path:
+    """Each channel's spectral shape: recording, twin at the starting values, twin fitted."""
+    plt = _pyplot()
+    n = len(target.channels)
+    fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.4), sharey=True)
+    for ax, name in zip(np.atleast_1d(axes), target.channels):
+        ax.plot(target.grid, target.shapes[name], color="k", lw=1.2, label="recording")
+        ax.plot(target.grid, before[name], lw=0.9, ls="--", label="twin, preset")
+        ax.plot(target.grid, after[name], lw=0.9, label="twin, fitted")
+        ax.set_title(name, fontsize=9)
+        ax.set_xlabel("f [Hz]")
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].set_ylabel("log10 PSD − its mean")
+    np.atleast_1d(axes)[0].legend(fontsize=7)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def calibration_section(figdir: Path) -> tuple[list[str], list[Path]]:
+    """The calibration part of the report."""
+    from ..bus import road_test
+    from ..bus.calibrate import calibrate, target_from_recording, twin_shapes
+    from ..bus.twin import BusTwin
+
+    with tempfile.TemporaryDirectory() as tmp:
+        recording = road_test.write(Path(tmp) / "road-test.csv")
+        channel_map = road_test.write_map(Path(tmp) / "map.toml")
+        fit = calibrate(recording, road_test.SCENARIO, FREE, channel_map=channel_map, t_end=road_test.T_END,
+                        explain=True)
+        target = target_from_recording(recording, channel_map=channel_map)
+    values = {p["key"]: p["value"] for p in fit.parameters if p["identifiable"]}
+    before = twin_shapes(BusTwin.from_scenario(road_test.SCENARIO, t_end=road_test.T_END).run(), target)
+    after = twin_shapes(BusTwin.from_scenario(road_test.SCENARIO, overrides=values, t_end=road_test.T_END).run(),
+                        target)
+    figure = shapes_figure(target, before, after, figdir / "calibration-road-test.png")
+    hidden = road_test.HIDDEN
+    lines = ["## Calibrating the twin to a road test (issue 12)", "",
+             f"`tractionosc calibrate` on a road test made by the twin itself with hidden values, on another road "
+             f"(seed {hidden['road.seed']}), logged at ~200 Hz with jittered stamps, noise, torque offsets, rpm and "
+             f"km/h (`tractionosc.bus.road_test`). Objective: {fit.objective}; channels "
+             f"{', '.join(fit.channels)}; cost {fit.cost_initial:.4g} → {fit.cost_final:.4g} in {fit.evaluations} "
+             "runs. Standard errors include the road-to-road scatter of the shapes (six other roads).", "",
+             "| parameter | hidden | starting | fitted ± σ | error | identifiable |", "|---|---|---|---|---|---|"]
+    for p in fit.parameters:
+        truth = hidden.get(p["key"])
+        fitted = f"{_num(p['value'])} ± {_num(p['stderr'])}" if p["stderr"] is not None else _num(p["value"])
+        error = f"{100 * (p['value'] / truth - 1):+.1f} %" if truth and p["identifiable"] else "—"
+        flag = "yes" if p["identifiable"] else f"no: {p['reason']}"
+        lines.append(f"| `{p['key']}` [{p['unit']}] | {_num(truth) if truth else 'preset'} | {_num(p['initial'])} | "
+                     f"{fitted} | {error} | {flag} |")
+    lines += ["", "Sensitivity at the fit (+10 % of each parameter): peak frequency shift and RMS change in the band.",
+              "", "| parameter | channel | peak shift [Hz] | RMS change |", "|---|---|---|---|"]
+    for row in fit.sensitivity:
+        lines.append(f"| `{row['parameter']}` | {row['channel']} | {row['peak_shift_hz']:+.3f} | "
+                     f"{100 * row['rms_change']:+.1f} % |")
+    lines += ["", f"![calibration](figures/{figure.name})", ""]
+    return lines, [figure]
