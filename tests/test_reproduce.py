@@ -30,7 +30,7 @@ def test_reproduce_writes_report(tmp_path):
     # the suppression section: the comparison table with computed reductions, the robustness table, figures
     assert "## Suppressing the oscillations (SPEC §8, issue 11)" in text and "### Robust to model error" in text
     assert "| `tcs-slip` | traction_control | RL | 5,594 → " in text
-    assert text.count("| current-loop lag x3 | `") == 5
+    assert text.count("| current-loop lag x3 | `") == 5 + 1 + 2  # active damping, slip controller, limiter
     assert "figures/suppress-traction_control-tcs-slip.png" in text
     # the calibration section: the hidden values found, the brake unidentifiable
     assert "## Calibrating the twin to a road test (issue 12)" in text and "figures/calibration-road-test.png" in text

@@ -55,9 +55,7 @@ SLOW_SETTLE = 2.0
 REGEN_ZONE_AMPLITUDE = 300.0
 #: The linearised comparison's operating point (s into the run; half of a shorter run).
 LINEARISE_AT = 5.0
-#: The controller whose gains a strategy's gain margin scales.
-CONTROLLER_OF = {"active_damping": "active_damping", "traction_control": "traction_control",
-                 "regen_limiter": "regen_limiter"}
+
 
 
 def band_amplitude(ds, band: tuple[float, float], after: float) -> np.ndarray:
@@ -237,10 +235,10 @@ def linearised(off: Run, on: Run, strategy: str) -> dict[str, Any]:
     out: dict[str, Any] = {"linearised_at": at}
     for k, r in (("off", off), ("on", on)):
         out[f"drive_damping_{k}"] = drive_damping(modes(r.twin, at, closed_loop=True, top=6))
-    module = CONTROLLER_OF.get(strategy)
     margin = {"upper_db": None, "lower_db": None}
-    if module in on.twin.chain and hasattr(dict((c.name, c.module) for c in on.twin.controllers)[module], "GAINS"):
-        margin = gain_margin(on.twin, module, at)
+    modules = {c.name: c.module for c in on.twin.controllers}  # a strategy is the controller of its name
+    if strategy in modules and hasattr(modules[strategy], "GAINS"):
+        margin = gain_margin(on.twin, strategy, at)
     out["gain_margin_db"], out["gain_margin_lower_db"] = margin["upper_db"], margin["lower_db"]
     return out
 
@@ -270,7 +268,8 @@ def _fmt(value, spec: str, none: str = "-") -> str:
 def table(rows: list[dict[str, Any]]) -> list[str]:
     """The rows as text lines (``tractionosc suppress`` without ``--json``)."""
     lines = [f"{'scenario':<20} {'strategy':<16} {'wheel':<5} {'3-15 Hz amplitude N*m':>24} {'zones':>6} "
-             f"{'final km/h':>14} {'to 30 km/h s':>13} {'stop m':>13} {'energy kJ':>15} {'peak rate kN*m/s':>17} "
+             f"{'final km/h':>14} {'to 30 km/h s':>13} {'stop m':>13} {'decel m/s2':>11} {'energy kJ':>15} "
+             f"{'peak rate kN*m/s':>17} "
              f"{'drive zeta':>13} {'GM dB':>6}"]
     for r in rows:
         lines.append(
@@ -280,6 +279,7 @@ def table(rows: list[dict[str, Any]]) -> list[str]:
             f"{r['final_speed_off']:6.1f}/{r['final_speed_on']:<6.1f} "
             f"{_fmt(r['time_to_30_off'], '5.2f'):>5}/{_fmt(r['time_to_30_on'], '<5.2f'):<6} "
             f"{_fmt(r['stopping_distance_off'], '6.1f'):>6}/{_fmt(r['stopping_distance_on'], '<6.1f'):<6} "
+            f"{_fmt(r['mean_deceleration_off'], '5.2f'):>5}/{_fmt(r['mean_deceleration_on'], '<5.2f'):<5} "
             f"{r['battery_energy_off']:7.0f}/{r['battery_energy_on']:<7.0f} "
             f"{r['peak_torque_rate_off'] / 1e3:8.1f}/{r['peak_torque_rate_on'] / 1e3:<8.1f} "
             f"{_fmt(r.get('drive_damping_off'), '6.3f'):>6}/{_fmt(r.get('drive_damping_on'), '<6.3f'):<6} "
@@ -307,6 +307,9 @@ VARIATIONS: dict[str, dict[str, tuple[str, float]]] = {
 }
 #: The scenarios the active damping's targets name (issue 11).
 TARGET_SCENARIOS = ("turn-accel-dry", "turn-accel-ice", "turn-regen-ice", "max-accel-slip", "tcs-slip")
+#: Where each strategy's targets are measured (and its robustness, :func:`robustness`).
+STRATEGY_SCENARIOS = {"active_damping": TARGET_SCENARIOS, "traction_control": ("tcs-slip",),
+                      "regen_limiter": ("turn-regen-ice", "accel-complex-brake")}
 
 
 def variation_overrides(name: str, sid: str) -> dict[str, Any]:
@@ -331,15 +334,17 @@ def variation_overrides(name: str, sid: str) -> dict[str, Any]:
     return out
 
 
-def robustness(strategy: str = "active_damping", scenarios: Iterable[str] = TARGET_SCENARIOS,
+def robustness(strategy: str = "active_damping", scenarios: Iterable[str] | None = None,
                variations: Iterable[str] = tuple(VARIATIONS), *, threshold: float = 300.0,
                progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
-    """``strategy`` tuned on the preset, unchanged, on twins that differ (:data:`VARIATIONS`): per variation,
-    scenario and driven wheel the band amplitude off and on and the reduction (rows of :func:`compare` without the
-    linearisation, with ``variation`` and ``oscillates``: the off amplitude at least ``threshold`` N·m); a case
-    the twin refuses to run is a row with its ``error``."""
+    """``strategy`` tuned on the preset, unchanged, on twins that differ (:data:`VARIATIONS`), in ``scenarios``
+    (default: where its targets are measured, :data:`STRATEGY_SCENARIOS`): per variation, scenario and driven
+    wheel the rows of :func:`compare` without the linearisation, with ``variation`` and ``oscillates`` (the off
+    amplitude at least ``threshold`` N·m); a case the twin refuses to run is a row with its ``error``."""
     from ..errors import TractionoscError
 
+    check_strategies([strategy])
+    scenarios = STRATEGY_SCENARIOS[strategy] if scenarios is None else tuple(scenarios)
     rows = []
     for name in variations:
         for sid in scenarios:

@@ -9,7 +9,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..bus.layout import WHEELS
-from ..bus.suppression import TARGET_SCENARIOS
+from ..bus.suppression import STRATEGY_SCENARIOS
 from .figures import _pyplot, save_figure
 
 #: What the report compares: each strategy in the scenarios its targets name (``tractionosc suppress`` runs every
@@ -17,8 +17,6 @@ from .figures import _pyplot, save_figure
 CASES = (("active_damping", "turn-accel-dry"), ("active_damping", "turn-accel-ice"), ("active_damping", "turn-regen-ice"),
          ("active_damping", "max-accel-slip"), ("active_damping", "tcs-slip"), ("traction_control", "tcs-slip"),
          ("regen_limiter", "turn-regen-ice"), ("regen_limiter", "accel-complex-brake"))
-#: The robustness table: active damping in the five scenarios its targets name, under every variation.
-ROBUSTNESS_SCENARIOS = TARGET_SCENARIOS
 
 
 def before_after_figure(strategy: str, sid: str, off, on, path: Path) -> Path:
@@ -76,23 +74,34 @@ def comparison_table(rows: list[dict[str, Any]]) -> list[str]:
     return out
 
 
+def _measure(strategy: str) -> tuple[str, str]:
+    """Which amplitude a strategy's robustness is read in: the slip controller's target is the 0.3–15 Hz one."""
+    return ("slow_amplitude", "0.3–15 Hz after 2 s") if strategy == "traction_control" else ("band_amplitude",
+                                                                                            "3–15 Hz after 1 s")
+
+
 def robustness_table(rows: list[dict[str, Any]]) -> list[str]:
-    """The robustness rows as a Markdown table (one line per variation and scenario, the driven wheels side by
-    side)."""
-    out = ["| variation | scenario | wheel: amplitude off → on [N·m] (reduction) | final speed off / on [km/h] |",
-           "|---|---|---|---|"]
-    grouped: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    """The robustness rows as a Markdown table (one line per strategy, variation and scenario, the driven wheels
+    side by side)."""
+    out = ["| strategy | variation | scenario | wheel: amplitude off → on [N·m] (reduction) | final speed off / on "
+           "[km/h] | stop off / on [m] | regen zones after off / on |", "|---|---|---|---|---|---|---|"]
+    grouped: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
     for r in rows:
-        grouped.setdefault((r["variation"], r["scenario"]), []).append(r)
-    for (variation, sid), found in grouped.items():
+        grouped.setdefault((r["strategy"], r["variation"], r["scenario"]), []).append(r)
+    for (strategy, variation, sid), found in grouped.items():
         if "error" in found[0]:
-            out.append(f"| {variation} | `{sid}` | refused: {found[0]['error']} | — |")
+            out.append(f"| {strategy} | {variation} | `{sid}` | refused: {found[0]['error']} | — | — | — |")
             continue
-        cells = "; ".join(f"{r['wheel']} {r['band_amplitude_off']:,.0f} → {r['band_amplitude_on']:,.0f} "
-                          f"({100 * r['reduction']:.0f} %{'' if r['oscillates'] else ', not oscillating'})"
-                          for r in found)
-        out.append(f"| {variation} | `{sid}` | {cells} | {found[0]['final_speed_off']:.1f} / "
-                   f"{found[0]['final_speed_on']:.1f} |")
+        key, label = _measure(strategy)
+        cells = "; ".join(f"{r['wheel']} {r[key + '_off']:,.0f} → {r[key + '_on']:,.0f} "
+                          f"({100 * (1 - r[key + '_on'] / r[key + '_off']) if r[key + '_off'] else 0:.0f} %"
+                          f"{'' if r['oscillates'] else ', not oscillating'})" for r in found)
+        first = found[0]
+        zones = (f"{sum(r.get('regen_zones_after_off', 0) for r in found)} / "
+                 f"{sum(r.get('regen_zones_after_on', 0) for r in found)}" if strategy == "regen_limiter" else "—")
+        out.append(f"| {strategy} | {variation} | `{sid}` | {label}: {cells} | {first['final_speed_off']:.1f} / "
+                   f"{first['final_speed_on']:.1f} | {_f(first['stopping_distance_off'], '.1f')} / "
+                   f"{_f(first['stopping_distance_on'], '.1f')} | {zones} |")
     return out
 
 
@@ -109,8 +118,9 @@ def suppression_section(figdir: Path, progress: Callable[[str], None] | None = N
             figures.append(before_after_figure(strategy, sid, off, on, figdir / f"suppress-{strategy}-{sid}.png"))
         if progress:
             progress(f"{strategy} {sid}")
-    robust = robustness(scenarios=ROBUSTNESS_SCENARIOS, progress=(lambda v, s: progress(f"robustness {v} {s}"))
-                        if progress else None)
+    robust = []
+    for strategy in STRATEGY_SCENARIOS:
+        robust += robustness(strategy, progress=(lambda v, s: progress(f"robustness {v} {s}")) if progress else None)
     lines = ["## Suppressing the oscillations (SPEC §8, issue 11)", "",
              "Three strategies, each a controller on the control unit (1 kHz, one tick of computation delay, "
              "commands held between ticks), each off by default: **active damping** (a torque correction from the "
@@ -123,7 +133,8 @@ def suppression_section(figdir: Path, progress: Callable[[str], None] | None = N
              "strategy's gains scale before one more mode of that loop is unstable. `tractionosc suppress` prints "
              "the table for every scenario and strategy.", "", *comparison_table(rows), "",
              "### Robust to model error", "",
-             "Active damping tuned on the preset, unchanged, on twins that differ (c_m, mass, μ, tyre stiffnesses, "
-             "current-loop lag):", "", *robustness_table(robust), "",
+             "Each strategy tuned on the preset, unchanged, on twins that differ (c_m ±50 %, mass 15 / 19 t, "
+             "μ 0.3 / 0.9, tyre vertical and longitudinal stiffness ±30 %, current-loop lag ×3), in the scenarios "
+             "its targets name:", "", *robustness_table(robust), "",
              *[f"![{p.stem}](figures/{p.name})" for p in figures], ""]
     return lines, figures
