@@ -220,18 +220,18 @@ def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None =
     return rows, off, on
 
 
-def linearisation_time(ds) -> float:
-    """The operating point of the linearised comparison: 5 s into the run, or half of a shorter run."""
-    return float(min(LINEARISE_AT, 0.5 * ds.attrs["t_final"]))
+def linearisation_time(*datasets) -> float:
+    """The operating point of the linearised comparison: 5 s into the runs, or half of the shortest."""
+    return float(min([LINEARISE_AT] + [0.5 * ds.attrs["t_final"] for ds in datasets]))
 
 
 def linearised(off: Run, on: Run, strategy: str) -> dict[str, Any]:
     """The smallest drive-line damping ratio of the linearised closed loop off and on (each at its own state at
-    :func:`linearisation_time` of the off run; the sampled-data loop where the unit runs), and the gain margin of
+    :func:`linearisation_time` of the two runs; the sampled-data loop where the unit runs), and the gain margin of
     the strategy's controller on (:func:`.modes.gain_margin`; None for a controller without gains)."""
     from .modes import drive_damping, gain_margin, modes
 
-    at = linearisation_time(off.ds)
+    at = linearisation_time(off.ds, on.ds)
     out: dict[str, Any] = {"linearised_at": at}
     for k, r in (("off", off), ("on", on)):
         out[f"drive_damping_{k}"] = drive_damping(modes(r.twin, at, closed_loop=True, top=6))
