@@ -16,6 +16,7 @@ values (issue 12).
 
 from __future__ import annotations
 
+import importlib
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +30,11 @@ from .laws import LAWS, MagicFormulaTire, make_law
 from .report.figures import law_curve, plot_law, plot_tire
 
 Progress = Callable[[str, int, int], None]
+#: The report's sections after the laws and tyres, in order: module of ``tractionosc.report`` (its function has
+#: the same name) and the progress label (None: the section reports its own progress).
+SECTIONS = (("engine_section", "simulation engine"), ("analysis_section", "auto-oscillation analysis"),
+            ("signals_section", "recordings and detection"), ("bus_section", None),
+            ("suppression_section", "suppression strategies"), ("calibration_section", "calibration"))
 
 
 @dataclass
@@ -58,7 +64,7 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
     tires = shipped_tires()
     from .bus.scenario import scenario_ids
 
-    total = len(families) + len(tires) + 6 + len(scenario_ids())
+    total = len(families) + len(tires) + sum(label is not None for _, label in SECTIONS) + 1 + len(scenario_ids())
     done = 0
 
     def tick(label: str) -> None:
@@ -106,41 +112,16 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
         tick(f"tyre {name}")
     lines += [""] + [f"![{Path(p).stem}](figures/{Path(p).name})" for p in result.figures if "tire-" in p.name]
     lines.append("")
-    from .report.engine_section import engine_section
-
-    engine_lines, engine_figures = engine_section(figdir)
-    lines += engine_lines
-    result.figures += engine_figures
-    tick("simulation engine")
-    from .report.analysis_section import analysis_section
-
-    analysis_lines, analysis_figures = analysis_section(figdir)
-    lines += analysis_lines
-    result.figures += analysis_figures
-    tick("auto-oscillation analysis")
-    from .report.signals_section import signals_section
-
-    signal_lines, signal_figures = signals_section(figdir)
-    lines += signal_lines
-    result.figures += signal_figures
-    tick("recordings and detection")
-    from .report.bus_section import bus_section
-
-    bus_lines, bus_figures = bus_section(figdir, progress=lambda sid: tick(f"bus {sid}"))
-    lines += bus_lines
-    result.figures += bus_figures
-    from .report.suppression_section import suppression_section
-
-    suppression_lines, suppression_figures = suppression_section(figdir)
-    lines += suppression_lines
-    result.figures += suppression_figures
-    tick("suppression strategies")
-    from .report.calibration_section import calibration_section
-
-    calibration_lines, calibration_figures = calibration_section(figdir)
-    lines += calibration_lines
-    result.figures += calibration_figures
-    tick("calibration")
+    for name, label in SECTIONS:
+        section = getattr(importlib.import_module(f".report.{name}", __package__), name)
+        if label is None:  # the bus section ticks once per scenario
+            section_lines, section_figures = section(figdir, progress=lambda sid: tick(f"bus {sid}"))
+        else:
+            section_lines, section_figures = section(figdir)
+        lines += section_lines
+        result.figures += section_figures
+        if label is not None:
+            tick(label)
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
     result.summary = write_text_atomic(outdir / "summary.md", "\n".join(lines))

@@ -76,6 +76,12 @@ def operating_point(twin: BusTwin, at: float) -> np.ndarray:
     return y[-1]
 
 
+def operating_state(twin: BusTwin, at: float) -> tuple[np.ndarray, np.ndarray]:
+    """The twin's state and its control unit's memory at time ``at`` (the run up to it)."""
+    y = operating_point(twin, at)
+    return y, (twin.last_memory if at > 0 else twin.memory.copy())
+
+
 def jacobian(twin: BusTwin, t: float, y: np.ndarray, *, closed_loop: bool = False) -> np.ndarray:
     """∂f/∂y at (t, y), from the compiled entry points: of the plant alone with the controllers' signals held
     at their values there (open loop, the plant's states), or of plant and controllers together (closed loop,
@@ -199,8 +205,7 @@ def gain_margin(twin: BusTwin, controller: str, at: float, *, limit: float = 100
     module = dict((c.name, c.module) for c in twin.controllers)[controller]
     c = controller_slots(twin.p, twin.chain.index(controller))[0]
     idx = [c + int(getattr(module.Q, g)) for g in module.GAINS]
-    y = operating_point(twin, at)
-    w = twin.last_memory if at > 0 else twin.memory.copy()
+    y, w = operating_state(twin, at)
     base = twin.p[idx].copy()
 
     def count(k):
@@ -240,13 +245,13 @@ def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3, closed_loop: bool = F
     open loop (the plant with the controllers' signals held) or of the closed loop (``closed_loop``): with
     sampled controllers in the chain the sampled-data loop's (see module docstring) unless ``sampled=False``
     (their commands then held, the continuous controllers' loops closed)."""
-    y = operating_point(twin, at)
     if closed_loop and (twin.ecu_dt > 0.0 if sampled is None else sampled):
-        w = twin.last_memory if at > 0 else twin.memory.copy()
+        y, w = operating_state(twin, at)
         M, names = tick_map(twin, at, y, w)
         result = _discrete_modes(M, names, twin.ecu_dt, top)
         result.sort(key=lambda m: (m.frequency_hz == 0.0, m.frequency_hz))
         return result
+    y = operating_point(twin, at)
     A_full = jacobian(twin, at, y, closed_loop=closed_loop)
     names = twin.layout.state_names()[:A_full.shape[0]]
     keep = [i for i, n in enumerate(names) if n not in EXCLUDED]

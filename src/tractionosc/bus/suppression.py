@@ -261,7 +261,8 @@ def suppress(scenarios: Iterable[str], strategies: Iterable[str], *, overrides: 
     return rows
 
 
-def _fmt(value, spec: str, none: str = "-") -> str:
+def format_optional(value, spec: str, none: str = "-") -> str:
+    """``value`` formatted with ``spec``, or ``none`` where it is None (a stop that did not happen)."""
     return none if value is None else format(value, spec)
 
 
@@ -277,15 +278,15 @@ def table(rows: list[dict[str, Any]]) -> list[str]:
             f"{r['band_amplitude_off']:7.0f} -> {r['band_amplitude_on']:5.0f} ({-100 * r['reduction']:+4.0f}%) "
             f"{r['zones_off']:>2}/{r['zones_on']:<2} "
             f"{r['final_speed_off']:6.1f}/{r['final_speed_on']:<6.1f} "
-            f"{_fmt(r['time_to_30_off'], '5.2f'):>5}/{_fmt(r['time_to_30_on'], '<5.2f'):<6} "
-            f"{_fmt(r['stopping_distance_off'], '6.1f'):>6}/{_fmt(r['stopping_distance_on'], '<6.1f'):<6} "
-            f"{_fmt(r['mean_deceleration_off'], '5.2f'):>5}/{_fmt(r['mean_deceleration_on'], '<5.2f'):<5} "
+            f"{format_optional(r['time_to_30_off'], '5.2f'):>5}/{format_optional(r['time_to_30_on'], '<5.2f'):<6} "
+            f"{format_optional(r['stopping_distance_off'], '6.1f'):>6}/{format_optional(r['stopping_distance_on'], '<6.1f'):<6} "
+            f"{format_optional(r['mean_deceleration_off'], '5.2f'):>5}/{format_optional(r['mean_deceleration_on'], '<5.2f'):<5} "
             f"{r['battery_energy_off']:7.0f}/{r['battery_energy_on']:<7.0f} "
             f"{r['peak_torque_rate_off'] / 1e3:8.1f}/{r['peak_torque_rate_on'] / 1e3:<8.1f} "
-            f"{_fmt(r.get('drive_damping_off'), '6.3f'):>6}/{_fmt(r.get('drive_damping_on'), '<6.3f'):<6} "
-            f"{_fmt(r.get('gain_margin_db'), '6.1f'):>6}")
+            f"{format_optional(r.get('drive_damping_off'), '6.3f'):>6}/{format_optional(r.get('drive_damping_on'), '<6.3f'):<6} "
+            f"{format_optional(r.get('gain_margin_db'), '6.1f'):>6}")
         if r["strategy"] == "regen_limiter":
-            lines[-1] += (f"  first zone {_fmt(r.get('first_confirmation'), '.2f')} s, regenerative-torque zones "
+            lines[-1] += (f"  first zone {format_optional(r.get('first_confirmation'), '.2f')} s, regenerative-torque zones "
                           f"after it {r['regen_zones_after_off']}/{r['regen_zones_after_on']}")
     return lines
 

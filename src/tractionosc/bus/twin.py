@@ -43,6 +43,7 @@ class BusTwin:
     road: road_mod.RoadProfile
     controllers: tuple = ()  # the chain (controllers.Choice), driver first, powertrain last
     memory: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0))  # the control unit's, at t = 0
+    last_memory: np.ndarray | None = dataclasses.field(default=None, init=False, repr=False)  # where the last run left it
 
     @cached_property
     def layout(self) -> Layout:

@@ -9,7 +9,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..bus.layout import WHEELS
-from ..bus.suppression import STRATEGY_SCENARIOS
+from ..bus.suppression import STRATEGY_SCENARIOS, format_optional
 from .figures import _pyplot, save_figure
 
 #: What the report compares: each strategy in the scenarios its targets name (``tractionosc suppress`` runs every
@@ -52,7 +52,7 @@ def before_after_figure(strategy: str, sid: str, off, on, path: Path) -> Path:
 
 
 def _f(x, spec: str) -> str:
-    return "—" if x is None else format(x, spec)
+    return format_optional(x, spec, "—")
 
 
 def comparison_table(rows: list[dict[str, Any]]) -> list[str]:

@@ -135,7 +135,7 @@ def chain(bp, scenario) -> list[Choice]:
         if settings is None:
             continue
         module = reg[name]
-        if "enabled" in module.Settings.model_fields if module.Settings else False:
+        if module.Settings is not None and "enabled" in module.Settings.model_fields:
             settings = {"enabled": True, **settings}  # naming it in the table chooses it (unless enabled = false)
         chosen = _settings(module, bp, settings, scenario.source)
         if getattr(chosen, "enabled", True) is False:

@@ -72,9 +72,7 @@ LIMITS = ("MAX",)
 
 def linear_memory(settings: ActiveDamping, ctx) -> np.ndarray:
     """The band-pass states and the pending corrections are dynamics; the started flag is logic."""
-    one = np.ones(W_STRIDE, bool)
-    one[W_STARTED] = False
-    return np.tile(one, ctx.layout.n_motors)
+    return ecu.dynamic_mask(W_STRIDE, (W_STARTED,), ctx.layout.n_motors)
 
 
 def memory(settings: ActiveDamping, ctx) -> np.ndarray:

@@ -20,11 +20,19 @@ Sensors, all without noise (the twin's road gives the disturbance) and read at t
 from __future__ import annotations
 
 import numba as nb
+import numpy as np
 
 from ..layout import M, P, S, motor_row, rotor
 
 #: Largest computation delay (ticks) the unit models: the pending commands of one held value take this many slots.
 MAX_DELAY = 4
+
+
+def dynamic_mask(stride: int, logic: tuple[int, ...], n_motors: int) -> np.ndarray:
+    """A controller's ``linear_memory``: per motor ``stride`` entries, all dynamics but the ``logic`` ones."""
+    one = np.ones(stride, bool)
+    one[list(logic)] = False
+    return np.tile(one, n_motors)
 
 
 @nb.njit(cache=False)

@@ -18,6 +18,8 @@ whether a zone is open.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numba as nb
 import numpy as np
 
@@ -54,9 +56,14 @@ def detector_settings(settings: RegenLimiter) -> detect.DetectorSettings:
 
 
 def _detector(settings: RegenLimiter, ctx) -> detect.StreamingDetector:
+    return _fresh_detector(settings, float(ctx.params.ecu.sample_rate))
+
+
+@lru_cache(maxsize=16)
+def _fresh_detector(settings: RegenLimiter, rate: float) -> detect.StreamingDetector:
+    """A detector seeded with the floor, never fed: its arrays are the initial ones (only copied from here)."""
     from ...errors import UserInputError
 
-    rate = ctx.params.ecu.sample_rate
     try:
         return detect.StreamingDetector(rate, detector_settings(settings), floor=settings.noise_floor**2 / 2.0)
     except UserInputError as exc:

@@ -73,9 +73,7 @@ GAINS = ("KP", "KI")
 
 def linear_memory(settings: TractionControl, ctx) -> np.ndarray:
     """The integral and the pending cuts are dynamics; the engaged flag is logic."""
-    one = np.ones(W_STRIDE, bool)
-    one[W_ACTIVE] = False
-    return np.tile(one, ctx.layout.n_motors)
+    return ecu.dynamic_mask(W_STRIDE, (W_ACTIVE,), ctx.layout.n_motors)
 
 
 def memory(settings: TractionControl, ctx) -> np.ndarray:
