@@ -17,13 +17,14 @@ def test_preset_holds_table_2():
     assert p.suspension.front_type.startswith("independent") and "pneumatic" in p.suspension.rear_type
 
 
-def test_every_value_has_a_source():
-    pset = load_parameters("ebus-18t")
+@pytest.mark.parametrize("preset", ["ebus-18t", "ebus-18t-calibrated"])
+def test_every_value_has_a_source(preset):
+    pset = load_parameters(preset)
     for row in pset.rows():
         if row["key"] in ("name", "description"):
             continue
         assert row["source"].startswith(("Klimov 2023", "estimate", "published", "computed", "Project Chrono", "numerical",
-                                         "arbitrary", "measured")), row
+                                         "arbitrary", "measured", "identified by calibrate")), row
 
 
 def test_frozen():

@@ -196,6 +196,8 @@ class Fit:
     channels: list[str]
     correlations: list[list[float]] = field(default_factory=list)
     sensitivity: list[dict[str, Any]] = field(default_factory=list)
+    #: targets fits only: each target's residual (in tolerances) at the initial and the fitted values
+    targets: list[dict[str, Any]] = field(default_factory=list)
 
     def as_dict(self) -> dict[str, Any]:
         """The JSON of ``tractionosc calibrate``."""
@@ -204,16 +206,19 @@ class Fit:
                "correlations": self.correlations}
         if self.sensitivity:
             out["sensitivity"] = self.sensitivity
+        if self.targets:
+            out["targets"] = self.targets
         return out
 
 
 def identifiability(J: np.ndarray, cost: float, free: list[FreeParameter], values: np.ndarray,
-                    road_deviations: np.ndarray | None = None):
+                    road_deviations: np.ndarray | None = None, *, sigma_known: bool = False):
     """Standard errors, correlations and the identifiable flag with its reason (see the module docstring);
     ``road_deviations`` (rows: the fitted twin's residuals on other road profiles, their mean removed) adds the
-    road-to-road scatter of the shapes to the covariance (sandwich form)."""
+    road-to-road scatter of the shapes to the covariance (sandwich form). ``sigma_known``: the residuals are
+    already in units of their standard deviation (targets with tolerances), so ``s² = 1``."""
     m, n = J.shape
-    s2 = 2.0 * cost / (m - n) if m > n else 1.0
+    s2 = 1.0 if sigma_known or m <= n else 2.0 * cost / (m - n)
     norms = np.linalg.norm(J, axis=0)
     inverse = np.linalg.pinv(J.T @ J, rcond=1e-12)
     cov = s2 * inverse
@@ -230,7 +235,8 @@ def identifiability(J: np.ndarray, cost: float, free: list[FreeParameter], value
     for i, p in enumerate(free):
         reason = ""
         if top == 0 or norms[i] < NO_INFLUENCE * top:
-            reason = (f"the recording's spectra do not change with it (|∂r/∂ln p| = {norms[i]:.2g}, "
+            seen_by = "targets do" if sigma_known else "recording's spectra do"
+            reason = (f"the {seen_by} not change with it (|∂r/∂ln p| = {norms[i]:.2g}, "
                       f"{norms[i] / top if top else 0:.1e} of the largest)")
         else:
             others = [(abs(corr[i, j]), j) for j in range(n) if j != i and norms[j] >= NO_INFLUENCE * top]
@@ -240,7 +246,7 @@ def identifiability(J: np.ndarray, cost: float, free: list[FreeParameter], value
                           "determined")
             elif sigma[i] > MAX_RELATIVE_ERROR:
                 reason = f"standard error {100 * sigma[i]:.0f} % of the value"
-        stderr = float(values[i] * sigma[i]) if not reason.startswith("the recording") else None
+        stderr = float(values[i] * sigma[i]) if "not change with it" not in reason else None
         rows.append({"stderr": stderr, "identifiable": not reason, "reason": reason})
     return rows, corr.tolist()
 
@@ -293,6 +299,98 @@ def calibrate(recording, scenario: str, free_items: Sequence[str], *, channel_ma
               target.channels, corr)
     if explain:
         fit.sensitivity = sensitivity(run, sol.x, free, target)
+    return fit
+
+
+def calibrate_targets(targets_file, free_items: Sequence[str] | None = None, *,
+                      overrides: Mapping[str, Any] | None = None, params_file: str | None = None,
+                      preset: str | None = None, max_evaluations: int = 120, workers: int = 2,
+                      progress: Callable[[int, float], None] | None = None) -> Fit:
+    """Fit ``free_items`` (default: the targets file's ``[free]`` table) so that the twin's runs meet a targets
+    file's reported features (:mod:`tractionosc.bus.targets`).
+
+    Features such as a PSD's dominant frequency jump from one peak to another as parameters move, so a
+    gradient method started from the prior stalls on a plateau. The search is SciPy's DIRECT (``direct``,
+    locally biased: deterministic, bound-constrained, derivative-free, it divides the box in ``ln`` of the
+    parameters and samples the most promising parts) on the sum of squared residuals, within
+    ``max_evaluations`` evaluations; each evaluation runs the targets' scenarios, spread over ``workers``
+    processes. The Jacobian for the standard errors is then a forward difference (5 % steps) at the optimum;
+    residuals are in tolerances, so the covariance is ``(JᵀJ)⁺`` (``sigma_known``). A target that sits on a
+    plateau of its feature has a zero row: it does not inform the errors."""
+    from scipy.optimize import direct
+
+    from ..params import load_parameters
+    from .scenario import load_scenario
+    from .targets import load_targets, scenario_features
+
+    tg = load_targets(targets_file)
+    items = list(free_items or tg.free_items())
+    if not items:
+        raise UserInputError("no parameter to fit", field="--free",
+                             allowed="one or more KEY[=LOW:HIGH], or a [free] table in the targets file")
+    first = load_scenario(tg.scenarios()[0])
+    params = load_parameters(preset or first.preset, {**first.overrides, **dict(overrides or {})}, layer=params_file)
+    free = parse_free(items, params)
+    by_scenario = {sid: [t for t in tg.targets if t.scenario == sid] for sid in tg.scenarios()}
+    count = [0]
+    best = [math.inf]
+    pool = None
+    if workers > 1 and len(by_scenario) > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        pool = ProcessPoolExecutor(min(workers, len(by_scenario)))
+
+    def fun(z):
+        count[0] += 1
+        ov = {**dict(overrides or {}), **{p.key: float(v) for p, v in zip(free, np.exp(z))}}
+        tasks = [(sid, ts, ov, params_file, preset) for sid, ts in by_scenario.items()]
+        values = list(pool.map(scenario_features, tasks)) if pool else [scenario_features(a) for a in tasks]
+        r = np.array([t.residual(v) for (sid, ts), vals in zip(by_scenario.items(), values)
+                      for t, v in zip(ts, vals)])
+        cost = 0.5 * float(r @ r)
+        best[0] = min(best[0], cost)
+        if progress:
+            progress(count[0], best[0])
+        return r
+
+    try:
+        z0 = np.log([p.initial for p in free])
+        lo, hi = np.log([p.low for p in free]), np.log([p.high for p in free])
+        cache: dict[bytes, np.ndarray] = {}
+
+        def cost(z):
+            key = np.asarray(z, float).tobytes()
+            if key not in cache:
+                cache[key] = fun(np.asarray(z, float))
+            r = cache[key]
+            return 0.5 * float(r @ r)
+
+        cost(z0)
+        r0 = cache[z0.tobytes()]
+        sol = direct(cost, list(zip(lo, hi)), maxfun=max_evaluations, locally_biased=True)
+        z = np.asarray(sol.x, float)
+        if cost(z0) < cost(z):  # DIRECT never samples the prior itself: keep it if nothing beat it
+            z = z0
+        r_opt = cache[z.tobytes()]
+        step = 0.05
+        J = np.empty((r_opt.size, len(free)))
+        for i in range(len(free)):
+            zz = z.copy()
+            zz[i] = zz[i] + step if zz[i] + step <= hi[i] else zz[i] - step
+            J[:, i] = (fun(zz) - r_opt) / (zz[i] - z[i])
+    finally:
+        if pool is not None:
+            pool.shutdown()
+    values = np.exp(z)
+    final = 0.5 * float(r_opt @ r_opt)
+    flags, corr = identifiability(J, final, free, values, sigma_known=True)
+    parameters = [{"key": p.key, "value": float(v), "unit": p.unit, "initial": p.initial, "low": p.low,
+                   "high": p.high, **f} for p, v, f in zip(free, values, flags)]
+    fit = Fit(parameters, 0.5 * float(r0 @ r0), final, count[0],
+              f"reported features of {tg.name} ({len(tg.targets)} targets in {len(by_scenario)} scenarios; "
+              "residuals in tolerances)", [t.id for t in tg.targets], corr)
+    fit.targets = [{"id": t.id, "residual_initial": float(a), "residual_final": float(b)}
+                   for t, a, b in zip(tg.targets, r0, r_opt)]
     return fit
 
 

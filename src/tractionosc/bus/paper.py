@@ -53,20 +53,22 @@ class Claim:
     numbers: dict = field(default_factory=dict)
 
 
-def run_one(sid: str, overrides=None) -> Run:
+def run_one(sid: str, overrides=None, *, params_file=None, preset=None) -> Run:
     """Run one scenario with its modal table (closed loop: the bus as driven) and oscillation metric (band from
-    the modes at t = 0)."""
-    twin = BusTwin.from_scenario(sid, overrides=overrides)
+    the modes at t = 0); ``preset`` replaces the scenario's preset, ``params_file`` is laid over it."""
+    twin = BusTwin.from_scenario(sid, overrides=overrides, params_file=params_file, preset=preset)
     modal = modes(twin, 0.0, closed_loop=True)
     ds = twin.run()
     return Run(twin, ds, oscillation_metric(ds, drive_band(modal, twin.p)), modal)
 
 
-def run_all(ids=None, progress: Callable[[str], None] | None = None, overrides=None) -> dict[str, Run]:
-    """Run every scenario (or ``ids``) with ``overrides`` (``--set``); ``progress(id)`` is called after each."""
+def run_all(ids=None, progress: Callable[[str], None] | None = None, overrides=None, *,
+            preset: str | None = None) -> dict[str, Run]:
+    """Run every scenario (or ``ids``) with ``overrides`` (``--set``), on ``preset`` instead of each scenario's if
+    given; ``progress(id)`` is called after each."""
     runs = {}
     for sid in ids or scenario_ids():
-        runs[sid] = run_one(sid, overrides)
+        runs[sid] = run_one(sid, overrides, preset=preset)
         if progress:
             progress(sid)
     return runs
@@ -103,7 +105,7 @@ def _lock_time(ds, w, threshold=-0.8):
     return float(ds["time"].values[idx[0]]) if idx.size else float("inf")
 
 
-def _in_turn(run: Run, steer: float = 0.05) -> np.ndarray:
+def in_turn(run: Run, steer: float = 0.05) -> np.ndarray:
     """Samples in the turn (road-wheel angle above ``steer`` rad), after the launch transient."""
     ds = run.ds
     return (np.abs(ds["steer_angle"].values) > steer) & (ds["time"].values > 1.5)
@@ -112,7 +114,7 @@ def _in_turn(run: Run, steer: float = 0.05) -> np.ndarray:
 def turn_accel_dry(run: Run) -> Claim:
     """The §6.2 claim of the dry turn: the unloaded (inner) rear wheel oscillates, the loaded one hardly."""
     m = run.metric
-    turn = _in_turn(run)
+    turn = in_turn(run)
     rms = m.torque_rms[turn].max(axis=0)
     p2p = m.torque_p2p[turn].max(axis=0)
     inner, outer = _zones(m, "RL"), _zones(m, "RR")
@@ -132,7 +134,7 @@ def turn_accel_dry(run: Run) -> Claim:
 def turn_accel_ice(run: Run) -> Claim:
     """The §6.2 claim of the turn on ice: both rear wheels oscillate at kN·m levels."""
     m = run.metric
-    turn = _in_turn(run)
+    turn = in_turn(run)
     p2p = m.torque_p2p[turn].max(axis=0)
     both = bool(_zones(m, "RL")) and bool(_zones(m, "RR"))
     big = min(p2p[RL], p2p[RR]) >= 4000
@@ -199,6 +201,26 @@ def straight_accel_dry(run: Run) -> Claim:
                  "reproduced" if spread < 0.5 and c[k] > 0.8 else ("partly" if spread < 0.5 or c[k] > 0.8 else "differs"),
                  {"f_torque": peaks["torque"], "f_speed": peaks["speed"], "f_deflection": peaks["deflection"],
                   "coherence": float(c[k]), "vertical_share": float(max(shares)) if shares else float("nan")})
+
+
+def constant_pedal(run: Run) -> Claim:
+    """The road test at constant pedal (Figs. 25–27): torque and rotor speed oscillate at 6–7 Hz."""
+    ds = run.ds
+    t = ds["time"].values
+    fs = 1.0 / float(np.median(np.diff(t)))
+    keep = t > 2.0
+    j = motor_of(ds, "RL")
+    peaks = {name: dominant_frequency(x - x.mean(), fs, (2.0, 25.0), df=0.25).frequency
+             for name, x in (("torque", ds["motor_torque"].values[keep, j]),
+                             ("rotor", ds["rotor_speed"].values[keep, j]))}
+    inside = [name for name, f in peaks.items() if 6.0 <= f <= 7.0]
+    drive = [md.frequency_hz for md in run.modal if md.frequency_hz > 0 and md.dominant_states[0].startswith("rotor")]
+    return Claim("constant-pedal", "road test at constant pedal: PSDs of the wheel's motor torque and of its rotor "
+                 "speed peak at 6–7 Hz",
+                 f"PSD peaks: torque {peaks['torque']:.2f} Hz, rotor speed {peaks['rotor']:.2f} Hz",
+                 f"drive-line modes {', '.join(f'{x:.2f}' for x in drive) or '—'} Hz",
+                 "reproduced" if len(inside) == 2 else ("partly" if inside else "differs"),
+                 {"f_torque": peaks["torque"], "f_rotor": peaks["rotor"]})
 
 
 def accel_complex_brake(run: Run) -> Claim:
@@ -285,7 +307,8 @@ def slip_and_frequency(runs: dict[str, Run]) -> list[Claim]:
 
 
 CHECKS = {"turn-accel-dry": turn_accel_dry, "turn-accel-ice": turn_accel_ice, "turn-regen-ice": turn_regen_ice,
-          "straight-accel-dry": straight_accel_dry, "accel-complex-brake": accel_complex_brake}
+          "straight-accel-dry": straight_accel_dry, "constant-pedal": constant_pedal,
+          "accel-complex-brake": accel_complex_brake}
 
 
 def claims(runs: dict[str, Run]) -> list[Claim]:

@@ -121,14 +121,42 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 WHOLE_TABLES = ("axles", "motors")
 
 
-def _read_parameter_file(name_or_path: str | Path) -> tuple[dict[str, Any], str]:
+def _read_parameter_file(name_or_path: str | Path, _chain: tuple[str, ...] = ()) -> tuple[dict[str, Any], str]:
+    """Raw data and origin of a preset or file; ``base = "NAME_OR_FILE"`` lays the file over another one (a
+    calibrated preset over its prior: only what changed is written, with its own source)."""
     text_name = str(name_or_path)
     if text_name in preset_names() and not Path(text_name).exists():
         resource = resources.files(PRESET_PACKAGE) / f"{text_name}.toml"
-        return tomllib.loads(resource.read_text(encoding="utf-8")), f"preset {text_name}"
-    if Path(text_name).suffix == ".toml" or Path(text_name).exists():
-        return read_toml(text_name), text_name
-    raise UserInputError(f"no preset or file named {text_name!r}", allowed=", ".join(preset_names()))
+        raw, origin = tomllib.loads(resource.read_text(encoding="utf-8")), f"preset {text_name}"
+    elif Path(text_name).suffix == ".toml" or Path(text_name).exists():
+        raw, origin = read_toml(text_name), text_name
+    else:
+        raise UserInputError(f"no preset or file named {text_name!r}", allowed=", ".join(preset_names()))
+    base = raw.pop("base", None)
+    if base is None:
+        return raw, origin
+    if not isinstance(base, str) or not base.strip():
+        raise UserInputError(f"got {base!r}", source=origin, field="base", allowed="a preset name or a TOML path")
+    if base not in preset_names() and not Path(base).is_absolute() and not origin.startswith("preset "):
+        base = str(Path(text_name).parent / base)  # a file's base is relative to the file
+    if base in _chain or base == text_name:
+        raise UserInputError(f"{base!r} is its own base", source=origin, field="base",
+                             allowed="a chain of bases without a cycle")
+    base_raw, base_origin = _read_parameter_file(base, _chain + (text_name,))
+    for table in WHOLE_TABLES:
+        if table in raw:
+            base_raw.pop(table, None)
+    _merge_raw(base_raw, raw)
+    return base_raw, f"{origin} (over {base_origin})"
+
+
+def _merge_raw(base: dict[str, Any], top: Mapping[str, Any]) -> None:
+    """Merge raw TOML sections; a value's own table (``{ value, source }``) replaces the base's whole."""
+    for key, value in top.items():
+        if isinstance(value, dict) and "value" not in value and isinstance(base.get(key), dict):
+            _merge_raw(base[key], value)
+        else:
+            base[key] = value
 
 
 def load_parameters(name_or_path: str | Path, overrides: Mapping[str, Any] | None = None, *,

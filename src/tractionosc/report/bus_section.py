@@ -88,6 +88,10 @@ def _time(a: float) -> str:
     return "—" if math.isnan(a) else f"{a:.2f}"
 
 
+#: The default preset calibrated to the paper's reported measurements, shown beside it in the §6.2 table.
+CALIBRATED = "ebus-18t-calibrated"
+
+
 def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
     """The bus part of the report: every scenario with its figures, the detector against the metric, the §6.2
     table."""
@@ -122,9 +126,16 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
                          f"{_span(pair.detector_start, pair.detector_end)} | {_time(pair.detector_confirmed_at)} | "
                          f"{pair.overlap:.2f} |")
     lines += ["", "### What the paper says and what the twin shows (SPEC §6.2)", "",
-              "| scenario | paper says | twin shows | metric value | verdict |", "|---|---|---|---|---|"]
+              f"Both presets: `ebus-18t` (the default, every estimate as first made) and `{CALIBRATED}`, the same "
+              "bus calibrated to the paper's reported measurements (`tractionosc calibrate --targets klimov-2023`; the "
+              "calibration section gives the values and each target's residual).", "",
+              f"| scenario | paper says | `ebus-18t` shows | verdict | `{CALIBRATED}` shows | verdict |",
+              "|---|---|---|---|---|---|"]
+    calibrated = {(c.scenario, c.paper): c for c in claims(run_all(preset=CALIBRATED))}
     for c in claims(runs):
-        lines.append(f"| `{c.scenario}` | {c.paper} | {c.twin} | {c.metric} | **{c.verdict}** |")
+        k = calibrated.get((c.scenario, c.paper))
+        after = f"{k.twin}; {k.metric} | **{k.verdict}**" if k else "— | —"
+        lines.append(f"| `{c.scenario}` | {c.paper} | {c.twin}; {c.metric} | **{c.verdict}** | {after} |")
     lines += ["", "The turns run near the bus's limits, so their amplitudes depend on the road under the wheels. "
               "Over 8 road profiles (`road.seed` 1–8; min / median / max):", "",
               "| scenario | verdicts | measures |", "|---|---|---|"]

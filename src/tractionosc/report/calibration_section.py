@@ -73,4 +73,38 @@ def calibration_section(figdir: Path) -> tuple[list[str], list[Path]]:
         lines.append(f"| `{row['parameter']}` | {row['channel']} | {row['peak_shift_hz']:+.3f} | "
                      f"{100 * row['rms_change']:+.1f} % |")
     lines += ["", f"![calibration](figures/{figure.name})", ""]
-    return lines, [figure]
+    return lines + paper_calibration_lines(), [figure]
+
+
+def paper_calibration_lines(targets: str = "klimov-2023", prior: str = "ebus-18t",
+                            calibrated: str = "ebus-18t-calibrated") -> list[str]:
+    """The paper's bus calibrated to the paper: each target on the prior and on the calibrated preset, and the
+    values the calibration changed."""
+    from ..bus.paper import run_one
+    from ..bus.targets import load_targets, evaluate
+    from ..params import load_parameters
+
+    tg = load_targets(targets)
+    rows = {name: evaluate(tg, {sid: run_one(sid, preset=name) for sid in tg.scenarios()})
+            for name in (prior, calibrated)}
+    cost = {name: 0.5 * sum(r["residual"] ** 2 for r in rs) for name, rs in rows.items()}
+    lines = [f"### The paper's bus calibrated to the paper (`{calibrated}`, laid over `{prior}`)", "",
+             f"Targets `{targets}`: {tg.source}. Each is a quantity of the twin's run, the range the paper gives "
+             "and a tolerance (residual: distance from the range in tolerances, saturated at 3). Cost "
+             f"½Σr² {cost[prior]:.2f} on `{prior}`, {cost[calibrated]:.2f} on `{calibrated}`.", "",
+             f"| target | scenario | quantity | paper's range | `{prior}` | residual | `{calibrated}` | residual |",
+             "|---|---|---|---|---|---|---|---|"]
+    for a, b in zip(rows[prior], rows[calibrated]):
+        lines.append(f"| {a['id']} | `{a['scenario']}` | {a['quantity']} of {a['channel']} | {_num(a['low'])}–"
+                     f"{_num(a['high'])} {a['unit']} | {_num(a['value'])} | {a['residual']:+.2f} | {_num(b['value'])} | "
+                     f"{b['residual']:+.2f} |")
+    before = {r["key"]: r for r in load_parameters(prior).rows()}
+    changed = [r for r in load_parameters(calibrated).rows()
+               if r["key"] in before and r["value"] != before[r["key"]]["value"] and isinstance(r["value"], float)]
+    lines += ["", f"| parameter | `{prior}` | `{calibrated}` | range and why |", "|---|---|---|---|"]
+    free = {key: (lo, hi, why) for key, lo, hi, why in tg.free}
+    for r in changed:
+        lo, hi, why = free.get(r["key"], ("", "", ""))
+        lines.append(f"| `{r['key']}` [{r['unit']}] | {_num(before[r['key']]['value'])} | {_num(r['value'])} | "
+                     f"{lo} – {hi}: {why} |")
+    return lines + [""]
