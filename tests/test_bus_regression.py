@@ -119,8 +119,9 @@ def test_oscillation_metric_is_unchanged(recorded, sid):
 
 
 def test_section_6_2_claims_are_unchanged(recorded):
-    got, ref = recorded["claims"], REFERENCE["claims"]
-    assert [(c["scenario"], c["paper"], c["verdict"]) for c in got] == [(c["scenario"], c["paper"], c["verdict"])
-                                                                         for c in ref]
-    for g, r in zip(got, ref):
+    # every pinned claim keeps its verdict and numbers; claims added since (constant-pedal) are not pinned here
+    got = {(c["scenario"], c["paper"]): c for c in recorded["claims"]}
+    for r in REFERENCE["claims"]:
+        g = got[(r["scenario"], r["paper"])]
+        assert g["verdict"] == r["verdict"], (r["scenario"], r["paper"])
         _close(g["numbers"], r["numbers"], 0.01, f"{r['scenario']}: {r['paper']}")

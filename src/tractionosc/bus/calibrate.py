@@ -1,4 +1,5 @@
-"""Calibrate the twin to a road test (issue 12): fit its uncertain parameters to a recording's spectra.
+"""Calibrate the twin to a road test (issue 12): fit its uncertain parameters to a recording's spectra, or
+(:func:`calibrate_targets`) to the features a report states (:mod:`tractionosc.bus.targets`).
 
 The road under a test drive is never the twin's road, so the fit does not compare histories sample by sample.
 It compares, channel by channel (the channel map's roles ``wheel_torque.W``, ``wheel_speed.W``,
