@@ -346,10 +346,10 @@ def calibrate_targets(targets_file, free_items: Sequence[str] | None = None, *,
         ov = {**dict(overrides or {}), **{p.key: float(v) for p, v in zip(free, np.exp(z))}}
         tasks = [(sid, ts, ov, params_file, preset) for sid, ts in by_scenario.items()]
         values = list(pool.map(scenario_features, tasks)) if pool else [scenario_features(a) for a in tasks]
-        r = np.array([t.residual(v) for (sid, ts), vals in zip(by_scenario.items(), values)
-                      for t, v in zip(ts, vals)])
-        cost = 0.5 * float(r @ r)
-        best[0] = min(best[0], cost)
+        # residuals in the file's order of targets (fit.targets and the JSON's channels name them in that order)
+        found = {t.id: v for ts, vals in zip(by_scenario.values(), values) for t, v in zip(ts, vals)}
+        r = np.array([t.residual(found[t.id]) for t in tg.targets])
+        best[0] = min(best[0], 0.5 * float(r @ r))
         if progress:
             progress(count[0], best[0])
         return r
