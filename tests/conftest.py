@@ -41,3 +41,13 @@ def assert_one_line_error(result: CliResult) -> None:
     assert len(lines) == 1, result.err
     assert lines[0].startswith("tractionosc: error: ")
     assert "Traceback" not in result.err
+
+
+@pytest.fixture(scope="session")
+def reproduced(tmp_path_factory):
+    """One run of the main job for the whole session: ``(ReproduceResult, progress calls)``."""
+    from tractionosc.reproduce import run_reproduce
+
+    calls: list[tuple] = []
+    result = run_reproduce(tmp_path_factory.mktemp("reproduce") / "report", progress=lambda *a: calls.append(a))
+    return result, calls

@@ -1,11 +1,7 @@
 """The main job writes its figures and a summary whose measured checks are right."""
 
-from tractionosc.reproduce import run_reproduce
-
-
-def test_reproduce_writes_report(tmp_path):
-    calls = []
-    result = run_reproduce(tmp_path / "report", progress=lambda *a: calls.append(a))
+def test_reproduce_writes_report(reproduced):
+    result, calls = reproduced
     text = result.summary.read_text()
     # laws and tyres, engine and analysis, bus, the suppression section's before/after figures of the cases
     # that oscillate (active damping in four scenarios, the slip controller, the regeneration limiter), and the
@@ -37,7 +33,10 @@ def test_reproduce_writes_report(tmp_path):
     assert "| `brake.front_max_torque` [N·m] | preset | 18,000 | 18,000 | — | no: " in text
     assert "| `drive.shaft_stiffness` [N·m/rad] | 160,000 | 120,000 | 15" in text
     assert calls[-1][1] == calls[-1][2]  # progress reached its total
-    assert not list((tmp_path / "report").rglob("*.part*"))  # nothing half-written left behind
+    assert not list(result.outdir.rglob("*.part*"))  # nothing half-written left behind
+    # the HTML page beside it: the same sections, every figure interactive (drawn in a browser: test_html_report)
+    page = result.html.read_text()
+    assert page.count('class="plot"') == len(result.figures) and page.count("<h2 ") == text.count("\n## ")
 
 
 def test_worked_example_without_the_io_extra(tmp_path, monkeypatch):

@@ -112,7 +112,8 @@ def _grid(text: Optional[str], option: str) -> list[float]:
 def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of the report."),
               progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar."),
               as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
-    """Run the main job on the shipped defaults and write figures and summary.md into the report folder."""
+    """Run the main job on the shipped defaults and write summary.md, index.html (interactive, self-contained) and
+    the figures into the report folder."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from .io_utils import check_output_folder
@@ -131,10 +132,10 @@ def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of 
     else:
         result = run_reproduce(out)
     if as_json:
-        _print_json({"outdir": str(result.outdir), "summary": str(result.summary),
+        _print_json({"outdir": str(result.outdir), "summary": str(result.summary), "html": str(result.html),
                      "figures": [str(p) for p in result.figures], "seconds": result.seconds})
     else:
-        typer.echo(f"report: {result.summary} ({len(result.figures)} figures, {result.seconds:.1f} s)")
+        typer.echo(f"report: {result.summary} and {result.html} ({len(result.figures)} figures, {result.seconds:.1f} s)")
 
 
 PARAMS_HELP = ("Parameter file (TOML) laid over the scenario's preset: a full preset or a partial one (its [axles] "

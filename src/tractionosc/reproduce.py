@@ -42,6 +42,7 @@ class ReproduceResult:
     outdir: Path
     figures: list[Path] = field(default_factory=list)
     summary: Path | None = None
+    html: Path | None = None
     seconds: float = 0.0
 
 
@@ -52,7 +53,17 @@ def law_checks(law) -> list[str]:
 
 
 def run_reproduce(outdir: str | Path = "report", progress: Progress | None = None) -> ReproduceResult:
-    """Write the report into ``outdir``; ``progress(label, done, total)`` is called as work proceeds."""
+    """Write the report into ``outdir`` (``summary.md``, ``index.html``, ``figures/``); ``progress(label, done,
+    total)`` is called as work proceeds."""
+    from .report.interactive import collecting
+
+    with collecting() as specs:
+        return _reproduce(outdir, progress, specs)
+
+
+def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, dict]) -> ReproduceResult:
+    from .report.html import write_html
+
     start = time.perf_counter()
     from .io_utils import check_output_folder
 
@@ -124,6 +135,8 @@ def run_reproduce(outdir: str | Path = "report", progress: Progress | None = Non
             tick(label)
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
-    result.summary = write_text_atomic(outdir / "summary.md", "\n".join(lines))
+    text = "\n".join(lines)
+    result.summary = write_text_atomic(outdir / "summary.md", text)
+    result.html = write_html(outdir / "index.html", text, specs)
     tick("summary")
     return result

@@ -24,9 +24,13 @@ def _pyplot():
 
 
 def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
-    """Write ``fig`` atomically in the format its suffix names (``.png``, ``.svg``, ``.pdf``, ``.jpg``)."""
+    """Write ``fig`` atomically in the format its suffix names (``.png``, ``.svg``, ``.pdf``, ``.jpg``); inside
+    :func:`~tractionosc.report.interactive.collecting`, its interactive twin is recorded too."""
+    from .interactive import record
+
     fmt = {".jpg": "jpeg", ".jpeg": "jpeg"}.get(Path(path).suffix.lower(), Path(path).suffix.lower().lstrip(".") or "png")
     try:
+        record(fig, path)
         with atomic_path(path) as tmp:
             fig.savefig(tmp, dpi=dpi, format=fmt, bbox_inches="tight")
     finally:
