@@ -47,6 +47,7 @@ WRITERS = {
     "sweep": (["sweep", "{ex}/sweep-belt-speed.toml", "--no-progress", "--out"], ".nc"),
     "psd-plot": (["psd", "{R}/wheel_speeds.csv", "--plot"], ".png"),
     "compare-plot": (["compare", "{R}/wheel_speeds.csv", "{R}/wheel_speeds.csv", "--pair", "FL=FL", "--plot"], ".png"),
+    "export-fmu": (["export-fmu", "{ex}/belt-coulomb.toml", "--out"], ".fmu"),
 }
 for name, (args, suffix) in WRITERS.items():
     case(f"out-missing-dir-{name}", "output path", [*args, "{tmp}/missing/dir/out" + suffix], needle="does not exist")
@@ -61,6 +62,9 @@ for name, (args, suffix) in WRITERS.items():
 case("out-wrong-suffix-plot", "output path", ["laws", "plot", "coulomb", "--out", "{tmp}/p.gif"])
 case("out-wrong-suffix-psd", "output path", ["psd", "{R}/wheel_speeds.csv", "--plot", "{tmp}/p.docx"])
 case("out-wrong-suffix-nc", "output path", ["simulate", "{ex}/belt-coulomb.toml", "--t-end", "1", "--out", "{tmp}/r.csv"])
+case("out-wrong-suffix-fmu", "output path", ["export-fmu", "{ex}/belt-coulomb.toml", "--out", "{tmp}/m.zip"])
+case("fmu-of-a-scenario", "usage", ["export-fmu", "straight-accel-dry", "--out", "{tmp}/m.fmu"],
+     needle="not found")
 case("out-reproduce-proc", "output path", ["reproduce", "--no-progress", "--out", "/proc/tractionosc-report"])
 case("out-reproduce-file", "output path", ["reproduce", "--no-progress", "--out", "{tmp}/f"], {"f": "x"})
 
@@ -74,6 +78,7 @@ INPUTS = {
     "hopf": ["hopf", "{tmp}/in.toml", "--param", "a", "--range", "0", "1"],
     "cycles": ["cycles", "{tmp}/in.toml", "--param", "a", "--range", "0", "1"],
     "sweep": ["sweep", "{tmp}/in.toml", "--out", "{tmp}/o.nc"],
+    "export-fmu": ["export-fmu", "{tmp}/in.toml", "--out", "{tmp}/o.fmu"],
     "psd": ["psd", "{tmp}/in.csv"],
     "detect": ["detect", "{tmp}/in.csv"],
 }
@@ -144,6 +149,9 @@ for key, value in [("mass", "nan"), ("stiffness", "inf"), ("belt_speed", "nan")]
          {"r.toml": f"@replace:{{ex}}/belt-coulomb.toml:^{key} = .*$:{key} = {value}"})
 for key, value in [("static", "nan"), ("kinetic", "inf")]:
     case(f"runfile-law-{key}-{value}", "numbers in files", ["simulate", "{tmp}/r.toml", "--out", "{tmp}/o.nc"],
+         {"r.toml": f"@replace:{{ex}}/belt-coulomb.toml:^{key} = .*$:{key} = {value}"})
+for key, value in [("mass", "nan"), ("belt_speed", "inf"), ("static", "nan")]:
+    case(f"fmu-runfile-{key}-{value}", "numbers in files", ["export-fmu", "{tmp}/r.toml", "--out", "{tmp}/o.fmu"],
          {"r.toml": f"@replace:{{ex}}/belt-coulomb.toml:^{key} = .*$:{key} = {value}"})
 case("scenario-t-end-nan", "numbers in files", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
      {"s.toml": '[scenario]\nid = "x"\ndescription = "d"\nt_end = nan\n'})

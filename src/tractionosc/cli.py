@@ -196,6 +196,25 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
                    f"({summary['solver']}, {summary['steps']} steps, {summary['wall_seconds']:.2f} s)")
 
 
+@app.command("export-fmu")
+def export_fmu_cmd(config: Path = typer.Argument(..., help="Run file of simulate (belt oscillator, traction, braking, "
+                                                        "complex, locked-wheel; any §2 law) or a user system file."),
+                   out: Path = typer.Option(..., "--out", help="The FMU to write (.fmu)."),
+                   as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Export the model of CONFIG as an FMI 2.0 FMU (Model Exchange and Co-Simulation) compiled to native code:
+    the file's values are the parameters' and states' start values; the exact stick-slip switch becomes state
+    events."""
+    from .fmu import export_fmu
+
+    result = export_fmu(config, out)
+    if as_json:
+        _print_json(result.summary())
+    else:
+        s = result.summary()
+        typer.echo(f"{s['out']}: FMI 2.0 ME + CS for {s['platform']}, {len(s['states'])} states, {len(s['outputs'])} "
+                   f"outputs, {len(s['parameters'])} parameters, stick-slip: {s['stick_slip']}")
+
+
 RIG_SCENARIO = typer.Option("straight-accel-dry", "--scenario", help="Scenario whose parameters the rig uses "
                                                                   "(road friction, tyre law, layout).")
 RIG_SET = typer.Option([], "--set", help="Override a parameter KEY=VALUE (units allowed), repeatable.")

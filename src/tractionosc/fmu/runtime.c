@@ -3,7 +3,8 @@
  * Included at the end of the generated model source, which defines before it:
  *   NX, NP, NY, NE, EXACT              states, parameters, real outputs, model events, stick-slip switching
  *   VR_DER, VR_OUT, VR_PAR             first value reference of derivatives, outputs, parameters (states: 0)
- *   X_START[], P_START[], E_DIR[]      start values, model event directions (+1 rising, -1 falling, 0 both)
+ *   X_START[], X_NOMINAL[], P_START[]  start values and state magnitudes
+ *   E_DIR[]                            model event directions (+1 rising, -1 falling, 0 both)
  *   model_rhs(mode, dir, t, x, p, dx)  the right-hand side: mode 0 smooth or slipping in direction dir, 1 stuck
  *   model_outputs(mode, dir, t, x, p, y)
  *   model_events(t, x, p, e)           the model's terminal events (zero crossings end the run)
@@ -16,7 +17,7 @@
  * shows w*dir > 0 ("armed"), so the event is not found again at the point it was handled.
  *
  * Co-Simulation integrates with an embedded Dormand-Prince 5(4) (relative tolerance: the experiment's, else
- * 1e-10; absolute 1e-3 of that), locating events on the accepted step by bisection to 1e-13 s.
+ * 1e-10; absolute 1e-3 of that times the state's nominal), locating events on the accepted step by bisection to 1e-13 s.
  * No Python, no library but libm.
  */
 #include <math.h>
@@ -35,7 +36,8 @@ typedef struct {
     double time;
     double x[ARR(NX)];
     double p[ARR(NP)];
-    double zprev[ARR(NZ)];
+    double zprev[ARR(NZ)];  /* indicators at the last accepted point (Co-Simulation's crossing test) */
+    double zevent[ARR(NZ)]; /* indicators when events were last handled (the direction of a model event) */
     int mode;      /* 0: smooth / slipping, 1: stuck */
     double dir;    /* slip direction, +1 or -1 */
     int armed;     /* slipping: the w*dir indicator is live */
@@ -114,7 +116,7 @@ static int handle_events(Instance *m) {
     indicators(m, m->time, m->x, z);
 #if NE > 0
     for (k = 0; k < NE; k++) {
-        double before = m->zprev[NZ_SWITCH + k], now = z[NZ_SWITCH + k];
+        double before = m->zevent[NZ_SWITCH + k], now = z[NZ_SWITCH + k];
         int crossed = (E_DIR[k] <= 0 && before > 0 && now <= 0) || (E_DIR[k] >= 0 && before < 0 && now >= 0);
         if (crossed) m->terminated = 1;
     }
@@ -136,7 +138,7 @@ static int handle_events(Instance *m) {
     }
 #endif
     indicators(m, m->time, m->x, z);
-    for (k = 0; k < NZ; k++) m->zprev[k] = z[k];
+    for (k = 0; k < NZ; k++) m->zprev[k] = m->zevent[k] = z[k];
 #else
     (void)m;
 #endif
@@ -161,28 +163,47 @@ static const double A21 = 1.0 / 5, A31 = 3.0 / 40, A32 = 9.0 / 40, A41 = 44.0 / 
     B3 = 500.0 / 1113, B4 = 125.0 / 192, B5 = -2187.0 / 6784, B6 = 11.0 / 84, E1 = 71.0 / 57600,
     E3 = -71.0 / 16695, E4 = 71.0 / 1920, E5 = -17253.0 / 339200, E6 = 22.0 / 525, E7 = -1.0 / 40;
 
-/* one step of size h from (t, x) with k1 = f(t, x) given: the 5th-order result in xn, its error norm returned */
-static double dopri_step(Instance *m, double t, const double *x, const double *k1, double h, double *xn, double *k7) {
-    double k2[ARR(NX)], k3[ARR(NX)], k4[ARR(NX)], k5[ARR(NX)], k6[ARR(NX)], y[ARR(NX)], err = 0.0;
+typedef struct { double k[7][ARR(NX)]; } Stages;
+
+/* one step of size h from (t, x) with st->k[0] = f(t, x) given: the 5th-order result in xn (and st->k[6] =
+ * f(t + h, xn)), its error norm returned */
+static double dopri_step(Instance *m, double t, const double *x, double h, double *xn, Stages *st) {
+    double y[ARR(NX)], err = 0.0, (*k)[ARR(NX)] = st->k;
     int i;
-    for (i = 0; i < NX; i++) y[i] = x[i] + h * A21 * k1[i];
-    derivatives(m, t + h / 5, y, k2);
-    for (i = 0; i < NX; i++) y[i] = x[i] + h * (A31 * k1[i] + A32 * k2[i]);
-    derivatives(m, t + 3 * h / 10, y, k3);
-    for (i = 0; i < NX; i++) y[i] = x[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
-    derivatives(m, t + 4 * h / 5, y, k4);
-    for (i = 0; i < NX; i++) y[i] = x[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
-    derivatives(m, t + 8 * h / 9, y, k5);
-    for (i = 0; i < NX; i++) y[i] = x[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
-    derivatives(m, t + h, y, k6);
-    for (i = 0; i < NX; i++) xn[i] = x[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
-    derivatives(m, t + h, xn, k7);
+    for (i = 0; i < NX; i++) y[i] = x[i] + h * A21 * k[0][i];
+    derivatives(m, t + h / 5, y, k[1]);
+    for (i = 0; i < NX; i++) y[i] = x[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
+    derivatives(m, t + 3 * h / 10, y, k[2]);
+    for (i = 0; i < NX; i++) y[i] = x[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
+    derivatives(m, t + 4 * h / 5, y, k[3]);
+    for (i = 0; i < NX; i++) y[i] = x[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
+    derivatives(m, t + 8 * h / 9, y, k[4]);
+    for (i = 0; i < NX; i++)
+        y[i] = x[i] + h * (A61 * k[0][i] + A62 * k[1][i] + A63 * k[2][i] + A64 * k[3][i] + A65 * k[4][i]);
+    derivatives(m, t + h, y, k[5]);
+    for (i = 0; i < NX; i++)
+        xn[i] = x[i] + h * (B1 * k[0][i] + B3 * k[2][i] + B4 * k[3][i] + B5 * k[4][i] + B6 * k[5][i]);
+    derivatives(m, t + h, xn, k[6]);
     for (i = 0; i < NX; i++) {
-        double e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-        double sc = m->rtol * 1e-3 + m->rtol * fmax(fabs(x[i]), fabs(xn[i]));
+        double e = h * (E1 * k[0][i] + E3 * k[2][i] + E4 * k[3][i] + E5 * k[4][i] + E6 * k[5][i] + E7 * k[6][i]);
+        double sc = m->rtol * 1e-3 * X_NOMINAL[i] + m->rtol * fmax(fabs(x[i]), fabs(xn[i]));
         err += (e / sc) * (e / sc);
     }
     return NX > 0 ? sqrt(err / NX) : 0.0;
+}
+
+/* the step's continuous extension (Hairer, Norsett & Wanner, order 4) at t + theta h */
+static void dense(const double *x, const double *xn, const Stages *st, double h, double theta, double *out) {
+    static const double D1 = -12715105075.0 / 11282082432.0, D3 = 87487479700.0 / 32700410799.0,
+        D4 = -10690763975.0 / 1880347072.0, D5 = 701980252875.0 / 199316789632.0,
+        D6 = -1453857185.0 / 822651844.0, D7 = 69997945.0 / 29380423.0;
+    int i;
+    for (i = 0; i < NX; i++) {
+        double r2 = xn[i] - x[i], r3 = h * st->k[0][i] - r2, r4 = r2 - h * st->k[6][i] - r3;
+        double r5 = h * (D1 * st->k[0][i] + D3 * st->k[2][i] + D4 * st->k[3][i] + D5 * st->k[4][i] + D6 * st->k[5][i] +
+                         D7 * st->k[6][i]);
+        out[i] = x[i] + theta * (r2 + (1 - theta) * (r3 + theta * (r4 + (1 - theta) * r5)));
+    }
 }
 
 static int crossed(const double *before, const double *after) {
@@ -192,9 +213,32 @@ static int crossed(const double *before, const double *after) {
     return 0;
 }
 
-/* integrate from m->time to t_end; returns 0, or -1 when the step size underflows or too many steps */
+/* where the step size underflows on the way to a terminal event at a singular point of the right-hand side
+ * (the braking models' wheel lock at standstill: the slip divides by V2), the event is taken as reached once its
+ * indicator is 1e-9 of its value at the last event: returns 1 and ends the run */
+static int at_terminal_event(Instance *m) {
+#if NE > 0
+    double z[ARR(NZ)];
+    int k;
+    indicators(m, m->time, m->x, z);
+    for (k = 0; k < NE; k++) {
+        if (fabs(z[NZ_SWITCH + k]) <= 1e-9 * fabs(m->zevent[NZ_SWITCH + k])) {
+            m->terminated = 1;
+            logmsg(m, fmi2OK, "logEvents", "terminal event reached where the step size underflows");
+            return 1;
+        }
+    }
+#else
+    (void)m;
+#endif
+    return 0;
+}
+
+/* integrate from m->time to t_end; returns 0, or -1 when the step size underflows or too many steps. Events
+ * are found as the engine finds them: on each accepted step, located by bisection on its continuous extension */
 static int integrate(Instance *m, double t_end) {
-    double k1[ARR(NX)], k7[ARR(NX)], xn[ARR(NX)], zn[ARR(NZ)];
+    Stages st;
+    double xn[ARR(NX)], zn[ARR(NZ)];
     double h = fmin(t_end - m->time, 1e-3);
     long steps = 0;
     while (m->time < t_end && !m->terminated) {
@@ -202,29 +246,34 @@ static int integrate(Instance *m, double t_end) {
         int i;
         if (++steps > 100000000L) { logmsg(m, fmi2Error, "logStatusError", "more than 1e8 steps in one DoStep"); return -1; }
         if (t + h > t_end || t_end - (t + h) < 1e-12 * fmax(1.0, fabs(t_end))) h = t_end - t;
-        derivatives(m, t, m->x, k1);
-        err = dopri_step(m, t, m->x, k1, h, xn, k7);
+        derivatives(m, t, m->x, st.k[0]);
+        err = dopri_step(m, t, m->x, h, xn, &st);
         if (!(err <= 1.0)) {
             h *= isfinite(err) ? fmax(0.2, 0.9 * pow(err, -0.2)) : 0.1;
-            if (h < 1e-14 * fmax(1.0, fabs(t))) { logmsg(m, fmi2Error, "logStatusError", "step size underflow"); return -1; }
+            if (h < 1e-14 * fmax(1.0, fabs(t))) {
+                char text[96];
+                if (at_terminal_event(m)) return 0;
+                snprintf(text, sizeof text, "step size underflow at t = %.9g s", t);
+                logmsg(m, fmi2Error, "logStatusError", text);
+                return -1;
+            }
             continue;
         }
         indicators(m, t + h, xn, zn);
         if (NZ > 0 && crossed(m->zprev, zn)) {
-            /* the first crossing on [t, t + h]: bisect the step size, each trial one step from t */
-            double lo = 0.0, hi = h, xs[ARR(NX)], zs[ARR(NZ)];
+            double lo = 0.0, hi = 1.0, xs[ARR(NX)], zs[ARR(NZ)];
             int it;
-            for (it = 0; it < 200 && hi - lo > 1e-13 * fmax(1.0, fabs(t)); it++) {
+            for (it = 0; it < 200 && (hi - lo) * h > 1e-13 * fmax(1.0, fabs(t)); it++) {
                 double mid = 0.5 * (lo + hi);
-                dopri_step(m, t, m->x, k1, mid, xs, k7);
-                indicators(m, t + mid, xs, zs);
+                dense(m->x, xn, &st, h, mid, xs);
+                indicators(m, t + mid * h, xs, zs);
                 if (crossed(m->zprev, zs)) hi = mid; else lo = mid;
             }
-            dopri_step(m, t, m->x, k1, hi, xn, k7);
-            for (i = 0; i < NX; i++) m->x[i] = xn[i];
-            m->time = t + hi;
+            if (hi < 1.0) dense(m->x, xn, &st, h, hi, xs);
+            else for (i = 0; i < NX; i++) xs[i] = xn[i];
+            for (i = 0; i < NX; i++) m->x[i] = xs[i];
+            m->time = hi < 1.0 ? t + hi * h : t + h;
             handle_events(m);
-            h = fmax(hi, 1e-6 * (t_end - t));
             continue;
         }
         for (i = 0; i < NX; i++) m->x[i] = xn[i];
@@ -296,6 +345,9 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c) {
     initial_mode(m);
 #endif
     arm(m);
+#if NZ > 0
+    memcpy(m->zevent, m->zprev, sizeof m->zevent);
+#endif
     m->phase = m->type == fmi2ModelExchange ? PH_EVENT : PH_STEP;
     return fmi2OK;
 }
@@ -476,7 +528,7 @@ fmi2Status fmi2GetContinuousStates(fmi2Component c, fmi2Real x[], size_t nx) {
 fmi2Status fmi2GetNominalsOfContinuousStates(fmi2Component c, fmi2Real nominal[], size_t nx) {
     size_t i;
     (void)c;
-    for (i = 0; i < nx; i++) nominal[i] = 1.0;
+    for (i = 0; i < nx; i++) nominal[i] = X_NOMINAL[i];
     return fmi2OK;
 }
 

@@ -72,6 +72,10 @@ class Law:
     role: ClassVar[str] = "friction"
     #: the law's own states beside the model's (name, unit, description), in the order of :attr:`variables`
     states: ClassVar[tuple[tuple[str, str, str], ...]] = ()
+
+    def state_nominals(self) -> dict[str, float]:
+        """The magnitude of each of the law's states (tolerance scale; an exported FMU's ``nominal``)."""
+        return {}
     #: a model with this law is stiff (fast internal dynamics): the engine picks an implicit solver
     stiff: ClassVar[bool] = False
 

@@ -61,6 +61,10 @@ class LuGre(Law):
         gap = np.max(np.abs(self(v, self.steady_bristle(v)) - self.steady_state(v)))
         return [f"max |F(v, z_ss) − Stribeck curve| = {gap:.3g} N over 10 speeds"]
 
+    def state_nominals(self) -> dict[str, float]:
+        """The bristle deflection's scale: F_s/σ0, its value at the static limit."""
+        return {"z": self.Fs / self.sigma0}
+
     def check(self) -> None:
         check_stribeck(self.Fs, self.Fc, self.vs, self.delta, self.sigma2)
         allowed = "sigma0 > 0, sigma1 >= 0"

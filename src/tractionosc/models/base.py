@@ -34,9 +34,13 @@ T = sp.Symbol("t", real=True)
 
 @dataclass(frozen=True)
 class StateSpec:
+    """A state: name, unit, description and its nominal magnitude (the scale of absolute tolerances: an FMU's
+    ``nominal``; 1 unless the model knows better, as LuGre's bristle deflection ~ F_s/σ0)."""
+
     name: str
     unit: str
     description: str
+    nominal: float = 1.0
 
 
 @dataclass(frozen=True)

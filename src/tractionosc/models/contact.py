@@ -75,7 +75,9 @@ def build_contact(law: Law, *, sliding_velocity: sp.Expr, force: sp.Symbol, slip
         states = {name: sp.Symbol(name, real=True) for name, _, _ in law.states}
         smooth = expr.xreplace({var["v"]: w, **{var[n]: states[n] for n in states}})
         rates = law.state_rates({"v": w, **states}, own, SYMPY)
-        extra = [(StateSpec(name, unit, desc), states[name], rates[name]) for name, unit, desc in law.states]
+        nominals = law.state_nominals()
+        extra = [(StateSpec(name, unit, desc, nominals.get(name, 1.0)), states[name], rates[name])
+                 for name, unit, desc in law.states]
         static = law.static_limit(own)
         if static is not None:
             speed = sp.Symbol("speed", positive=True)

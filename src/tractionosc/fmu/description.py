@@ -1,0 +1,159 @@
+"""``modelDescription.xml`` of an exported model (FMI 2.0, Model Exchange and Co-Simulation).
+
+Variables, in value-reference order (the same order :file:`runtime.c` reads them):
+
+* states ``0 … n−1`` under their netCDF names (``x``, ``v``, …): ``local``, ``continuous``, ``initial="exact"``
+  with the run file's start values;
+* their derivatives ``der(x)`` …: ``local``, ``continuous``, ``derivative`` = the state's index;
+* the model's outputs (``friction_force``, …): ``output``, ``continuous``, calculated;
+* the parameters (``mass``, ``friction.R1``, …): ``parameter``, ``tunable``, ``initial="exact"``, with units;
+* where the stick-slip switch is exported exactly, the Integer output ``stuck`` (1 while the contact sticks,
+  as the netCDF ``stuck`` variable), discrete.
+
+Units are declared in ``UnitDefinitions`` with their SI base-unit exponents (pint; radians counted as
+``rad``). ``ModelStructure`` lists the outputs, the derivatives and, as FMI 2.0 §2.2.8 asks, every output
+and derivative among the initial unknowns.
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import math
+from dataclasses import dataclass
+from typing import Sequence
+from xml.sax.saxutils import quoteattr
+
+from ..models.base import SymbolicModel
+
+BASE_UNITS = {"[mass]": "kg", "[length]": "m", "[time]": "s", "[current]": "A", "[temperature]": "K",
+              "[substance]": "mol", "[luminosity]": "cd"}
+
+
+@dataclass(frozen=True)
+class Variable:
+    """One ScalarVariable: its name, kind (Real/Integer) and attributes."""
+
+    name: str
+    vr: int
+    kind: str
+    causality: str
+    variability: str
+    description: str = ""
+    initial: str | None = None
+    start: float | None = None
+    unit: str = ""
+    derivative: int | None = None
+    nominal: float | None = None
+
+
+def base_unit_exponents(unit: str) -> dict[str, float]:
+    """SI base-unit exponents (and ``rad``) of a unit text such as ``N*m*s/rad`` (``factor`` if not 1)."""
+    from ..units import _registry
+
+    ureg = _registry()
+    u = ureg.parse_units(unit)
+    out: dict[str, float] = {}
+    rad = sum(e for name, e in u._units.items() if name == "radian")
+    q = (1.0 * u).to_base_units()
+    for dim, exp in q.dimensionality.items():
+        if exp:
+            out[BASE_UNITS[dim]] = exp
+    if rad:
+        out["rad"] = rad
+    factor = float(q.magnitude)
+    if not math.isclose(factor, 1.0, rel_tol=1e-12):
+        out["factor"] = factor
+    return out
+
+
+def derivative_unit(unit: str) -> str:
+    """The unit of a state's time derivative, written as our unit texts are (``m/s`` → ``m/s**2``)."""
+    if not unit:
+        return "1/s"
+    from ..units import _registry
+
+    u = _registry().parse_units(unit) / _registry().parse_units("s")
+    return f"{u:~C}".replace("rad", "rad")
+
+
+def variables(model: SymbolicModel, x0: Sequence[float], p0: Sequence[float], exact: bool) -> list[Variable]:
+    """The ScalarVariables in value-reference order (see the module docstring)."""
+    n, ny = len(model.states), len(model.outputs)
+    out = [Variable(s.name, i, "Real", "local", "continuous", s.description, "exact", float(x0[i]), s.unit,
+                    nominal=s.nominal if s.nominal != 1.0 else None)
+           for i, s in enumerate(model.states)]
+    out += [Variable(f"der({s.name})", n + i, "Real", "local", "continuous", f"time derivative of {s.name}",
+                     None, None, derivative_unit(s.unit) if s.unit else "", derivative=i + 1)
+            for i, s in enumerate(model.states)]
+    out += [Variable(o.name, 2 * n + j, "Real", "output", "continuous", o.description, None, None, o.unit)
+            for j, o in enumerate(model.outputs)]
+    out += [Variable(name, 2 * n + ny + k, "Real", "parameter", "tunable", f"parameter {name}", "exact",
+                     float(p0[k]), model.parameter_units.get(name, ""))
+            for k, name in enumerate(model.parameter_names)]
+    if exact:
+        out.append(Variable("stuck", 0, "Integer", "output", "discrete", "1 while the contact sticks"))
+    return out
+
+
+def _number(v: float) -> str:
+    return repr(float(v))
+
+
+def model_description(model: SymbolicModel, *, identifier: str, guid: str, x0: Sequence[float],
+                      p0: Sequence[float], exact: bool, n_indicators: int, t_end: float, tolerance: float,
+                      step: float, tool: str) -> str:
+    """The XML text (see the module docstring)."""
+    vs = variables(model, x0, p0, exact)
+    units = sorted({v.unit for v in vs if v.unit})
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<fmiModelDescription fmiVersion="2.0" modelName={quoteattr(model.name)} guid={quoteattr(guid)}',
+             f"  description={quoteattr(model.description)} generationTool={quoteattr(tool)}",
+             f'  generationDateAndTime="{_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")}"',
+             f'  variableNamingConvention="structured" numberOfEventIndicators="{n_indicators}">',
+             f'  <ModelExchange modelIdentifier={quoteattr(identifier)} canGetAndSetFMUstate="true"'
+             ' canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>',
+             f'  <CoSimulation modelIdentifier={quoteattr(identifier)} canHandleVariableCommunicationStepSize="true"'
+             ' canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>']
+    if units:
+        lines.append("  <UnitDefinitions>")
+        for unit in units:
+            exps = base_unit_exponents(unit)
+            attrs = " ".join(f'{k}="{_number(v) if k == "factor" else int(v) if float(v).is_integer() else v}"'
+                             for k, v in exps.items())
+            lines.append(f"    <Unit name={quoteattr(unit)}><BaseUnit {attrs}/></Unit>" if attrs
+                         else f"    <Unit name={quoteattr(unit)}/>")
+        lines.append("  </UnitDefinitions>")
+    lines.append(f'  <DefaultExperiment startTime="0.0" stopTime="{_number(t_end)}" tolerance="{_number(tolerance)}"'
+                 f' stepSize="{_number(step)}"/>')
+    lines.append("  <ModelVariables>")
+    for index, v in enumerate(vs, start=1):
+        attrs = [f"name={quoteattr(v.name)}", f'valueReference="{v.vr}"', f'causality="{v.causality}"',
+                 f'variability="{v.variability}"']
+        if v.initial:
+            attrs.append(f'initial="{v.initial}"')
+        if v.description:
+            attrs.append(f"description={quoteattr(v.description)}")
+        inner = []
+        if v.start is not None:
+            inner.append(f'start="{_number(v.start)}"')
+        if v.unit:
+            inner.append(f"unit={quoteattr(v.unit)}")
+        if v.nominal is not None:
+            inner.append(f'nominal="{_number(v.nominal)}"')
+        if v.derivative is not None:
+            inner.append(f'derivative="{v.derivative}"')
+        lines.append(f"    <!-- index {index} -->")
+        lines.append(f"    <ScalarVariable {' '.join(attrs)}><{v.kind} {' '.join(inner)}/></ScalarVariable>")
+    lines.append("  </ModelVariables>")
+    index = {v.name: i for i, v in enumerate(vs, start=1)}
+    outputs = [index[v.name] for v in vs if v.causality == "output"]
+    derivatives = [index[v.name] for v in vs if v.derivative is not None]
+    lines.append("  <ModelStructure>")
+    for tag, items in (("Outputs", outputs), ("Derivatives", derivatives), ("InitialUnknowns", sorted(outputs + derivatives))):
+        if items:
+            lines.append(f"    <{tag}>")
+            lines += [f'      <Unknown index="{i}"/>' for i in items]
+            lines.append(f"    </{tag}>")
+    lines.append("  </ModelStructure>")
+    lines.append("</fmiModelDescription>")
+    return "\n".join(lines) + "\n"
