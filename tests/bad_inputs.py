@@ -48,6 +48,8 @@ WRITERS = {
     "psd-plot": (["psd", "{R}/wheel_speeds.csv", "--plot"], ".png"),
     "compare-plot": (["compare", "{R}/wheel_speeds.csv", "{R}/wheel_speeds.csv", "--pair", "FL=FL", "--plot"], ".png"),
     "export-fmu": (["export-fmu", "{ex}/belt-coulomb.toml", "--out"], ".fmu"),
+    "map": (["map", "straight-accel-dry", "--x", "road.mu=0.4,0.8", "--y", "drive.shaft_damping=150,300", "--t-end",
+             "0.5", "--out"], ".nc"),
 }
 for name, (args, suffix) in WRITERS.items():
     case(f"out-missing-dir-{name}", "output path", [*args, "{tmp}/missing/dir/out" + suffix], needle="does not exist")

@@ -82,6 +82,8 @@ CASES = {
         'law = "lugre"\nsigma0 = 1e5\nsigma1 = 316.0\nsigma2 = 0.4\nFc = 1.0\nFs = 1.5\nvs = 0.01')),
     "traction-stribeck": DRIVE.format(type="traction", torque=3000.0, t_end=5.0, brake="", friction=(
         'law = "stribeck-poly"\nk = 40000.0\nV21 = 0.5\nV22 = 0.9')),
+    "traction-magic-formula": DRIVE.format(type="traction", torque=3000.0, t_end=5.0, brake="", friction=(
+        'law = "pacejka"\ntir = "CityBus_Pac02Tire.tir"')),
     "braking-rational": DRIVE.format(type="braking", torque=-2000.0, t_end=5.0, brake="", friction=RATIONAL),
     # ends at the terminal event wheel_lock (3.567 s), where the braking slip's 1/V2 makes the model singular
     "complex-braking-wheel-lock": DRIVE.format(type="complex", torque=-2000.0, t_end=5.0, brake=BRAKE,

@@ -95,6 +95,19 @@ def test_plotly_spec_carries_lines_spans_scales_legends_and_shared_axes():
     json.dumps(spec, allow_nan=False)  # the page embeds it as strict JSON
 
 
+def test_a_map_with_failed_cells_converts_to_strict_json():
+    fig, ax = plt.subplots()
+    z = np.array([[1.0, np.nan], [np.nan, np.nan]])
+    ax.pcolormesh([0.0, 1.0], [0.0, 1.0], z, shading="nearest")
+    ax.contour([0.0, 1.0, 2.0], [0.0, 1.0, 2.0], np.arange(9.0).reshape(3, 3) - 4, levels=[0.0])
+    spec = plotly_spec(fig)
+    plt.close(fig)
+    text = json.dumps(spec, allow_nan=False)
+    heat = next(d for d in spec["data"] if d["type"] == "heatmap")
+    assert heat["z"] == [[1.0, None], [None, None]] and spec["skipped"] == [] and "NaN" not in text
+    assert any(d["type"] == "scatter" and d["mode"] == "lines" for d in spec["data"])  # the contour line
+
+
 def test_save_figure_records_only_inside_collecting(tmp_path):
     fig, ax = plt.subplots()
     ax.plot([0, 1], [1, 2])

@@ -47,6 +47,8 @@ ALL_OPTIONS = {opt for cmd in COMMANDS.values() for p in cmd.params
 JSON_RUNS = {
     ("simulate",): ["simulate", f"{EX}/belt-coulomb.toml", "--t-end", "1", "--out", "{tmp}/o.nc"],
     ("export-fmu",): ["export-fmu", f"{EX}/belt-coulomb.toml", "--out", "{tmp}/m.fmu"],
+    ("map",): ["map", "straight-accel-dry", "--x", "road.mu=0.4,0.8", "--y", "drive.shaft_damping=150,300", "--t-end",
+               "0.5", "--out", "{tmp}/m.nc"],
     ("scenarios", "list"): ["scenarios", "list"],
     ("modes",): ["modes", "straight-accel-dry"],
     ("sweep",): ["sweep", f"{EX}/sweep-belt-speed.toml", "--no-progress", "--out", "{tmp}/s.nc"],
@@ -79,7 +81,7 @@ def test_the_walk_finds_every_verb():
     names = {" ".join(p) for p in COMMANDS}
     assert {"reproduce", "simulate", "modes", "sweep", "analyze", "hopf", "cycles", "psd", "detect", "compare",
             "params show", "laws list", "laws plot", "tire show", "tire eval", "tire plot", "scenarios list",
-            "rig wheel-drum", "rig quarter-car", "rig drive-line", "suppress", "calibrate", "export-fmu"} <= names
+            "rig wheel-drum", "rig quarter-car", "rig drive-line", "suppress", "calibrate", "export-fmu", "map"} <= names
     missing = [" ".join(p) for p, c in COMMANDS.items() if _has_json(c) and p not in JSON_RUNS]
     assert not missing, f"verbs with --json but no sample run here: {missing}"
 

@@ -42,6 +42,15 @@ def test_required_override_keys_exist():
     assert p.tire.vertical_stiffness == 800e3 and p.road.iso8608_class == "B" and p.road.seed == 7
 
 
+def test_an_axle_load_set_alone_carries_the_mass_with_it():
+    ps = load_parameters("ebus-18t", {"vehicle.rear_axle_load": "13 t"})
+    v = ps.values.vehicle
+    assert (v.front_axle_load, v.rear_axle_load, v.mass) == (6400.0, 13000.0, 19400.0)
+    assert "axle load set" in ps.sources["vehicle.mass"]
+    both = load_parameters("ebus-18t", {"vehicle.rear_axle_load": "13 t", "vehicle.mass": "19.4 t"}).values.vehicle
+    assert both.mass == 19400.0 and both.rear_axle_load == 13000.0
+
+
 def _raw():
     from importlib import resources
     import tomllib

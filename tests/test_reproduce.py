@@ -5,8 +5,8 @@ def test_reproduce_writes_report(reproduced):
     text = result.summary.read_text()
     # laws and tyres, engine and analysis, bus, the suppression section's before/after figures of the cases
     # that oscillate (active damping in four scenarios, the slip controller, the regeneration limiter), and the
-    # calibration's spectra
-    assert len(result.figures) == 18 + 10 + 2 + 6 + 1 and all(p.stat().st_size > 1000 for p in result.figures)
+    # design maps (two pairs of keys, active damping off and on) and the calibration's spectra
+    assert len(result.figures) == 18 + 10 + 2 + 6 + 4 + 1 and all(p.stat().st_size > 1000 for p in result.figures)
     assert "| 1 | 0.6 | 1 | 1 | 0.2 | 8.06888787" in text  # simulated stick-slip period, exact 8.068887872
     assert "local max at V = 1.00000" in text and "local min at V = 2.00000" in text
     assert "numerical peak μ = 0.800000 at s = 0.10000" in text
@@ -28,6 +28,9 @@ def test_reproduce_writes_report(reproduced):
     assert "| `tcs-slip` | traction_control | RL | 5,594 → " in text
     assert text.count("| current-loop lag x3 | `") == 5 + 1 + 2  # active damping, slip controller, limiter
     assert "figures/suppress-traction_control-tcs-slip.png" in text
+    # the design maps: four, each cell simulated and linearised, and what they say computed from the counts
+    assert "## Design maps (SPEC §8, issue 13)" in text and "figures/map-rear-load-mu-ad.png" in text
+    assert "| drive.shaft_stiffness × road.mu | on |" in text and "Over the 36 cells: " in text
     # the calibration section: the hidden values found, the brake unidentifiable
     assert "## Calibrating the twin to a road test (issue 12)" in text and "figures/calibration-road-test.png" in text
     assert "| `brake.front_max_torque` [N·m] | preset | 18,000 | 18,000 | — | no: " in text

@@ -32,6 +32,7 @@ INPUT_LIMITS: dict[str, int] = {
     "toml": 16 * MiB,  # parameter, run, scenario, system, sweep and channel-map files
     "tir": 16 * MiB,
     "dbc": 64 * MiB,
+    "cases": 64 * MiB,  # a sweep's cases file (CSV): 100,000 cases of a few keys
     "recording": 256 * 1024 * MiB,
 }
 FIGURE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg")

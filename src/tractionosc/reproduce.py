@@ -10,7 +10,7 @@ stability chart of the belt oscillator with its Hopf points and cycle amplitudes
 of a simulated run, the detector's zones on a simulated onset and a worked example on the shipped
 recordings; then every bus scenario of §6.1 on the digital twin with its figures and the §6.2
 table of what the paper says beside what the twin shows; then the suppression strategies measured
-off and on, and under model error (issue 11); finally the twin calibrated to a road test with known hidden
+off and on, and under model error (issue 11); the design maps (issue 13); finally the twin calibrated to a road test with known hidden
 values (issue 12).
 """
 
@@ -34,7 +34,8 @@ Progress = Callable[[str, int, int], None]
 #: the same name) and the progress label (None: the section reports its own progress).
 SECTIONS = (("engine_section", "simulation engine"), ("analysis_section", "auto-oscillation analysis"),
             ("signals_section", "recordings and detection"), ("bus_section", None),
-            ("suppression_section", "suppression strategies"), ("calibration_section", "calibration"))
+            ("suppression_section", "suppression strategies"), ("maps_section", "design maps"),
+            ("calibration_section", "calibration"))
 
 
 @dataclass

@@ -63,14 +63,17 @@ def simulate_scenario(id_or_path: str | Path, out: str | Path, *, overrides: Map
 def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mapping[str, Any] | None = None,
                    params_file: str | Path | None = None, closed_loop: bool = False) -> list:
     """The modal table of the twin of ``scenario`` at the operating point of time ``at`` (rows of frequency,
-    damping ratio, dominant states, and ``loop``: "open", "closed", or "sampled-data" — closed with a sampled
-    controller in the chain, the one-tick map of :mod:`.modes`)."""
-    from .modes import modes
+    damping ratio, dominant states, ``loop``: "open", "closed", or "sampled-data" — closed with a sampled
+    controller in the chain, the one-tick map of :mod:`.modes` — and ``drive_line``: whether the mode is one of
+    the drive line's, whose smallest damping ratio sweeps and maps report as ``drive_damping``)."""
+    from .modes import drive_line_modes, modes
     from .twin import BusTwin
 
     twin = BusTwin.from_scenario(id_or_path, overrides=overrides, params_file=params_file)
     loop = ("sampled-data" if twin.ecu_dt > 0 else "closed") if closed_loop else "open"
-    return [dict(m.as_dict(), loop=loop) for m in modes(twin, at, closed_loop=closed_loop)]
+    found = modes(twin, at, closed_loop=closed_loop)
+    line = {id(m) for m in drive_line_modes(found)}
+    return [dict(m.as_dict(), loop=loop, drive_line=id(m) in line) for m in found]
 
 
 def run_rig(rig: str, *, scenario: str = "straight-accel-dry", overrides: Mapping[str, Any] | None = None,

@@ -200,8 +200,14 @@ def _validated(values: dict[str, Any], sources: dict[str, str], origin: str,
     for key, value in overrides.items():
         _apply_override(values, key, value)
         sources[key] = "override (--set)"
-    if "vehicle.mass" in overrides and not {"vehicle.front_axle_load", "vehicle.rear_axle_load"} & set(overrides):
+    axle_keys = {"vehicle.front_axle_load", "vehicle.rear_axle_load"} & set(overrides)
+    if "vehicle.mass" in overrides and not axle_keys:
         _rescale_axle_loads(values, origin)
+    elif axle_keys and "vehicle.mass" not in overrides:  # a load put on an axle adds to the vehicle's mass
+        vehicle = values.get("vehicle", {})
+        vehicle["mass"] = sum(to_si(vehicle.get(k), "mass", field=f"vehicle.{k}", source="--set")
+                              for k in ("front_axle_load", "rear_axle_load"))
+        sources["vehicle.mass"] = "front_axle_load + rear_axle_load (an axle load set by --set)"
     converted = _convert_units(values, BusParameters, origin, "")
     try:
         model = BusParameters.model_validate(converted)

@@ -14,8 +14,8 @@ travel as base64 typed arrays (``{"dtype": "f4", "bdata": …}``, Plotly.js ≥ 
 1e-6 of the data's span, float64 otherwise.
 
 Supported matplotlib content is what the report draws (``plot``, ``semilogy``/``loglog``, ``scatter``,
-``fill_between``, ``axvline``/``axhline``, ``axvspan``/``axhspan``, ``bar``, ``text``, ``imshow``,
-``pcolormesh``, ``contour``); anything else in a figure is listed in the spec's ``"skipped"`` entry, and
+``fill_between``, ``axvline``/``axhline``, ``axvspan``/``axhspan``, ``bar``, ``text``, ``annotate``, ``imshow``,
+``pcolormesh``, ``contour`` lines); anything else in a figure is listed in the spec's ``"skipped"`` entry, and
 the page then also links the PNG, so nothing is silently lost.
 """
 
@@ -212,11 +212,30 @@ def _name(trace: dict, label: str, axes: _Axes) -> None:
 def _collection_traces(axes: _Axes, skipped: list) -> list[dict]:
     from matplotlib.collections import LineCollection, PathCollection, PolyCollection, QuadMesh
 
+    from matplotlib.contour import ContourSet
+    from matplotlib.path import Path as MplPath
+
     traces = []
     for coll in axes.ax.collections:
         if not coll.get_visible():
             continue
-        if isinstance(coll, QuadMesh):
+        if isinstance(coll, ContourSet) and not coll.filled:  # contour lines: each level's path, split at MOVETO
+            colors = coll.get_edgecolor()
+            for k, path in enumerate(coll.get_paths()):
+                xs, ys = [], []
+                for vertex, code in zip(path.vertices, path.codes if path.codes is not None else
+                                        [MplPath.LINETO] * len(path.vertices)):
+                    if code == MplPath.MOVETO and xs:
+                        xs.append(np.nan)
+                        ys.append(np.nan)
+                    xs.append(vertex[0])
+                    ys.append(vertex[1])
+                if xs:
+                    traces.append({"type": "scatter", "mode": "lines", "x": encode(xs), "y": encode(ys),
+                                   "xaxis": axes.x, "yaxis": axes.y, "hoverinfo": "skip", "showlegend": False,
+                                   "line": {"color": _rgba(colors[k % len(colors)] if len(colors) else "k"),
+                                            "width": 2}})
+        elif isinstance(coll, QuadMesh):
             traces += _quadmesh(coll, axes)
         elif isinstance(coll, PathCollection) and axes.refs(coll.get_offset_transform()) == (axes.x, axes.y):
             xy = np.asarray(coll.get_offsets(), dtype=float).reshape(-1, 2)
@@ -431,5 +450,18 @@ def plotly_spec(fig: Any) -> dict[str, Any]:
     if suptitle is not None and suptitle.get_text():
         layout["title"] = {"text": suptitle.get_text(), "x": 0.5, "font": {"size": 13}}
         layout["margin"]["t"] = 70
-    return {"data": data, "layout": layout, "width": int(round(width * PIXELS_PER_INCH * 1.4)),
-            "skipped": sorted(set(skipped))}
+    return _json_safe({"data": data, "layout": layout, "width": int(round(width * PIXELS_PER_INCH * 1.4)),
+                       "skipped": sorted(set(skipped))})
+
+
+def _json_safe(value: Any) -> Any:
+    """Non-finite numbers (an empty map cell, a range of no data) as null, which Plotly draws as a gap."""
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, (float, np.floating)):
+        return float(value) if np.isfinite(value) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    return value

@@ -1,0 +1,92 @@
+"""Where the cases run: local processes (the default, no extra) or a Dask cluster.
+
+* ``processes`` — a ``ProcessPoolExecutor`` of ``workers`` processes (forked where the platform allows, so
+  that they inherit the compiled models of the parent).
+* ``local`` — a Dask ``LocalCluster`` of ``workers`` single-threaded worker processes (the ``dist`` extra).
+* ``tcp://HOST:PORT`` — the scheduler of an existing Dask cluster (``dask scheduler`` / ``dask worker``):
+  the way a study outgrows one machine. The workers need tractionosc installed; they read nothing from this
+  machine but the study itself, which travels with each task.
+
+Each yields ``(index, row)`` as cases finish, in any order. A row depends only on the study and the case
+number (every case an independent, deterministic run), so the table is the same whatever the executor and
+the number of workers. A Dask worker that dies (killed, out of memory) loses only its running cases, which the
+scheduler gives to another worker (Dask's ``allowed-failures``, default 3 per task).
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import uuid
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from typing import Any, Iterable, Iterator
+
+from ..errors import UserInputError
+from .study import Study, evaluate_case
+
+SCHEDULERS = ("processes", "local", "tcp://HOST:PORT")
+
+
+def check_scheduler(name: str) -> str:
+    """The scheduler name, checked: ``processes``, ``local`` or a ``tcp://`` address."""
+    if name in ("processes", "local") or (name.startswith("tcp://") and len(name) > 6):
+        return name
+    raise UserInputError(f"unknown scheduler {name!r}", field="--scheduler", allowed=", ".join(SCHEDULERS))
+
+
+def run_cases(study: Study, indices: Iterable[int], *, scheduler: str = "processes",
+              workers: int = 2) -> Iterator[tuple[int, dict[str, Any]]]:
+    """Evaluate ``indices`` of ``study`` on ``scheduler``; yield ``(index, row)`` as each finishes."""
+    todo = list(indices)
+    if not todo:
+        return
+    if scheduler == "processes":
+        yield from _processes(study, todo, workers)
+    else:
+        yield from _dask(study, todo, scheduler, workers)
+
+
+def _processes(study: Study, todo: list[int], workers: int) -> Iterator[tuple[int, dict[str, Any]]]:
+    if workers <= 1 or len(todo) == 1:
+        for i in todo:
+            yield i, evaluate_case(study, i)
+        return
+    ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
+    with ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx) as pool:
+        pending = {pool.submit(evaluate_case, study, i): i for i in todo}
+        while pending:
+            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                yield pending.pop(fut), fut.result()
+
+
+def dask_client(scheduler: str, workers: int):
+    """A ``distributed.Client``: a new ``LocalCluster`` (``local``) or one connected to ``tcp://…``."""
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise UserInputError("the Dask schedulers need the dist extra: pip install 'tractionosc[dist]'",
+                             field="--scheduler") from None
+    if scheduler == "local":
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        return Client(cluster), cluster
+    try:
+        return Client(scheduler, timeout="10s"), None
+    except (OSError, TimeoutError) as exc:
+        raise UserInputError(f"cannot reach the Dask scheduler at {scheduler} ({type(exc).__name__})",
+                             field="--scheduler", allowed="a running scheduler's tcp://HOST:PORT") from None
+
+
+def _dask(study: Study, todo: list[int], scheduler: str, workers: int) -> Iterator[tuple[int, dict[str, Any]]]:
+    from distributed import as_completed
+
+    client, cluster = dask_client(scheduler, workers)
+    try:
+        scattered = client.scatter(study, broadcast=True)
+        run = uuid.uuid4().hex[:12]  # keys unique to this run: a shared cluster may hold another study's cases
+        futures = {client.submit(evaluate_case, scattered, i, key=f"tractionosc-{run}-case-{i}"): i for i in todo}
+        for fut in as_completed(futures):
+            yield futures[fut], fut.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

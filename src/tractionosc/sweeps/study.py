@@ -1,0 +1,174 @@
+"""A study: one target varied over a list of cases, and what one case's run reports.
+
+Targets: a bus scenario (a shipped id or a scenario file; cases vary any ``--set`` key of the twin, the
+suppression strategies' gains included) or an oscillator run file (belt, traction, braking, … cases vary
+``model.*``, ``friction.*``, ``brake.*``, ``initial.*``, ``run.*``; the sweep files of
+:mod:`tractionosc.simulate.sweep` are read as such a study).
+
+A bus case reports, per driven wheel ``W``: ``band_amplitude_W`` (the largest 1 s band RMS of the wheel torque
+after the first second, N·m, in the band of the metric of :mod:`tractionosc.bus.metrics`) and ``zones_W`` (its
+zones above 300 N·m for 0.5 s); ``final_speed_kmh``; ``power_balance_residual``; and from the linearisation at
+the operating point of ``at`` seconds (``modes SCENARIO --at T`` gives the same numbers, ``--closed-loop`` as
+there): ``drive_damping`` (the smallest damping ratio of the drive-line modes) and ``drive_frequency_hz``
+(that mode's frequency). A run-file case reports the statistics of each state over the settled part (mean,
+peak to peak, min, max) and the solver's counts, as ``sweep`` always has.
+
+Every row carries ``case``, ``status`` (``ok`` or ``failed``) and ``error`` (the one-line message of a case
+whose values the model refuses or whose run fails; the sweep goes on). Rows depend only on the study and the
+case number, never on the worker or the executor.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from ..errors import TractionoscError, UserInputError
+
+KINDS = ("bus", "run-file")
+SETTLE_S = 1.0
+
+
+@dataclass(frozen=True)
+class Study:
+    """What is varied and how each case is run (picklable: it travels to every worker)."""
+
+    kind: str
+    target: str
+    keys: tuple[str, ...]
+    cases: tuple[dict, ...]
+    sets: dict = field(default_factory=dict)
+    t_end: float | None = None
+    at: float = 0.0
+    closed_loop: bool = False
+    params_file: str | None = None
+    settle: float = 0.5
+    base: dict | None = None
+
+    def manifest(self) -> dict[str, Any]:
+        """What identifies the study in its store (``--resume`` continues only the same study)."""
+        return {"kind": self.kind, "target": self.target, "keys": list(self.keys), "cases": list(self.cases),
+                "sets": self.sets, "t_end": self.t_end, "at": self.at, "closed_loop": self.closed_loop,
+                "params_file": self.params_file, "settle": self.settle}
+
+
+def bus_study(target: str, keys: list[str], cases: list[dict], *, sets: Mapping[str, Any] | None = None,
+              t_end: float | None = None, at: float = 0.0, closed_loop: bool = False,
+              params_file: str | None = None) -> Study:
+    """A study of a bus scenario; its keys are checked (a name the parameters lack is an error before any run)."""
+    from ..bus.scenario import load_scenario
+    from ..params.loader import load_parameters
+
+    scenario = load_scenario(target)
+    if not math.isfinite(at) or at < 0:
+        raise UserInputError(f"--at {at}", field="--at", allowed=">= 0 s")
+    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
+        raise UserInputError(f"--t-end {t_end}", field="--t-end", allowed="> 0 s")
+    end = t_end if t_end is not None else scenario.t_end
+    if at > end:
+        raise UserInputError(f"--at {at} s is after the run's end ({end:g} s)", field="--at")
+    first = {**dict(sets or {}), **(cases[0] if cases else {})}
+    load_parameters(scenario.preset, {**scenario.overrides, **first}, layer=params_file)  # names and first values
+    if str(target).endswith(".toml"):
+        target = str(Path(target).resolve())
+    return Study("bus", str(target), tuple(keys), tuple(cases), dict(sets or {}), t_end, float(at), closed_loop,
+                 str(Path(params_file).resolve()) if params_file else None)
+
+
+def run_file_study(path: str | Path, keys: list[str], cases: list[dict], *, settle: float = 0.5,
+                   t_end: float | None = None) -> Study:
+    """A study of an oscillator run file; every case is built (validated) before any run, as ``sweep`` does."""
+    from ..params.loader import read_toml
+    from ..simulate.sweep import _apply
+
+    base = read_toml(path)
+    if t_end is not None:
+        base = dict(base, run={**base.get("run", {}), "t_end": t_end})
+    study = Study("run-file", str(Path(path).resolve()), tuple(keys), tuple(cases), {}, t_end, 0.0, False, None,
+                  float(settle), base)
+    for i in range(len(cases)):
+        _run_file_config(study, i)
+    return study
+
+
+def _run_file_config(study: Study, index: int):
+    from ..simulate.config import build_simulation
+    from ..simulate.sweep import _apply
+
+    data = _apply(study.base, study.cases[index], study.target, index)
+    try:
+        return build_simulation(data, source=study.target)
+    except UserInputError as exc:
+        label = ", ".join(f"{k} = {v}" for k, v in study.cases[index].items())
+        raise UserInputError(f"case {index} ({label}): {exc.message}", source=study.target, field=exc.field,
+                             allowed=exc.allowed) from None
+
+
+def metric_columns(study: Study) -> list[str]:
+    """The metric columns a row of ``study`` has (for tables and maps)."""
+    if study.kind == "bus":
+        from ..bus.layout import WHEELS
+
+        return [f"band_amplitude_{w}" for w in WHEELS] + [f"zones_{w}" for w in WHEELS] + [
+            "final_speed_kmh", "power_balance_residual", "drive_damping", "drive_frequency_hz", "wall_seconds"]
+    return []
+
+
+def evaluate_case(study: Study, index: int) -> dict[str, Any]:
+    """The row of case ``index`` (see the module docstring); a refused value or failed run is a failed row."""
+    case = study.cases[index]
+    row: dict[str, Any] = {"case": index, "status": "ok", "error": ""}
+    row.update(case)
+    try:
+        row.update(_bus_row(study, case) if study.kind == "bus" else _run_file_row(study, index))
+    except (TractionoscError, ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
+        # a bad combination of values, or a run the solver cannot finish: recorded, and the sweep goes on
+        message = exc.one_line() if isinstance(exc, UserInputError) else f"{type(exc).__name__}: {exc}"
+        row.update(status="failed", error=" ".join(str(message).split()))
+    return row
+
+
+def _bus_row(study: Study, case: Mapping[str, Any]) -> dict[str, Any]:
+    from ..bus.layout import WHEELS
+    from ..bus.metrics import drive_band, oscillation_metric
+    from ..bus.modes import drive_line_modes, modes
+    from ..bus.paper import driven_columns
+    from ..bus.twin import BusTwin
+
+    start = time.perf_counter()
+    overrides = {**study.sets, **case}
+    twin = BusTwin.from_scenario(study.target, overrides=overrides, t_end=study.t_end, params_file=study.params_file)
+    band_modes = modes(twin, 0.0, closed_loop=True)  # the metric's band, as the report's runs take it
+    # the operating point of the scenario as `modes` builds it: a shorter run has a shorter road, another profile
+    linear = twin if study.t_end is None else BusTwin.from_scenario(study.target, overrides=overrides,
+                                                                    params_file=study.params_file)
+    stated = modes(linear, study.at, closed_loop=study.closed_loop)
+    ds = twin.run()
+    metric = oscillation_metric(ds, drive_band(band_modes, twin.p))
+    live = metric.time >= metric.time[0] + SETTLE_S
+    driven = set(driven_columns(ds))
+    out: dict[str, Any] = {}
+    for w, name in enumerate(WHEELS):
+        amplitude = float(metric.torque_rms[live, w].max()) if w in driven and live.any() else math.nan
+        out[f"band_amplitude_{name}"] = amplitude
+        out[f"zones_{name}"] = sum(z.wheel == name for z in metric.zones) if w in driven else 0
+    line = drive_line_modes(stated)
+    weakest = min(line, key=lambda m: m.damping_ratio) if line else None
+    out.update(final_speed_kmh=float(ds["vx"].values[-1] * 3.6),
+               power_balance_residual=float(ds.attrs["power_balance_residual"]),
+               drive_damping=weakest.damping_ratio if weakest else math.nan,
+               drive_frequency_hz=weakest.frequency_hz if weakest else math.nan,
+               wall_seconds=time.perf_counter() - start)
+    return out
+
+
+def _run_file_row(study: Study, index: int) -> dict[str, Any]:
+    from ..simulate.sweep import settled_statistics
+
+    cfg = _run_file_config(study, index)
+    return settled_statistics(cfg, study.settle)

@@ -1,0 +1,252 @@
+"""Sweeps of any target on local processes and Dask, a store that loses nothing (workers and whole sweeps
+killed, then resumed), failed cases recorded, and design maps whose linear boundary the simulation confirms."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from tractionosc.sweeps import bus_study, run_file_study, run_study
+from tractionosc.sweeps.cases import file_cases, grid_cases, parse_grid
+from tractionosc.sweeps.store import CaseStore, read_table
+
+from .conftest import assert_one_line_error
+
+EX = Path(__file__).resolve().parents[1] / "examples"
+SPEEDS = [0.6, 0.9, 1.2, 1.35, 1.5, 1.65, 1.8, 2.1]
+
+
+def slow_belt(tmp_path: Path) -> Path:
+    """The Stribeck belt run over 200,000 s at 1 Hz output: ~1 s per case, long enough to be killed in."""
+    text = (EX / "belt-stribeck.toml").read_text().replace("t_end = 200.0", "t_end = 200000.0")
+    path = tmp_path / "slow-belt.toml"
+    path.write_text(text.replace("sample_rate = 100.0", "sample_rate = 1.0"))
+    return path
+
+
+def without_timing(rows):
+    """The rows without the wall-clock column (the one thing that may differ between executors)."""
+    return [{k: v for k, v in r.items() if k != "wall_seconds"} for r in rows]
+
+
+# ---- cases ---------------------------------------------------------------------------------------------
+def test_grids_lists_units_and_the_product_order():
+    assert parse_grid("road.mu=0.2:0.8:4") == ("road.mu", [0.2, 0.4, 0.6, 0.8])
+    assert parse_grid("vehicle.mass=15 t:19 t:3") == ("vehicle.mass", ["15 t", "17 t", "19 t"])
+    assert parse_grid("drive.shaft_stiffness=1e5,1.5e5") == ("drive.shaft_stiffness", [100000.0, 150000.0])
+    keys, cases = grid_cases(["a=1:2:2", "b=10,20,30"])
+    assert keys == ["a", "b"] and [tuple(c.values()) for c in cases] == [
+        (1.0, 10.0), (1.0, 20.0), (1.0, 30.0), (2.0, 10.0), (2.0, 20.0), (2.0, 30.0)]
+
+
+def test_cases_files(tmp_path):
+    csv = tmp_path / "c.csv"
+    csv.write_text("road.mu,vehicle.mass\n0.3,17 t\n0.8, 19 t\n")
+    assert file_cases(csv) == (["road.mu", "vehicle.mass"], [{"road.mu": 0.3, "vehicle.mass": "17 t"},
+                                                            {"road.mu": 0.8, "vehicle.mass": "19 t"}])
+    toml = tmp_path / "c.toml"
+    toml.write_text('[[cases]]\n"road.mu" = 0.3\n[[cases]]\n"road.mu" = 0.5\n"vehicle.mass" = "18 t"\n')
+    assert file_cases(toml)[1] == [{"road.mu": 0.3}, {"road.mu": 0.5, "vehicle.mass": "18 t"}]
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["--grid", "road.mu=0.2:0.8"], "LO:HI:N"),
+    (["--grid", "road.mu=0.2:0.8:0"], "1 <= N"),
+    (["--grid", "vehicle.mass=15 t:19 kg:3"], "same unit"),
+    (["--grid", "road.mu=nan:1:3"], "road.mu"),
+    (["--grid", "road.mu"], "KEY=LO:HI:N"),
+    (["--grid", "no.such_key=1,2"], "no.such_key"),
+    (["--grid", "road.mu=0.3,0.5", "--cases", "{ex}/road-test-map.toml"], "not both"),
+    ([], "--grid"),
+    (["--grid", "road.mu=0.3", "--scheduler", "mpi"], "scheduler"),
+    (["--grid", "road.mu=0.3", "--at", "-1"], "--at"),
+])
+def test_bad_sweep_options_are_one_line(cli, tmp_path, args, needle):
+    args = [a.replace("{ex}", str(EX)) for a in args]
+    result = cli("sweep", "straight-accel-dry", *args, "--t-end", "1", "--out", tmp_path / "store", "--no-progress")
+    assert_one_line_error(result)
+    assert needle in result.err and not (tmp_path / "store").exists()
+
+
+def test_bad_cases_file_names_the_line(cli, tmp_path):
+    bad = tmp_path / "c.csv"
+    bad.write_text("road.mu\n0.3\nabc\n")
+    result = cli("sweep", "straight-accel-dry", "--cases", bad, "--out", tmp_path / "s", "--no-progress")
+    assert_one_line_error(result)
+    assert "line 3" in result.err
+
+
+# ---- bus studies ------------------------------------------------------------------------------------------
+def test_a_bus_sweep_reports_every_metric_and_records_a_failed_case(cli, tmp_path):
+    store = tmp_path / "store"
+    result = cli("sweep", "straight-accel-dry", "--grid", "road.mu=0.8,-0.5,0.4", "--t-end", "1.5", "--at", "1",
+                 "--out", store, "--json", "--no-progress", "--workers", "2")
+    assert result.code == 0, result.err
+    rows = json.loads(result.out)
+    assert [r["case"] for r in rows] == [0, 1, 2] and [r["road.mu"] for r in rows] == [0.8, -0.5, 0.4]
+    assert [r["status"] for r in rows] == ["ok", "failed", "ok"]
+    assert "road.mu" in rows[1]["error"] and rows[1]["band_amplitude_RL"] is None
+    for r in (rows[0], rows[2]):
+        assert r["band_amplitude_RL"] > 0 and r["zones_RL"] == 0 and r["band_amplitude_FL"] is None
+        assert 15 < r["final_speed_kmh"] < 40 and abs(r["power_balance_residual"]) < 1e-3
+        assert 0 < r["drive_damping"] < 1 and 1 <= r["drive_frequency_hz"] <= 30
+    # the drive-line damping is the number `modes` gives for that case
+    modes = json.loads(cli("modes", "straight-accel-dry", "--at", "1", "--set", "road.mu=0.4", "--json").out)
+    line = [m for m in modes if m["drive_line"]]
+    assert min(m["damping_ratio"] for m in line) == pytest.approx(rows[2]["drive_damping"], rel=1e-9)
+    assert read_table(store)[1]["status"] == "failed"
+
+
+def test_the_store_refuses_another_study_and_an_existing_sweep(cli, tmp_path):
+    store = tmp_path / "store"
+    args = ["sweep", "straight-accel-dry", "--t-end", "0.5", "--out", store, "--no-progress"]
+    assert cli(*args, "--grid", "road.mu=0.5").code == 0
+    again = cli(*args, "--grid", "road.mu=0.5")
+    assert_one_line_error(again)
+    assert "--resume" in again.err
+    other = cli(*args, "--grid", "road.mu=0.6", "--resume")
+    assert_one_line_error(other)
+    assert "another study" in other.err and "cases" in other.err
+
+
+# ---- executors: the same table whatever runs it -------------------------------------------------------------
+@pytest.mark.slow
+def test_processes_and_dask_give_the_same_table(tmp_path):
+    pytest.importorskip("distributed")
+    study = run_file_study(EX / "belt-stribeck.toml", ["model.belt_speed"],
+                           [{"model.belt_speed": v} for v in SPEEDS])
+    tables = {}
+    for name, scheduler, workers in (("1 process", "processes", 1), ("2 processes", "processes", 2),
+                                     ("Dask 2 workers", "local", 2), ("Dask 1 worker", "local", 1)):
+        tables[name] = without_timing(run_study(study, tmp_path / name.replace(" ", "-"), scheduler=scheduler,
+                                                workers=workers))
+    first = tables["1 process"]
+    assert len(first) == len(SPEEDS) and all(r["status"] == "ok" for r in first)
+    for name, table in tables.items():
+        assert table == first, name  # bit for bit: every float equal
+
+
+@pytest.mark.slow
+def test_a_bus_study_on_dask_matches_local_processes(tmp_path):
+    pytest.importorskip("distributed")
+    keys, cases = grid_cases(["road.mu=0.4,0.8"])
+    study = bus_study("straight-accel-dry", keys, cases, t_end=1.0)
+    local = without_timing(run_study(study, tmp_path / "a", workers=2))
+    dask = without_timing(run_study(study, tmp_path / "b", scheduler="local", workers=2))
+    assert local == dask and all(r["status"] == "ok" for r in local)
+
+
+# ---- a store that loses nothing --------------------------------------------------------------------------
+@pytest.mark.slow
+def test_killing_a_dask_worker_loses_nothing(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    study = run_file_study(slow_belt(tmp_path), ["model.belt_speed"], [{"model.belt_speed": v} for v in SPEEDS])
+    reference = without_timing(run_study(study, tmp_path / "reference", workers=2))
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    client = distributed.Client(cluster)
+    try:
+        killed = {}
+        store = tmp_path / "store"
+
+        def kill_one_worker():  # once two cases are stored, SIGKILL the process of a worker that is running one
+            deadline = time.monotonic() + 120
+            while len(CaseStore(store).done()) < 2 and time.monotonic() < deadline:
+                time.sleep(0.05)
+            pids = client.run(os.getpid)
+            address, pid = sorted(pids.items())[0]
+            killed["pid"] = pid
+            os.kill(pid, signal.SIGKILL)
+
+        killer = threading.Thread(target=kill_one_worker)
+        killer.start()
+        rows = run_study(study, store, scheduler=cluster.scheduler_address, workers=2)
+        killer.join()
+        assert "pid" in killed
+        with pytest.raises(ProcessLookupError):
+            os.kill(killed["pid"], 0)  # the worker really died
+        assert without_timing(rows) == reference
+    finally:
+        client.close()
+        cluster.close()
+
+
+@pytest.mark.slow
+def test_killing_the_whole_sweep_then_resuming_computes_only_the_missing_cases(tmp_path):
+    run_file = slow_belt(tmp_path)
+    store = tmp_path / "store"
+    grid = ["--grid", "model.belt_speed=" + ",".join(map(str, SPEEDS))]
+    cmd = [sys.executable, "-m", "tractionosc", "sweep", str(run_file), *grid, "--out", str(store), "--workers", "2",
+           "--no-progress"]
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 180
+    while len(CaseStore(store).done()) < 3 and time.monotonic() < deadline and proc.poll() is None:
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)  # the sweep and its worker processes, mid-run
+    proc.wait()
+    before = {p.name: p.stat().st_mtime_ns for p in (store / "cases").glob("case-*.parquet")}
+    assert 3 <= len(before) < len(SPEEDS), before
+    resumed = subprocess.run(cmd + ["--resume", "--json"], capture_output=True, text=True, timeout=300)
+    assert resumed.returncode == 0, resumed.stderr
+    after = {p.name: p.stat().st_mtime_ns for p in (store / "cases").glob("case-*.parquet")}
+    assert len(after) == len(SPEEDS) and all(after[n] == t for n, t in before.items())  # done cases not redone
+    assert not list(store.rglob("*.part"))
+    study = run_file_study(run_file, ["model.belt_speed"], [{"model.belt_speed": v} for v in SPEEDS])
+    uninterrupted = without_timing(run_study(study, tmp_path / "reference", workers=2))
+    assert without_timing(json.loads(resumed.stdout)) == uninterrupted
+
+
+def test_a_sweep_file_still_writes_one_table(cli, tmp_path):
+    result = cli("sweep", EX / "sweep-belt-speed.toml", "--out", tmp_path / "s.nc", "--no-progress", "--json")
+    assert result.code == 0, result.err
+    assert len(json.loads(result.out)) == 7
+    store = cli("sweep", EX / "sweep-belt-speed.toml", "--out", tmp_path / "store", "--no-progress", "--json")
+    rows = json.loads(store.out)
+    assert [r["model.belt_speed"] for r in rows] == [0.6, 0.9, 1.2, 1.5, 1.8, 2.1, 2.4]
+    assert all(r["status"] == "ok" and r["v_ptp"] > 0 for r in rows)
+
+
+# ---- design maps ------------------------------------------------------------------------------------------
+MAP_SETS = ["--set", "active_damping.enabled=true", "--set", "active_damping.signal=wheel_speed"]
+
+
+@pytest.mark.slow
+def test_the_linear_boundary_and_the_simulated_onset_agree(cli, tmp_path):
+    """Active damping fed by the non-collocated wheel speed destabilises a 9–10 Hz drive-line mode as its gain
+    grows: the sampled-data loop's ζ crosses zero between 3,000 and 4,000 N·m·s/rad. Cells on either side,
+    simulated: small band amplitude and no zone where ζ > 0, a grown oscillation and zones where ζ < 0."""
+    out = tmp_path / "map.nc"
+    result = cli("map", "constant-pedal", "--x", "active_damping.gain=1000:8000:4", "--y", "road.mu=0.5,0.8",
+                 *MAP_SETS, "--t-end", "8", "--at", "5", "--closed-loop", "--metric", "drive_damping",
+                 "--out", out, "--plot", tmp_path / "map.png", "--json")
+    assert result.code == 0, result.err
+    data = json.loads(result.out)
+    assert data["x"] == "active_damping.gain" and data["y"] == "road.mu" and len(data["cells"]) == 8
+    import xarray as xr
+
+    with xr.open_dataset(out) as ds:
+        damping, amplitude, zones = ds["drive_damping"].values, ds["band_amplitude"].values, ds["zones"].values
+    stable, unstable = damping > 0, damping < 0
+    assert stable.any() and unstable.any()
+    assert (amplitude[stable] < 300).all() and (zones[stable] == 0).all()
+    assert (amplitude[unstable] > 1000).all() and (zones[unstable] > 0).all()
+    for k, cell in enumerate(data["cells"]):  # rows of y, x varying fastest; safe by drive_damping: ζ > 0
+        j, i = divmod(k, damping.shape[1])
+        assert cell["safe"] == bool(damping[j, i] > 0) and cell["value"] == pytest.approx(damping[j, i])
+    assert (tmp_path / "map.png").stat().st_size > 10_000
+
+
+def test_bad_map_options(cli, tmp_path):
+    for args, needle in ((["--x", "road.mu=0.3:0.8:3", "--y", "road.mu=0.1:0.2:2"], "two different keys"),
+                         (["--x", "road.mu=0.3:0.8:3", "--y", "drive.shaft_damping=0:300:2", "--metric", "x"],
+                          "metric")):
+        result = cli("map", "straight-accel-dry", *args, "--out", tmp_path / "m.nc")
+        assert_one_line_error(result)
+        assert needle in result.err and not (tmp_path / "m.nc").exists()
