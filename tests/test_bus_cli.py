@@ -82,7 +82,9 @@ def test_modes_json(cli):
     res = cli("modes", "straight-accel-dry", "--json", "--oscillatory")
     assert res.code == 0
     rows = json.loads(res.out)
-    assert rows and all(set(r) == {"frequency_hz", "damping_ratio", "dominant_states", "loop"} for r in rows)
+    assert rows and all(set(r) == {"frequency_hz", "damping_ratio", "dominant_states", "loop", "drive_line"}
+                    for r in rows)
+    assert any(r["drive_line"] for r in rows) and not all(r["drive_line"] for r in rows)
     assert {r["loop"] for r in rows} == {"open"}
     assert any("rotor_RL" in r["dominant_states"] for r in rows)
     assert cli("modes", "straight-accel-dry", "--at", "99").code == 2

@@ -150,11 +150,12 @@ def _structure_key(model) -> str:
                  str(contact) if contact is not None else "", str([o.expr for o in model.outputs])))
 
 
-def settled_statistics(cfg: SimulationConfig, settle: float, runs_dir: Path | None = None,
+def settled_statistics(cfg: SimulationConfig, settle: float, runs_dir: Path | None = None, name: str = "",
                        label: str = "") -> dict[str, Any]:
     """Run ``cfg`` and summarise it: per state the mean, peak to peak, min and max over the part after ``settle``
-    of the run, and the solver's counts (the run written to ``runs_dir`` as ``label``.nc if given). Cases that
-    only change parameter values reuse the first compiled model of their structure."""
+    of the run, and the solver's counts (the run written to ``runs_dir/name.nc``, its scenario attribute
+    ``label``, if given). Cases that only change parameter values reuse the first compiled model of their
+    structure."""
     start = time.perf_counter()
     model = _MODELS.setdefault(_structure_key(cfg.model), cfg.model)
     p = cfg.model.parameter_vector()
@@ -163,19 +164,19 @@ def settled_statistics(cfg: SimulationConfig, settle: float, runs_dir: Path | No
     t, y = t[:n], y[:n]
     settled = t >= settle * cfg.settings.t_end
     row: dict[str, Any] = {}
-    for i, name in enumerate(cfg.model.state_names):
+    for i, state in enumerate(cfg.model.state_names):
         seg = y[settled, i]
-        row[f"{name}_mean"] = float(seg.mean()) if seg.size else math.nan
-        row[f"{name}_ptp"] = float(np.ptp(seg)) if seg.size else math.nan
-        row[f"{name}_min"] = float(seg.min()) if seg.size else math.nan
-        row[f"{name}_max"] = float(seg.max()) if seg.size else math.nan
+        row[f"{state}_mean"] = float(seg.mean()) if seg.size else math.nan
+        row[f"{state}_ptp"] = float(np.ptp(seg)) if seg.size else math.nan
+        row[f"{state}_min"] = float(seg.min()) if seg.size else math.nan
+        row[f"{state}_max"] = float(seg.max()) if seg.size else math.nan
     row.update({"n_steps": int(record.stats[1]), "n_switches": len(record.switches),
                 "stuck_fraction": float(stuck[:n].mean()) if stuck is not None else 0.0,
                 "t_final": float(record.t_final), "wall_seconds": time.perf_counter() - start})
     if runs_dir is not None:
         ds = to_dataset(model, p, t, y, stuck[:n] if stuck is not None else None, record, cfg.settings,
                         scenario=label)
-        write_netcdf(ds, runs_dir / f"{Path(label).name}.nc")
+        write_netcdf(ds, runs_dir / f"{name}.nc")
     return row
 
 
@@ -184,7 +185,8 @@ def _run_case(index: int) -> dict[str, Any]:
     plan = _PLAN
     cfg = case_config(plan, index)
     runs = _OUT if plan.save_runs else None
-    return {"case": index, **settled_statistics(cfg, plan.settle, runs, f"case-{index:04d}")}
+    return {"case": index, **settled_statistics(cfg, plan.settle, runs, f"case-{index:04d}",
+                                                f"{plan.source} case {index}")}
 
 
 def _init_worker(plan: SweepPlan, out: Path | None) -> None:

@@ -51,6 +51,10 @@ class CaseStore:
     def open(self, manifest: dict[str, Any], *, resume: bool) -> set[int]:
         """Create the store for ``manifest`` (or, with ``resume``, reopen it); return the cases already done."""
         _pyarrow()
+        if self.path.suffix not in ("", ".store"):
+            raise UserInputError(f"{str(self.path)!r} looks like a file ({self.path.suffix})", field="--out",
+                                 allowed="a store folder: a name without a suffix, or NAME.store (a sweep file's "
+                                         "single table: .nc or .parquet)")
         existing = self.path / MANIFEST
         if self.path.exists() and not self.path.is_dir():
             raise UserInputError(f"{str(self.path)!r} exists and is not a folder", field="--out",
