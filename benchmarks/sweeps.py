@@ -1,10 +1,10 @@
 """Sweep benchmark: cases per second with 1 and 2 workers, the cost per case, and the store candidates.
 
-1. A bus study (``straight-accel-dry``, its full 20 s, 16 cases over road friction) into a fresh store, on
+1. A bus study (``straight-accel-dry``, its full 20 s, 32 cases over road friction) into a fresh store, on
    local processes with 1 and 2 workers and on a running Dask ``LocalCluster`` of 2 workers (its start-up
    timed apart): wall time, cases per second, speed-up (target ≥ 1.8× with 2 workers), and the cost per case
-   (simulation + linearisation + metric). Each configuration runs once after a warm-up that fills the
-   compiled-code cache.
+   (simulation + linearisation + metric). Medians of ``--repeat`` runs (default 3) after a warm-up that fills
+   the compiled-code cache.
 2. Store candidates for per-case results, 400 rows of 24 columns: one Parquet file per case (pyarrow, the
    store), against one Zarr v3 group with one chunk per case (region writes of each column), both written
    one case at a time as cases finish; then the failure mode that rules out shared chunks: two processes
@@ -37,6 +37,14 @@ def timed(fn) -> float:
     return time.perf_counter() - t0
 
 
+REPEAT = 3
+
+
+def median_of(make, repeat: int | None = None) -> float:
+    """The median wall time of ``make(k)()`` over ``repeat`` runs (each its own fresh store)."""
+    return statistics.median(timed(make(k)) for k in range(repeat or REPEAT))
+
+
 def scaling(cases: int, t_end: float | None) -> dict[str, float]:
     from distributed import Client, LocalCluster
 
@@ -46,15 +54,16 @@ def scaling(cases: int, t_end: float | None) -> dict[str, float]:
     tmp = Path(tempfile.mkdtemp())
     out = {}
     for name, workers in (("1 process", 1), ("2 processes", 2)):
-        out[name] = timed(lambda: run_study(study, tmp / name.replace(" ", "_"), workers=workers))
+        out[name] = median_of(lambda k: lambda: run_study(study, tmp / f"{name.replace(' ', '_')}-{k}",
+                                                          workers=workers))
     t0 = time.perf_counter()
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     client = Client(cluster)
     client.run(lambda: evaluate_case(study, 0))  # each worker loads the compiled code once
     out["dask_startup"] = time.perf_counter() - t0
     try:
-        out["Dask LocalCluster, 2 workers"] = timed(lambda: run_study(study, tmp / "dask",
-                                                                      scheduler=cluster.scheduler_address, workers=2))
+        out["Dask LocalCluster, 2 workers"] = median_of(lambda k: lambda: run_study(
+            study, tmp / f"dask-{k}", scheduler=cluster.scheduler_address, workers=2))
     finally:
         client.close()
         cluster.close()
@@ -73,8 +82,8 @@ def belt_scaling(cases: int = 16, t_end: float = 30000.0) -> tuple[float, float]
                             for v in np.linspace(1.05, 1.95, cases)], t_end=t_end)
     evaluate_case(study, 0)
     tmp = Path(tempfile.mkdtemp())
-    return (timed(lambda: run_study(study, tmp / "one", workers=1)),
-            timed(lambda: run_study(study, tmp / "two", workers=2)))
+    return (median_of(lambda k: lambda: run_study(study, tmp / f"one-{k}", workers=1)),
+            median_of(lambda k: lambda: run_study(study, tmp / f"two-{k}", workers=2)))
 
 
 def store_candidates(rows: int = 400, columns: int = 24) -> dict[str, float]:
@@ -132,9 +141,12 @@ def shared_chunk_race(path: Path, rows: int = 2000) -> int:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--cases", type=int, default=16)
+    ap.add_argument("--cases", type=int, default=32)
+    ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--t-end", type=float, default=None, help="end of every run (default: the scenario's 20 s)")
     args = ap.parse_args()
+    global REPEAT
+    REPEAT = args.repeat
     s = scaling(args.cases, args.t_end)
     for name in ("1 process", "2 processes", "Dask LocalCluster, 2 workers"):
         print(f"{name:30s} {args.cases} cases in {s[name]:6.2f} s: {args.cases / s[name]:5.2f} cases/s")

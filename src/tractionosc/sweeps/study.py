@@ -121,11 +121,16 @@ def metric_columns(study: Study) -> list[str]:
 
 def evaluate_case(study: Study, index: int) -> dict[str, Any]:
     """The row of case ``index`` (see the module docstring); a refused value or failed run is a failed row."""
+    from threadpoolctl import threadpool_limits
+
     case = study.cases[index]
     row: dict[str, Any] = {"case": index, "status": "ok", "error": ""}
     row.update(case)
     try:
-        row.update(_bus_row(study, case) if study.kind == "bus" else _run_file_row(study, index))
+        # one BLAS thread: the linearisation's LAPACK calls leave OpenBLAS threads spinning, which took the core
+        # from the other worker's compiled run (0.14 -> 0.19 s a bus case with two workers; 0.144 s with this)
+        with threadpool_limits(limits=1):
+            row.update(_bus_row(study, case) if study.kind == "bus" else _run_file_row(study, index))
     except (TractionoscError, ArithmeticError, ValueError, np.linalg.LinAlgError) as exc:
         # a bad combination of values, or a run the solver cannot finish: recorded, and the sweep goes on
         message = exc.one_line() if isinstance(exc, UserInputError) else f"{type(exc).__name__}: {exc}"
