@@ -187,8 +187,10 @@ def compiled_runs(tmp_path_factory):
     ["simulate", "straight-accel-dry", "--t-end", "3600", "--no-progress"],  # the bus twin, an hour
 ], ids=["belt", "bus"])
 def test_signals_end_a_run_within_a_second_or_two(compiled_runs, tmp_path, args, sig, code, word):
-    proc = subprocess.Popen([sys.executable, "-m", "tractionosc", *args, "--out", str(tmp_path / "o.nc")],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # -X faulthandler: should the run not end, SIGABRT makes it print where every thread is (seen twice in CI,
+    # never reproduced alone: the dump is the evidence the next person needs)
+    proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "tractionosc", *args, "--out",
+                             str(tmp_path / "o.nc")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(3.0)  # importing and integrating by then
     assert proc.poll() is None, "the run ended before the signal: make it longer"
     sent = time.monotonic()
@@ -196,8 +198,13 @@ def test_signals_end_a_run_within_a_second_or_two(compiled_runs, tmp_path, args,
     try:
         out, err = proc.communicate(timeout=20)
     except subprocess.TimeoutExpired:
-        proc.kill()
-        pytest.fail("the process did not end after the signal")
+        proc.send_signal(signal.SIGABRT)
+        try:
+            _, err = proc.communicate(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            err = "(no dump)"
+        pytest.fail(f"the process did not end after the signal; where it was:\n{err[-4000:]}")
     elapsed = time.monotonic() - sent
     assert proc.returncode == code, (proc.returncode, err[-2000:])
     assert elapsed < 2.5, elapsed
