@@ -38,7 +38,6 @@ radius = "470 mm"
 motor_torque = {torque}
 [friction]
 {friction}
-{brake}
 [initial]
 V1 = "18 km/h"
 V2 = "18 km/h"
@@ -49,7 +48,6 @@ t_end = {t_end}
 sample_rate = 1000.0
 """
 RATIONAL = 'law = "rational"\nmu_p = 0.8\ns_p = 0.1\nfz = "30 kN"'
-BRAKE = '[brake]\nlaw = "brake-poly"\nk = 500.0\nomega1 = 5.0\nomega2 = 8.0'
 BELT = """
 [model]
 type = "belt-oscillator"
@@ -80,14 +78,12 @@ CASES = {
     # LuGre's bristle state is stiff: the reference run tightens the engine's tolerance (see validation.md)
     "belt-lugre": BELT.format(speed=0.1, x0=0.5, t_end=20.0, run="rtol = 1e-11\natol = 1e-13", friction=(
         'law = "lugre"\nsigma0 = 1e5\nsigma1 = 316.0\nsigma2 = 0.4\nFc = 1.0\nFs = 1.5\nvs = 0.01')),
-    "traction-stribeck": DRIVE.format(type="traction", torque=3000.0, t_end=5.0, brake="", friction=(
-        'law = "stribeck-poly"\nk = 40000.0\nV21 = 0.5\nV22 = 0.9')),
-    "traction-magic-formula": DRIVE.format(type="traction", torque=3000.0, t_end=5.0, brake="", friction=(
+    "traction-stribeck": "@traction-stribeck.toml",
+    "traction-magic-formula": DRIVE.format(type="traction", torque=3000.0, t_end=5.0, friction=(
         'law = "pacejka"\ntir = "CityBus_Pac02Tire.tir"')),
-    "braking-rational": DRIVE.format(type="braking", torque=-2000.0, t_end=5.0, brake="", friction=RATIONAL),
+    "braking-rational": DRIVE.format(type="braking", torque=-2000.0, t_end=5.0, friction=RATIONAL),
     # ends at the terminal event wheel_lock (3.567 s), where the braking slip's 1/V2 makes the model singular
-    "complex-braking-wheel-lock": DRIVE.format(type="complex", torque=-2000.0, t_end=5.0, brake=BRAKE,
-                                               friction=RATIONAL),
+    "complex-braking-wheel-lock": "@braking-complex.toml",
     "locked-wheel-coulomb-exact": """
 [model]
 type = "locked-wheel"

@@ -51,10 +51,9 @@ def _body(exprs: Sequence[sp.Expr], assign: str | None, subs: dict, printer: CPr
 
 @dataclass(frozen=True)
 class ModelSource:
-    """The generated C of one model and the layout the FMU description needs."""
+    """The generated C of one model and the number of its own (terminal) events."""
 
     source: str
-    exact: bool
     n_events: int
 
 
@@ -128,7 +127,7 @@ def model_source(model: SymbolicModel, *, exact: bool, guid: str, x0: np.ndarray
     if unsupported:  # a function of a user's expression that C99 lacks
         raise UserInputError(f"model {model.name!r} uses a function C99 cannot express: {unsupported[0].strip()}",
                              field="friction", allowed="the functions of tractionosc expressions")
-    return ModelSource(source="\n".join(parts) + "\n", exact=exact, n_events=len(model.events))
+    return ModelSource(source="\n".join(parts) + "\n", n_events=len(model.events))
 
 
 def _outputs(model: SymbolicModel, variant: str) -> list[sp.Expr]:

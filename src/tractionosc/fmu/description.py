@@ -73,7 +73,7 @@ def derivative_unit(unit: str) -> str:
     from ..units import _registry
 
     u = _registry().parse_units(unit) / _registry().parse_units("s")
-    return f"{u:~C}".replace("rad", "rad")
+    return f"{u:~C}"
 
 
 def variables(model: SymbolicModel, x0: Sequence[float], p0: Sequence[float], exact: bool) -> list[Variable]:

@@ -14,6 +14,7 @@ agreement and cost: ``docs/validation.md``, "FMU export".
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import os
 import platform
@@ -97,9 +98,10 @@ def export_fmu(config: str | Path, out: str | Path) -> ExportResult:
     x0 = model.initial_vector(cfg.initial, source=cfg.source)
     p0 = model.parameter_vector()
     ident = identifier_of(model.name)
-    provisional = model_source(model, exact=exact, guid="", x0=x0, p0=p0)
-    guid = "{" + str(uuid.UUID(hashlib.md5(provisional.source.encode()).hexdigest())) + "}"
-    gen = model_source(model, exact=exact, guid=guid, x0=x0, p0=p0)
+    gen = model_source(model, exact=exact, guid="", x0=x0, p0=p0)
+    # the GUID is the hash of the source without it, then written into the source's one #define of it
+    guid = "{" + str(uuid.UUID(hashlib.md5(gen.source.encode()).hexdigest())) + "}"
+    gen = dataclasses.replace(gen, source=gen.source.replace('#define MODEL_GUID ""', f'#define MODEL_GUID "{guid}"', 1))
     n_indicators = (2 if exact else 0) + gen.n_events
     xml = model_description(model, identifier=ident, guid=guid, x0=x0, p0=p0, exact=exact, n_indicators=n_indicators,
                             t_end=settings.t_end, tolerance=settings.rtol, step=1.0 / settings.sample_rate,

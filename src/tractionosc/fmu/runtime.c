@@ -42,7 +42,6 @@ typedef struct {
     double dir;    /* slip direction, +1 or -1 */
     int armed;     /* slipping: the w*dir indicator is live */
     int terminated;
-    int switches;
     double rtol, last_successful;
     fmi2Type type;
     Phase phase;
@@ -134,7 +133,6 @@ static int handle_events(Instance *m) {
             m->armed = 0;
             changed = 1;
         }
-        m->switches += changed;
     }
 #endif
     indicators(m, m->time, m->x, z);
@@ -302,7 +300,7 @@ static void reset(Instance *m) {
     m->time = 0.0;
     for (i = 0; i < NX; i++) m->x[i] = X_START[i];
     for (i = 0; i < NP; i++) m->p[i] = P_START[i];
-    m->mode = 0; m->dir = 1.0; m->armed = 1; m->terminated = 0; m->switches = 0;
+    m->mode = 0; m->dir = 1.0; m->armed = 1; m->terminated = 0;
     m->rtol = 1e-10; m->last_successful = 0.0;
     m->phase = PH_INSTANTIATED;
 }

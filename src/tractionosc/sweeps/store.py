@@ -120,7 +120,3 @@ def read_table(path: str | Path) -> list[dict[str, Any]]:
     rows.sort(key=lambda r: r["case"])
     return rows
 
-
-def read_manifest(path: str | Path) -> dict[str, Any]:
-    """The study a store holds."""
-    return json.loads((Path(path) / MANIFEST).read_text(encoding="utf-8"))

@@ -30,7 +30,6 @@ import numpy as np
 
 from ..errors import TractionoscError, UserInputError
 
-KINDS = ("bus", "run-file")
 SETTLE_S = 1.0
 
 
@@ -84,7 +83,6 @@ def run_file_study(path: str | Path, keys: list[str], cases: list[dict], *, sett
                    t_end: float | None = None) -> Study:
     """A study of an oscillator run file; every case is built (validated) before any run, as ``sweep`` does."""
     from ..params.loader import read_toml
-    from ..simulate.sweep import _apply
 
     base = read_toml(path)
     if t_end is not None:
@@ -107,16 +105,6 @@ def _run_file_config(study: Study, index: int):
         label = ", ".join(f"{k} = {v}" for k, v in study.cases[index].items())
         raise UserInputError(f"case {index} ({label}): {exc.message}", source=study.target, field=exc.field,
                              allowed=exc.allowed) from None
-
-
-def metric_columns(study: Study) -> list[str]:
-    """The metric columns a row of ``study`` has (for tables and maps)."""
-    if study.kind == "bus":
-        from ..bus.layout import WHEELS
-
-        return [f"band_amplitude_{w}" for w in WHEELS] + [f"zones_{w}" for w in WHEELS] + [
-            "final_speed_kmh", "power_balance_residual", "drive_damping", "drive_frequency_hz", "wall_seconds"]
-    return []
 
 
 def evaluate_case(study: Study, index: int) -> dict[str, Any]:
