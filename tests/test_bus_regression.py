@@ -12,7 +12,10 @@ pin runs with ``traction_control.method = "threshold"`` (the PI's own figures ar
   frequency may be split either way), every real eigenvalue 1e-6 relative; eigenvalues at the level of the
   finite-difference noise (below 1e-7 of the largest) are not physics and are not compared;
 * power balance: work and dissipation 1e-4 relative (reordered floating-point sums change the adaptive steps
-  a little), the residual below the twin's limit 1e-4;
+  a little), the residual below the twin's limit 1e-4; ``turn-accel-ice`` 5e-4 (:data:`BALANCE_REL`): the bus
+  slides and its dissipation is only as accurate as the solver — it moves 3.6e-4 between rtol 1e-5 and 7e-6
+  (1,266,247 J against 1,265,788 J), and a rounding-level change of the tyre kernel (``sin 2 atan x`` written
+  as ``2x/(1 + x²)``) moved it 1.3e-4;
 * end state, means: 1e-3 of the quantity's scale (at least its scale in these runs: 10 m/s, 10 m, 20 rad/s
   for a wheel, 450 rad/s for a rotor; a run that ends in a skid on ice comes to rest a mm/s differently);
 * oscillation metric and §6.2 numbers: 1 % (band RMS over 1 s windows of runs that slide, where a step
@@ -33,6 +36,7 @@ from tractionosc.bus import paper
 
 REFERENCE = json.loads((Path(__file__).parent / "reference" / "bus_regression.json").read_text())
 pytestmark = pytest.mark.slow
+BALANCE_REL = {"turn-accel-ice": 5e-4}
 END_SCALE = {"vx": 10.0, "X": 10.0, "Y": 10.0, "yaw": 1.0, "wheel_speed": 20.0, "rotor_speed": 450.0}
 
 
@@ -93,7 +97,7 @@ def test_modal_table_is_unchanged(recorded, sid):
 def test_power_balance_and_end_state_are_unchanged(recorded, sid):
     got, ref = recorded["scenarios"][sid], REFERENCE["scenarios"][sid]
     for key in ("work_J", "dissipated_J"):
-        assert got["balance"][key] == pytest.approx(ref["balance"][key], rel=1e-4, abs=1.0), key
+        assert got["balance"][key] == pytest.approx(ref["balance"][key], rel=BALANCE_REL.get(sid, 1e-4), abs=1.0), key
     assert got["balance"]["power_balance_residual"] < 1e-4
     assert got["t_final"] == pytest.approx(ref["t_final"], abs=1e-9)
     for key, value in ref["final"].items():

@@ -28,12 +28,12 @@ REGEN = 1
 MECHANICAL = 2
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def sat(x):
     return -1.0 if x < -1.0 else (1.0 if x > 1.0 else x)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def regen_available(p, m, omega_m):
     """``(at the rotor, at the wheel)``: the regenerative torque motor row ``m`` can give at rotor speed
     ``omega_m`` (magnitudes ≥ 0)."""
@@ -41,7 +41,7 @@ def regen_available(p, m, omega_m):
     return available, available * p[m + M.RATIO]
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def demands(p, mode, brake_pedal, w, available_at_wheel):
     """``(friction torque command, regenerative torque at the wheel)`` of wheel ``w`` (magnitudes ≥ 0) in
     blending ``mode`` (:data:`BLENDED`, :data:`REGEN`, :data:`MECHANICAL`), whose motors can regenerate
@@ -55,7 +55,7 @@ def demands(p, mode, brake_pedal, w, available_at_wheel):
     return demand - regen_at_wheel, regen_at_wheel
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def motor_regen(regen_at_wheel, available, available_at_wheel):
     """The regenerative rotor torque of one motor of a wheel: the wheel's regenerative torque shared in
     proportion to the motors' limits (``available`` at this rotor, ``available_at_wheel`` of all)."""
@@ -64,7 +64,7 @@ def motor_regen(regen_at_wheel, available, available_at_wheel):
     return regen_at_wheel * available / available_at_wheel
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def characteristic(p, omega):
     """``M_k(ω)/M_k(ω₁)`` of eq. (20), odd in ω, held at its minimum beyond ω₂."""
     w = min(abs(omega), p[P.BLAW_W2])
@@ -72,7 +72,7 @@ def characteristic(p, omega):
     return m if omega >= 0.0 else -m
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def friction_torque(p, brake, omega):
     """Brake torque on the wheel (sign opposite to the spin)."""
     if p[P.BLAW_ON] > 0.5:

@@ -28,7 +28,7 @@ import numba as nb
 from .layout import P
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def planar(p, vx, vy, r, fxb, fyb, fhub, hub_v):
     """``(v̇x, v̇y, ṙ, a_x, a_y)`` from body-frame tyre forces and hub forces (arrays of 4)."""
     m = p[P.MASS]
@@ -51,13 +51,13 @@ def planar(p, vx, vy, r, fxb, fyb, fhub, hub_v):
     return dvx, dvy, dr, ax, ay
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def hub_acceleration(p, w, fxb, fhub, ax):
     """ξ̈ of wheel centre ``w`` relative to the body."""
     return (fxb - fhub) / p[P.HUB_M + w] - ax
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def ride(p, fs, m_arb, pitch, roll, ax, ay):
     """``(ḧ, θ̈, φ̈)`` of the sprung mass from corner spring forces ``fs`` (4) and the anti-roll moment."""
     ms = p[P.SPRUNG_MASS]
@@ -73,7 +73,7 @@ def ride(p, fs, m_arb, pitch, roll, ax, ay):
     return heave_f / ms, pitch_m / p[P.IY], roll_m / p[P.IX]
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def ackermann(p, delta):
     """Road-wheel angles ``(δ_left, δ_right)`` of the steered front axle for the bicycle-equivalent angle
     ``delta`` (left positive): both wheels aim at one turn centre on the rear axle line; wheel ``w`` turns by

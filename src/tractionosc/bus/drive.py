@@ -30,13 +30,13 @@ import numba as nb
 from .layout import M
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def _torque_or_power(t_max, p_max, w):
     """``min(T_max, P_max/w)`` for ``w ≥ 0`` without dividing by zero."""
     return p_max / w if w * t_max > p_max else t_max
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def traction_limit(p, m, omega_m):
     """Largest motoring torque (N·m, ≥ 0) of motor row ``m`` at rotor speed ``omega_m``."""
     w = abs(omega_m)
@@ -47,27 +47,27 @@ def traction_limit(p, m, omega_m):
     return t
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def generating_limit(p, m, omega_m):
     """The machine's generating torque limit (N·m, ≥ 0): ``min(T_regen, P_regen/|ω_m|)``, without the low-speed
     fade of :func:`regen_limit` (the fade is what the blending asks for, not what the machine can do)."""
     return _torque_or_power(p[m + M.T_REGEN], p[m + M.P_REGEN], abs(omega_m))
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def regen_limit(p, m, omega_m):
     """Largest regenerative torque magnitude (N·m, ≥ 0) of motor row ``m`` at rotor speed ``omega_m``."""
     w = abs(omega_m)
     return _torque_or_power(p[m + M.T_REGEN], p[m + M.P_REGEN], w) * min(1.0, w / p[m + M.W_FADE])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def shaft_torque(p, m, twist, omega_m, omega_w):
     """Torque of the drive line on the wheel (N·m): ``c_m θ + d_m (ω_m / i − ω_w)``."""
     return p[m + M.C_SHAFT] * twist + p[m + M.D_SHAFT] * (omega_m / p[m + M.RATIO] - omega_w)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def efficiency_factor(p, m, t_shaft, omega_m):
     """``(f, mesh loss in W)``: the rotor sees ``f T_shaft / i`` (see module docstring)."""
     power = t_shaft * omega_m / p[m + M.RATIO]
@@ -77,7 +77,7 @@ def efficiency_factor(p, m, t_shaft, omega_m):
     return f, power * (f - 1.0)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def rates(p, m, twist, omega_m, torque, omega_w, torque_cmd):
     """``(θ̇, ω̇_m, Ṫ_m, T_shaft, mesh loss)`` of the drive of motor row ``m``."""
     t_shaft = shaft_torque(p, m, twist, omega_m, omega_w)

@@ -177,67 +177,67 @@ MAX_MOTOR_SLOTS = MAX_MOTORS
 
 
 # ---- compiled accessors of the motor part -----------------------------------------------------------
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def n_motors(p):
     """Number of motors of the parameter vector ``p``."""
     return int(p[P.N_MOTORS])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def motor_row(p, j):
     """Offset in ``p`` of motor ``j``'s row of the motor table (add an ``M`` column)."""
     return int(p[P.MOTOR_OFF]) + j * MOTOR_COLS
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def motor_wheel(p, j):
     """The wheel (0–3) motor ``j`` drives."""
     return int(p[motor_row(p, j) + M.WHEEL])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def twist(p, j):
     """State index of motor ``j``'s drive-line twist."""
     return N_FIXED_STATES + j
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def rotor(p, j):
     """State index of motor ``j``'s rotor speed."""
     return N_FIXED_STATES + int(p[P.N_MOTORS]) + j
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def torque(p, j):
     """State index of motor ``j``'s air-gap torque."""
     return N_FIXED_STATES + 2 * int(p[P.N_MOTORS]) + j
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def motor_output(p, block, j):
     """Output index of motor ``j`` in per-motor output block ``block`` (0: torque, 1: at wheel, 2: current)."""
     return N_FIXED_OUTPUTS + block * int(p[P.N_MOTORS]) + j
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def n_outputs(p):
     """Length of the output vector of ``p``'s layout (plant and controllers)."""
     return int(p[P.N_OUTPUTS])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def n_signals(p):
     """Length of the signal vector ``u`` of ``p``'s layout."""
     return N_FIXED_SIGNALS + N_MOTOR_SIGNALS * int(p[P.N_MOTORS])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def signal(p, block, j):
     """Index in ``u`` of motor ``j``'s signal of ``block`` (:data:`TRACTION_FACTOR` ... :data:`MOTOR_COMMAND`)."""
     return N_FIXED_SIGNALS + block * int(p[P.N_MOTORS]) + j
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def new_signals(p):
     """A signal vector before the chain runs: pedals, steering and brakes 0, factors 1, offsets 0."""
     u = np.zeros(n_signals(p))
@@ -252,14 +252,14 @@ def new_signals(p):
 CONTROLLER_COLS = 4
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def controller_slots(p, k):
     """``(parameter block offset, first state index, first output index)`` of the ``k``-th controller."""
     row = int(p[P.CTRL_OFF]) + CONTROLLER_COLS * k
     return int(p[row]), int(p[row + 1]), int(p[row + 2])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def memory_slot(p, k):
     """First index of the ``k``-th controller's part of the control unit's memory ``w`` (sampled controllers)."""
     return int(p[int(p[P.CTRL_OFF]) + CONTROLLER_COLS * k + 3])

@@ -106,7 +106,7 @@ def generate(road_class: str | None, length: float, seed: int, *, dx: float = 0.
     return RoadProfile(s0, dx, z, dz, str(road_class).upper())
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline='always')
 def hermite(z, dz, s0, dx, s):
     """Cubic Hermite interpolation of (value, slope) samples: returns ``(z(s), z'(s))``; flat outside."""
     x = (s - s0) / dx

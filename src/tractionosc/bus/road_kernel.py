@@ -8,7 +8,7 @@ from .layout import P
 from .road import hermite
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def road_height(p, track, s):
     """``(z, dz/ds)`` of track 0 (left) or 1 (right) at road coordinate ``s``."""
     off = int(p[P.ROAD_OFF])

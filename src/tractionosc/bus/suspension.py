@@ -16,7 +16,7 @@ import numba as nb
 from .layout import P, S
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def unsprung_point(p, y, w, lateral):
     """Height and vertical velocity of the unsprung point of corner ``w`` at ``lateral`` m from the
     centre line (independent: the corner itself; beam: the axle's heave plus roll)."""
@@ -28,13 +28,13 @@ def unsprung_point(p, y, w, lateral):
     return y[S.ZU + w], y[S.WU + w]
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def unsprung_at_tire(p, y, w):
     """Height and vertical velocity of wheel centre ``w`` (on a beam axle: at the tyre track)."""
     return unsprung_point(p, y, w, p[P.WY + w])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def spring_force(p, y, w):
     """``(F_s, Δ, Δ̇)`` of corner ``w``: force on the body (up), spring extension and its rate."""
     sx = p[P.SX + w]
@@ -47,7 +47,7 @@ def spring_force(p, y, w):
     return p[P.FS0 + w] - p[P.K_SUSP + w] * d - p[P.C_SUSP + w] * dd, d, dd
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def _bar_twist(p, y, a):
     """Twist of axle ``a``'s anti-roll bar and the spring track of the axle."""
     s = p[P.SY + 2 * a] - p[P.SY + 2 * a + 1]
@@ -56,7 +56,7 @@ def _bar_twist(p, y, a):
     return y[S.ROLL] - (y[S.ZU + 2 * a] - y[S.ZU + 2 * a + 1]) / s, s
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def antiroll(p, y, f_corner, m_axle):
     """Moment of the anti-roll bars on the body; fills ``f_corner`` (4, forces on independent corners, up)
     and ``m_axle`` (2, moments on beam axles)."""
@@ -76,7 +76,7 @@ def antiroll(p, y, f_corner, m_axle):
     return m_body
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def antiroll_energy(p, y):
     """Energy stored in the anti-roll bars (J)."""
     e = 0.0
@@ -86,7 +86,7 @@ def antiroll_energy(p, y):
     return e
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def unsprung_accelerations(p, fz, fs, f_corner, m_axle, dy):
     """Writes ``d(WU)/dt`` into ``dy`` from the tyre loads ``fz``, spring forces ``fs`` (arrays of 4) and the
     anti-roll bars' corner forces and axle moments."""
@@ -108,7 +108,7 @@ def unsprung_accelerations(p, fz, fs, f_corner, m_axle, dy):
                 dy[S.WU + w] = (fz[w] - fs[w] + f_corner[w]) / mass - g
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def unsprung_energy(p, y):
     """Kinetic and gravitational energy of the unsprung coordinates (J, zero at static equilibrium's datum)."""
     g = p[P.G]

@@ -32,7 +32,7 @@ from .layout import P, S
 from .road import hermite
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def contact_velocity(p, y, w, delta):
     """``(v_x, v_y)`` of wheel ``w``'s contact point in the wheel frame."""
     r = y[S.YAW_RATE]
@@ -43,7 +43,7 @@ def contact_velocity(p, y, w, delta):
     return vxc * c + vyc * s, -vxc * s + vyc * c
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def relaxation(p, fz, mf_in, mf_out, c, hub_k=0.0):
     """``(σκ, σα)`` of the contact at the load ``fz`` per tyre, floored at ``SIGMA_MIN``.
 
@@ -69,7 +69,7 @@ def relaxation(p, fz, mf_in, mf_out, c, hub_k=0.0):
     return sk, sa
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def slip_rates(p, u, v, sk, sa, slip_velocity, vxw, vyw):
     """``(u̇, v̇)`` of the transient-slip deflections, with the windup limits."""
     du = slip_velocity - abs(vxw) * u / sk
@@ -81,7 +81,7 @@ def slip_rates(p, u, v, sk, sa, slip_velocity, vxw, vyw):
     return du, dv
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def low_speed_damping(p, w, vxw, du, dv):
     """Carcass damping force ``(F_x, F_y)`` added below ``V_DAMP``: ``c w(v) (u̇, −v̇)`` with the cosine
     window ``w = ½(1 + cos(π|v|/V_DAMP))``; the signs follow the forces' own dependence on the
@@ -95,7 +95,7 @@ def low_speed_damping(p, w, vxw, du, dv):
     return c * du, -c * dv
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def law_forces(p, w, kappa, alpha, fz, vxw, mf_in, mf_out, c):
     """``(F_x, F_y)`` with a tabulated §2 law for F_x (see :mod:`.tire_law`)."""
     off = int(p[P.LAW_OFF])
@@ -116,7 +116,7 @@ def law_forces(p, w, kappa, alpha, fz, vxw, mf_in, mf_out, c):
     return fx, fy0 * math.sqrt(max(0.0, 1.0 - min(1.0, ratio) ** 2))
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def forces(p, w, kappa, alpha, fz, mf_in, mf_out, c, vxw=0.0):
     """``(F_x, F_y)`` in the wheel frame of position ``w`` (all its tyres) at transient slips."""
     if fz <= 0.0:
@@ -137,7 +137,7 @@ def forces(p, w, kappa, alpha, fz, mf_in, mf_out, c, vxw=0.0):
     return n * mf_out[0], n * fy
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def vertical(p, w, e, de):
     """``(F_z, F_spring)`` of position ``w``: total radial force and its spring part (N)."""
     fk = p[P.FZ0 + w] + p[P.KT + w] * e
@@ -147,7 +147,7 @@ def vertical(p, w, e, de):
     return (fz if fz > 0.0 else 0.0), fk
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def radial_energy(p, w, e):
     """Potential of the one-sided radial spring, zero at the static deflection."""
     k = p[P.KT + w]

@@ -80,7 +80,7 @@ def memory(settings: ActiveDamping, ctx) -> np.ndarray:
     return np.zeros(W_STRIDE * ctx.layout.n_motors)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def sample(t, y, p, c, x, w, m):
     """One tick: each motor's correction from its signal, published after the unit's delay."""
     for j in range(n_motors(p)):
@@ -98,7 +98,7 @@ def sample(t, y, p, c, x, w, m):
         ecu.publish(p, y, x + j, w, q + W_PENDING, at_wheel / p[motor_row(p, j) + M.RATIO])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def control(t, y, p, c, x, o, u, dy, out):
     """The held corrections added to the motors' torque requests."""
     for j in range(n_motors(p)):

@@ -45,7 +45,7 @@ def parameter_block(settings: Driver, ctx) -> np.ndarray:
     return q
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def profile(p, c, t, col):
     """Column ``col`` of the driver table at time ``t`` (linear, clamped)."""
     off = int(p[c + Q.PROFILE_OFF])
@@ -68,7 +68,7 @@ def profile(p, c, t, col):
     return p[a + col] + u * (p[b + col] - p[a + col])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def pedals(p, c, t, y, speed_int):
     """``(pedal, brake_pedal, d(speed integral)/dt)``."""
     if int(p[c + Q.MODE]) == 0:
@@ -83,7 +83,7 @@ def pedals(p, c, t, y, speed_int):
     return pedal, brake, de
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def steer_command(p, c, y):
     """Pure-pursuit road-wheel angle towards the path (rad), before the steering lag."""
     if p[c + Q.STEER_ON] < 0.5:
@@ -117,7 +117,7 @@ def steer_command(p, c, y):
     return min(lim, max(-lim, cmd))
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def control(t, y, p, c, x, o, u, dy, out):
     """Pedals and steering command into ``u``; the rate of the speed integral; the pedals as outputs."""
     pedal, brake_pedal, d_int = pedals(p, c, t, y, y[x])

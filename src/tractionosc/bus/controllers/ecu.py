@@ -35,7 +35,7 @@ def dynamic_mask(stride: int, logic: tuple[int, ...], n_motors: int) -> np.ndarr
     return np.tile(one, n_motors)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def publish(p, y, xi, w, q, value):
     """Hold ``value`` in state ``y[xi]`` after the unit's computation delay: with a delay of ``d`` ticks the
     command published now is the one computed ``d`` ticks ago (a FIFO of ``MAX_DELAY`` slots at ``w[q:]``)."""
@@ -49,13 +49,13 @@ def publish(p, y, xi, w, q, value):
     w[q + d - 1] = value
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def rotor_speed_at_wheel(p, y, j):
     """Motor ``j``'s measured rotor speed over its reducer ratio (rad/s at the wheel)."""
     return y[rotor(p, j)] / p[motor_row(p, j) + M.RATIO]
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def vehicle_speed_estimate(p, y):
     """The unit's estimate of the vehicle's speed (m/s): the undriven wheels' mean ``ω r_e``, else ``vx``."""
     v_ref = 0.0
@@ -67,7 +67,7 @@ def vehicle_speed_estimate(p, y):
     return p[P.R_ROLL] * v_ref / n_free if n_free > 0 else y[S.VX]
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def biquad(b0, b1, b2, a1, a2, x, w, q):
     """One sample of a second-order section (direct form II transposed), its two states at ``w[q:q + 2]``."""
     out = b0 * x + w[q]

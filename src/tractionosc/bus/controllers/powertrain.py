@@ -39,7 +39,7 @@ def parameter_block(settings, ctx) -> np.ndarray:
     return q
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def envelope(p, m, command, omega_m):
     """``command`` held inside the motor's envelope at rotor speed ``omega_m`` (motoring or generating)."""
     if command * omega_m >= 0.0:
@@ -49,7 +49,7 @@ def envelope(p, m, command, omega_m):
     return min(limit, max(-limit, command))
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def control(t, y, p, c, x, o, u, dy, out):
     """Brake blending per wheel, then each motor's torque command."""
     mode = int(p[c + Q.BRAKE_MODE])

@@ -76,7 +76,7 @@ def _sizes(det: detect.StreamingDetector) -> tuple[int, int]:
     return det.n_period, det.floor_ring.size
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def detector_size(n_period, n_blocks):
     """Memory of one motor's detector: its state, filter state, envelope ring, floor ring, x, one zone row."""
     return detect.N_STATE + 4 + n_period + n_blocks + 1 + detect._FIELDS
@@ -117,7 +117,7 @@ def linear_memory(settings: RegenLimiter, ctx) -> np.ndarray:
     return np.tile(one, ctx.layout.n_motors)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def sample(t, y, p, c, x, w, m):
     """One tick: feed each motor's detector, ramp its regenerative fraction, publish the cut and the zone flag."""
     n = n_motors(p)
@@ -159,7 +159,7 @@ def sample(t, y, p, c, x, w, m):
         ecu.publish(p, y, x + n + j, w, k + C_PENDING + ecu.MAX_DELAY, 1.0 if in_zone else 0.0)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def control(t, y, p, c, x, o, u, dy, out):
     """Each motor's regeneration factor times the held fraction."""
     n = n_motors(p)

@@ -41,7 +41,7 @@ def parameter_block(settings: SpeedLimiter, ctx) -> np.ndarray:
     return q
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def control(t, y, p, c, x, o, u, dy, out):
     """Every motor's traction factor times the governor's fade."""
     f = (p[c + Q.MAX_SPEED] - y[S.VX]) / p[c + Q.BAND]

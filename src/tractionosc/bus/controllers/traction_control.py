@@ -81,21 +81,21 @@ def memory(settings: TractionControl, ctx) -> np.ndarray:
     return np.zeros(W_STRIDE * ctx.layout.n_motors)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def measured_slip(p, y, j):
     """The slip of motor ``j``'s wheel as the control unit measures it (see module docstring)."""
     v_ref = ecu.vehicle_speed_estimate(p, y)
     return (ecu.rotor_speed_at_wheel(p, y, j) * p[P.R_ROLL] - v_ref) / max(abs(v_ref), p[P.V_LOW])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def sensor_slip(p, y, w):
     """The slip of wheel ``w`` from its own wheel-speed sensor against the vehicle-speed estimate."""
     v_ref = ecu.vehicle_speed_estimate(p, y)
     return (y[S.OMEGA + w] * p[P.R_ROLL] - v_ref) / max(abs(v_ref), p[P.V_LOW])
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def threshold_factor(p, c, y, w):
     """The threshold map's fraction of the motoring torque let through at wheel ``w``."""
     excess = sensor_slip(p, y, w) - p[c + Q.THRESHOLD]
@@ -104,7 +104,7 @@ def threshold_factor(p, c, y, w):
     return max(0.0, 1.0 - p[c + Q.GAIN] * excess)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def sample(t, y, p, c, x, w, m):
     """One tick of the PI slip controller for every motor."""
     if p[c + Q.METHOD] != 0.0:
@@ -129,7 +129,7 @@ def sample(t, y, p, c, x, w, m):
         ecu.publish(p, y, x + j, w, q + W_PENDING, cut)
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, inline='always')
 def control(t, y, p, c, x, o, u, dy, out):
     """Each motor's traction factor times the let-through fraction (held cut, or the threshold map)."""
     n = n_motors(p)
