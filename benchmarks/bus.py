@@ -11,6 +11,12 @@
   Dormand–Prince pair, same rtol/atol and max step — over the first ``--baseline-seconds`` of each
   scenario, in a subprocess; its wall time per simulated second.
 
+* **floors**: what the target would cost, measured in this run — the four tyres' Magic Formula kernels alone
+  (relaxation lengths, slip stiffness, combined forces at the loads and slips of the run 5 s in) times the
+  run's right-hand-side evaluations; and the evaluations the same run takes on a flat road (the ISO 8608
+  profile's slope, white up to 5 cycle/m, is what the error control resolves on the wheels' vertical and
+  longitudinal compliances).
+
 Targets (issue 10, item 7): ≥ 500× faster than real time after warm-up on one core for
 ``straight-accel-dry``, cold start < 30 s; (issue 5) ≥ 50× faster than the uncompiled baseline. The last
 lines print the ratios.
@@ -89,6 +95,55 @@ def warm(sid: str, repeat: int):
     return statistics.median(times) / twin.scenario.t_end, twin, y, stats, outputs_wall / twin.scenario.t_end
 
 
+def floors(sid: str) -> dict:
+    """The tyre kernels' share of an evaluation, and the run's evaluations without the road (see module docstring)."""
+    import numba
+
+    from tractionosc.bus.layout import P
+    from tractionosc.bus.twin import BusTwin
+    from tractionosc.laws.pacejka.mf_kernel import mf_combined, mf_relax, mf_stiffness
+
+    twin = BusTwin.from_scenario(sid)
+    t, y, stats, *_ = twin.integrate()
+    ds = twin.dataset(t, y, stats, 0, 0.0)
+    k = int(np.searchsorted(t, 5.0))
+    loads = ds["fz"].values[k] / twin.p[P.N_TIRES:P.N_TIRES + 4]
+    kappa, alpha = ds["slip"].values[k], ds["slip_angle"].values[k]
+    coeffs = twin.p[int(twin.p[P.MF_OFF]):].copy()
+
+    @numba.njit
+    def tyres(c, fz, kappa, alpha, n):
+        inp = np.zeros(4)
+        res = np.empty(2)
+        acc = 0.0
+        for _ in range(n):
+            for w in range(4):
+                inp[0], inp[1], inp[3] = 0.0, 0.0, fz[w]
+                mf_relax(inp, c, res)
+                acc += res[0]
+                mf_stiffness(inp, c, res)
+                acc += res[0]
+                inp[0], inp[1] = kappa[w], alpha[w]
+                mf_combined(inp, c, res)
+                acc += res[0] + res[1]
+        return acc
+
+    tyres(coeffs, loads, kappa, alpha, 10)
+    per_eval = min(_timed(lambda: tyres(coeffs, loads, kappa, alpha, 100_000)) for _ in range(5)) / 100_000
+    road = twin.p.copy()
+    off, n = int(road[P.ROAD_OFF]), int(road[P.ROAD_N])
+    road[off:off + 4 * n] = 0.0
+    twin.p = road
+    _, _, flat, *_ = twin.integrate()
+    return {"tyre_seconds": per_eval, "nfev": int(stats[0]), "flat_nfev": int(flat[0]), "t_end": twin.scenario.t_end}
+
+
+def _timed(f) -> float:
+    t0 = time.perf_counter()
+    f()
+    return time.perf_counter() - t0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
@@ -122,6 +177,12 @@ def main() -> None:
         print(f"  {sid}: {1.0 / per_s:.0f}x faster than real time (target >= {target}), "
               f"{base_per_s / per_s:.0f}x faster than the uncompiled baseline (target >= 50)")
     print(f"  cold start {cold['wall']:.1f} s (target < 30 s)")
+    f = floors("straight-accel-dry")
+    tyre_run = f["tyre_seconds"] * f["nfev"]
+    print(f"floors (straight-accel-dry): the four tyres' Magic Formula kernels alone {f['tyre_seconds'] * 1e6:.2f} us "
+          f"per evaluation x {f['nfev']} evaluations = {tyre_run * 1e3:.1f} ms per run, at most "
+          f"{f['t_end'] / tyre_run:.0f}x real time with nothing else computed; on a flat road the run takes "
+          f"{f['flat_nfev']} evaluations ({f['nfev'] / f['flat_nfev']:.2f}x fewer)")
 
 
 if __name__ == "__main__":
