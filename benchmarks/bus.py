@@ -105,10 +105,10 @@ def floors(sid: str) -> dict:
 
     twin = BusTwin.from_scenario(sid)
     t, y, stats, *_ = twin.integrate()
-    ds = twin.dataset(t, y, stats, 0, 0.0)
     k = int(np.searchsorted(t, 5.0))
-    loads = ds["fz"].values[k] / twin.p[P.N_TIRES:P.N_TIRES + 4]
-    kappa, alpha = ds["slip"].values[k], ds["slip_angle"].values[k]
+    at = twin.dataset(t[k:k + 1], y[k:k + 1], stats, 0, 0.0).isel(time=0)  # the outputs of that one sample
+    loads = at["fz"].values / twin.p[P.N_TIRES:P.N_TIRES + 4]
+    kappa, alpha = at["slip"].values, at["slip_angle"].values
     coeffs = twin.p[int(twin.p[P.MF_OFF]):].copy()
 
     @numba.njit

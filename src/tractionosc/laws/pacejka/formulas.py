@@ -76,7 +76,7 @@ def kx(fz: Any, c: Mapping[str, float], xp: Any) -> Any:
 def _sin_2atan(x: Any) -> Any:
     """``sin(2 atan x)`` as ``2x / (1 + x²)`` (the double-angle formula in ``tan``; exact for every real ``x``):
     the same value without two transcendental calls in the compiled kernels, where the load terms of K_yα and σα
-    are evaluated four times per right-hand side of the bus twin (9 % of the Magic Formula's cost, measured)."""
+    are evaluated four times per right-hand side of the bus twin (the four tyres' kernels 0.95 → 0.77 µs, measured)."""
     return 2 * x / (1 + x * x)
 
 
