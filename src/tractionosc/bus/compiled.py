@@ -3,10 +3,13 @@
 For a chain of controllers (:mod:`.controllers`, driver first, powertrain last) a module is generated that
 imports :func:`.plant.plant` and each controller's ``control``, and defines
 
-* ``signals(t, y, p, dy, out)`` — the chain run in order on a fresh signal vector ``u`` (factors 1,
-  offsets 0), controllers writing their states' rates and outputs;
+* ``signals_into(t, y, p, dy, out, u)`` — the chain run in order on the signal vector ``u``, reset first
+  (factors 1, offsets 0), controllers writing their states' rates and outputs; ``signals(t, y, p, dy, out)``
+  the same on a new ``u``, returned;
 * ``ecu(t, y, p, w)`` — one tick of the control unit: each sampled controller's ``sample`` in chain order (the
   loop calls it on the unit's clock);
+* ``rhs_work(t, y, p, dy, ws)`` — chain and plant on one work array ``ws`` (:func:`work_size` floats: the
+  outputs, the signals, the plant's scratch), and ``rhs_out(t, y, p, dy, out)``;
 * ``rhs``, ``jac`` (central differences) and ``events``, the functions the loop of
   :mod:`tractionosc.simulate.loop_template` calls, appended to the text, and ``outputs_one``,
   ``outputs_all``, ``energy_all``;
@@ -17,6 +20,11 @@ The text carries the hash of every source the compiled code depends on (:func:`t
 the import closures of the plant and of the chain's controllers), so numba's on-disk cache (keyed on the
 generated file) is rebuilt whenever any of them changes; one generated module per chain, shared by every
 vehicle layout (the layout is in the parameter vector).
+
+The path of one evaluation (``signals_into``, ``plant_into``, ``rhs_work``) is compiled without numba's
+reference counting (``_nrt=False``): it only reads and writes views of arrays its caller allocated, and the
+atomic counting of those views cost as much as the physics (docs/decisions.md, "The hot path without reference
+counting"). ``rhs`` makes the one allocation of an evaluation.
 """
 
 from __future__ import annotations
@@ -74,14 +82,20 @@ def compiled(chain: tuple[str, ...] = ("driver", "powertrain")) -> SimpleNamespa
 
 _PREAMBLE = """import numba
 import numpy as np
-from tractionosc.bus.plant import plant, events, energy  # noqa: F401
-from tractionosc.bus.layout import controller_slots, memory_slot, n_outputs, new_signals
+from tractionosc.bus.plant import SCRATCH, plant, plant_into, events, energy  # noqa: F401
+from tractionosc.bus.layout import controller_slots, memory_slot, n_outputs, n_signals, reset_signals
 """
 
-_SIGNALS = """@numba.njit(cache=True)
-def signals(t, y, p, dy, out):
-    u = new_signals(p)
+_SIGNALS = """@numba.njit(cache=True, _nrt=False)
+def signals_into(t, y, p, dy, out, u):
+    reset_signals(p, u)
 {calls}
+
+
+@numba.njit(cache=True)
+def signals(t, y, p, dy, out):
+    u = np.empty(n_signals(p))
+    signals_into(t, y, p, dy, out, u)
     return u
 
 
@@ -95,15 +109,31 @@ def ecu(t, y, p, w):
 """
 
 _WRAPPERS = """@numba.njit(cache=True)
+def work_size(p):
+    return n_outputs(p) + n_signals(p) + SCRATCH
+
+
+@numba.njit(cache=True, _nrt=False)
+def rhs_work(t, y, p, dy, ws):
+    n_out = n_outputs(p)
+    n_u = n_signals(p)
+    out = ws[:n_out]
+    u = ws[n_out:n_out + n_u]
+    signals_into(t, y, p, dy, out, u)
+    plant_into(t, y, u, p, dy, out, ws[n_out + n_u:])
+
+
+@numba.njit(cache=True)
 def rhs_out(t, y, p, dy, out):
-    u = signals(t, y, p, dy, out)
-    plant(t, y, u, p, dy, out)
+    ws = np.empty(work_size(p))
+    rhs_work(t, y, p, dy, ws)
+    for j in range(out.shape[0]):
+        out[j] = ws[j]
 
 
 @numba.njit(cache=True)
 def rhs(t, y, p, dy):
-    out = np.empty(n_outputs(p))
-    rhs_out(t, y, p, dy, out)
+    rhs_work(t, y, p, dy, np.empty(work_size(p)))
 
 
 @numba.njit(cache=True)
@@ -162,12 +192,12 @@ def outputs_one(t, y, p, out):
 
 @numba.njit(cache=True)
 def outputs_all(t, y, p, out):
-    buf = np.empty(out.shape[1])
+    ws = np.empty(work_size(p))
     dy = np.empty(y.shape[1])
     for k in range(t.shape[0]):
-        rhs_out(t[k], y[k], p, dy, buf)
-        for j in range(buf.shape[0]):
-            out[k, j] = buf[j]
+        rhs_work(t[k], y[k], p, dy, ws)
+        for j in range(out.shape[1]):
+            out[k, j] = ws[j]
 
 
 @numba.njit(cache=True)

@@ -238,14 +238,14 @@ def signal(p, block, j):
 
 
 @nb.njit(cache=False, inline='always')
-def new_signals(p):
-    """A signal vector before the chain runs: pedals, steering and brakes 0, factors 1, offsets 0."""
-    u = np.zeros(n_signals(p))
+def reset_signals(p, u):
+    """``u`` (:func:`n_signals` long) as before the chain runs: pedals, steering and brakes 0, factors 1, offsets 0."""
+    for i in range(N_FIXED_SIGNALS):
+        u[i] = 0.0
     n = int(p[P.N_MOTORS])
     for b in range(N_MOTOR_SIGNALS):
         for j in range(n):
             u[N_FIXED_SIGNALS + b * n + j] = MOTOR_SIGNAL_DEFAULTS[b]
-    return u
 
 
 #: Columns of a row of the controller table.

@@ -26,15 +26,27 @@ from .layout import MOTOR_COMMAND, M, O, P, S, U
 from .road_kernel import road_height
 
 
+#: Length of the work array :func:`plant_into` slices its per-wheel vectors from.
+SCRATCH = 60
+
+
 @nb.njit(cache=False)
 def plant(t, y, u, p, dy, out):
     """Derivatives ``dy`` and plant outputs ``out`` at ``(t, y)`` with the controllers' signals ``u``."""
+    plant_into(t, y, u, p, dy, out, np.empty(SCRATCH))
+
+
+# Compiled without numba's reference counting (``_nrt=False``): every array here is a view of the caller's,
+# and the counting of those views (an atomic increment and decrement per slice and per call) was 46 % of an
+# evaluation's time (perf, straight-accel-dry). Without it the function cannot allocate: the caller gives
+# ``scratch`` (:data:`SCRATCH` floats). See docs/decisions.md, "The hot path without reference counting".
+@nb.njit(cache=False, _nrt=False)
+def plant_into(t, y, u, p, dy, out, scratch):
+    """:func:`plant` with its work array ``scratch`` given by the caller (the integration loop's path)."""
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]
     n_m = layout.n_motors(p)
-    # one scratch allocation, sliced (heap allocations were a third of the cost of an evaluation)
-    scratch = np.empty(60)
     mf_in = scratch[0:4]
     mf_out = scratch[4:6]
     fxb = scratch[6:10]

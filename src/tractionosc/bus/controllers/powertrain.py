@@ -19,7 +19,7 @@ import numba as nb
 import numpy as np
 
 from .. import brakes, drive
-from ..layout import (BRAKE_MODES, MAX_MOTOR_SLOTS, MOTOR_COMMAND, REGEN_FACTOR, TORQUE_OFFSET, TRACTION_FACTOR, U, M,
+from ..layout import (BRAKE_MODES, MOTOR_COMMAND, REGEN_FACTOR, TORQUE_OFFSET, TRACTION_FACTOR, U, M,
                       _enum, motor_row, motor_wheel, n_motors, rotor, signal)
 
 NAME = "powertrain"
@@ -51,28 +51,29 @@ def envelope(p, m, command, omega_m):
 
 @nb.njit(cache=False, inline='always')
 def control(t, y, p, c, x, o, u, dy, out):
-    """Brake blending per wheel, then each motor's torque command."""
+    """Brake blending per wheel, then the torque command of each of the wheel's motors.
+
+    Wheel by wheel, so that nothing is allocated (the chain runs without reference counting, see
+    :mod:`..compiled`): the regenerative torque the wheel's motors can give together is summed first, then
+    the blending splits the pedal's demand, then each motor takes its share."""
     mode = int(p[c + Q.BRAKE_MODE])
-    scratch = np.zeros(8 + MAX_MOTOR_SLOTS)
-    avail_wheel = scratch[0:4]  # regenerative torque the wheel's motors can give together, at the wheel
-    regen_wheel = scratch[4:8]  # what the blending asks of them, at the wheel
-    avail = scratch[8:]
     n_m = n_motors(p)
-    for j in range(n_m):
-        a_rotor, a_wheel = brakes.regen_available(p, motor_row(p, j), y[rotor(p, j)])
-        avail[j] = a_rotor
-        avail_wheel[motor_wheel(p, j)] += a_wheel
-    for w in range(4):
-        u[U.FRICTION + w], regen_wheel[w] = brakes.demands(p, mode, u[U.BRAKE_PEDAL], w, avail_wheel[w])
     pedal = u[U.PEDAL]
-    for j in range(n_m):
-        m = motor_row(p, j)
-        w = motor_wheel(p, j)
-        omega_m = y[rotor(p, j)]
-        traction = pedal * drive.traction_limit(p, m, omega_m) * u[signal(p, TRACTION_FACTOR, j)]
-        asked = brakes.motor_regen(regen_wheel[w], avail[j], avail_wheel[w])
-        regen = asked * u[signal(p, REGEN_FACTOR, j)]
-        u[U.FRICTION + w] += (asked - regen) * p[m + M.RATIO]  # what regeneration does not give, friction does
-        sgn = 1.0 if omega_m >= 0.0 else -1.0
-        command = traction - sgn * regen + u[signal(p, TORQUE_OFFSET, j)]
-        u[signal(p, MOTOR_COMMAND, j)] = envelope(p, m, command, omega_m)
+    for w in range(4):
+        avail_wheel = 0.0  # regenerative torque the wheel's motors can give together, at the wheel
+        for j in range(n_m):
+            if motor_wheel(p, j) == w:
+                avail_wheel += brakes.regen_available(p, motor_row(p, j), y[rotor(p, j)])[1]
+        u[U.FRICTION + w], regen_wheel = brakes.demands(p, mode, u[U.BRAKE_PEDAL], w, avail_wheel)
+        for j in range(n_m):
+            if motor_wheel(p, j) != w:
+                continue
+            m = motor_row(p, j)
+            omega_m = y[rotor(p, j)]
+            traction = pedal * drive.traction_limit(p, m, omega_m) * u[signal(p, TRACTION_FACTOR, j)]
+            asked = brakes.motor_regen(regen_wheel, brakes.regen_available(p, m, omega_m)[0], avail_wheel)
+            regen = asked * u[signal(p, REGEN_FACTOR, j)]
+            u[U.FRICTION + w] += (asked - regen) * p[m + M.RATIO]  # what regeneration does not give, friction does
+            sgn = 1.0 if omega_m >= 0.0 else -1.0
+            command = traction - sgn * regen + u[signal(p, TORQUE_OFFSET, j)]
+            u[signal(p, MOTOR_COMMAND, j)] = envelope(p, m, command, omega_m)
