@@ -69,14 +69,19 @@ def numba_function(name: str, args: str, exprs: Sequence[sp.Expr], target: str, 
                    y_syms: Sequence[sp.Symbol], p_syms: Sequence[sp.Symbol], t_sym: sp.Symbol) -> str:
     """Source of one ``@numba.njit(cache=True)`` function writing ``exprs`` into ``target`` (a vector, or a
     matrix of ``matrix_cols`` columns), states read as ``y[i]`` and parameters as ``p[j]``, with
-    common subexpressions eliminated."""
+    common subexpressions eliminated.
+
+    Compiled without numba's reference counting (``_nrt=False``): the function allocates nothing and only
+    indexes its caller's arrays, and the counting of its array arguments (an atomic increment and decrement
+    each, per call) costs more than a small right-hand side (docs/decisions.md, "The hot path without
+    reference counting")."""
     printer = NumbaPrinter({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
     subs = {s: sp.Symbol(f"y_{i}") for i, s in enumerate(y_syms)}
     subs.update({s: sp.Symbol(f"p_{j}") for j, s in enumerate(p_syms)})
     subs[t_sym] = sp.Symbol("t")
     exprs = [sp.sympify(e).xreplace(subs) for e in exprs]
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("c_"), optimizations="basic")
-    lines = ["@numba.njit(cache=True, fastmath=False, error_model='numpy')", f"def {name}({args}):"]
+    lines = ["@numba.njit(cache=True, fastmath=False, error_model='numpy', _nrt=False)", f"def {name}({args}):"]
     used = set().union(*(e.free_symbols for e in reduced)) if reduced else set()
     used |= set().union(*(e.free_symbols for _, e in replacements)) if replacements else set()
     names = {s.name for s in used}
@@ -109,15 +114,26 @@ def generate_source(rhs: Sequence[sp.Expr], jacobian: sp.Matrix, outputs: Sequen
     parts.append(numba_function("jac", "t, y, p, J", list(jacobian), "J", jacobian.shape[1], y_syms, p_syms, t_sym))
     parts.append(numba_function("outputs", "t, y, p, out", outputs, "out", None, y_syms, p_syms, t_sym))
     parts.append(numba_function("events", "t, y, p, g", events, "g", None, y_syms, p_syms, t_sym))
-    parts.append(NO_ECU)
+    parts.append(LOOP_HOOKS)
     parts.append(loop_template())
     return "".join(parts)
 
 
-#: The sampled-data hook of a model without a control unit (the loop calls it only when ``ecu_dt > 0``).
-NO_ECU = '''@numba.njit(cache=True)
+#: The sampled-data hook of a model without a control unit (the loop calls it only when ``ecu_dt > 0``), and
+#: the work-array form of ``rhs`` the loop calls (a symbolic model needs no work array).
+LOOP_HOOKS = '''@numba.njit(cache=True, _nrt=False)
 def ecu(t, y, p, w):
     pass
+
+
+@numba.njit(cache=True)
+def work_size(p):
+    return 0
+
+
+@numba.njit(cache=True, _nrt=False)
+def rhs_work(t, y, p, dy, ws):
+    rhs(t, y, p, dy)
 
 
 '''

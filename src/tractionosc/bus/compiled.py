@@ -8,8 +8,9 @@ imports :func:`.plant.plant` and each controller's ``control``, and defines
   the same on a new ``u``, returned;
 * ``ecu(t, y, p, w)`` — one tick of the control unit: each sampled controller's ``sample`` in chain order (the
   loop calls it on the unit's clock);
-* ``rhs_work(t, y, p, dy, ws)`` — chain and plant on one work array ``ws`` (:func:`work_size` floats: the
-  outputs, the signals, the plant's scratch), and ``rhs_out(t, y, p, dy, out)``;
+* ``rhs_ws(t, y, p, dy, ws, outputs)`` — chain and plant on one work array ``ws`` (``work_size(p)`` floats:
+  the outputs, the signals, the plant's scratch), the plant's outputs written only if ``outputs``;
+  ``rhs_work(t, y, p, dy, ws)`` (the loop's: derivatives only) and ``rhs_out(t, y, p, dy, out)``;
 * ``rhs``, ``jac`` (central differences) and ``events``, the functions the loop of
   :mod:`tractionosc.simulate.loop_template` calls, appended to the text, and ``outputs_one``,
   ``outputs_all``, ``energy_all``;
@@ -21,7 +22,8 @@ the import closures of the plant and of the chain's controllers), so numba's on-
 generated file) is rebuilt whenever any of them changes; one generated module per chain, shared by every
 vehicle layout (the layout is in the parameter vector).
 
-The path of one evaluation (``signals_into``, ``plant_into``, ``rhs_work``) is compiled without numba's
+The path of one evaluation (``signals_into``, ``plant_into``, ``rhs_work``) and the control unit's tick
+(``ecu``, run at 1 kHz on the step's dense output even when it changes nothing) are compiled without numba's
 reference counting (``_nrt=False``): it only reads and writes views of arrays its caller allocated, and the
 atomic counting of those views cost as much as the physics (docs/decisions.md, "The hot path without reference
 counting"). ``rhs`` makes the one allocation of an evaluation.
@@ -101,7 +103,7 @@ def signals(t, y, p, dy, out):
 
 """
 
-_ECU = """@numba.njit(cache=True)
+_ECU = """@numba.njit(cache=True, _nrt=False)
 def ecu(t, y, p, w):
 {ticks}
 
@@ -114,19 +116,24 @@ def work_size(p):
 
 
 @numba.njit(cache=True, _nrt=False)
-def rhs_work(t, y, p, dy, ws):
+def rhs_ws(t, y, p, dy, ws, outputs):
     n_out = n_outputs(p)
     n_u = n_signals(p)
     out = ws[:n_out]
     u = ws[n_out:n_out + n_u]
     signals_into(t, y, p, dy, out, u)
-    plant_into(t, y, u, p, dy, out, ws[n_out + n_u:])
+    plant_into(t, y, u, p, dy, out, ws[n_out + n_u:], outputs)
+
+
+@numba.njit(cache=True, _nrt=False)
+def rhs_work(t, y, p, dy, ws):
+    rhs_ws(t, y, p, dy, ws, False)
 
 
 @numba.njit(cache=True)
 def rhs_out(t, y, p, dy, out):
     ws = np.empty(work_size(p))
-    rhs_work(t, y, p, dy, ws)
+    rhs_ws(t, y, p, dy, ws, True)
     for j in range(out.shape[0]):
         out[j] = ws[j]
 
@@ -195,7 +202,7 @@ def outputs_all(t, y, p, out):
     ws = np.empty(work_size(p))
     dy = np.empty(y.shape[1])
     for k in range(t.shape[0]):
-        rhs_work(t[k], y[k], p, dy, ws)
+        rhs_ws(t[k], y[k], p, dy, ws, True)
         for j in range(out.shape[1]):
             out[k, j] = ws[j]
 

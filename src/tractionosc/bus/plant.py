@@ -33,7 +33,7 @@ SCRATCH = 60
 @nb.njit(cache=False)
 def plant(t, y, u, p, dy, out):
     """Derivatives ``dy`` and plant outputs ``out`` at ``(t, y)`` with the controllers' signals ``u``."""
-    plant_into(t, y, u, p, dy, out, np.empty(SCRATCH))
+    plant_into(t, y, u, p, dy, out, np.empty(SCRATCH), True)
 
 
 # Compiled without numba's reference counting (``_nrt=False``): every array here is a view of the caller's,
@@ -41,8 +41,10 @@ def plant(t, y, u, p, dy, out):
 # evaluation's time (perf, straight-accel-dry). Without it the function cannot allocate: the caller gives
 # ``scratch`` (:data:`SCRATCH` floats). See docs/decisions.md, "The hot path without reference counting".
 @nb.njit(cache=False, _nrt=False)
-def plant_into(t, y, u, p, dy, out, scratch):
-    """:func:`plant` with its work array ``scratch`` given by the caller (the integration loop's path)."""
+def plant_into(t, y, u, p, dy, out, scratch, outputs):
+    """:func:`plant` with its work array ``scratch`` given by the caller (the integration loop's path); the
+    outputs ``out`` are written only when ``outputs`` is true (the steps need the derivatives alone, and the
+    outputs' slip angles cost five ``atan2`` an evaluation)."""
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]
@@ -85,7 +87,8 @@ def plant_into(t, y, u, p, dy, out, scratch):
         fz[w] = f_total
         work += f_total * dzr
         diss += (f_total - f_spring) * de
-        out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
+        if outputs:
+            out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
 
     # ---- tyres, wheels, drive lines -------------------------------------------------------
     r_e = p[P.R_ROLL]
@@ -135,9 +138,10 @@ def plant_into(t, y, u, p, dy, out, scratch):
                 work += y[i_tq] * y[i_ro]
                 rel = y[i_ro] / p[m + M.RATIO] - omega
                 diss += p[m + M.D_SHAFT] * rel * rel
-                out[layout.motor_output(p, 0, j)] = y[i_tq]
-                out[layout.motor_output(p, 1, j)] = y[i_tq] * p[m + M.RATIO]
-                out[layout.motor_output(p, 2, j)] = y[i_tq] / p[m + M.KT_MOTOR]
+                if outputs:
+                    out[layout.motor_output(p, 0, j)] = y[i_tq]
+                    out[layout.motor_output(p, 1, j)] = y[i_tq] * p[m + M.RATIO]
+                    out[layout.motor_output(p, 2, j)] = y[i_tq] / p[m + M.KT_MOTOR]
         t_brake = brakes.friction_torque(p, y[S.BRAKE + w], omega)
         t_roll = -p[P.F_RR] * fz[w] * r_e * brakes.sat(omega / p[P.OMEGA_EPS])
         diss -= (t_brake + t_roll) * omega
@@ -148,13 +152,14 @@ def plant_into(t, y, u, p, dy, out, scratch):
         hub_v[w] = y[S.HUB_V + w]
         fhub[w] = p[P.HUB_K + w] * y[S.HUB_X + w] + p[P.HUB_C + w] * hub_v[w]
         diss += p[P.HUB_C + w] * hub_v[w] * hub_v[w]
-        out[O.WHEEL_TORQUE + w] = wheel_torque[w]
-        out[O.FX + w] = fx
-        out[O.FY + w] = fy
-        out[O.FZ + w] = fz[w]
-        out[O.SLIP + w] = slip_v / max(abs(vxw), p[P.V_LOW])
-        out[O.SLIP_ANGLE + w] = math.atan2(vyw, max(abs(vxw), p[P.V_LOW]))
-        out[O.SLIDING_VELOCITY + w] = -slip_v
+        if outputs:
+            out[O.WHEEL_TORQUE + w] = wheel_torque[w]
+            out[O.FX + w] = fx
+            out[O.FY + w] = fy
+            out[O.FZ + w] = fz[w]
+            out[O.SLIP + w] = slip_v / max(abs(vxw), p[P.V_LOW])
+            out[O.SLIP_ANGLE + w] = math.atan2(vyw, max(abs(vxw), p[P.V_LOW]))
+            out[O.SLIDING_VELOCITY + w] = -slip_v
 
     # ---- chassis ------------------------------------------------------------------------------
     dvx, dvy, dr, ax, ay = chassis.planar(p, vx, vy, r, fxb, fyb, fhub, hub_v)
@@ -186,11 +191,12 @@ def plant_into(t, y, u, p, dy, out, scratch):
     dy[S.DIST] = vx
     dy[S.WORK] = work
     dy[S.DISSIPATED] = diss
-    out[O.SIDESLIP] = math.atan2(vy, max(abs(vx), p[P.V_LOW]))
-    out[O.STEER_ANGLE] = delta
+    if outputs:
+        out[O.SIDESLIP] = math.atan2(vy, max(abs(vx), p[P.V_LOW]))
+        out[O.STEER_ANGLE] = delta
 
 
-@nb.njit(cache=False)
+@nb.njit(cache=False, _nrt=False)
 def events(t, y, p, g):
     """Event 0: the bus comes to rest (``vx`` falls through ``V_STOP``), when the scenario asks."""
     g[0] = y[S.VX] - p[P.V_STOP] if p[P.STOP_ON] > 0.5 else 1.0

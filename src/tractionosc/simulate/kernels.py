@@ -52,7 +52,7 @@ FAC_MIN, FAC_MAX = 0.2, 10.0
 BETA = 0.04
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False)
 def _rms_norm(e, y0, y1, rtol, atol):
     s = 0.0
     n = e.shape[0]
@@ -62,7 +62,7 @@ def _rms_norm(e, y0, y1, rtol, atol):
     return math.sqrt(s / n)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False)
 def _hermite(y0, f0, y1, f1, h, theta, out):
     """Cubic Hermite interpolation on [t, t + h] at t + θh."""
     h00 = (1.0 + 2.0 * theta) * (1.0 - theta) ** 2
@@ -73,14 +73,14 @@ def _hermite(y0, f0, y1, f1, h, theta, out):
         out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False)
 def _dp5_dense(r1, r2, r3, r4, r5, theta, out):
     t1 = 1.0 - theta
     for i in range(r1.shape[0]):
         out[i] = r1[i] + theta * (r2[i] + t1 * (r3[i] + theta * (r4[i] + t1 * r5[i])))
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False)
 def _interp(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, tq, out):
     theta = (tq - t) / h
     if kind == 0:
@@ -89,7 +89,7 @@ def _interp(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, tq, out):
         _hermite(y0, f0, y1, f1, h, theta, out)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False)
 def _write_samples(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, t_stop, t0s, dt, k, out_t, out_y):
     """Write every due sample in [t, t_stop] straight into out_y (the interpolants inlined: this loop
     runs once per output sample and dominates the cost of long, densely sampled runs)."""
@@ -120,7 +120,7 @@ def _write_samples(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, t_stop, t0s, 
     return k
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, _nrt=False)
 def _lu_solve_inplace(A, b):
     """Solve A x = b by Gaussian elimination with partial pivoting (A, b overwritten; x in b)."""
     n = b.shape[0]

@@ -1,7 +1,10 @@
 """The integration loop, compiled inside each generated model module (see :mod:`.kernels`).
 
-``rhs``, ``jac``, ``events`` and ``ecu`` are not defined here: they are the generated model functions of the
-module this text is appended to. Do not import this module directly.
+``rhs``, ``rhs_work``, ``work_size``, ``jac``, ``events`` and ``ecu`` are not defined here: they are the generated
+model functions of the module this text is appended to. Do not import this module directly. The steps call
+``rhs_work(t, y, p, dy, ws)`` on one work array of ``work_size(p)`` floats allocated per run, so an evaluation
+allocates nothing (a symbolic model's ``rhs_work`` is its ``rhs``; the bus twin's holds its outputs, signals and
+scratch there).
 
 Sampled-data control (``ecu_dt > 0``): ``ecu(t_k, y, p, w)`` is called at every tick ``t_k = k·ecu_dt`` of the
 control unit's clock (counted from t = 0, so the clock runs on across calls that continue a run), exactly once,
@@ -56,14 +59,12 @@ def _initial_step(t0, y0, f0, p, rtol, atol, order, h_max, direction_span):
     return min(100.0 * h0, h1, h_max, direction_span)
 
 
-@nb.njit(cache=True)
-def _events_in_step(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir):
-    """Earliest event root in (t, t + h]: returns (index or -1, t_event)."""
+@nb.njit(cache=True, _nrt=False)
+def _events_in_step(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir, ytmp, gtmp):
+    """Earliest event root in (t, t + h]: returns (index or -1, t_event); ``ytmp``, ``gtmp``: work arrays."""
     n_ev = g_old.shape[0]
     best = -1
     best_t = t + h
-    ytmp = np.empty(y0.shape[0])
-    gtmp = np.empty(n_ev)
     for i in range(n_ev):
         a = g_old[i]
         b = g_new[i]
@@ -108,9 +109,10 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
     n = y0.shape[0]
     n_ev = ev_dir.shape[0]
     y = y0.copy()
+    ws = np.empty(work_size(p))
     t = t0
     f0 = np.empty(n)
-    rhs(t, y, p, f0)
+    rhs_work(t, y, p, f0, ws)
     nfev = 1
     for i in range(n):
         if not (math.isfinite(y[i]) and math.isfinite(f0[i])):
@@ -146,6 +148,8 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
     W = np.empty((n, n))
     g_old = np.empty(n_ev)
     g_new = np.empty(n_ev)
+    g_ev = np.empty(n_ev)
+    y_ev = np.empty(n)
     if n_ev > 0:
         events(t, y, p, g_old)
     k = k0
@@ -184,7 +188,7 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
                 if y[i] != held[i]:
                     eager = True
             if eager:
-                rhs(t, y, p, k1)
+                rhs_work(t, y, p, k1, ws)
                 nfev += 1
                 if n_ev > 0:
                     events(t, y, p, g_old)
@@ -206,39 +210,39 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
         if method == 0:
             for i in range(n):
                 ytmp[i] = y[i] + h * A21 * k1[i]
-            rhs(t + C2 * h, ytmp, p, k2)
+            rhs_work(t + C2 * h, ytmp, p, k2, ws)
             for i in range(n):
                 ytmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
-            rhs(t + C3 * h, ytmp, p, k3)
+            rhs_work(t + C3 * h, ytmp, p, k3, ws)
             for i in range(n):
                 ytmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
-            rhs(t + C4 * h, ytmp, p, k4)
+            rhs_work(t + C4 * h, ytmp, p, k4, ws)
             for i in range(n):
                 ytmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-            rhs(t + C5 * h, ytmp, p, k5)
+            rhs_work(t + C5 * h, ytmp, p, k5, ws)
             for i in range(n):
                 ytmp[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
-            rhs(t + h, ytmp, p, k6)
+            rhs_work(t + h, ytmp, p, k6, ws)
             for i in range(n):
                 y1[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
-            rhs(t + h, y1, p, k7)
+            rhs_work(t + h, y1, p, k7, ws)
             nfev += 6
             for i in range(n):
                 err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
         elif method == 1:
             for i in range(n):
                 ytmp[i] = y[i] + 0.5 * h * k1[i]
-            rhs(t + 0.5 * h, ytmp, p, k2)
+            rhs_work(t + 0.5 * h, ytmp, p, k2, ws)
             for i in range(n):
                 ytmp[i] = y[i] + 0.5 * h * k2[i]
-            rhs(t + 0.5 * h, ytmp, p, k3)
+            rhs_work(t + 0.5 * h, ytmp, p, k3, ws)
             for i in range(n):
                 ytmp[i] = y[i] + h * k3[i]
-            rhs(t + h, ytmp, p, k4)
+            rhs_work(t + h, ytmp, p, k4, ws)
             for i in range(n):
                 y1[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
                 err[i] = 0.0
-            rhs(t + h, y1, p, k7)
+            rhs_work(t + h, y1, p, k7, ws)
             nfev += 4
         else:
             jac(t, y, p, J)
@@ -252,7 +256,7 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
             ok = _lu_solve_inplace(W.copy(), k2)  # K1 = W^-1 f(y)
             for i in range(n):
                 ytmp[i] = y[i] + h * k2[i]
-            rhs(t + h, ytmp, p, k3)
+            rhs_work(t + h, ytmp, p, k3, ws)
             for i in range(n):
                 k3[i] = k3[i] - 2.0 * k2[i]
             ok2 = _lu_solve_inplace(W.copy(), k3)  # K2 = W^-1 (f(y + h K1) - 2 K1)
@@ -263,7 +267,7 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
             for i in range(n):
                 y1[i] = y[i] + 1.5 * h * k2[i] + 0.5 * h * k3[i]
                 err[i] = 0.5 * h * (k2[i] + k3[i])
-            rhs(t + h, y1, p, k7)
+            rhs_work(t + h, y1, p, k7, ws)
             nfev += 1
         finite = True
         for i in range(n):
@@ -322,7 +326,7 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
         stop = False
         if n_ev > 0:
             events(t_new, y1, p, g_new)
-            idx, te = _events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir)
+            idx, te = _events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir, y_ev, g_ev)
             while idx >= 0:
                 _interp(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, te, ytmp)
                 if n_events < ev_t.shape[0]:
@@ -342,7 +346,7 @@ def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
                 # non-terminal: mark it consumed and look for a later root of another event in this step
                 g_old[idx] = g_new[idx]
                 idx2, te2 = _events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old,
-                                            g_new, ev_dir)
+                                            g_new, ev_dir, y_ev, g_ev)
                 if idx2 >= 0 and te2 >= te:
                     idx, te = idx2, te2
                 else:
