@@ -77,7 +77,10 @@ def ride(p, fs, m_arb, pitch, roll, ax, ay):
 def ackermann(p, delta):
     """Road-wheel angles ``(δ_left, δ_right)`` of the steered front axle for the bicycle-equivalent angle
     ``delta`` (left positive): both wheels aim at one turn centre on the rear axle line; wheel ``w`` turns by
-    its side's angle where ``STEERED`` is set."""
+    its side's angle where ``STEERED`` is set. Straight ahead (``delta`` ±0) both are ``delta`` itself, without the
+    three transcendental calls."""
+    if delta == 0.0:
+        return delta, delta
     tan_d = math.tan(delta)
     L = p[P.WHEELBASE]
     half = 0.5 * (p[P.WY + 0] - p[P.WY + 1])

@@ -96,7 +96,8 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         delta_w = 0.0
         if p[P.STEERED + w] > 0.5:
             delta_w = d_left if w % 2 == 0 else d_right
-        vxw, vyw = tire.contact_velocity(p, y, w, delta_w)
+        c, s = tire.steer_rotation(delta_w)
+        vxw, vyw = tire.contact_velocity(p, y, w, c, s)
         n_t = p[P.N_TIRES + w]
         sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n_t)
         u_c = y[S.TIRE_U + w]  # contact deflections
@@ -114,8 +115,6 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
             fx += dfx
             fy += dfy
         diss += fx * slip_v - fy * vyw
-        c = math.cos(delta_w)
-        s = math.sin(delta_w)
         fxb[w] = fx * c - fy * s
         fyb[w] = fx * s + fy * c
         # wheel spin, driven by the drive lines of the wheel's motors

@@ -33,14 +33,21 @@ from .road import hermite
 
 
 @nb.njit(cache=False, inline='always')
-def contact_velocity(p, y, w, delta):
-    """``(v_x, v_y)`` of wheel ``w``'s contact point in the wheel frame."""
+def contact_velocity(p, y, w, c, s):
+    """``(v_x, v_y)`` of wheel ``w``'s contact point in the wheel frame, the wheel steered by the angle of cosine
+    ``c`` and sine ``s`` (:func:`steer_rotation`)."""
     r = y[S.YAW_RATE]
     vxc = y[S.VX] - r * p[P.WY + w] + y[S.HUB_V + w]
     vyc = y[S.VY] + r * p[P.WX + w]
-    c = math.cos(delta)
-    s = math.sin(delta)
     return vxc * c + vyc * s, -vxc * s + vyc * c
+
+
+@nb.njit(cache=False, inline='always')
+def steer_rotation(delta):
+    """``(cos δ, sin δ)``; an unsteered wheel (``δ`` ±0) gets ``(1, δ)`` without calling either (exact)."""
+    if delta == 0.0:
+        return 1.0, delta
+    return math.cos(delta), math.sin(delta)
 
 
 @nb.njit(cache=False, inline='always')

@@ -128,36 +128,28 @@ def _weight(B: Any, C: Any, E: Any, x: Any, xp: Any) -> Any:
 
 
 def fx_combined(kappa: Any, alpha: Any, fz: Any, gamma: Any, c: Mapping[str, float], xp: Any) -> Any:
-    """Combined-slip Fx = G_xα · Fx0 (4.E50–4.E57).
-
-    The normalising weight G_xα,0 at α = 0 is exactly 1 when S_Hxα = RHX1 = 0 (``cos(C atan 0)``), written so:
-    the compiled kernel then skips its two ``atan`` and one ``cos``."""
+    """Combined-slip Fx = G_xα · Fx0 (4.E50–4.E57)."""
     _, dfz = load_terms(fz, c)
     shxa = c["RHX1"]
     B = c["RBX1"] * xp.cos(xp.atan(c["RBX2"] * kappa)) * c["LXAL"]
     C = c["RCX1"]
     E = xp.minimum(c["REX1"] + c["REX2"] * dfz, 1.0)
-    g = _weight(B, C, E, alpha + shxa, xp) / xp.unless_zero(shxa, 1, _weight(B, C, E, shxa, xp))
+    g = _weight(B, C, E, alpha + shxa, xp) / _weight(B, C, E, shxa, xp)
     return g * fx_pure(kappa, fz, gamma, c, xp)
 
 
 def fy_combined(kappa: Any, alpha: Any, fz: Any, gamma: Any, c: Mapping[str, float], xp: Any) -> Any:
-    """Combined-slip Fy = G_yκ · Fy0 + S_Vyκ (4.E58–4.E67).
-
-    Two terms are written as exactly what they are when their coefficients vanish (many files, the bus tyre's
-    among them, have no κ-induced side force and no Fy reduction): S_Vyκ = 0 when RVY1 + RVY2 dfz + RVY3 γ = 0,
-    and G_yκ = 1 when C = RCY1 = 0 (both weights are ``cos 0``); the compiled kernel then skips their seven
-    ``atan``, one ``sin`` and three ``cos``."""
+    """Combined-slip Fy = G_yκ · Fy0 + S_Vyκ (4.E58–4.E67)."""
     _, dfz = load_terms(fz, c)
     gy = gamma * c["LGAY"]
-    rvy = c["RVY1"] + c["RVY2"] * dfz + c["RVY3"] * gy
-    svyk = xp.unless_zero(rvy, 0, mu_y(fz, gamma, c, xp) * fz * rvy * xp.cos(xp.atan(c["RVY4"] * alpha))
-                          * xp.sin(c["RVY5"] * xp.atan(c["RVY6"] * kappa)) * c["LVYKA"])
+    dvyk = (mu_y(fz, gamma, c, xp) * fz * (c["RVY1"] + c["RVY2"] * dfz + c["RVY3"] * gy)
+            * xp.cos(xp.atan(c["RVY4"] * alpha)))
+    svyk = dvyk * xp.sin(c["RVY5"] * xp.atan(c["RVY6"] * kappa)) * c["LVYKA"]
     shyk = c["RHY1"] + c["RHY2"] * dfz
     B = c["RBY1"] * xp.cos(xp.atan(c["RBY2"] * (alpha - c["RBY3"]))) * c["LYKA"]
     C = c["RCY1"]
     E = xp.minimum(c["REY1"] + c["REY2"] * dfz, 1.0)
-    g = xp.unless_zero(C, 1, _weight(B, C, E, kappa + shyk, xp) / _weight(B, C, E, shyk, xp))
+    g = _weight(B, C, E, kappa + shyk, xp) / _weight(B, C, E, shyk, xp)
     return g * fy_pure(alpha, fz, gamma, c, xp) + svyk
 
 

@@ -82,36 +82,33 @@ def mf_combined(y, p, out):
     p_83 = p[83]
     p_84 = p[84]
     p_87 = p[87]
-    c_0 = p_0*p_87 - y_3
-    c_1 = c_0/(p_0*p_87)
-    c_2 = p_5*(-c_1*p_41 + p_40) + y_0
-    c_3 = p_1*p_29
-    c_4 = y_2**2
-    c_5 = (-c_1*p_31 + p_30)*(c_4*p_32*p_7**2 - 1)
-    c_6 = p_2*y_3
-    c_7 = c_2*p_4*y_3*(-c_1*p_38 + p_37)*math.exp(-c_1*p_39)/(c_3*c_5*c_6 - 1.0e-6)
-    c_8 = 1/(p_0**2*p_87**2)
-    c_9 = p_19*p_44/math.sqrt(p_45**2*y_0**2 + 1)
-    c_10 = c_9*p_47
-    c_11 = min(1.0, -c_1*p_49 + p_48)
-    c_12 = c_9*(p_47 + y_1)
-    c_13 = p_14*y_2
-    c_14 = -c_1*p_78 + c_13*p_79 + p_77
-    c_15 = (-c_1*p_55 + p_54)*(c_4*p_14**2*p_56 - 1)
-    c_16 = p_9*y_3
-    c_17 = c_15*c_16
-    c_18 = p_53*p_8
-    c_19 = c_17*c_18 - 1.0e-6
-    c_20 = c_13*p_66 + p_12*(-c_1*p_65 + p_64) + y_1
-    c_21 = 2*c_20*p_11*p_61*y_3*(p_63*abs(c_13) - 1)/(p_62*(c_8*y_3**2/p_62**2 + 1))
-    c_22 = -c_21/c_19
-    c_23 = -c_1*p_76 + p_75
-    c_24 = p_20*p_71/math.sqrt(p_72**2*(p_73 - y_1)**2 + 1)
-    c_25 = c_23*c_24
-    c_26 = min(1.0, -c_1*p_84 + p_83)
-    c_27 = c_24*(c_23 + y_0)
-    out[0] = c_6*(c_5*math.sin(c_3*math.atan(c_7 + (-c_7 + math.atan(c_7))*min(1.0, -p_3*(p_36*(0.0 if c_2 == 0 else math.copysign(1.0, c_2)) - 1)*(c_0**2*c_8*p_35 - c_1*p_34 + p_33)))) + p_6*(-c_1*p_43 + p_42))*((1) if (p_47 == 0) else (1/math.cos(p_46*math.atan(c_10 - c_11*(c_10 - math.atan(c_10))))))*math.cos(p_46*math.atan(c_11*(c_12 - math.atan(c_12)) - c_12))
-    out[1] = c_16*(c_13*(-c_1*p_70 + p_69) - c_15*math.sin(c_18*math.atan((c_22 - math.atan(c_22))*min(1.0, -p_10*(-c_1*p_58 + p_57)*((c_13*p_60 + p_59)*(0.0 if c_20 == 0 else math.copysign(1.0, c_20)) - 1)) + c_21/c_19)) + p_13*(-c_1*p_68 + p_67))*((1) if (p_74 == 0) else (math.cos(p_74*math.atan(c_26*(c_27 - math.atan(c_27)) - c_27))/math.cos(p_74*math.atan(c_25 - c_26*(c_25 - math.atan(c_25)))))) + ((0) if (c_14 == 0) else (-c_14*c_17*p_21*math.sin(p_81*math.atan(p_82*y_0))/math.sqrt(p_80**2*y_1**2 + 1)))
+    c_0 = p_19*p_44/math.sqrt(p_45**2*y_0**2 + 1)
+    c_1 = c_0*p_47
+    c_2 = p_0*p_87 - y_3
+    c_3 = 1/(p_0*p_87)
+    c_4 = c_2*c_3
+    c_5 = min(1.0, -c_4*p_49 + p_48)
+    c_6 = p_5*(-c_4*p_41 + p_40) + y_0
+    c_7 = p_1*p_29
+    c_8 = y_2**2
+    c_9 = (-c_4*p_31 + p_30)*(c_8*p_32*p_7**2 - 1)
+    c_10 = p_2*y_3
+    c_11 = c_6*p_4*y_3*(-c_4*p_38 + p_37)*math.exp(-c_4*p_39)/(c_10*c_7*c_9 - 1.0e-6)
+    c_12 = 1/(p_0**2*p_87**2)
+    c_13 = c_0*(p_47 + y_1)
+    c_14 = p_14*y_2
+    c_15 = (-c_4*p_55 + p_54)*(c_8*p_14**2*p_56 - 1)
+    c_16 = -c_4*p_76 + p_75
+    c_17 = p_20*p_71/math.sqrt(p_72**2*(p_73 - y_1)**2 + 1)
+    c_18 = c_16*c_17
+    c_19 = min(1.0, -c_4*p_84 + p_83)
+    c_20 = c_17*(c_16 + y_0)
+    c_21 = c_14*p_66 + y_1
+    c_22 = p_53*p_8
+    c_23 = p_9*y_3
+    c_24 = 2*p_11*p_61*y_3*(c_21 + p_12*(-c_4*p_65 + p_64))*(p_63*abs(c_14) - 1)/(p_62*(c_12*y_3**2/p_62**2 + 1)*(-c_15*c_22*c_23 + 1.0e-6))
+    out[0] = c_10*(c_9*math.sin(c_7*math.atan(c_11 + (-c_11 + math.atan(c_11))*min(1.0, -p_3*(p_36*(0.0 if c_6 == 0 else math.copysign(1.0, c_6)) - 1)*(c_12*c_2**2*p_35 - c_4*p_34 + p_33)))) + p_6*(-c_4*p_43 + p_42))*math.cos(p_46*math.atan(c_13 - c_5*(c_13 - math.atan(c_13))))/math.cos(p_46*math.atan(c_1 - c_5*(c_1 - math.atan(c_1))))
+    out[1] = c_23*(-c_15*p_21*(c_14*p_79 - c_4*p_78 + p_77)*math.sin(p_81*math.atan(p_82*y_0))/math.sqrt(p_80**2*y_1**2 + 1) + (c_14*(-c_4*p_70 + p_69) + c_15*math.sin(c_22*math.atan(c_24 + (-c_24 + math.atan(c_24))*min(1.0, -p_10*(-c_4*p_58 + p_57)*((c_14*p_60 + p_59)*(0.0 if c_21 + p_12*(-c_2*c_3*p_65 + p_64) == 0 else math.copysign(1.0, c_21 + p_12*(-c_2*c_3*p_65 + p_64))) - 1)))) + p_13*(-c_4*p_68 + p_67))*math.cos(p_74*math.atan(c_19*(c_20 - math.atan(c_20)) - c_20))/math.cos(p_74*math.atan(c_18 - c_19*(c_18 - math.atan(c_18)))))
 
 
 @numba.njit(cache=True, fastmath=False, error_model='numpy', _nrt=False)
