@@ -9,7 +9,8 @@ imports :func:`.plant.plant` and each controller's ``control``, and defines
 * ``ecu(t, y, p, w)`` — one tick of the control unit: each sampled controller's ``sample`` in chain order (the
   loop calls it on the unit's clock);
 * ``rhs_ws(t, y, p, dy, ws, outputs)`` — chain and plant on one work array ``ws`` (``work_size(p)`` floats:
-  the outputs, the signals, the plant's scratch), the plant's outputs written only if ``outputs``;
+  the outputs, the signals, the plant's scratch), the plant's outputs written only if ``outputs`` (a float, 1.0
+  or 0.0: numba would compile a separate plant for each literal ``True``/``False``, +5–8 s of cold start);
   ``rhs_work(t, y, p, dy, ws)`` (the loop's: derivatives only) and ``rhs_out(t, y, p, dy, out)``;
 * ``rhs``, ``jac`` (central differences) and ``events``, the functions the loop of
   :mod:`tractionosc.simulate.loop_template` calls, appended to the text, and ``outputs_one``,
@@ -127,13 +128,13 @@ def rhs_ws(t, y, p, dy, ws, outputs):
 
 @numba.njit(cache=True, _nrt=False)
 def rhs_work(t, y, p, dy, ws):
-    rhs_ws(t, y, p, dy, ws, False)
+    rhs_ws(t, y, p, dy, ws, 0.0)
 
 
 @numba.njit(cache=True)
 def rhs_out(t, y, p, dy, out):
     ws = np.empty(work_size(p))
-    rhs_ws(t, y, p, dy, ws, True)
+    rhs_ws(t, y, p, dy, ws, 1.0)
     for j in range(out.shape[0]):
         out[j] = ws[j]
 
@@ -202,7 +203,7 @@ def outputs_all(t, y, p, out):
     ws = np.empty(work_size(p))
     dy = np.empty(y.shape[1])
     for k in range(t.shape[0]):
-        rhs_ws(t[k], y[k], p, dy, ws, True)
+        rhs_ws(t[k], y[k], p, dy, ws, 1.0)
         for j in range(out.shape[1]):
             out[k, j] = ws[j]
 

@@ -33,7 +33,7 @@ SCRATCH = 60
 @nb.njit(cache=False)
 def plant(t, y, u, p, dy, out):
     """Derivatives ``dy`` and plant outputs ``out`` at ``(t, y)`` with the controllers' signals ``u``."""
-    plant_into(t, y, u, p, dy, out, np.empty(SCRATCH), True)
+    plant_into(t, y, u, p, dy, out, np.empty(SCRATCH), 1.0)
 
 
 # Compiled without numba's reference counting (``_nrt=False``): every array here is a view of the caller's,
@@ -43,8 +43,10 @@ def plant(t, y, u, p, dy, out):
 @nb.njit(cache=False, _nrt=False)
 def plant_into(t, y, u, p, dy, out, scratch, outputs):
     """:func:`plant` with its work array ``scratch`` given by the caller (the integration loop's path); the
-    outputs ``out`` are written only when ``outputs`` is true (the steps need the derivatives alone, and the
-    outputs' slip angles cost five ``atan2`` an evaluation)."""
+    outputs ``out`` are written only when ``outputs`` is non-zero (the steps need the derivatives alone, and the
+    outputs' slip angles cost five ``atan2`` an evaluation). ``outputs`` is a float, not a bool: numba compiles
+    a separate specialisation for each literal ``True``/``False`` a caller passes, and the plant twice cost
+    5–8 s of cold start."""
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]
@@ -87,7 +89,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         fz[w] = f_total
         work += f_total * dzr
         diss += (f_total - f_spring) * de
-        if outputs:
+        if outputs != 0.0:
             out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
 
     # ---- tyres, wheels, drive lines -------------------------------------------------------
@@ -137,7 +139,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
                 work += y[i_tq] * y[i_ro]
                 rel = y[i_ro] / p[m + M.RATIO] - omega
                 diss += p[m + M.D_SHAFT] * rel * rel
-                if outputs:
+                if outputs != 0.0:
                     out[layout.motor_output(p, 0, j)] = y[i_tq]
                     out[layout.motor_output(p, 1, j)] = y[i_tq] * p[m + M.RATIO]
                     out[layout.motor_output(p, 2, j)] = y[i_tq] / p[m + M.KT_MOTOR]
@@ -151,7 +153,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         hub_v[w] = y[S.HUB_V + w]
         fhub[w] = p[P.HUB_K + w] * y[S.HUB_X + w] + p[P.HUB_C + w] * hub_v[w]
         diss += p[P.HUB_C + w] * hub_v[w] * hub_v[w]
-        if outputs:
+        if outputs != 0.0:
             out[O.WHEEL_TORQUE + w] = wheel_torque[w]
             out[O.FX + w] = fx
             out[O.FY + w] = fy
@@ -190,7 +192,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
     dy[S.DIST] = vx
     dy[S.WORK] = work
     dy[S.DISSIPATED] = diss
-    if outputs:
+    if outputs != 0.0:
         out[O.SIDESLIP] = math.atan2(vy, max(abs(vx), p[P.V_LOW]))
         out[O.STEER_ANGLE] = delta
 
