@@ -213,3 +213,30 @@ def test_a_spinning_wheel_frees_the_drive_line_mode():
     for md in drive:
         assert md.frequency_hz == pytest.approx(f_free, rel=0.01)
     assert grip_drive_line_frequency(modes(twin, 0.0)) < 0.5 * f_free
+
+
+
+@pytest.mark.parametrize("sid", ["turn-accel-dry", "turn-regen-ice"])
+def test_the_steps_derivatives_are_those_of_the_outputs_pass(sid):
+    """The loop's ``rhs`` skips the plant's outputs (``plant_into(..., 0.0)``): its derivatives must be bit for
+    bit those of the allocating ``plant``, which writes them, at states of a steered, braking, sliding run (a
+    derivative moved inside an ``if outputs`` block would differ), and the outputs of one sample those of the
+    compiled loop over samples."""
+    from tractionosc.bus.plant import plant
+
+    twin = BusTwin.from_scenario(sid)
+    cm = twin.compiled()
+    t, y, *_ = twin.integrate(t_end=4.0)
+    n, n_plant = twin.layout.n_states, twin.layout.n_plant_states
+    for k in range(0, len(t), max(1, len(t) // 12)):
+        dy_steps = np.empty(n)
+        cm.rhs(t[k], y[k], twin.p, dy_steps)
+        u = cm.signals(t[k], y[k], twin.p)
+        dy_plant = np.empty(n)
+        out = np.full(twin.layout.n_outputs, np.nan)
+        plant(t[k], y[k], u, twin.p, dy_plant, out)
+        np.testing.assert_array_equal(dy_steps[:n_plant], dy_plant[:n_plant])
+        one = np.empty(twin.layout.n_outputs)
+        cm.outputs(t[k], y[k], twin.p, one)
+        assert np.all(np.isfinite(one))
+        np.testing.assert_array_equal(twin.outputs(t[k:k + 1], y[k:k + 1])[0], one)
