@@ -146,11 +146,15 @@ def test_a_bus_study_on_dask_matches_local_processes(tmp_path):
 
 # ---- a store that loses nothing --------------------------------------------------------------------------
 @pytest.mark.slow
-def test_killing_a_dask_worker_loses_nothing(tmp_path):
+@pytest.mark.parametrize("n_workers", [1, 2])
+def test_killing_a_dask_worker_loses_nothing(tmp_path, n_workers):
+    # one worker: the scattered study surely dies with it (its nanny restarts the process), so every case left
+    # is cancelled by Dask and must be submitted again; two: the case Dask itself reschedules, and sometimes the same
     distributed = pytest.importorskip("distributed")
     study = run_file_study(slow_belt(tmp_path), ["model.belt_speed"], [{"model.belt_speed": v} for v in SPEEDS])
     reference = without_timing(run_study(study, tmp_path / "reference", workers=2))
-    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    cluster = distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                                       dashboard_address=None)
     client = distributed.Client(cluster)
     try:
         killed = {}
@@ -167,7 +171,7 @@ def test_killing_a_dask_worker_loses_nothing(tmp_path):
 
         killer = threading.Thread(target=kill_one_worker)
         killer.start()
-        rows = run_study(study, store, scheduler=cluster.scheduler_address, workers=2)
+        rows = run_study(study, store, scheduler=cluster.scheduler_address, workers=n_workers)
         killer.join()
         assert "pid" in killed
         with pytest.raises(ProcessLookupError):

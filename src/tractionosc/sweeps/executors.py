@@ -10,7 +10,9 @@
 Each yields ``(index, row)`` as cases finish, in any order. A row depends only on the study and the case
 number (every case an independent, deterministic run), so the table is the same whatever the executor and
 the number of workers. A Dask worker that dies (killed, out of memory) loses only its running cases, which the
-scheduler gives to another worker (Dask's ``allowed-failures``, default 3 per task).
+scheduler gives to another worker (Dask's ``allowed-failures``, default 3 per task); a case cancelled because
+the study scattered to the workers died with one is submitted again (up to ``MAX_ATTEMPTS`` times), the study
+scattered anew.
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ from ..errors import UserInputError
 from .study import Study, evaluate_case
 
 SCHEDULERS = ("processes", "local", "tcp://HOST:PORT")
+MAX_ATTEMPTS = 4  # submissions of one case to Dask after its inputs were lost with a worker
 
 
 def check_scheduler(name: str) -> str:
@@ -78,14 +81,38 @@ def dask_client(scheduler: str, workers: int):
 
 def _dask(study: Study, todo: list[int], scheduler: str, workers: int) -> Iterator[tuple[int, dict[str, Any]]]:
     from distributed import as_completed
+    from distributed.client import FutureCancelledError
 
     client, cluster = dask_client(scheduler, workers)
     try:
-        scattered = client.scatter(study, broadcast=True)
         run = uuid.uuid4().hex[:12]  # keys unique to this run: a shared cluster may hold another study's cases
-        futures = {client.submit(evaluate_case, scattered, i, key=f"tractionosc-{run}-case-{i}"): i for i in todo}
-        for fut in as_completed(futures):
-            yield futures[fut], fut.result()
+        attempts = dict.fromkeys(todo, 0)
+        scattered = client.scatter(study, broadcast=True)
+
+        def submit(i: int):
+            attempts[i] += 1
+            return client.submit(evaluate_case, scattered, i, key=f"tractionosc-{run}-case-{i}-{attempts[i]}")
+
+        futures = {submit(i): i for i in todo}
+        finished = as_completed(futures)
+        for fut in finished:
+            i = futures.pop(fut)
+            try:
+                row = fut.result()
+            except FutureCancelledError:
+                # A dying worker can take the scattered study with it (seen with two replicas: Dask reports the
+                # data "can't be recovered" and cancels every case that needs it, even finished ones it would
+                # have to recompute). The case is deterministic, so it is simply submitted again.
+                if attempts[i] >= MAX_ATTEMPTS:
+                    raise
+                if scattered.status != "finished":
+                    scattered = client.scatter(study, broadcast=True)
+                again = submit(i)
+                futures[again] = i
+                finished.add(again)
+                continue
+            fut.release()  # a stored row needs no recomputation if its worker dies later
+            yield i, row
     finally:
         client.close()
         if cluster is not None:
