@@ -103,10 +103,15 @@ def test_conformance(name):
     off = _twin(sid, {name: False})
     assert name not in off.chain
     off_ds = off.run()
+    stateful = bool(registry()[name].STATES)
+    if stateful:  # a run that ends at standstill (turn-regen-ice) may stop a sample earlier or later
+        assert abs(quiet.sizes["time"] - off_ds.sizes["time"]) <= 2
+    common = min(quiet.sizes["time"], off_ds.sizes["time"])
     for var in ("wheel_torque", "wheel_speed", "vx"):
-        if registry()[name].STATES:
+        if stateful:
             scale = float(np.abs(off_ds[var].values).max())
-            np.testing.assert_allclose(quiet[var].values, off_ds[var].values, rtol=0, atol=2e-2 * scale, err_msg=var)
+            np.testing.assert_allclose(quiet[var].values[:common], off_ds[var].values[:common], rtol=0,
+                                       atol=2e-2 * scale, err_msg=var)
         else:
             assert np.array_equal(quiet[var].values, off_ds[var].values), var
     k = min(active.sizes["time"], off_ds.sizes["time"])

@@ -15,7 +15,11 @@ pin runs with ``traction_control.method = "threshold"`` (the PI's own figures ar
   a little), the residual below the twin's limit 1e-4; ``turn-accel-ice`` 5e-4 (:data:`BALANCE_REL`): the bus
   slides and its dissipation is only as accurate as the solver — it moves 3.6e-4 between rtol 1e-5 and 7e-6
   (1,266,247 J against 1,265,788 J), and a rounding-level change of the tyre kernel (``sin 2 atan x`` written
-  as ``2x/(1 + x²)``) moved it 1.3e-4;
+  as ``2x/(1 + x²)``) moved it 1.3e-4; ``turn-regen-ice`` 1e-3: it ends at standstill, and whether the stop falls
+  on the sample at 11.290 s or at 11.295 s moves its dissipation by about 1,000 J (4.9e-4) — the twin before
+  the four-wheel Magic Formula gave 2,098,810 J at rtol 1e-5 and 2,097,674 J at 7e-6, after it 2,097,728 J;
+* end time: exact, except for a run that ends at standstill: within one sample, and its end state within
+  5e-3 of the scale below (one 5 ms sample of braking at 1 g: 0.05 m/s, 0.1 rad/s at a wheel, 2.2 at a rotor);
 * end state, means: 1e-3 of the quantity's scale (at least its scale in these runs: 10 m/s, 10 m, 20 rad/s
   for a wheel, 450 rad/s for a rotor; a run that ends in a skid on ice comes to rest a mm/s differently);
 * oscillation metric and §6.2 numbers: 1 % (band RMS over 1 s windows of runs that slide, where a step
@@ -33,10 +37,11 @@ import numpy as np
 import pytest
 
 from tractionosc.bus import paper
+from tractionosc.bus.scenario import load_scenario
 
 REFERENCE = json.loads((Path(__file__).parent / "reference" / "bus_regression.json").read_text())
 pytestmark = pytest.mark.slow
-BALANCE_REL = {"turn-accel-ice": 5e-4}
+BALANCE_REL = {"turn-accel-ice": 5e-4, "turn-regen-ice": 1e-3}
 END_SCALE = {"vx": 10.0, "X": 10.0, "Y": 10.0, "yaw": 1.0, "wheel_speed": 20.0, "rotor_speed": 450.0}
 
 
@@ -99,10 +104,14 @@ def test_power_balance_and_end_state_are_unchanged(recorded, sid):
     for key in ("work_J", "dissipated_J"):
         assert got["balance"][key] == pytest.approx(ref["balance"][key], rel=BALANCE_REL.get(sid, 1e-4), abs=1.0), key
     assert got["balance"]["power_balance_residual"] < 1e-4
-    assert got["t_final"] == pytest.approx(ref["t_final"], abs=1e-9)
+    sc = load_scenario(sid)
+    # a run that ends at standstill (its event before t_end) may end one sample earlier or later
+    stops = ref["t_final"] < sc.t_end - 1e-9
+    assert got["t_final"] == pytest.approx(ref["t_final"], abs=1.0 / sc.sample_rate + 1e-9 if stops else 1e-9)
+    end_tol = 5e-3 if stops else 1e-3  # a stop a sample apart: one 5 ms sample of braking at 1 g, 0.05 m/s
     for key, value in ref["final"].items():
         scale = max(END_SCALE[key], float(np.max(np.abs(value))))
-        assert np.allclose(got["final"][key], value, rtol=0, atol=1e-3 * scale), key
+        assert np.allclose(got["final"][key], value, rtol=0, atol=end_tol * scale), key
     for key, value in ref["mean"].items():
         scale = max(1.0, float(np.max(np.abs(value))))
         assert np.allclose(got["mean"][key], value, rtol=0, atol=1e-3 * scale), key

@@ -104,6 +104,117 @@ def numba_function(name: str, args: str, exprs: Sequence[sp.Expr], target: str, 
     return "\n".join(lines) + "\n\n\n"
 
 
+#: functions a lane kernel computes four at a time (:mod:`tractionosc.vecmath`), by SymPy head
+LANE_FUNCTIONS = {sp.atan: "atan4", sp.sin: "sin4", sp.cos: "cos4", sp.exp: "exp4"}
+
+
+def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequence[sp.Symbol],
+                  p_syms: Sequence[sp.Symbol], lanes: int = 4) -> tuple[str, int]:
+    """Source of a ``@numba.njit`` function evaluating ``exprs`` at ``lanes`` points at once, and the length of
+    the work array it needs.
+
+    The function reads input ``i`` of point ``k`` at ``y[lanes*i + k]`` and writes expression ``j`` of point
+    ``k`` to ``out[lanes*j + k]``; parameters ``p[j]`` are shared. Every ``atan``/``sin``/``cos``/``exp`` of the
+    expressions is lifted into a call of :mod:`tractionosc.vecmath` on the four points together (one vector
+    instruction sequence instead of four scalar calls), scheduled by depth: each round of vector calls takes
+    every argument that the arithmetic before it has made ready, so the calls of a round are independent and
+    overlap. Between the rounds, lane loops do the arithmetic; values that cross a round live in the work
+    array ``t`` (``t[lanes*slot + k]``). Same equations as :func:`numba_function`, rounding aside (the vector
+    functions are within 4 ulp of the scalar ones)."""
+    printer = NumbaPrinter({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
+    subs = {s: sp.Symbol(f"y_{i}") for i, s in enumerate(y_syms)}
+    subs.update({s: sp.Symbol(f"p_{j}") for j, s in enumerate(p_syms)})
+    exprs = [sp.sympify(e).xreplace(subs) for e in exprs]
+    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("c_"), optimizations="basic")
+    fresh = sp.numbered_symbols("v_")
+    steps: list[tuple[sp.Symbol, sp.Expr | None, tuple[str, sp.Symbol] | None]] = []  # (symbol, arithmetic, call)
+    lifted: dict[sp.Expr, sp.Symbol] = {}
+
+    def lift(e: sp.Expr) -> sp.Expr:
+        if e.is_Atom:
+            return e
+        new_args = [lift(a) for a in e.args]
+        if any(a is not b for a, b in zip(new_args, e.args)):
+            e = e.func(*new_args, evaluate=False)
+        if e.func in LANE_FUNCTIONS:
+            if e in lifted:
+                return lifted[e]
+            arg = e.args[0]
+            if not arg.is_Symbol:
+                a_sym = next(fresh)
+                steps.append((a_sym, arg, None))
+                arg = a_sym
+            r_sym = next(fresh)
+            steps.append((r_sym, None, (LANE_FUNCTIONS[e.func], arg)))
+            lifted[e] = r_sym
+            return r_sym
+        return e
+
+    for sym, expr in replacements:
+        steps.append((sym, lift(expr), None))
+    outputs = [lift(e) for e in reduced]
+    # depth: the number of vector-call rounds a value waits for
+    depth: dict[sp.Symbol, int] = {}
+    for sym, expr, call in steps:
+        if call is not None:
+            depth[sym] = depth.get(call[1], 0) + 1
+        else:
+            depth[sym] = max([depth.get(s, 0) for s in expr.free_symbols] + [0])
+    out_depth = max([depth.get(s, 0) for e in outputs for s in e.free_symbols] + [0])
+    rounds = max([out_depth] + list(depth.values()))
+    stored: set[sp.Symbol] = set()  # values read by a vector call or in another round live in the work array
+    for sym, expr, call in steps:
+        if call is not None:
+            stored |= {call[1], sym}
+        else:
+            stored |= {s for s in expr.free_symbols if s in depth and depth[s] != depth[sym]}
+    stored |= {s for e in outputs for s in e.free_symbols if s in depth and depth[s] != rounds}
+    slot = {sym: i for i, sym in enumerate(s for s, _, _ in steps if s in stored)}
+    inputs = sorted({s.name for e in [*(x for _, x, _ in steps if x is not None), *outputs] for s in e.free_symbols
+                     if s.name.startswith("y_")}, key=lambda n: int(n[2:]))
+    params = sorted({s.name for e in [*(x for _, x, _ in steps if x is not None), *outputs] for s in e.free_symbols
+                     if s.name.startswith("p_")}, key=lambda n: int(n[2:]))
+    lines = ["@numba.njit(cache=True, fastmath=False, error_model='numpy', _nrt=False)", f"def {name}({args}):"]
+    lines += [f"    {n} = p[{n[2:]}]" for n in params]
+
+    def lane_loop(body_steps, final: bool) -> list[str]:
+        body: list[str] = []
+        needed = set()
+        for sym, expr, _ in body_steps:
+            needed |= expr.free_symbols
+        if final:
+            for e in outputs:
+                needed |= e.free_symbols
+        own = {sym for sym, _, _ in body_steps}
+        for n in inputs:
+            if sp.Symbol(n) in needed:
+                body.append(f"        {n} = y[{lanes * int(n[2:])} + k]")
+        for s in sorted(needed - own, key=lambda s: slot.get(s, -1)):
+            if s in slot:
+                body.append(f"        {s} = t[{lanes * slot[s]} + k]")
+        for sym, expr, _ in body_steps:
+            body.append(f"        {sym} = {printer.doprint(expr)}")
+            if sym in slot:
+                body.append(f"        t[{lanes * slot[sym]} + k] = {sym}")
+        if final:
+            for j, e in enumerate(outputs):
+                body.append(f"        out[{lanes * j} + k] = {printer.doprint(e)}")
+        if not body:
+            return []
+        return [f"    for k in range({lanes}):"] + body
+
+    for level in range(rounds + 1):
+        arithmetic = [st for st in steps if st[2] is None and depth[st[0]] == level]
+        lines += lane_loop(arithmetic, final=level == rounds)
+        if level < rounds:
+            for sym, _, call in steps:
+                if call is not None and depth[sym] == level + 1:
+                    fn, arg = call
+                    a, r = lanes * slot[arg], lanes * slot[sym]
+                    lines.append(f"    {fn}(t[{a}:{a + lanes}], t[{r}:{r + lanes}])")
+    return "\n".join(lines) + "\n\n\n", lanes * len(slot)
+
+
 def generate_source(rhs: Sequence[sp.Expr], jacobian: sp.Matrix, outputs: Sequence[sp.Expr],
                     events: Sequence[sp.Expr], y_syms: Sequence[sp.Symbol], p_syms: Sequence[sp.Symbol],
                     t_sym: sp.Symbol) -> str:

@@ -24,10 +24,11 @@ import numpy as np
 from . import brakes, chassis, drive, layout, suspension, tire
 from .layout import MOTOR_COMMAND, M, O, P, S, U
 from .road_kernel import road_height
+from ..laws.pacejka.mf_kernel import LANE_WORK
 
 
 #: Length of the work array :func:`plant_into` slices its per-wheel vectors from.
-SCRATCH = 60
+SCRATCH = 112 + LANE_WORK
 
 
 @nb.njit(cache=False)
@@ -62,6 +63,16 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
     wheel_torque = scratch[30:34]
     f_arb = scratch[46:50]
     m_arb_axle = scratch[50:52]
+    lanes_in = scratch[60:76]  # the four wheels' Magic Formula inputs and forces (tire.forces4)
+    lanes_out = scratch[76:84]
+    cos_w = scratch[84:88]  # per wheel, from the first pass to the second
+    sin_w = scratch[88:92]
+    vx_w = scratch[92:96]
+    vy_w = scratch[96:100]
+    slip_w = scratch[100:104]
+    du_w = scratch[104:108]
+    dv_w = scratch[108:112]
+    lane_work = scratch[112:112 + LANE_WORK]
     mf_off = int(p[P.MF_OFF])
     coeffs = p[mf_off:]
     work = 0.0
@@ -93,6 +104,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
             out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
 
     # ---- tyres, wheels, drive lines -------------------------------------------------------
+    # in two passes around one four-wheel Magic Formula call (tire.forces4): its atan/sin/cos run four at a time
     r_e = p[P.R_ROLL]
     for w in range(4):
         delta_w = 0.0
@@ -104,14 +116,19 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n_t)
         u_c = y[S.TIRE_U + w]  # contact deflections
         v_c = y[S.TIRE_V + w]
-        omega = y[S.OMEGA + w]
-        slip_v = omega * r_e - vxw
+        slip_v = y[S.OMEGA + w] * r_e - vxw
         du, dv = tire.slip_rates(p, u_c, v_c, sk, sa, slip_v, vxw, vyw)
         dy[S.TIRE_U + w] = du
         dy[S.TIRE_V + w] = dv
-        kappa_t = u_c / sk
-        alpha_t = math.atan(v_c / sa)
-        fx, fy = tire.forces(p, w, kappa_t, alpha_t, fz[w], mf_in, mf_out, coeffs, vxw)
+        cos_w[w], sin_w[w], vx_w[w], vy_w[w], slip_w[w], du_w[w], dv_w[w] = c, s, vxw, vyw, slip_v, du, dv
+        lanes_in[w] = u_c / sk  # kappa
+        lanes_in[4 + w] = v_c / sa  # tan alpha, made alpha below
+    tire.forces4(p, fz, lanes_in, lanes_out, lane_work, vx_w, mf_in, mf_out, coeffs)
+    for w in range(4):
+        c, s, vxw, vyw, slip_v, du, dv = cos_w[w], sin_w[w], vx_w[w], vy_w[w], slip_w[w], du_w[w], dv_w[w]
+        omega = y[S.OMEGA + w]
+        fx = lanes_out[w]
+        fy = lanes_out[4 + w]
         if fz[w] > 0.0:
             dfx, dfy = tire.low_speed_damping(p, w, vxw, du, dv)
             fx += dfx

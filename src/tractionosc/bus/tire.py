@@ -27,7 +27,8 @@ import math
 
 import numba as nb
 
-from ..laws.pacejka.mf_kernel import mf_combined, mf_pure, mf_relax, mf_stiffness  # noqa: F401
+from ..laws.pacejka.mf_kernel import mf_combined, mf_combined4, mf_pure, mf_pure4, mf_relax, mf_stiffness  # noqa: F401
+from ..vecmath import atan4
 from .layout import P, S
 from .road import hermite
 
@@ -142,6 +143,40 @@ def forces(p, w, kappa, alpha, fz, mf_in, mf_out, c, vxw=0.0):
         mf_pure(mf_in, c, mf_out)
     fy = -mf_out[1] if mirror else mf_out[1]
     return n * mf_out[0], n * fy
+
+
+@nb.njit(cache=False, inline='always')
+def forces4(p, fz, lanes_in, lanes_out, work, vxw, mf_in, mf_out, c):
+    """:func:`forces` of the four wheel positions at once: ``lanes_in[w]`` the transient slip κ and
+    ``lanes_in[4 + w]`` tan α of wheel ``w`` (overwritten), ``fz[w]`` its load; ``(F_x, F_y)`` in the wheel frame
+    to ``lanes_out[w]``, ``lanes_out[4 + w]``. One four-point Magic Formula call (``mf_combined4``/``mf_pure4``,
+    their ``atan``/``sin``/``cos`` four at a time); a wheel off the ground gets 0 and its lane the static load
+    (the result is discarded, the lane only has to stay finite). A tabulated §2 law goes wheel by wheel."""
+    atan4(lanes_in[4:8], lanes_in[4:8])  # the slip angles
+    if p[P.LAW_ON] > 0.5:
+        for w in range(4):
+            fx, fy = forces(p, w, lanes_in[w], lanes_in[4 + w], fz[w], mf_in, mf_out, c, vxw[w])
+            lanes_out[w] = fx
+            lanes_out[4 + w] = fy
+        return
+    for w in range(4):
+        n = p[P.N_TIRES + w]
+        if p[P.MIRROR + w] > 0.5:
+            lanes_in[4 + w] = -lanes_in[4 + w]
+        lanes_in[8 + w] = 0.0
+        lanes_in[12 + w] = fz[w] / n if fz[w] > 0.0 else p[P.FZ0 + w] / n
+    if p[P.MF_COMBINED] > 0.5:
+        mf_combined4(lanes_in, c, lanes_out, work)
+    else:
+        mf_pure4(lanes_in, c, lanes_out, work)
+    for w in range(4):
+        n = p[P.N_TIRES + w]
+        if fz[w] > 0.0:
+            lanes_out[w] = n * lanes_out[w]
+            lanes_out[4 + w] = n * (-lanes_out[4 + w] if p[P.MIRROR + w] > 0.5 else lanes_out[4 + w])
+        else:
+            lanes_out[w] = 0.0
+            lanes_out[4 + w] = 0.0
 
 
 @nb.njit(cache=False, inline='always')

@@ -15,8 +15,16 @@ Functions of the generated module (all ``njit``; ``y = (kappa, alpha, gamma, fz)
 ``mf_pure(y, c, out)``      pure-slip ``(Fx0, Fy0)`` (4.E9–4.E30)
 ``mf_relax(y, c, out)``     relaxation lengths ``(σκ, σα)`` in m
 ``mf_stiffness(y, c, out)`` slip stiffnesses ``(K_xκ, K_yα)`` in N and N/rad (4.E15, 4.E25)
+``mf_combined4(y, c, out, t)``, ``mf_pure4(y, c, out, t)``  the same forces at four points at once (the twin's
+                            four wheels): ``y[4*i + k]`` input ``i`` of point ``k``, ``out[4*j + k]``, work array
+                            ``t`` of :data:`LANE_WORK` floats; their ``atan``/``sin``/``cos``/``exp`` are computed
+                            four at a time (:func:`tractionosc.codegen.lane_function`, :mod:`tractionosc.vecmath`)
 
 They assume ``fz > 0`` and the file's own side (TYRESIDE); callers handle ``fz <= 0`` and mirroring.
+
+The four-point functions are compiled with ``cache=False``: which vector functions they call depends on the
+machine (:data:`tractionosc.vecmath.BACKEND`), so they are compiled into the twin's generated module, whose
+name carries the backend, and never cached on their own.
 """
 
 from __future__ import annotations
@@ -43,7 +51,7 @@ def coefficient_vector(c: Mapping[str, float]) -> np.ndarray:
 def kernel_source() -> str:
     """Python source of the compiled Magic Formula kernel over a coefficient vector, generated from the SymPy
     formulas."""
-    from ...codegen import HEADER, numba_function
+    from ...codegen import HEADER, lane_function, numba_function
 
     c = {name: sp.Symbol(f"c_{name}", real=True) for name in COEFFICIENT_ORDER}
     c_syms = [c[name] for name in COEFFICIENT_ORDER]
@@ -59,7 +67,13 @@ def kernel_source() -> str:
     for name, exprs in (("mf_combined", combined), ("mf_pure", pure), ("mf_relax", relax),
                         ("mf_stiffness", stiffness)):
         parts.append(numba_function(name, "y, p, out", exprs, "out", None, _VARS, c_syms, dummy_t))
-    return "".join(parts)
+    work = 0
+    for name, exprs in (("mf_combined4", combined), ("mf_pure4", pure)):
+        text, size = lane_function(name, "y, p, out, t", exprs, _VARS, c_syms)
+        parts.append(text.replace("@numba.njit(cache=True,", "@numba.njit(cache=False,", 1))
+        work = max(work, size)
+    parts.insert(1, f"#: work-array length of the four-point functions\nLANE_WORK = {work}\n\n\n")
+    return "".join(parts).replace("import numba\n", "import numba\n\nfrom tractionosc.vecmath import atan4, cos4, exp4, sin4  # noqa: F401\n", 1)
 
 
 SHIPPED = Path(__file__).with_name("mf_kernel.py")
