@@ -129,29 +129,36 @@ def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequen
     fresh = sp.numbered_symbols("v_")
     steps: list[tuple[sp.Symbol, sp.Expr | None, tuple[str, sp.Symbol] | None]] = []  # (symbol, arithmetic, call)
     lifted: dict[sp.Expr, sp.Symbol] = {}
+    defined: set[sp.Symbol] = set()  # symbols with a lane value
 
     def lift(e: sp.Expr) -> sp.Expr:
         if e.is_Atom:
             return e
         new_args = [lift(a) for a in e.args]
         if any(a is not b for a, b in zip(new_args, e.args)):
-            e = e.func(*new_args, evaluate=False)
+            try:
+                e = e.func(*new_args, evaluate=False)  # the structure CSE chose, not re-simplified
+            except TypeError:  # heads without the keyword (Piecewise pairs, relations)
+                e = e.func(*new_args)
         if e.func in LANE_FUNCTIONS:
             if e in lifted:
                 return lifted[e]
             arg = e.args[0]
-            if not arg.is_Symbol:
+            if arg not in defined:  # an expression, an input or a parameter: made a lane value first
                 a_sym = next(fresh)
                 steps.append((a_sym, arg, None))
+                defined.add(a_sym)
                 arg = a_sym
             r_sym = next(fresh)
             steps.append((r_sym, None, (LANE_FUNCTIONS[e.func], arg)))
+            defined.add(r_sym)
             lifted[e] = r_sym
             return r_sym
         return e
 
     for sym, expr in replacements:
         steps.append((sym, lift(expr), None))
+        defined.add(sym)
     outputs = [lift(e) for e in reduced]
     # depth: the number of vector-call rounds a value waits for
     depth: dict[sp.Symbol, int] = {}

@@ -10,7 +10,7 @@ bit-identical to the scalar ``libm``.
 
 Each function takes two float64 arrays and writes ``f(src[0:4])`` into ``dst[0:4]`` (``dst`` may be ``src``); the
 caller passes slices of a work array. Where ``libmvec`` or AVX2 is missing (macOS, Windows, aarch64, old glibc)
-or ``TRACTIONOSC_NO_LIBMVEC`` is set, they are loops over numba's scalar ``math`` functions — same results as
+or ``TRACTIONOSC_NO_LIBMVEC`` is set (or numba's JIT is disabled), they are loops over numba's scalar ``math`` functions — same results as
 the scalar kernels, slower. :data:`BACKEND` says which; it is part of the twin's compiled-code stamp, so a cache
 built with one is never loaded with the other.
 """
@@ -29,7 +29,7 @@ _SYMBOLS = {"atan": "_ZGVdN4v_atan", "sin": "_ZGVdN4v_sin", "cos": "_ZGVdN4v_cos
 
 def _libmvec_available() -> bool:
     """``libmvec`` loaded into LLVM's symbol table with every function needed, on a CPU with AVX2."""
-    if os.environ.get("TRACTIONOSC_NO_LIBMVEC"):
+    if os.environ.get("TRACTIONOSC_NO_LIBMVEC") or nb.config.DISABLE_JIT:  # an intrinsic cannot run as Python
         return False
     try:
         import llvmlite.binding as llvm
@@ -60,8 +60,9 @@ def _vector_call(symbol: str):
 
     @intrinsic
     def call(typingctx, src, dst):
-        if not (isinstance(src, types.Array) and isinstance(dst, types.Array)
-                and src.dtype == types.float64 and dst.dtype == types.float64):
+        # four consecutive doubles are loaded from the data pointer: only contiguous float64 vectors qualify
+        if not all(isinstance(a, types.Array) and a.dtype == types.float64 and a.ndim == 1 and a.layout == "C"
+                   for a in (src, dst)):
             return None
 
         def codegen(context, builder, signature, args):
