@@ -12,7 +12,8 @@
   scenario, in a subprocess; its wall time per simulated second.
 
 * **floors**: what the target would cost, measured in this run — the four tyres' Magic Formula kernels alone
-  (relaxation lengths, slip stiffness, combined forces at the loads and slips of the run 5 s in) times the
+  (relaxation lengths, slip stiffness, combined forces at the loads and slips of the run 5 s in; the forces of
+  the four wheels in one call as the plant makes it, and wheel by wheel for the ratio) times the
   run's right-hand-side evaluations; and the evaluations the same run takes on a flat road (the ISO 8608
   profile's slope, white up to 5 cycle/m, is what the error control resolves on the wheels' vertical and
   longitudinal compliances).
@@ -101,7 +102,7 @@ def floors(sid: str) -> dict:
 
     from tractionosc.bus.layout import P
     from tractionosc.bus.twin import BusTwin
-    from tractionosc.laws.pacejka.mf_kernel import mf_combined, mf_relax, mf_stiffness
+    from tractionosc.laws.pacejka.mf_kernel import LANE_WORK, mf_combined, mf_combined4, mf_relax, mf_stiffness
 
     twin = BusTwin.from_scenario(sid)
     t, y, stats, *_ = twin.integrate()
@@ -128,14 +129,36 @@ def floors(sid: str) -> dict:
                 acc += res[0] + res[1]
         return acc
 
+    @numba.njit
+    def tyres4(c, fz, kappa, alpha, n):  # as the plant calls them: forces of the four wheels in one call
+        inp = np.zeros(4)
+        res = np.empty(2)
+        lanes = np.zeros(16)
+        out = np.empty(8)
+        work = np.zeros(LANE_WORK)
+        acc = 0.0
+        for _ in range(n):
+            for w in range(4):
+                inp[0], inp[1], inp[3] = 0.0, 0.0, fz[w]
+                mf_relax(inp, c, res)
+                acc += res[0]
+                mf_stiffness(inp, c, res)
+                acc += res[0]
+                lanes[w], lanes[4 + w], lanes[12 + w] = kappa[w], alpha[w], fz[w]
+            mf_combined4(lanes, c, out, work)
+            acc += out[0] + out[4]
+        return acc
+
     tyres(coeffs, loads, kappa, alpha, 10)
+    tyres4(coeffs, loads, kappa, alpha, 10)
     per_eval = min(_timed(lambda: tyres(coeffs, loads, kappa, alpha, 100_000)) for _ in range(5)) / 100_000
+    per_eval4 = min(_timed(lambda: tyres4(coeffs, loads, kappa, alpha, 100_000)) for _ in range(5)) / 100_000
     road = twin.p.copy()
     off, n = int(road[P.ROAD_OFF]), int(road[P.ROAD_N])
     road[off:off + 4 * n] = 0.0
     twin.p = road
     _, _, flat, *_ = twin.integrate()
-    return {"tyre_seconds": per_eval, "nfev": int(stats[0]), "flat_nfev": int(flat[0]), "t_end": twin.scenario.t_end}
+    return {"tyre_seconds": per_eval, "tyre4_seconds": per_eval4, "nfev": int(stats[0]), "flat_nfev": int(flat[0]), "t_end": twin.scenario.t_end}
 
 
 def _timed(f) -> float:
@@ -177,12 +200,16 @@ def main() -> None:
         print(f"  {sid}: {1.0 / per_s:.0f}x faster than real time (target >= {target}), "
               f"{base_per_s / per_s:.0f}x faster than the uncompiled baseline (target >= 50)")
     print(f"  cold start {cold['wall']:.1f} s (target < 30 s)")
+    from tractionosc.vecmath import BACKEND
+
     f = floors("straight-accel-dry")
-    tyre_run = f["tyre_seconds"] * f["nfev"]
-    print(f"floors (straight-accel-dry): the four tyres' Magic Formula kernels alone {f['tyre_seconds'] * 1e6:.2f} us "
-          f"per evaluation x {f['nfev']} evaluations = {tyre_run * 1e3:.1f} ms per run, at most "
-          f"{f['t_end'] / tyre_run:.0f}x real time with nothing else computed; on a flat road the run takes "
-          f"{f['flat_nfev']} evaluations ({f['nfev'] / f['flat_nfev']:.2f}x fewer)")
+    tyre_run = f["tyre4_seconds"] * f["nfev"]
+    print(f"floors (straight-accel-dry): the four tyres' Magic Formula alone {f['tyre4_seconds'] * 1e6:.2f} us per "
+          f"evaluation as the twin calls it (four wheels at a time, vector math {BACKEND}; "
+          f"{f['tyre_seconds'] * 1e6:.2f} us wheel by wheel, {f['tyre_seconds'] / f['tyre4_seconds']:.2f}x) "
+          f"x {f['nfev']} evaluations = {tyre_run * 1e3:.1f} ms per run, at most {f['t_end'] / tyre_run:.0f}x real "
+          f"time with nothing else computed; on a flat road the run takes {f['flat_nfev']} evaluations "
+          f"({f['nfev'] / f['flat_nfev']:.2f}x fewer)")
 
 
 if __name__ == "__main__":
