@@ -68,12 +68,14 @@ def test_exp_overflows_and_underflows_like_libm():
     assert np.array_equal(out, np.array([math.inf, math.inf, 0.0, 0.0]))
 
 
-def test_without_libmvec_the_scalar_loops_give_libm_exactly():
+@pytest.mark.parametrize("env", [{"TRACTIONOSC_NO_LIBMVEC": "1"},
+                                 {"NUMBA_CPU_NAME": "generic"}])  # no AVX in the code: the vector ABI would break
+def test_without_libmvec_the_scalar_loops_give_libm_exactly(env, tmp_path):
     code = ("import numpy as np, math\nfrom tractionosc import vecmath\nassert vecmath.BACKEND == 'scalar'\n"
             "import numba as nb\n@nb.njit\ndef f(x, o):\n    vecmath.atan4(x, o)\n"
             "x = np.array([0.3, -2.0, 1e-9, 40.0]); o = np.empty(4); f(x, o)\n"
             "assert all(o[k] == math.atan(x[k]) for k in range(4)), o\nprint('ok')")
-    env = {**os.environ, "TRACTIONOSC_NO_LIBMVEC": "1"}
+    env = {**os.environ, **env, "NUMBA_CACHE_DIR": str(tmp_path)}
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=300)
     assert run.returncode == 0 and run.stdout.strip() == "ok", run.stderr
 

@@ -10,7 +10,8 @@ bit-identical to the scalar ``libm``.
 
 Each function takes two float64 arrays and writes ``f(src[0:4])`` into ``dst[0:4]`` (``dst`` may be ``src``); the
 caller passes slices of a work array. Where ``libmvec`` or AVX2 is missing (macOS, Windows, aarch64, old glibc)
-or ``TRACTIONOSC_NO_LIBMVEC`` is set (or numba's JIT is disabled), they are loops over numba's scalar ``math`` functions — same results as
+or ``TRACTIONOSC_NO_LIBMVEC`` is set (or numba's JIT is disabled, or it compiles for another CPU than this
+one: ``NUMBA_CPU_NAME``/``NUMBA_CPU_FEATURES``), they are loops over numba's scalar ``math`` functions — same results as
 the scalar kernels, slower. :data:`BACKEND` says which; it is part of the twin's compiled-code stamp, so a cache
 built with one is never loaded with the other.
 """
@@ -31,15 +32,23 @@ def _libmvec_available() -> bool:
     """``libmvec`` loaded into LLVM's symbol table with every function needed, on a CPU with AVX2."""
     if os.environ.get("TRACTIONOSC_NO_LIBMVEC") or nb.config.DISABLE_JIT:  # an intrinsic cannot run as Python
         return False
+    # The <4 x double> argument travels in ymm0 only if numba compiles for a CPU with AVX: for the host, not for
+    # NUMBA_CPU_NAME=generic (portable caches), where LLVM would split it over two xmm registers.
+    if nb.config.CPU_NAME is not None or nb.config.CPU_FEATURES is not None:
+        return False
     try:
         import llvmlite.binding as llvm
 
         if "+avx2" not in llvm.get_host_cpu_features().flatten().split(","):
             return False
-        path = ctypes.util.find_library("mvec")
-        if path is None:
-            return False
-        library = ctypes.CDLL(path)
+        path = "libmvec.so.1"  # glibc's soname; asking ldconfig (find_library) costs a subprocess
+        try:
+            library = ctypes.CDLL(path)
+        except OSError:
+            path = ctypes.util.find_library("mvec")
+            if path is None:
+                return False
+            library = ctypes.CDLL(path)
         if not all(hasattr(library, name) for name in _SYMBOLS.values()):
             return False
         llvm.load_library_permanently(path)
