@@ -21,10 +21,10 @@ import math
 import numba as nb
 import numpy as np
 
+from ..laws.pacejka.mf_kernel import LANE_WORK
 from . import brakes, chassis, drive, layout, suspension, tire
 from .layout import MOTOR_COMMAND, M, O, P, S, U
 from .road_kernel import road_height
-from ..laws.pacejka.mf_kernel import LANE_WORK
 
 
 #: Length of the work array :func:`plant_into` slices its per-wheel vectors from.
@@ -122,7 +122,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         dy[S.TIRE_V + w] = dv
         cos_w[w], sin_w[w], vx_w[w], vy_w[w], slip_w[w], du_w[w], dv_w[w] = c, s, vxw, vyw, slip_v, du, dv
         lanes_in[w] = u_c / sk  # kappa
-        lanes_in[4 + w] = v_c / sa  # tan alpha, made alpha below
+        lanes_in[4 + w] = v_c / sa  # tan α (forces4 takes the atan, four at a time)
     tire.forces4(p, fz, lanes_in, lanes_out, lane_work, vx_w, mf_in, mf_out, coeffs)
     for w in range(4):
         c, s, vxw, vyw, slip_v, du, dv = cos_w[w], sin_w[w], vx_w[w], vy_w[w], slip_w[w], du_w[w], dv_w[w]
