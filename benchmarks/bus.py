@@ -113,24 +113,7 @@ def floors(sid: str) -> dict:
     coeffs = twin.p[int(twin.p[P.MF_OFF]):].copy()
 
     @numba.njit
-    def tyres(c, fz, kappa, alpha, n):
-        inp = np.zeros(4)
-        res = np.empty(2)
-        acc = 0.0
-        for _ in range(n):
-            for w in range(4):
-                inp[0], inp[1], inp[3] = 0.0, 0.0, fz[w]
-                mf_relax(inp, c, res)
-                acc += res[0]
-                mf_stiffness(inp, c, res)
-                acc += res[0]
-                inp[0], inp[1] = kappa[w], alpha[w]
-                mf_combined(inp, c, res)
-                acc += res[0] + res[1]
-        return acc
-
-    @numba.njit
-    def tyres4(c, fz, kappa, alpha, n):  # as the plant calls them: forces of the four wheels in one call
+    def tyres(c, fz, kappa, alpha, n, four):  # four: the forces of the four wheels in one call, as the plant does
         inp = np.zeros(4)
         res = np.empty(2)
         lanes = np.zeros(16)
@@ -144,15 +127,22 @@ def floors(sid: str) -> dict:
                 acc += res[0]
                 mf_stiffness(inp, c, res)
                 acc += res[0]
-                lanes[w], lanes[4 + w], lanes[12 + w] = kappa[w], alpha[w], fz[w]
-            mf_combined4(lanes, c, out, work)
-            acc += out[0] + out[4]
+                if four:
+                    lanes[w], lanes[4 + w], lanes[12 + w] = kappa[w], alpha[w], fz[w]
+                else:
+                    inp[0], inp[1] = kappa[w], alpha[w]
+                    mf_combined(inp, c, res)
+                    acc += res[0] + res[1]
+            if four:
+                mf_combined4(lanes, c, out, work)
+                acc += out[0] + out[4]
         return acc
 
-    tyres(coeffs, loads, kappa, alpha, 10)
-    tyres4(coeffs, loads, kappa, alpha, 10)
-    per_eval = min(_timed(lambda: tyres(coeffs, loads, kappa, alpha, 100_000)) for _ in range(5)) / 100_000
-    per_eval4 = min(_timed(lambda: tyres4(coeffs, loads, kappa, alpha, 100_000)) for _ in range(5)) / 100_000
+    def per_evaluation(four: bool) -> float:
+        tyres(coeffs, loads, kappa, alpha, 10, four)
+        return min(_timed(lambda: tyres(coeffs, loads, kappa, alpha, 100_000, four)) for _ in range(5)) / 100_000
+
+    per_eval, per_eval4 = per_evaluation(False), per_evaluation(True)
     road = twin.p.copy()
     off, n = int(road[P.ROAD_OFF]), int(road[P.ROAD_N])
     road[off:off + 4 * n] = 0.0

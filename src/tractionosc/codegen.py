@@ -75,13 +75,9 @@ def numba_function(name: str, args: str, exprs: Sequence[sp.Expr], target: str, 
     indexes its caller's arrays, and the counting of its array arguments (an atomic increment and decrement
     each, per call) costs more than a small right-hand side (docs/decisions.md, "The hot path without
     reference counting")."""
-    printer = NumbaPrinter({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
-    subs = {s: sp.Symbol(f"y_{i}") for i, s in enumerate(y_syms)}
-    subs.update({s: sp.Symbol(f"p_{j}") for j, s in enumerate(p_syms)})
-    subs[t_sym] = sp.Symbol("t")
-    exprs = [sp.sympify(e).xreplace(subs) for e in exprs]
-    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("c_"), optimizations="basic")
-    lines = ["@numba.njit(cache=True, fastmath=False, error_model='numpy', _nrt=False)", f"def {name}({args}):"]
+    printer = _printer()
+    replacements, reduced = _reduced(exprs, y_syms, p_syms, t_sym)
+    lines = [_decorator(cache=True), f"def {name}({args}):"]
     used = set().union(*(e.free_symbols for e in reduced)) if reduced else set()
     used |= set().union(*(e.free_symbols for _, e in replacements)) if replacements else set()
     names = {s.name for s in used}
@@ -104,28 +100,48 @@ def numba_function(name: str, args: str, exprs: Sequence[sp.Expr], target: str, 
     return "\n".join(lines) + "\n\n\n"
 
 
+def _printer() -> NumbaPrinter:
+    return NumbaPrinter({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
+
+
+def _reduced(exprs: Sequence[sp.Expr], y_syms: Sequence[sp.Symbol], p_syms: Sequence[sp.Symbol],
+             t_sym: sp.Symbol | None) -> tuple[list, list]:
+    """``exprs`` in the generated names (``y_i``, ``p_j``, ``t``), common subexpressions eliminated."""
+    subs = {s: sp.Symbol(f"y_{i}") for i, s in enumerate(y_syms)}
+    subs.update({s: sp.Symbol(f"p_{j}") for j, s in enumerate(p_syms)})
+    if t_sym is not None:
+        subs[t_sym] = sp.Symbol("t")
+    exprs = [sp.sympify(e).xreplace(subs) for e in exprs]
+    return sp.cse(exprs, symbols=sp.numbered_symbols("c_"), optimizations="basic")
+
+
+def _decorator(*, cache: bool) -> str:
+    return f"@numba.njit(cache={cache}, fastmath=False, error_model='numpy', _nrt=False)"
+
+
 #: functions a lane kernel computes four at a time (:mod:`tractionosc.vecmath`), by SymPy head
 LANE_FUNCTIONS = {sp.atan: "atan4", sp.sin: "sin4", sp.cos: "cos4", sp.exp: "exp4"}
+#: points a lane kernel evaluates at once: the width of the :mod:`tractionosc.vecmath` functions
+LANES = 4
 
 
 def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequence[sp.Symbol],
-                  p_syms: Sequence[sp.Symbol], lanes: int = 4) -> tuple[str, int]:
-    """Source of a ``@numba.njit`` function evaluating ``exprs`` at ``lanes`` points at once, and the length of
-    the work array it needs.
+                  p_syms: Sequence[sp.Symbol], *, cache: bool = True) -> tuple[str, int]:
+    """Source of a ``@numba.njit`` function evaluating ``exprs`` at :data:`LANES` points at once, and the length
+    of the work array it needs.
 
-    The function reads input ``i`` of point ``k`` at ``y[lanes*i + k]`` and writes expression ``j`` of point
-    ``k`` to ``out[lanes*j + k]``; parameters ``p[j]`` are shared. Every ``atan``/``sin``/``cos``/``exp`` of the
+    The function reads input ``i`` of point ``k`` at ``y[LANES*i + k]`` and writes expression ``j`` of point
+    ``k`` to ``out[LANES*j + k]``; parameters ``p[j]`` are shared. Every ``atan``/``sin``/``cos``/``exp`` of the
     expressions is lifted into a call of :mod:`tractionosc.vecmath` on the four points together (one vector
     instruction sequence instead of four scalar calls), scheduled by depth: each round of vector calls takes
     every argument that the arithmetic before it has made ready, so the calls of a round are independent and
     overlap. Between the rounds, lane loops do the arithmetic; values that cross a round live in the work
-    array ``t`` (``t[lanes*slot + k]``). Same equations as :func:`numba_function`, rounding aside (the vector
-    functions are within 4 ulp of the scalar ones)."""
-    printer = NumbaPrinter({"fully_qualified_modules": True, "inline": True, "allow_unknown_functions": False})
-    subs = {s: sp.Symbol(f"y_{i}") for i, s in enumerate(y_syms)}
-    subs.update({s: sp.Symbol(f"p_{j}") for j, s in enumerate(p_syms)})
-    exprs = [sp.sympify(e).xreplace(subs) for e in exprs]
-    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("c_"), optimizations="basic")
+    array ``t`` (``t[LANES*slot + k]``). Same equations as :func:`numba_function`, rounding aside (the vector
+    functions are within 4 ulp of the scalar ones). ``cache=False`` for code whose machine form depends on more
+    than its text (the vector-math backend)."""
+    lanes = LANES
+    printer = _printer()
+    replacements, reduced = _reduced(exprs, y_syms, p_syms, None)
     fresh = sp.numbered_symbols("v_")
     steps: list[tuple[sp.Symbol, sp.Expr | None, tuple[str, sp.Symbol] | None]] = []  # (symbol, arithmetic, call)
     lifted: dict[sp.Expr, sp.Symbol] = {}
@@ -177,11 +193,10 @@ def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequen
             stored |= {s for s in expr.free_symbols if s in depth and depth[s] != depth[sym]}
     stored |= {s for e in outputs for s in e.free_symbols if s in depth and depth[s] != rounds}
     slot = {sym: i for i, sym in enumerate(s for s, _, _ in steps if s in stored)}
-    inputs = sorted({s.name for e in [*(x for _, x, _ in steps if x is not None), *outputs] for s in e.free_symbols
-                     if s.name.startswith("y_")}, key=lambda n: int(n[2:]))
-    params = sorted({s.name for e in [*(x for _, x, _ in steps if x is not None), *outputs] for s in e.free_symbols
-                     if s.name.startswith("p_")}, key=lambda n: int(n[2:]))
-    lines = ["@numba.njit(cache=True, fastmath=False, error_model='numpy', _nrt=False)", f"def {name}({args}):"]
+    read = {s.name for e in [*(x for _, x, _ in steps if x is not None), *outputs] for s in e.free_symbols}
+    inputs = sorted((n for n in read if n.startswith("y_")), key=lambda n: int(n[2:]))
+    params = sorted((n for n in read if n.startswith("p_")), key=lambda n: int(n[2:]))
+    lines = [_decorator(cache=cache), f"def {name}({args}):"]
     lines += [f"    {n} = p[{n[2:]}]" for n in params]
 
     def lane_loop(body_steps, final: bool) -> list[str]:

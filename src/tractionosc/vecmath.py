@@ -89,32 +89,19 @@ def _vector_call(symbol: str):
     return call
 
 
+def _scalar_loop(fn, name: str):
+    """``dst[k] = fn(src[k])`` for k < 4, inlined where it is called: the fallback of :func:`_vector_call`."""
+    def loop(src, dst):
+        for k in range(LANES):
+            dst[k] = fn(src[k])
+
+    loop.__name__ = loop.__qualname__ = f"{name}4"
+    loop.__doc__ = f"``dst[k] = {name}(src[k])``, k < 4 (scalar libm)."
+    return nb.njit(cache=False, inline='always')(loop)
+
+
+_FUNCTIONS = {"atan": math.atan, "sin": math.sin, "cos": math.cos, "exp": math.exp}
 if BACKEND == "libmvec-avx2":
-    atan4 = _vector_call(_SYMBOLS["atan"])
-    sin4 = _vector_call(_SYMBOLS["sin"])
-    cos4 = _vector_call(_SYMBOLS["cos"])
-    exp4 = _vector_call(_SYMBOLS["exp"])
+    atan4, sin4, cos4, exp4 = (_vector_call(_SYMBOLS[name]) for name in _FUNCTIONS)
 else:
-    @nb.njit(cache=False, inline='always')
-    def atan4(src, dst):
-        """``dst[k] = atan(src[k])``, k < 4."""
-        for k in range(LANES):
-            dst[k] = math.atan(src[k])
-
-    @nb.njit(cache=False, inline='always')
-    def sin4(src, dst):
-        """``dst[k] = sin(src[k])``, k < 4."""
-        for k in range(LANES):
-            dst[k] = math.sin(src[k])
-
-    @nb.njit(cache=False, inline='always')
-    def cos4(src, dst):
-        """``dst[k] = cos(src[k])``, k < 4."""
-        for k in range(LANES):
-            dst[k] = math.cos(src[k])
-
-    @nb.njit(cache=False, inline='always')
-    def exp4(src, dst):
-        """``dst[k] = exp(src[k])``, k < 4."""
-        for k in range(LANES):
-            dst[k] = math.exp(src[k])
+    atan4, sin4, cos4, exp4 = (_scalar_loop(fn, name) for name, fn in _FUNCTIONS.items())

@@ -61,19 +61,21 @@ def kernel_source() -> str:
     pure = [mf.fx_pure(kappa, fz, gamma, c, SYMPY), mf.fy_pure(alpha, fz, gamma, c, SYMPY)]
     relax = [mf.relaxation_length_x(fz, c, SYMPY), mf.relaxation_length_y(fz, gamma, c, SYMPY)]
     stiffness = [mf.kx(fz, c, SYMPY), mf.ky(fz, gamma, c, SYMPY)]
-    parts = [HEADER.replace("SymPy definitions; do not edit",
+    header = HEADER.replace("SymPy definitions; do not edit",
                             "the Magic Formula equations of laws/pacejka/formulas.py; do not edit:\n"
-                            "# regenerate with `python -m tractionosc.laws.pacejka.kernel`")]
+                            "# regenerate with `python -m tractionosc.laws.pacejka.kernel`")
+    parts = [header.replace("import numba\n", "import numba\n\nfrom tractionosc.vecmath import atan4, cos4, exp4, sin4"
+                                               "  # noqa: F401\n", 1)]
     for name, exprs in (("mf_combined", combined), ("mf_pure", pure), ("mf_relax", relax),
                         ("mf_stiffness", stiffness)):
         parts.append(numba_function(name, "y, p, out", exprs, "out", None, _VARS, c_syms, dummy_t))
     work = 0
     for name, exprs in (("mf_combined4", combined), ("mf_pure4", pure)):
-        text, size = lane_function(name, "y, p, out, t", exprs, _VARS, c_syms)
-        parts.append(text.replace("@numba.njit(cache=True,", "@numba.njit(cache=False,", 1))
+        text, size = lane_function(name, "y, p, out, t", exprs, _VARS, c_syms, cache=False)
+        parts.append(text)
         work = max(work, size)
     parts.insert(1, f"#: work-array length of the four-point functions\nLANE_WORK = {work}\n\n\n")
-    return "".join(parts).replace("import numba\n", "import numba\n\nfrom tractionosc.vecmath import atan4, cos4, exp4, sin4  # noqa: F401\n", 1)
+    return "".join(parts)
 
 
 SHIPPED = Path(__file__).with_name("mf_kernel.py")
