@@ -181,22 +181,51 @@ def compiled_runs(tmp_path_factory):
                        capture_output=True, timeout=600)
 
 
-@pytest.mark.parametrize("sig,code,word", [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130, "interrupted")])
-@pytest.mark.parametrize("args", [
-    ["simulate", f"{EX}/belt-stribeck.toml", "--t-end", "400000"],  # one long compiled run (40 M samples)
-    ["simulate", "straight-accel-dry", "--t-end", "3600", "--no-progress"],  # the bus twin, an hour
-], ids=["belt", "bus"])
-def test_signals_end_a_run_within_a_second_or_two(compiled_runs, tmp_path, args, sig, code, word):
-    # -X faulthandler: should the run not end, SIGABRT makes it print where every thread is (seen twice in CI,
-    # never reproduced alone: the dump is the evidence the next person needs)
-    proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "tractionosc", *args, "--out",
-                             str(tmp_path / "o.nc")], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(3.0)  # importing and integrating by then
-    assert proc.poll() is None, "the run ended before the signal: make it longer"
-    sent = time.monotonic()
-    proc.send_signal(sig)
+def _caught_signals(pid: int) -> int:
+    """The process's mask of caught signals (Linux ``/proc/PID/status`` SigCgt), 0 if it is gone."""
     try:
-        out, err = proc.communicate(timeout=20)
+        text = Path(f"/proc/{pid}/status").read_text()
+    except OSError:
+        return 0
+    return int(re.search(r"^SigCgt:\s*([0-9a-f]+)", text, re.M).group(1), 16)
+
+
+def _cpu_seconds(pid: int) -> float:
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _wait_until(proc, ready, what: str, timeout: float = 120.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not ready():
+        assert proc.poll() is None, f"the run ended before the signal ({what}): make it longer"
+        assert time.monotonic() < deadline, f"not {what} after {timeout} s"
+        time.sleep(0.01)
+
+
+def _run_and_signal(args, out, sig, *, inherit_ignored: bool, moment: str, env=None):
+    """Start the command with SIGINT inherited ignored or default (set explicitly: the suite itself may
+    run where it is ignored), wait for the sign of readiness, send ``sig``; (status, stderr, seconds)."""
+    def dispositions():
+        signal.signal(signal.SIGINT, signal.SIG_IGN if inherit_ignored else signal.SIG_DFL)
+        signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+    # -X faulthandler: should the run not end, SIGABRT makes it print where every thread is
+    proc = subprocess.Popen([sys.executable, "-X", "faulthandler", "-m", "tractionosc", *args, "--out", str(out)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=dispositions,
+                            env=env)
+    try:
+        bits = (1 << (signal.SIGINT - 1)) | (1 << (signal.SIGTERM - 1))
+        _wait_until(proc, lambda: _caught_signals(proc.pid) & bits == bits, "handling signals")
+        if moment == "running":  # its imports and compiled-code loading done: integrating (or compiling, cold)
+            start = _cpu_seconds(proc.pid)
+            _wait_until(proc, lambda: _cpu_seconds(proc.pid) - start > 4.0, "4 s of CPU into the run")
+        sent = time.monotonic()
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=20)
     except subprocess.TimeoutExpired:
         proc.send_signal(signal.SIGABRT)
         try:
@@ -205,11 +234,67 @@ def test_signals_end_a_run_within_a_second_or_two(compiled_runs, tmp_path, args,
             proc.kill()
             err = "(no dump)"
         pytest.fail(f"the process did not end after the signal; where it was:\n{err[-4000:]}")
-    elapsed = time.monotonic() - sent
-    assert proc.returncode == code, (proc.returncode, err[-2000:])
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    return proc.returncode, err, time.monotonic() - sent
+
+
+SIGNAL_CASES = [pytest.param(signal.SIGTERM, 143, "terminated", False, id="term"),
+                pytest.param(signal.SIGINT, 130, "interrupted", False, id="int"),
+                pytest.param(signal.SIGINT, 130, "interrupted", True, id="int-inherited-ignored")]
+SIGNAL_RUNS = [pytest.param(["simulate", f"{EX}/belt-stribeck.toml", "--t-end", "400000"], id="belt"),  # 40 M samples
+               pytest.param(["simulate", "straight-accel-dry", "--t-end", "3600", "--no-progress"], id="bus")]
+
+
+def _assert_ended_cleanly(status, err, elapsed, code, word, folder):
+    assert status == code, (status, err[-2000:])
     assert elapsed < 2.5, elapsed
     assert err.strip().splitlines() == [f"tractionosc: {word}"], err[-2000:]
-    assert list(tmp_path.iterdir()) == []  # no result, no temporary file
+    assert list(folder.iterdir()) == []  # no result, no temporary file
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="readiness is read from Linux /proc")
+@pytest.mark.parametrize("moment", ["early", "running"])
+@pytest.mark.parametrize("sig,code,word,ignored", SIGNAL_CASES)
+@pytest.mark.parametrize("args", SIGNAL_RUNS)
+def test_signals_end_a_run_within_a_second_or_two(compiled_runs, tmp_path, args, sig, code, word, ignored, moment):
+    """At once after the handlers are installed (imports under way) and 4 CPU-seconds into the run."""
+    status, err, elapsed = _run_and_signal(args, tmp_path / "o.nc", sig, inherit_ignored=ignored, moment=moment)
+    _assert_ended_cleanly(status, err, elapsed, code, word, tmp_path)
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="readiness is read from Linux /proc")
+@pytest.mark.parametrize("sig,code,word,ignored", SIGNAL_CASES[:2])
+def test_signals_end_a_compilation_within_a_second_or_two(tmp_path, sig, code, word, ignored):
+    """With empty compile caches the bus spends its first seconds in LLVM, where Python's handlers do not
+    run: the watchdog (tractionosc.interrupts) ends the process, removing what it was writing."""
+    out = tmp_path / "out"
+    out.mkdir()
+    env = {**os.environ, "TRACTIONOSC_CACHE": str(tmp_path / "cache"), "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    status, err, elapsed = _run_and_signal(SIGNAL_RUNS[1].values[0], out / "o.nc", sig, inherit_ignored=ignored,
+                                           moment="running", env=env)
+    _assert_ended_cleanly(status, err, elapsed, code, word, out)
+
+
+@pytest.fixture
+def two_busy_cores():
+    burners = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(2)]
+    yield
+    for b in burners:
+        b.kill()
+        b.wait()
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="readiness is read from Linux /proc")
+@pytest.mark.parametrize("moment", ["early", "running"])
+@pytest.mark.parametrize("sig,code,word,ignored", SIGNAL_CASES)
+@pytest.mark.parametrize("args", SIGNAL_RUNS)
+def test_signals_end_a_run_on_a_loaded_machine(compiled_runs, two_busy_cores, tmp_path, args, sig, code, word,
+                                               ignored, moment):
+    status, err, elapsed = _run_and_signal(args, tmp_path / "o.nc", sig, inherit_ignored=ignored, moment=moment)
+    _assert_ended_cleanly(status, err, elapsed, code, word, tmp_path)
 
 
 def test_deferred_interrupts_raise_after_the_block():

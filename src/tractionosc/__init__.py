@@ -12,10 +12,24 @@ try:
 except PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0.0.0+unknown"
 
-from .errors import LawDomainError, TractionoscError, UserInputError
-from .laws import LAWS, Law, MagicFormulaTire, make_law, read_tir
-from .params import load_parameters
-from .symbolic import parse_expression
+# Lazy (PEP 562): `import tractionosc` costs nothing, so that the command line installs its signal
+# handlers (tractionosc.console) before SymPy and numba are imported, and a library user pays only
+# for what they use.
+_EXPORTS = {
+    "LawDomainError": "errors", "TractionoscError": "errors", "UserInputError": "errors",
+    "LAWS": "laws", "Law": "laws", "MagicFormulaTire": "laws", "make_law": "laws", "read_tir": "laws",
+    "load_parameters": "params", "parse_expression": "symbolic",
+}
+
+
+def __getattr__(name: str):
+    if name in _EXPORTS:
+        from importlib import import_module
+
+        value = getattr(import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def run_reproduce(*args, **kwargs):

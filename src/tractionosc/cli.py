@@ -1003,7 +1003,7 @@ def tire_plot(file: str = typer.Argument(..., help="A .tir file (or the name of 
 
 def _interrupt_in(exc: BaseException) -> BaseException | None:
     """The KeyboardInterrupt or Terminated in ``exc``'s chain of causes, if there is one."""
-    from .io_utils import Terminated
+    from .interrupts import Terminated
 
     seen = set()
     while exc is not None and id(exc) not in seen:
@@ -1020,7 +1020,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     import signal
     import threading
 
-    from .io_utils import Terminated, raise_terminated
+    from .interrupts import Terminated, raise_terminated, report
     from .simulate.solvers import SolverError
 
     if threading.current_thread() is threading.main_thread():
@@ -1028,7 +1028,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     try:  # noqa: SIM105
         result = app(args=argv, prog_name="tractionosc", standalone_mode=False)
         if result == 130:  # typer returns Ctrl-C as 130 (no command of ours returns a number)
-            typer.echo("tractionosc: interrupted", err=True)
+            report("interrupted")
         return int(result) if isinstance(result, int) else 0
     except typer.Exit as exc:
         return exc.exit_code
@@ -1051,10 +1051,10 @@ def main(argv: Optional[list[str]] = None) -> int:
         typer.echo(f"tractionosc: error: solver failed: {' '.join(str(exc).split())}", err=True)
         return 2
     except KeyboardInterrupt:
-        typer.echo("tractionosc: interrupted", err=True)
+        report("interrupted")
         return 130
     except Terminated:
-        typer.echo("tractionosc: terminated", err=True)
+        report("terminated")
         return 143
     except SystemError as exc:
         # a signal that arrives while numba-compiled code calls back into Python comes out wrapped as
@@ -1062,8 +1062,7 @@ def main(argv: Optional[list[str]] = None) -> int:
         cause = _interrupt_in(exc)
         if cause is None:
             raise
-        typer.echo("tractionosc: interrupted" if isinstance(cause, KeyboardInterrupt) else "tractionosc: terminated",
-                   err=True)
+        report("interrupted" if isinstance(cause, KeyboardInterrupt) else "terminated")
         return 130 if isinstance(cause, KeyboardInterrupt) else 143
 
 

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Iterable, Iterator
 
 from .errors import UserInputError
+from .interrupts import Terminated, committing, temporary
 
 MiB = 1 << 20
 #: The largest input of each kind, bytes. Text files a person writes are small; recordings are read
@@ -155,9 +156,11 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
     os.close(fd)
     tmp_path = Path(tmp)
     try:
-        yield tmp_path
-        _refuse_unless_replaceable(target)  # checked again: the target may have changed while we worked
-        os.replace(tmp_path, target)
+        with temporary(tmp_path):
+            yield tmp_path
+            with committing():  # never renamed after a signal's clean-up has begun (tractionosc.interrupts)
+                _refuse_unless_replaceable(target)  # checked again: the target may have changed while we worked
+                os.replace(tmp_path, target)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             tmp_path.unlink()
@@ -169,17 +172,6 @@ def write_text_atomic(target: str | Path, text: str) -> Path:
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8")
     return Path(target)
-
-
-class Terminated(BaseException):
-    """SIGTERM, raised in the main thread like KeyboardInterrupt, so that every ``finally`` and
-    :func:`atomic_path`'s clean-up run before the process ends (the default action would kill it
-    with its temporary file left behind)."""
-
-
-def raise_terminated(signum, frame) -> None:
-    """The SIGTERM handler: raise :class:`Terminated` in the main thread."""
-    raise Terminated()
 
 
 @contextlib.contextmanager

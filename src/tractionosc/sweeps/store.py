@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import UserInputError
+from ..interrupts import committing, temporary
 from ..io_utils import write_text_atomic
 
 MANIFEST = "study.json"
@@ -95,8 +96,10 @@ class CaseStore:
         table = pa.Table.from_pylist([row])
         tmp = target.with_name(f".{target.name}.{os.getpid()}.part")
         try:
-            pq.write_table(table, tmp)
-            os.replace(tmp, target)
+            with temporary(tmp):
+                pq.write_table(table, tmp)
+                with committing():
+                    os.replace(tmp, target)
         finally:
             if tmp.exists():
                 tmp.unlink()

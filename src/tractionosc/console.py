@@ -1,0 +1,31 @@
+"""The ``tractionosc`` command: signal handling first, then everything else.
+
+:func:`tractionosc.interrupts.install` runs before the command line's imports (typer, SymPy, numba:
+about a second, longer on a loaded machine), so that Ctrl-C and SIGTERM are answered with 130 / 143
+and one line at every moment after the interpreter has started.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Optional
+
+
+def main(argv: Optional[list[str]] = None) -> int:
+    """Install the signal handling, then import and run the command line (:func:`tractionosc.cli.main`)."""
+    from .interrupts import Terminated, install, report
+
+    install()
+    try:
+        from .cli import main as run
+    except KeyboardInterrupt:
+        report("interrupted")
+        return 130
+    except Terminated:
+        report("terminated")
+        return 143
+    return run(argv)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
