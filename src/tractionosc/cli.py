@@ -712,6 +712,56 @@ def detect(file: Path = typer.Argument(..., help=RECORDING_HELP),
 
 
 @app.command()
+def damage(file: Path = typer.Argument(..., help=RECORDING_HELP + " A bus run needs nothing else."),
+           channel: List[str] = typer.Option([], "--channel", help="Torque channel (repeatable; a run's default: "
+                                                                 "every driven wheel's wheel_torque.W)."),
+           component: List[str] = typer.Option([], "--component", help="Component of the parameters' [fatigue] "
+                                                                     "(repeatable; default all: reducer, shaft, "
+                                                                     "bearing in the preset)."),
+           exponent: Optional[float] = typer.Option(None, "--exponent", help="Exponent of the damage-equivalent "
+                                                                            "load (default: the component's)."),
+           reference_cycles: Optional[float] = typer.Option(None, "--reference-cycles",
+                                                            help="Cycle count of the damage-equivalent load "
+                                                                 "(default: the component's reference_cycles)."),
+           duty: Optional[Path] = typer.Option(None, "--duty", help="Duty file: speed and rotation channels, torque "
+                                                                  "and rotation scales (docs/fatigue.md)."),
+           params: Optional[str] = typer.Option(None, "--params", help="Parameter preset or file whose [fatigue] "
+                                                                     "is used (default: a run's own, else ebus-18t)."),
+           sn: Optional[Path] = typer.Option(None, "--sn", help="S-N file of [fatigue.NAME] tables, loads with "
+                                                              "units (instead of --params)."),
+           bins: int = typer.Option(32, "--bins", help="Bins of the rainflow matrix and the load duration "
+                                                      "distribution (each axis)."),
+           plot: Optional[Path] = typer.Option(None, "--plot", help="Write the rainflow matrices and load duration "
+                                                                    "distributions to this PNG, SVG, PDF or JPEG."),
+           as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Fatigue of the drive line from a torque history: load duration distribution (revolutions per torque
+    bin, both signs), rainflow matrix (ASTM E1049; the residue counted as half cycles), damage-equivalent
+    load, Miner's damage against each component's S-N curve (ISO 6336-6 gears, ISO 281 bearings, shafts
+    with Goodman), per km and per hour. Loads are torques at the wheel, N*m."""
+    from .fatigue.api import damage_file
+
+    if params is not None and sn is not None:
+        raise UserInputError("give --params or --sn, not both", field="--sn")
+    plot = _figure_out(plot, "--plot")
+    result = damage_file(file, channels=channel, components=component, exponent=exponent,
+                         reference_cycles=reference_cycles, duty=duty, params=params, sn=sn, bins=bins)
+    if plot:
+        from .report.fatigue_figures import plot_damage
+
+        plot_damage(result.results, plot, title=file.name)
+    _notes(result.notes)
+    if as_json:
+        _print_json(result.rows)
+        return
+    for r in result.rows:
+        per_km = f", {r['damage_per_km']:.3g}/km (life {r['life_km']:.4g} km)" if r["damage_per_km"] else ""
+        typer.echo(f"{r['channel']} {r['component']} ({r['method']}, k = {r['exponent']:g}): equivalent range "
+                   f"{r['equivalent_range']:.5g} N*m at {r['reference_cycles']:.3g} cycles, damage {r['damage']:.4g}"
+                   f"{per_km}, {r['damage_per_hour']:.3g}/h; {r['cycles_counted']:g} cycles "
+                   f"({r['half_cycles']} half)")
+
+
+@app.command()
 def compare(recording: Path = typer.Argument(..., help=RECORDING_HELP),
             simulation: Path = typer.Argument(..., help="Simulation result (netCDF from simulate), or any recording."),
             pair: List[str] = typer.Option([], "--pair", help="RECORDING_CHANNEL=SIMULATION_VARIABLE (repeatable; "

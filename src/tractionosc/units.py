@@ -208,3 +208,13 @@ def _convert_text(text: str, unit: str, *, field: str | None, source: str | None
                              allowed="a plain number in the channel's own scale")
     return _converted(number, unit_text, target, text, f"quantity in the channel's unit {unit!r}", field=field,
                       source=source)
+
+
+def unit_factor(unit: str, kind: str, *, what: str, field: str | None = None, source: str | None = None) -> float:
+    """The factor that takes a channel's values in ``unit`` (as its file spells it) to the SI unit of
+    ``kind``; a channel without a unit, or with one of another dimension, is refused naming ``what``."""
+    target = SI_UNITS[kind]
+    if not unit.strip():
+        raise UserInputError(f"{what} has no unit: cannot tell whether it is a {kind.replace('_', ' ')}", source=source,
+                             field=field, allowed=f"a channel in units convertible to {target.replace('**', '^')}")
+    return _converted(1.0, unit, target, f"{what} [{unit}]", kind.replace("_", " "), field=field, source=source)

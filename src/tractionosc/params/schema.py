@@ -253,6 +253,44 @@ class Driver(BaseModel):
     lookahead_time: float = quantity("time", "pure-pursuit look-ahead time (look-ahead = time x speed)", ge=0)
 
 
+class FatigueComponent(BaseModel):
+    """S–N data of one drive-line component, in loads at the wheel (torque, wheel revolutions), for
+    ``tractionosc damage`` (issue 28; the equations in :mod:`tractionosc.fatigue.sn`)."""
+    model_config = FROZEN
+    description: str = Field(description="what the component is and which failure mode its curve describes")
+    method: Literal["ldd", "rainflow"] = Field(
+        description="ldd: damage from the revolutions spent at each torque (load duration distribution, gears by "
+        "ISO 6336-6, rolling bearings by ISO 281); rainflow: damage from rainflow-counted torque cycles (shafts)")
+    reference_load: float = quantity("torque", "ldd: the torque at the wheel the component endures for "
+                                     "reference_cycles revolutions; rainflow: the torque range it endures for "
+                                     "reference_cycles cycles", gt=0)
+    reference_cycles: float = quantity("dimensionless", "revolutions (ldd) or cycles (rainflow) at reference_load",
+                                       gt=0)
+    exponent: float = quantity("dimensionless", "slope k of the S-N curve in torque, N = N_ref (L_ref / L)^k",
+                               gt=0, le=50)
+    knee_cycles: float | None = quantity("dimensionless", "revolutions or cycles at the knee of the curve (none: "
+                                         "one slope everywhere)", default=None, gt=0)
+    beyond_knee: Literal["cutoff", "haibach", "miner"] = Field(
+        "haibach", description="below the knee's load: cutoff (an endurance limit, no damage), haibach (slope "
+        "2k - 1) or miner (the same slope k, elementary Miner)")
+    mean_correction: Literal["none", "goodman"] = Field(
+        "none", description="rainflow: none, or goodman (range / (1 - |mean| / ultimate_load))")
+    ultimate_load: float | None = quantity("torque", "goodman: the static torque at which the component fails",
+                                           default=None, gt=0)
+    speed_ratio: float = quantity("dimensionless", "ldd: the component's revolutions per wheel revolution (1 for "
+                                  "the reducer's output gear, the reducer ratio for a bearing on the rotor)",
+                                  default=1.0, gt=0)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "FatigueComponent":
+        if self.mean_correction == "goodman":
+            if self.method != "rainflow":
+                raise ValueError("mean_correction = \"goodman\" applies to method = \"rainflow\" only")
+            if self.ultimate_load is None:
+                raise ValueError("mean_correction = \"goodman\" needs ultimate_load")
+        return self
+
+
 class Numerics(BaseModel):
     """The twin's numerical constants: floors and smoothing widths that keep its right-hand side an ordinary,
     smooth ODE (none is a property of the bus; defaults are the values the validation was run with)."""
@@ -368,6 +406,8 @@ class BusParameters(BaseModel):
     numerics: Numerics = Numerics()
     motors: dict[str, MotorBlock] = Field(default_factory=_paper_motors,  # type: ignore[valid-type]
                                           description="the traction motors by name (omitted: one on each rear wheel)")
+    fatigue: dict[str, FatigueComponent] = Field(default_factory=dict,
+                                                 description="drive-line components' S-N data by name ([fatigue.NAME])")
 
     def motor_specs(self) -> list[MotorSpec]:
         """Every motor with its values resolved: its own where its block gives them, else the shared section's."""
