@@ -179,6 +179,10 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
         else:
             typer.echo(f"{summary['out']}: {summary['scenario']}, {summary['samples']} samples to "
                        f"t = {summary['t_final']:.2f} s ({summary['steps']} steps, {summary['wall_seconds']:.2f} s)")
+            for wheel, row in summary["damage_per_km"].items():
+                parts = ", ".join(f"{c} {v:.3g}" for c, v in row.items() if v is not None)
+                if parts:
+                    typer.echo(f"  damage per km, {wheel}: {parts} (tractionosc damage {summary['out']})")
         return
     if not Path(config).exists():
         from .bus.scenario import scenario_ids
@@ -473,7 +477,8 @@ def map_cmd(scenario: str = typer.Argument(..., help="Bus scenario (id or scenar
             x: str = typer.Option(..., "--x", help="Horizontal axis: KEY=LO:HI:N (units allowed)."),
             y: str = typer.Option(..., "--y", help="Vertical axis: KEY=LO:HI:N."),
             metric: str = typer.Option("band_amplitude", "--metric", help="What decides a safe cell: "
-                                                                          "band_amplitude, drive_damping or zones."),
+                                                                          "band_amplitude, drive_damping, zones or damage "
+                                                                          "(reducer and shaft, per km)."),
             set_: List[str] = typer.Option([], "--set", help="A parameter KEY=VALUE held in every cell."),
             params: Optional[Path] = typer.Option(None, "--params", help="Parameter file laid over the preset."),
             t_end: Optional[float] = typer.Option(None, "--t-end", help="End time of every run [s]."),

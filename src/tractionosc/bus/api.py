@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
@@ -52,12 +53,18 @@ def simulate_scenario(id_or_path: str | Path, out: str | Path, *, overrides: Map
     twin = BusTwin.from_scenario(id_or_path, overrides=overrides, t_end=t_end, params_file=params_file)
     total = twin.scenario.t_end
     ds = twin.run(progress=(lambda t: progress(t, total)) if progress else None)
+    from ..fatigue.api import damage_columns, run_damage
+
+    damage = run_damage(ds, dict(twin.params.values.fatigue))
+    ds.attrs.update({k: v for k, v in damage_columns(damage).items()})
     write_netcdf(ds, out)
     return {"out": str(out), "scenario": twin.scenario.id, "samples": int(ds.sizes["time"]),
             "t_final": ds.attrs["t_final"], "terminated_by": ds.attrs["terminated_by"],
             "steps": ds.attrs["n_steps_accepted"], "wall_seconds": ds.attrs["wall_seconds"],
             "final_speed_kmh": float(ds["vx"].values[-1] * 3.6), "motors": list(twin.layout.motors),
-            "power_balance_residual": ds.attrs["power_balance_residual"]}
+            "power_balance_residual": ds.attrs["power_balance_residual"],
+            "damage_per_km": {w: {c: (v if math.isfinite(v) else None) for c, v in row.items()}
+                              for w, row in damage.items()}}
 
 
 def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mapping[str, Any] | None = None,

@@ -194,6 +194,9 @@ def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None =
         costs[k] = {"final_speed": float(r.ds["vx"].values[-1] * 3.6), "time_to_30": _time_to(r.ds, 30 / 3.6),
                     "battery_energy": battery_energy_kj(r.ds), **braking(r.ds)}
     linear = linearised(off, on, strategy) if linearise else {}
+    from ..fatigue.api import run_damage
+
+    damage = {k: run_damage(r.ds, dict(r.twin.params.values.fatigue)) for k, r in (("off", off), ("on", on))}
     lay = off.twin.layout
     rows = []
     for j, w in enumerate(lay.motor_wheels):
@@ -210,6 +213,13 @@ def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None =
             for key, value in motor_costs(r.ds, j).items():
                 row[f"{key}_{k}"] = value
         row["max_sideslip_off"], row["max_sideslip_on"] = max_sideslip_deg(off.ds), max_sideslip_deg(on.ds)
+        for component in damage["off"].get(wheel, {}):
+            d_off, d_on = damage["off"][wheel][component], damage["on"].get(wheel, {}).get(component, math.nan)
+            finite = math.isfinite(d_off) and math.isfinite(d_on)
+            row[f"damage_per_km_{component}_off"] = d_off if math.isfinite(d_off) else None
+            row[f"damage_per_km_{component}_on"] = d_on if math.isfinite(d_on) else None
+            # the life gained: damage off / on (> 1: the strategy lengthens the component's life)
+            row[f"life_factor_{component}"] = d_off / d_on if finite and d_on > 0 else None
         if strategy == "regen_limiter":
             first = row["first_confirmation"] = first_limiter_zone(on.ds, j)
             settings = on.twin.params.values.regen_limiter
@@ -271,7 +281,7 @@ def table(rows: list[dict[str, Any]]) -> list[str]:
     lines = [f"{'scenario':<20} {'strategy':<16} {'wheel':<5} {'3-15 Hz amplitude N*m':>24} {'zones':>6} "
              f"{'final km/h':>14} {'to 30 km/h s':>13} {'stop m':>13} {'decel m/s2':>11} {'energy kJ':>15} "
              f"{'peak rate kN*m/s':>17} "
-             f"{'drive zeta':>13} {'GM dB':>6}"]
+             f"{'drive zeta':>13} {'GM dB':>6} {'life x reducer/shaft':>21}"]
     for r in rows:
         lines.append(
             f"{r['scenario']:<20} {r['strategy']:<16} {r['wheel']:<5} "
@@ -284,7 +294,8 @@ def table(rows: list[dict[str, Any]]) -> list[str]:
             f"{r['battery_energy_off']:7.0f}/{r['battery_energy_on']:<7.0f} "
             f"{r['peak_torque_rate_off'] / 1e3:8.1f}/{r['peak_torque_rate_on'] / 1e3:<8.1f} "
             f"{format_optional(r.get('drive_damping_off'), '6.3f'):>6}/{format_optional(r.get('drive_damping_on'), '<6.3f'):<6} "
-            f"{format_optional(r.get('gain_margin_db'), '6.1f'):>6}")
+            f"{format_optional(r.get('gain_margin_db'), '6.1f'):>6} "
+            f"{format_optional(r.get('life_factor_reducer'), '9.3g'):>9}/{format_optional(r.get('life_factor_shaft'), '<9.3g')}")
         if r["strategy"] == "regen_limiter":
             lines[-1] += (f"  first zone {format_optional(r.get('first_confirmation'), '.2f')} s, regenerative-torque zones "
                           f"after it {r['regen_zones_after_off']}/{r['regen_zones_after_on']}")

@@ -269,3 +269,39 @@ def damage_file(path, *, channels: Sequence[str] = (), components: Sequence[str]
             report.results.append((name, res))
     report.notes = [f"{rec.source}: skipped {s}" for s in rec.skipped]
     return report
+
+
+#: The components whose damage every bus run, sweep row and suppression row carries (item 3 of issue 28).
+RUN_COMPONENTS = ("reducer", "shaft")
+
+
+def run_damage(ds, fatigue: dict, *, components: Sequence[str] = RUN_COMPONENTS) -> dict[str, dict[str, float]]:
+    """Damage per km of each driven wheel of a bus run ``ds`` (the §9.1 dataset in memory):
+    ``{wheel: {component: damage_per_km}}`` for the ``components`` that ``fatigue`` (the run's
+    ``[fatigue]``) lists; NaN where the run covers no distance or the torque never changes."""
+    torque = ds["wheel_torque"]
+    t = np.asarray(ds["time"].values, float)
+    speed = np.asarray(ds["vx"].values, float)
+    wheels = [str(w) for w in ds["motor_wheel"].values] if "motor_wheel" in ds.coords else []
+    out: dict[str, dict[str, float]] = {}
+    for wheel in dict.fromkeys(wheels):
+        x = np.asarray(torque.sel(wheel=wheel).values, float)
+        omega = np.asarray(ds["wheel_speed"].sel(wheel=wheel).values, float)
+        row = {}
+        for name in components:
+            comp = fatigue.get(name)
+            if comp is None:
+                continue
+            if t.size < 3 or not np.all(np.isfinite(x)) or np.ptp(x) == 0:
+                row[name] = float("nan")
+                continue
+            res = history_damage(name, comp, x, t, omega=omega, speed=speed)
+            per_km = res.damage_per_km
+            row[name] = float(per_km) if per_km is not None else float("nan")
+        out[wheel] = row
+    return out
+
+
+def damage_columns(damage: dict[str, dict[str, float]]) -> dict[str, float]:
+    """Flat ``damage_per_km_COMPONENT.WHEEL`` columns of :func:`run_damage`'s result (rows, attributes)."""
+    return {f"damage_per_km_{c}.{w}": v for w, row in damage.items() for c, v in row.items()}

@@ -124,7 +124,8 @@ class DamageAccumulator:
             self._rainflow_damage += float(np.sum(n * inverse_life(self.component, goodman(self.component, r, m))))
         ri = np.clip(np.searchsorted(self.range_edges, r, side="right") - 1, 0, self._matrix.shape[0] - 1)
         mi = np.clip(np.searchsorted(self.mean_edges, m, side="right") - 1, 0, self._matrix.shape[1] - 1)
-        np.add.at(self._matrix, (ri, mi), n)
+        cols = self._matrix.shape[1]
+        self._matrix += np.bincount(ri * cols + mi, weights=n, minlength=self._matrix.size).reshape(self._matrix.shape)
         if self.keep_cycles:
             self._kept.append(cyc)
 
@@ -153,11 +154,11 @@ class DamageAccumulator:
         mid = 0.5 * (torque_i[1:] + torque_i[:-1])
         self._duration += float(np.sum(dt_i))
         bins = np.clip(np.searchsorted(self.torque_edges, mid, side="right") - 1, 0, self._ldd.size - 1)
-        np.add.at(self._ldd_time, bins, dt_i)
+        self._ldd_time += np.bincount(bins, weights=dt_i, minlength=self._ldd.size)
         if omega_i is not None:
             revs = np.abs(0.5 * (omega_i[1:] + omega_i[:-1])) * dt_i / TWO_PI
             self._revolutions += float(np.sum(revs))
-            np.add.at(self._ldd, bins, revs)
+            self._ldd += np.bincount(bins, weights=revs, minlength=self._ldd.size)
             if self.component.method == "ldd":
                 dmg = revs * self.component.speed_ratio * inverse_life(self.component, mid)
                 self._ldd_damage["positive"] += float(np.sum(dmg[mid > 0]))

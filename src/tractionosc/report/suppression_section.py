@@ -59,8 +59,8 @@ def comparison_table(rows: list[dict[str, Any]]) -> list[str]:
     """The comparison rows as a Markdown table."""
     out = ["| scenario | strategy | wheel | 3–15 Hz amplitude off → on [N·m] | reduction | zones off / on | "
            "final speed off / on [km/h] | to 30 km/h [s] | stop [m] | energy [kJ] | peak torque rate [kN·m/s] | "
-           "drive ζ off / on | gain margin [dB] | max sideslip [°] |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "drive ζ off / on | gain margin [dB] | max sideslip [°] | life × reducer / shaft |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out.append(
             f"| `{r['scenario']}` | {r['strategy']} | {r['wheel']} | {r['band_amplitude_off']:,.0f} → "
@@ -70,7 +70,8 @@ def comparison_table(rows: list[dict[str, Any]]) -> list[str]:
             f"{_f(r['stopping_distance_on'], '.1f')} | {r['battery_energy_off']:,.0f} / {r['battery_energy_on']:,.0f} | "
             f"{r['peak_torque_rate_off'] / 1e3:.1f} / {r['peak_torque_rate_on'] / 1e3:.1f} | "
             f"{_f(r.get('drive_damping_off'), '.3f')} / {_f(r.get('drive_damping_on'), '.3f')} | "
-            f"{_f(r.get('gain_margin_db'), '.1f')} | {r['max_sideslip_off']:.0f} / {r['max_sideslip_on']:.0f} |")
+            f"{_f(r.get('gain_margin_db'), '.1f')} | {r['max_sideslip_off']:.0f} / {r['max_sideslip_on']:.0f} | "
+            f"{_f(r.get('life_factor_reducer'), '.3g')} / {_f(r.get('life_factor_shaft'), '.3g')} |")
     return out
 
 

@@ -7,7 +7,9 @@ linearisation at the operating point of ``at`` (what ``modes SCENARIO --at T`` g
 
 * ``band_amplitude`` — below the metric's zone threshold (300 N·m band RMS of the wheel torque);
 * ``zones`` — no zone on any driven wheel;
-* ``drive_damping`` — every drive-line mode damped (ζ > 0); a cell without a drive-line mode is safe.
+* ``drive_damping`` — every drive-line mode damped (ζ > 0); a cell without a drive-line mode is safe;
+* ``damage`` — the worst damage per km of the driven wheels' reducer and shaft (:mod:`tractionosc.fatigue`) at
+  most 1 / :data:`DESIGN_LIFE_KM` (the component would last a city bus's design life at this duty).
 
 The figure shows the simulated amplitude and the linear damping side by side, each with the contour ζ = 0
 of the linearisation (the linear stability boundary) and the unsafe cells marked, so the two answers can be
@@ -29,7 +31,10 @@ from .cases import parse_grid
 from .executors import check_scheduler, run_cases
 from .study import bus_study
 
-METRICS = ("band_amplitude", "drive_damping", "zones")
+METRICS = ("band_amplitude", "drive_damping", "zones", "damage")
+#: The distance a component must last at the map's duty to be safe by ``damage`` (a city bus: ~12 years
+#: at 80,000 km a year).
+DESIGN_LIFE_KM = 1.0e6
 
 
 def parameter_unit(key: str) -> str:
@@ -88,11 +93,12 @@ def design_map(target: str, x: str, y: str, *, metric: str = "band_amplitude", s
     amplitude = grid(lambda r: driven(r, "band_amplitude", max))
     zones = grid(lambda r: driven(r, "zones", sum))
     damping = grid(lambda r: r.get("drive_damping", math.nan) if r["status"] == "ok" else math.nan)
+    damage = grid(lambda r: max(driven(r, "damage_per_km_reducer", max), driven(r, "damage_per_km_shaft", max)))
     frequency = grid(lambda r: r.get("drive_frequency_hz", math.nan) if r["status"] == "ok" else math.nan)
     failed = np.array([r["status"] != "ok" for r in rows]).reshape(shape)
-    value = {"band_amplitude": amplitude, "zones": zones, "drive_damping": damping}[metric]
+    value = {"band_amplitude": amplitude, "zones": zones, "drive_damping": damping, "damage": damage}[metric]
     safe = {"band_amplitude": amplitude < TORQUE_THRESHOLD, "zones": zones == 0,
-            "drive_damping": ~(damping <= 0.0)}[metric] & ~failed
+            "drive_damping": ~(damping <= 0.0), "damage": damage <= 1.0 / DESIGN_LIFE_KM}[metric] & ~failed
     xv, xunit = _numeric(xs, xkey)
     yv, yunit = _numeric(ys, ykey)
     errors = np.array([r["error"] for r in rows], dtype=object).reshape(shape)
@@ -105,6 +111,8 @@ def design_map(target: str, x: str, y: str, *, metric: str = "band_amplitude", s
          "drive_damping": (("y", "x"), damping, {"long_name": "smallest damping ratio of the drive-line modes "
                                                  f"(linearised at t = {at:g} s)"}),
          "drive_frequency_hz": (("y", "x"), frequency, {"units": "Hz"}),
+         "damage_per_km": (("y", "x"), damage, {"units": "1/km", "long_name": "worst Miner damage per km of the "
+                                                "driven wheels' reducer and shaft (simulated)"}),
          "failed": (("y", "x"), failed.astype(np.int8)),
          "error": (("y", "x"), errors.astype(str))},
         coords={"x": ("x", xv, {"long_name": xkey, "units": xunit}),
@@ -134,7 +142,10 @@ def plot_map(ds, path: str | Path) -> Path:
     plt = _pyplot()
     x, y = ds["x"].values, ds["y"].values
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), sharey=True)
-    panels = (("band_amplitude", "simulated band amplitude [N·m]", "magma"),
+    first = (("damage_per_km", "worst damage per km of reducer and shaft [1/km]", "magma")
+             if ds.attrs["metric"] == "damage" and "damage_per_km" in ds else
+             ("band_amplitude", "simulated band amplitude [N·m]", "magma"))
+    panels = (first,
               ("drive_damping", f"drive-line damping ratio (linear, t = {ds.attrs['at_s']:g} s)", "RdBu"))
     damping = ds["drive_damping"].values
     for ax, (name, title, cmap) in zip(axes, panels):
@@ -148,7 +159,7 @@ def plot_map(ds, path: str | Path) -> Path:
         if len(x) > 1 and len(y) > 1 and np.nanmin(damping) < 0 < np.nanmax(damping):
             ax.contour(x, y, damping, levels=[0.0], colors="k", linewidths=1.5)
         jj, ii = np.nonzero(ds["safe"].values == 0)
-        ax.scatter(x[ii], y[jj], marker="x", color="w" if name == "band_amplitude" else "k", s=25,
+        ax.scatter(x[ii], y[jj], marker="x", color="w" if name != "drive_damping" else "k", s=25,
                    label=f"unsafe by {ds.attrs['metric']}")
         ax.set_xlabel(f"{ds.attrs['x_key']} [{ds['x'].attrs.get('units') or '-'}]")
         ax.ticklabel_format(axis="both", style="sci", scilimits=(-3, 4))

@@ -7,7 +7,9 @@ suppression strategies' gains included) or an oscillator run file (belt, tractio
 
 A bus case reports, per driven wheel ``W``: ``band_amplitude_W`` (the largest 1 s band RMS of the wheel torque
 after the first second, N·m, in the band of the metric of :mod:`tractionosc.bus.metrics`) and ``zones_W`` (its
-zones above 300 N·m for 0.5 s); ``final_speed_kmh``; ``power_balance_residual``; and from the linearisation at
+zones above 300 N·m for 0.5 s); ``damage_per_km_reducer_W`` and ``damage_per_km_shaft_W`` (Miner's damage per km
+of the run's ``[fatigue]`` components, :func:`tractionosc.fatigue.api.run_damage`; NaN on an undriven wheel);
+``final_speed_kmh``; ``power_balance_residual``; and from the linearisation at
 the operating point of ``at`` seconds (``modes SCENARIO --at T`` gives the same numbers, ``--closed-loop`` as
 there): ``drive_damping`` (the smallest damping ratio of the drive-line modes) and ``drive_frequency_hz``
 (that mode's frequency). A run-file case reports the statistics of each state over the settled part (mean,
@@ -132,6 +134,7 @@ def _bus_row(study: Study, case: Mapping[str, Any]) -> dict[str, Any]:
     from ..bus.modes import drive_line_modes, modes
     from ..bus.paper import driven_columns
     from ..bus.twin import BusTwin
+    from ..fatigue.api import RUN_COMPONENTS, run_damage
 
     start = time.perf_counter()
     overrides = {**study.sets, **case}
@@ -150,6 +153,10 @@ def _bus_row(study: Study, case: Mapping[str, Any]) -> dict[str, Any]:
         amplitude = float(metric.torque_rms[live, w].max()) if w in driven and live.any() else math.nan
         out[f"band_amplitude_{name}"] = amplitude
         out[f"zones_{name}"] = sum(z.wheel == name for z in metric.zones) if w in driven else 0
+    damage = run_damage(ds, dict(twin.params.values.fatigue))
+    for name in WHEELS:
+        for component in RUN_COMPONENTS:
+            out[f"damage_per_km_{component}_{name}"] = damage.get(name, {}).get(component, math.nan)
     line = drive_line_modes(stated)
     weakest = min(line, key=lambda m: m.damping_ratio) if line else None
     out.update(final_speed_kmh=float(ds["vx"].values[-1] * 3.6),

@@ -1,0 +1,72 @@
+"""Report section of the drive line's fatigue (issue 28): what the paper's oscillating scenarios cost the
+reducer, the shaft and the motor bearing, against the same manoeuvre on a smooth road, and the life each
+suppression strategy gains (read from the suppression section's rows, which carry it)."""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+#: The paper's oscillating manoeuvres whose damage the report gives (each also run on a flat road).
+SCENARIOS = ("turn-accel-dry", "turn-regen-ice", "straight-accel-dry")
+
+
+def scenario_damage(sid: str, *, flat: bool = False):
+    """``(rows, results)`` of ``tractionosc damage`` on a run of ``sid`` (on a flat road if ``flat``)."""
+    from ..bus.layout import WHEELS
+    from ..bus.scenario import load_scenario
+    from ..bus.twin import BusTwin
+    from ..fatigue.api import result_row
+    from ..fatigue.damage import history_damage
+
+    sc = load_scenario(sid)
+    if flat:
+        sc = dataclasses.replace(sc, road_profile="flat")
+    twin = BusTwin.from_scenario(sc)
+    ds = twin.run()
+    t = ds["time"].values
+    rows, results = [], []
+    for w in dict.fromkeys(twin.layout.motor_wheels):
+        wheel = WHEELS[w]
+        x = ds["wheel_torque"].values[:, w]
+        omega = ds["wheel_speed"].values[:, w]
+        for name, comp in twin.params.values.fatigue.items():
+            res = history_damage(name, comp, x, t, omega=omega, speed=ds["vx"].values)
+            rows.append(result_row(f"wheel_torque.{wheel}", "N*m", res, with_cycles=False))
+            results.append((f"{sid} {wheel}", res))
+    return rows, results
+
+
+def _g(x) -> str:
+    return "—" if x is None else f"{x:.3g}"
+
+
+def fatigue_section(figdir: Path) -> tuple[list[str], list[Path]]:
+    """The fatigue part of the report: a table per scenario and component, rough against flat, and figures."""
+    from .fatigue_figures import plot_damage
+
+    lines = ["## What the oscillation costs the drive line (issue 28)", "",
+             "Miner's damage per km of each driven wheel's components from the run's wheel torque (`tractionosc "
+             "damage RUN.nc` prints the same rows): the reducer's output stage by its load duration distribution "
+             "(ISO 6336-6, torque exponent 6.61), the drive shaft by rainflow-counted torque cycles (ASTM E1049, the "
+             "residue as half cycles, Goodman mean correction, FKM slope 8), the motor bearing by its revolutions at "
+             "each load (ISO 281, exponent 3). The S–N data are the preset's documented estimates (`[fatigue]` of "
+             "`ebus-18t`): the absolute lives scale with them, the ratios below do not. Reference: the same "
+             "manoeuvre on a flat road (no road excitation, so no oscillation).", "",
+             "| scenario | wheel | component | damage per km, class C road | flat road | ratio | DEL range class C / "
+             "flat [N·m] |", "|---|---|---|---|---|---|---|"]
+    figures = []
+    for sid in SCENARIOS:
+        rough, results = scenario_damage(sid)
+        flat, _ = scenario_damage(sid, flat=True)
+        for r, f in zip(rough, flat):
+            ratio = (r["damage_per_km"] / f["damage_per_km"]) if r["damage_per_km"] and f["damage_per_km"] else None
+            lines.append(f"| `{sid}` | {r['channel'].split('.')[1]} | {r['component']} | {_g(r['damage_per_km'])} | "
+                         f"{_g(f['damage_per_km'])} | {_g(ratio)} | {r['equivalent_range']:,.0f} / "
+                         f"{f['equivalent_range']:,.0f} |")
+        figures.append(plot_damage(results, figdir / f"damage-{sid}.png", title=f"{sid}, class C road"))
+    lines += ["", "The life each suppression strategy gains (damage per km off ÷ on, reducer and shaft) is the "
+              "last column of the suppression table above; `tractionosc suppress --json` gives "
+              "`damage_per_km_COMPONENT_off/on` and `life_factor_COMPONENT` per driven wheel.", ""]
+    lines += [f"![{p.stem}](figures/{p.name})" for p in figures] + [""]
+    return lines, figures
