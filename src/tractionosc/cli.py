@@ -729,13 +729,16 @@ def damage(file: Path = typer.Argument(..., help=RECORDING_HELP + " A bus run ne
                                                             help="Cycle count of the damage-equivalent load "
                                                                  "(default: the component's reference_cycles)."),
            duty: Optional[Path] = typer.Option(None, "--duty", help="Duty file: speed and rotation channels, torque "
-                                                                  "and rotation scales (docs/fatigue.md)."),
+                                                                  "and rotation scales (docs/validation-fatigue.md)."),
            params: Optional[str] = typer.Option(None, "--params", help="Parameter preset or file whose [fatigue] "
                                                                      "is used (default: a run's own, else ebus-18t)."),
            sn: Optional[Path] = typer.Option(None, "--sn", help="S-N file of [fatigue.NAME] tables, loads with "
                                                               "units (instead of --params)."),
            bins: int = typer.Option(32, "--bins", help="Bins of the rainflow matrix and the load duration "
                                                       "distribution (each axis)."),
+           dbc: Optional[Path] = typer.Option(None, "--dbc", help=DBC_HELP),
+           channel_map: Optional[Path] = typer.Option(None, "--map", help=MAP_HELP),
+           time_column: Optional[str] = typer.Option(None, "--time-column", help="CSV/Parquet time column (s)."),
            plot: Optional[Path] = typer.Option(None, "--plot", help="Write the rainflow matrices and load duration "
                                                                     "distributions to this PNG, SVG, PDF or JPEG."),
            as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
@@ -749,7 +752,8 @@ def damage(file: Path = typer.Argument(..., help=RECORDING_HELP + " A bus run ne
         raise UserInputError("give --params or --sn, not both", field="--sn")
     plot = _figure_out(plot, "--plot")
     result = damage_file(file, channels=channel, components=component, exponent=exponent,
-                         reference_cycles=reference_cycles, duty=duty, params=params, sn=sn, bins=bins)
+                         reference_cycles=reference_cycles, duty=duty, params=params, sn=sn, bins=bins, dbc=dbc,
+                         channel_map=channel_map, time_column=time_column)
     if plot:
         from .report.fatigue_figures import plot_damage
 

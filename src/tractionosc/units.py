@@ -213,8 +213,23 @@ def _convert_text(text: str, unit: str, *, field: str | None, source: str | None
 def unit_factor(unit: str, kind: str, *, what: str, field: str | None = None, source: str | None = None) -> float:
     """The factor that takes a channel's values in ``unit`` (as its file spells it) to the SI unit of
     ``kind``; a channel without a unit, or with one of another dimension, is refused naming ``what``."""
+    import pint
+
     target = SI_UNITS[kind]
+    label = kind.replace("_", " ")
+    allowed = f"a channel in units convertible to {target.replace('**', '^')}"
     if not unit.strip():
-        raise UserInputError(f"{what} has no unit: cannot tell whether it is a {kind.replace('_', ' ')}", source=source,
-                             field=field, allowed=f"a channel in units convertible to {target.replace('**', '^')}")
-    return _converted(1.0, unit, target, f"{what} [{unit}]", kind.replace("_", " "), field=field, source=source)
+        raise UserInputError(f"{what} has no unit: cannot tell whether it is a {label}", source=source, field=field,
+                             allowed=allowed)
+    try:
+        factor = float((1.0 * _registry().parse_units(logger_unit(unit))).to(target).magnitude)
+    except pint.errors.DimensionalityError:
+        raise UserInputError(f"{what} is in {unit}, not a {label}", source=source, field=field,
+                             allowed=allowed) from None
+    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError, AssertionError, KeyError,
+            IndexError, ZeroDivisionError):
+        raise UserInputError(f"{what}: cannot read its unit {unit[:40]!r}", source=source, field=field,
+                             allowed=allowed) from None
+    if not (math.isfinite(factor) and factor > 0):
+        raise UserInputError(f"{what}: its unit {unit[:40]!r} has no finite scale", source=source, field=field)
+    return factor

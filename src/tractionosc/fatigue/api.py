@@ -211,9 +211,10 @@ def _values(rec, name: str, kind: str, what: str, scale: float = 1.0):
 
 def damage_file(path, *, channels: Sequence[str] = (), components: Sequence[str] = (), exponent=None,
                 reference_cycles=None, duty=None, params=None, sn=None, bins: int = 32,
-                chunk: int = 1 << 20) -> DamageReport:
-    """Rows per channel and component (see :func:`result_row`), each counted in chunks of ``chunk`` samples."""
-    from ..signals.readers import read_recording
+                chunk: int = 1 << 20, dbc=None, channel_map=None, time_column=None) -> DamageReport:
+    """Rows per channel and component (see :func:`result_row`), each counted in chunks of ``chunk`` samples.
+    ``dbc``, ``channel_map`` and ``time_column`` read a recording as ``tractionosc detect`` does."""
+    from ..signals.api import load
 
     if exponent is not None and (not math.isfinite(exponent) or exponent <= 0):
         raise UserInputError(f"must be a positive number, got {exponent:g}", field="--exponent")
@@ -228,7 +229,10 @@ def damage_file(path, *, channels: Sequence[str] = (), components: Sequence[str]
         if missing:
             raise UserInputError(f"no component {missing[0]!r}", field="--component", allowed=", ".join(comps))
         comps = {c: comps[c] for c in components}
-    rec = read_recording(path)
+    if channel_map is not None or dbc is not None or time_column is not None:
+        rec = load(path, dbc=dbc, channel_map=channel_map, time_column=time_column)
+    else:
+        rec = load(path)
     is_run = rec.format == "netcdf" and any(c.startswith("wheel_torque.") for c in rec.names)
     if the_duty is None:
         if not is_run and not channels:
