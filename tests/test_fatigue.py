@@ -174,12 +174,53 @@ def bus_run(tmp_path_factory):
     from tractionosc.bus.api import simulate_scenario
 
     out = tmp_path_factory.mktemp("run") / "bus.nc"
-    simulate_scenario("straight-accel-dry", out, t_end=4.0)
-    return out
+    return out, simulate_scenario("straight-accel-dry", out, t_end=4.0)
+
+
+def test_every_bus_run_carries_its_damage_per_km(cli, bus_run):
+    """The summary, the netCDF attributes and `damage RUN.nc` give the same reducer and shaft damage per km."""
+    import xarray as xr
+
+    bus_run, summary = bus_run
+    summary = summary["damage_per_km"]
+    assert set(summary) == {"RL", "RR"} and set(summary["RL"]) == {"reducer", "shaft"}
+    rows = {(r["channel"], r["component"]): r for r in json.loads(cli("damage", bus_run, "--json").out)}
+    with xr.open_dataset(bus_run) as ds:
+        for w in ("RL", "RR"):
+            for c in ("reducer", "shaft"):
+                assert ds.attrs[f"damage_per_km_{c}.{w}"] == pytest.approx(summary[w][c], rel=1e-12)
+                assert rows[(f"wheel_torque.{w}", c)]["damage_per_km"] == pytest.approx(summary[w][c], rel=1e-12)
+
+
+def test_suppress_gives_the_damage_off_and_on_and_the_life_factor(cli):
+    r = cli("suppress", "straight-accel-dry", "--strategy", "active_damping", "--t-end", "3", "--no-linearise",
+            "--json")
+    assert r.code == 0, r.err
+    for row in json.loads(r.out):
+        for c in ("reducer", "shaft"):
+            off, on = row[f"damage_per_km_{c}_off"], row[f"damage_per_km_{c}_on"]
+            assert off > 0 and on > 0
+            assert row[f"life_factor_{c}"] == pytest.approx(off / on, rel=1e-12)
+
+
+def test_a_design_map_of_damage(cli, tmp_path):
+    import xarray as xr
+
+    out = tmp_path / "map.nc"
+    r = cli("map", "straight-accel-dry", "--x", "road.mu=0.4,0.8", "--y", "drive.shaft_stiffness=1.2e5",
+            "--metric", "damage", "--t-end", "2", "--out", out, "--plot", tmp_path / "m.png", "--json")
+    assert r.code == 0, r.err
+    data = json.loads(r.out)
+    assert data["metric"] == "damage" and len(data["cells"]) == 2
+    with xr.open_dataset(out) as ds:
+        damage = ds["damage_per_km"].values.ravel()
+    assert np.all(damage > 0)
+    for cell, d in zip(data["cells"], damage):
+        assert cell["value"] == pytest.approx(d) and cell["safe"] == bool(d <= 1e-6)
 
 
 def test_damage_of_a_bus_run_needs_nothing_else(cli, bus_run, tmp_path):
-    r = cli("damage", bus_run, "--json", "--plot", tmp_path / "d.png")
+    r = cli("damage", bus_run[0], "--json", "--plot", tmp_path / "d.png")
     assert r.code == 0, r.err
     rows = json.loads(r.out)
     assert {(x["channel"], x["component"]) for x in rows} == {

@@ -98,6 +98,8 @@ def test_a_bus_sweep_reports_every_metric_and_records_a_failed_case(cli, tmp_pat
         assert r["band_amplitude_RL"] > 0 and r["zones_RL"] == 0 and r["band_amplitude_FL"] is None
         assert 15 < r["final_speed_kmh"] < 40 and abs(r["power_balance_residual"]) < 1e-3
         assert 0 < r["drive_damping"] < 1 and 1 <= r["drive_frequency_hz"] <= 30
+        assert r["damage_per_km_reducer_RL"] > 0 and r["damage_per_km_shaft_RR"] > 0  # issue 28
+        assert r["damage_per_km_shaft_FL"] is None  # an undriven wheel
     # the drive-line damping is the number `modes` gives for that case
     modes = json.loads(cli("modes", "straight-accel-dry", "--at", "1", "--set", "road.mu=0.4", "--json").out)
     line = [m for m in modes if m["drive_line"]]
