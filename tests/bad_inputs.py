@@ -272,3 +272,68 @@ case("sweep-failing-case-save-runs", "size", ["sweep", "{tmp}/sw.toml", "--no-pr
      needle="raise run.max_steps")
 case("out-suffix-tiff-refused", "output path", ["laws", "plot", "coulomb", "--out", "{tmp}/p.tiff"],
      needle="suffix")
+
+# ---- structured input bounded (issue 30, item 4): nesting, arrays, base chains, in every kind of file --------
+DEEP_ARRAY = "x = " + "[" * 3000 + "]" * 3000 + "\n"
+DEEP_TABLE = "[" + ".".join(["t"] * 3000) + "]\nv = 1\n"
+DEEP_INLINE = "x = " + "{a = " * 1500 + "1" + "}" * 1500 + "\n"
+LONG_ARRAY = "x = [" + ", ".join("1" for _ in range(200_001)) + "]\n"
+TOML_ENTRIES = {
+    "params": (["params", "show", "{tmp}/f.toml"], "f.toml"),
+    "simulate-run-file": (["simulate", "{tmp}/f.toml", "--out", "{tmp}/o.nc"], "f.toml"),
+    "sweep-file": (["sweep", "{tmp}/f.toml", "--out", "{tmp}/o.nc", "--no-progress"], "f.toml"),
+    "system-hopf": (["hopf", "{tmp}/f.toml", "--param", "a", "--range", "0", "1"], "f.toml"),
+    "export-fmu": (["export-fmu", "{tmp}/f.toml", "--out", "{tmp}/o.fmu"], "f.toml"),
+    "channel-map": (["detect", "{R}/wheel_speeds.csv", "--map", "{tmp}/f.toml"], "f.toml"),
+    "targets": (["calibrate", "--targets", "{tmp}/f.toml", "--max-evaluations", "2", "--out", "{tmp}/o.toml"],
+                "f.toml"),
+    "duty": (["damage", "{tmp}/log.csv", "--channel", "torque", "--duty", "{tmp}/f.toml"], "f.toml"),
+    "sn": (["damage", "{tmp}/log.csv", "--channel", "torque", "--sn", "{tmp}/f.toml"], "f.toml"),
+    "map-params": (["map", "straight-accel-dry", "--x", "road.mu=0.4,0.8", "--y", "drive.shaft_damping=150,300",
+                    "--params", "{tmp}/f.toml", "--out", "{tmp}/o.nc"], "f.toml"),
+}
+for entry, (args, name) in TOML_ENTRIES.items():
+    for kind, text, needle in (("deep-array", DEEP_ARRAY, "levels deep"), ("deep-table", DEEP_TABLE, "levels deep"),
+                               ("deep-inline", DEEP_INLINE, "levels deep"), ("long-array", LONG_ARRAY, "200,001")):
+        case(f"toml-{kind}-{entry}", "structured input", args, {name: text, "log.csv": CSV_OK}, needle=needle)
+case("base-chain-40", "structured input", ["params", "show", "{tmp}/c0.toml"],
+     {f"c{k}.toml": f'base = "c{k + 1}.toml"\n' if k < 39 else 'base = "ebus-18t"\n' for k in range(40)},
+     needle="chain of more than 16")
+case("base-cycle-spelled-differently", "structured input", ["params", "show", "{tmp}/a.toml"],
+     {"a.toml": 'base = "./b.toml"\n', "b.toml": 'base = "././a.toml"\n'}, needle="its own base")
+case("scenario-deep", "structured input", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
+     {"s.toml": '[scenario]\nid = "deep"\n' + DEEP_ARRAY}, needle="levels deep")
+
+# ---- fatigue (issue 28) ----------------------------------------------------------------------------------------
+case("damage-not-a-torque", "fatigue", ["damage", "{R}/wheel_speeds.csv", "--channel", "FL"], needle="not a torque")
+case("damage-exponent-zero", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque[Nm]", "--exponent", "0"],
+     {"log.csv": CSV_OK})
+case("damage-exponent-negative", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--exponent", "-2"],
+     {"log.csv": CSV_OK}, needle="positive")
+case("damage-reference-cycles-nan", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque",
+                                                "--reference-cycles", "nan"], {"log.csv": CSV_OK}, needle="positive")
+case("damage-sn-no-units", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--sn", "{tmp}/sn.toml"],
+     {"log.csv": CSV_OK, "sn.toml": '[fatigue.shaft]\ndescription = "s"\nmethod = "rainflow"\nreference_load = 7000\n'
+                                     'reference_cycles = 1e6\nexponent = 8\n'}, needle="unit")
+case("damage-sn-goodman-without-ultimate", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--sn",
+                                                       "{tmp}/sn.toml"],
+     {"log.csv": CSV_OK, "sn.toml": '[fatigue.shaft]\ndescription = "s"\nmethod = "rainflow"\nreference_load = '
+                                     '"7 kN*m"\nreference_cycles = 1e6\nexponent = 8\nmean_correction = "goodman"\n'},
+     needle="ultimate_load")
+case("damage-too-short", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--component", "shaft"],
+     {"log.csv": "time,torque[N*m]\n0,1\n0.01,2\n"}, needle="too short")
+case("damage-no-torque-channel-named", "fatigue", ["damage", "{tmp}/log.csv"], {"log.csv": CSV_OK},
+     needle="--channel")
+case("damage-duty-not-a-table", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--duty",
+                                            "{tmp}/d.toml"], {"log.csv": CSV_OK, "d.toml": 'duty = 3\n'})
+case("damage-duty-scale-negative", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--duty",
+                                               "{tmp}/d.toml"], {"log.csv": CSV_OK, "d.toml": '[duty]\ntorque_scale = -1\n'},
+     needle="positive")
+case("damage-rotation-missing", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--duty",
+                                            "{tmp}/d.toml"], {"log.csv": CSV_OK, "d.toml": '[duty]\nrotation = "n"\n'},
+     needle="no channel 'n'")
+case("damage-bins-one", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--bins", "1"],
+     {"log.csv": CSV_OK}, needle="bins")
+case("damage-params-and-sn", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--params", "ebus-18t",
+                                         "--sn", "{tmp}/sn.toml"], {"log.csv": CSV_OK, "sn.toml": "x = 1\n"},
+     needle="not both")

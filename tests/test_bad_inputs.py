@@ -107,6 +107,7 @@ def test_bad_input(cid, cls, args, files, tmp_path, cli):
     lines = [line for line in result.err.splitlines() if line.strip()]
     assert result.code == 2, (result.code, result.err[-2000:])
     assert len(lines) == 1 and lines[0].startswith("tractionosc: error: "), result.err[-2000:]
+    assert len(lines[0]) <= 2500, f"an error line of {len(lines[0])} characters"  # bounded (issue 30, item 5)
     assert "Traceback" not in result.err + result.out
     if cid in NEEDLES:
         assert NEEDLES[cid].lower() in lines[0].lower(), lines[0]

@@ -1079,7 +1079,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     import signal
     import threading
 
-    from .interrupts import Terminated, raise_terminated, report
+    from .interrupts import Terminated, ended_by, raise_terminated, report
     from .simulate.solvers import SolverError
 
     if threading.current_thread() is threading.main_thread():
@@ -1109,20 +1109,15 @@ def main(argv: Optional[list[str]] = None) -> int:
     except SolverError as exc:  # from the user's data (parameters, equations, limits): a user error too
         typer.echo(f"tractionosc: error: solver failed: {' '.join(str(exc).split())}", err=True)
         return 2
-    except KeyboardInterrupt:
-        report("interrupted")
-        return 130
-    except Terminated:
-        report("terminated")
-        return 143
+    except (KeyboardInterrupt, Terminated) as exc:
+        return ended_by(exc)
     except SystemError as exc:
         # a signal that arrives while numba-compiled code calls back into Python comes out wrapped as
         # "returned a result with an exception set": it is still the user's Ctrl-C or SIGTERM
         cause = _interrupt_in(exc)
         if cause is None:
             raise
-        report("interrupted" if isinstance(cause, KeyboardInterrupt) else "terminated")
-        return 130 if isinstance(cause, KeyboardInterrupt) else 143
+        return ended_by(cause)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -13,17 +13,13 @@ from typing import Optional
 
 def main(argv: Optional[list[str]] = None) -> int:
     """Install the signal handling, then import and run the command line (:func:`tractionosc.cli.main`)."""
-    from .interrupts import Terminated, install, report
+    from .interrupts import Terminated, ended_by, install
 
     install()
     try:
         from .cli import main as run
-    except KeyboardInterrupt:
-        report("interrupted")
-        return 130
-    except Terminated:
-        report("terminated")
-        return 143
+    except (KeyboardInterrupt, Terminated) as exc:
+        return ended_by(exc)
     return run(argv)
 
 

@@ -7,6 +7,16 @@ it propagate so that callers can catch it. Anything else is a bug and keeps its 
 
 from __future__ import annotations
 
+#: The longest error line, characters: a message that quotes a user's value (a 10⁶-element array, a long
+#: chain of file names) is cut in each of its parts, so that the line still names the file, the key and
+#: what is allowed.
+MAX_PART = 500
+
+
+def _cut(text: str, limit: int = MAX_PART) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[:limit - 25] + f" … ({len(text):,} characters)"
+
 
 class TractionoscError(Exception):
     """Base of every error raised on purpose by tractionosc."""
@@ -29,15 +39,16 @@ class UserInputError(TractionoscError, ValueError):
 
     def one_line(self) -> str:
         where = ""
-        if self.source and self.field:
-            where = f"{self.source}: {self.field}: "
-        elif self.source:
-            where = f"{self.source}: "
-        elif self.field:
-            where = f"{self.field}: "
-        text = f"{where}{self.message}"
+        source, field = (_cut(x) if x else x for x in (self.source, self.field))
+        if source and field:
+            where = f"{source}: {field}: "
+        elif source:
+            where = f"{source}: "
+        elif field:
+            where = f"{field}: "
+        text = f"{where}{_cut(self.message, 3 * MAX_PART)}"
         if self.allowed:
-            text += f" (allowed: {self.allowed})"
+            text += f" (allowed: {_cut(self.allowed)})"
         return " ".join(text.split())
 
 

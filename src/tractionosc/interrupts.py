@@ -69,6 +69,13 @@ def report(word: str) -> None:
         sys.stderr.flush()
 
 
+def ended_by(exc: BaseException) -> int:
+    """Report an interrupt (:class:`KeyboardInterrupt` or :class:`Terminated`) and give its exit status."""
+    signum = signal.SIGINT if isinstance(exc, KeyboardInterrupt) else signal.SIGTERM
+    report(WORDS[signum])
+    return EXIT_CODES[signum]
+
+
 @contextlib.contextmanager
 def temporary(path: str | Path) -> Iterator[Path]:
     """Register ``path`` (a file or folder this process is writing) for removal should the process be

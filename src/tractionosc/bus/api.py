@@ -25,7 +25,7 @@ def list_scenarios() -> list[dict[str, Any]]:
 
 def is_scenario(id_or_path: str | Path) -> bool:
     """Whether the argument names a shipped scenario or a TOML file with a ``[scenario]`` table."""
-    import tomllib
+    from ..toml_input import parse_toml
 
     name = str(id_or_path)
     if name in scenario_ids():
@@ -35,8 +35,8 @@ def is_scenario(id_or_path: str | Path) -> bool:
         from ..io_utils import read_input
 
         try:
-            return "scenario" in tomllib.loads(read_input(path, "toml").decode("utf-8"))
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError, UserInputError):
+            return "scenario" in parse_toml(read_input(path, "toml").decode("utf-8"), str(path))
+        except (UnicodeDecodeError, UserInputError):
             return False  # the run-file reader says what is wrong with it
     return False
 

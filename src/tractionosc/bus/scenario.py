@@ -29,7 +29,6 @@ applied after the file's ``[parameters]``.
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -38,6 +37,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..errors import UserInputError
+from ..toml_input import parse_toml
 from ..units import to_si
 from .layout import BRAKE_MODES, DRIVER_MODES
 
@@ -121,10 +121,7 @@ def load_scenario(id_or_path: str | Path) -> Scenario:
         except UnicodeDecodeError:
             raise UserInputError("not UTF-8 text: not a TOML file", source=name) from None
         source = name
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise UserInputError(f"not valid TOML: {exc}", source=source) from None
+    raw = parse_toml(text, source)
     return parse_scenario(raw, source=source, text=text)
 
 

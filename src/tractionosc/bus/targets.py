@@ -119,16 +119,15 @@ def shipped_targets() -> list[str]:
 
 def load_targets(name_or_path: str | Path) -> Targets:
     """Read and check a targets file (a shipped name such as ``klimov-2023``, or a path)."""
-    import tomllib
-
     from ..params.loader import read_toml
+    from ..toml_input import parse_toml
     from ..units import to_si
     from .scenario import load_scenario
 
     text = str(name_or_path)
     if text in shipped_targets() and not Path(text).exists():
         src = f"targets {text}"
-        raw = tomllib.loads((resources.files(SHIPPED_PACKAGE) / f"{text}.toml").read_text("utf-8"))
+        raw = parse_toml((resources.files(SHIPPED_PACKAGE) / f"{text}.toml").read_text("utf-8"), f"targets {text}")
     else:
         src = text
         raw = read_toml(text)

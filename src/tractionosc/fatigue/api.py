@@ -22,7 +22,6 @@ ebus-18t``), every load with its unit (``reference_load = "7 kN*m"``).
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from typing import Any, Sequence
 
@@ -134,10 +133,11 @@ def _run_parameters(path) -> dict | None:
     if not text:
         return None
     from ..params.loader import build_parameters
+    from ..toml_input import parse_toml
 
     try:
-        return dict(build_parameters(tomllib.loads(text), origin=f"{path} (its parameters)").values.fatigue)
-    except (tomllib.TOMLDecodeError, UserInputError):
+        return dict(build_parameters(parse_toml(text, str(path)), origin=f"{path} (its parameters)").values.fatigue)
+    except UserInputError:
         return None
 
 
@@ -247,8 +247,9 @@ def damage_file(path, *, channels: Sequence[str] = (), components: Sequence[str]
     for name in channels:
         t, torque = _values(rec, name, "torque", "--channel", the_duty.torque_scale)
         if torque.size < 3 or np.ptp(torque) == 0:
-            raise UserInputError(f"channel {name!r} has {'too few samples' if torque.size < 3 else 'no variation'}: "
-                                 "no load cycle to count", source=str(path), allowed="a history with at least one cycle")
+            why = f"is too short for one load cycle ({torque.size} samples)" if torque.size < 3 else \
+                "does not vary: no load cycle to count"
+            raise UserInputError(f"channel {name!r} {why}", source=str(path), allowed="a history with at least one cycle")
         rotation = the_duty.rotation_of(name)
         if rotation is None and is_run and name.startswith("wheel_torque."):
             rotation = "wheel_speed." + name.split(".", 1)[1]

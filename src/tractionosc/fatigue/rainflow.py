@@ -27,6 +27,27 @@ import numpy as np
 from numba import njit
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _close_cycles(stack, n_stack, cyc_from, cyc_to, n_cyc):  # pragma: no cover - compiled
+    """The four-point rule on the top of the reversal stack: while the inner range of the last four
+    reversals is no larger than its neighbours, it is a cycle, and its two reversals leave the stack."""
+    while n_stack >= 4:
+        s0 = stack[n_stack - 4]
+        s1 = stack[n_stack - 3]
+        s2 = stack[n_stack - 2]
+        s3 = stack[n_stack - 1]
+        inner = abs(s2 - s1)
+        if inner <= abs(s1 - s0) and inner <= abs(s3 - s2):
+            cyc_from[n_cyc] = s1
+            cyc_to[n_cyc] = s2
+            n_cyc += 1
+            stack[n_stack - 3] = s3
+            n_stack -= 2
+        else:
+            break
+    return n_stack, n_cyc
+
+
 @njit(cache=True, nogil=True)
 def _count_chunk(x, stack, n_stack, state, cyc_from, cyc_to):  # pragma: no cover - compiled
     """Feed ``x``; state = [pending value, direction (-1, 0, 1), started (0/1)]. Returns (n_stack, n_cycles)."""
@@ -48,23 +69,10 @@ def _count_chunk(x, stack, n_stack, state, cyc_from, cyc_to):  # pragma: no cove
             direction = d
             last = v
             continue
-        # ``last`` was a reversal: push it and close what it closes (four-point rule)
+        # ``last`` was a reversal: push it and close what it closes
         stack[n_stack] = last
         n_stack += 1
-        while n_stack >= 4:
-            s0 = stack[n_stack - 4]
-            s1 = stack[n_stack - 3]
-            s2 = stack[n_stack - 2]
-            s3 = stack[n_stack - 1]
-            inner = abs(s2 - s1)
-            if inner <= abs(s1 - s0) and inner <= abs(s3 - s2):
-                cyc_from[n_cyc] = s1
-                cyc_to[n_cyc] = s2
-                n_cyc += 1
-                stack[n_stack - 3] = s3
-                n_stack -= 2
-            else:
-                break
+        n_stack, n_cyc = _close_cycles(stack, n_stack, cyc_from, cyc_to, n_cyc)
         direction = d
         last = v
     state[0] = last
@@ -76,22 +84,7 @@ def _count_chunk(x, stack, n_stack, state, cyc_from, cyc_to):  # pragma: no cove
 @njit(cache=True, nogil=True)
 def _close(stack, n_stack, cyc_from, cyc_to):  # pragma: no cover - compiled
     """The four-point rule once more after the final reversal was pushed."""
-    n_cyc = 0
-    while n_stack >= 4:
-        s0 = stack[n_stack - 4]
-        s1 = stack[n_stack - 3]
-        s2 = stack[n_stack - 2]
-        s3 = stack[n_stack - 1]
-        inner = abs(s2 - s1)
-        if inner <= abs(s1 - s0) and inner <= abs(s3 - s2):
-            cyc_from[n_cyc] = s1
-            cyc_to[n_cyc] = s2
-            n_cyc += 1
-            stack[n_stack - 3] = s3
-            n_stack -= 2
-        else:
-            break
-    return n_stack, n_cyc
+    return _close_cycles(stack, n_stack, cyc_from, cyc_to, 0)
 
 
 @dataclass

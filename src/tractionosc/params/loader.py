@@ -14,7 +14,7 @@ rescales both axle loads in proportion (the load distribution stays that of the 
 
 from __future__ import annotations
 
-import tomllib
+import os
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -23,6 +23,7 @@ from typing import Any, Mapping, get_args, get_origin
 from pydantic import BaseModel, ValidationError
 
 from ..errors import UserInputError
+from ..toml_input import parse_toml
 from ..units import to_si, unit_label
 from .fields import kind_of
 from .schema import PER_MOTOR_KEYS, PER_MOTOR_SECTIONS, BusParameters
@@ -109,16 +110,29 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     src = str(path)
     data = read_input(path, "toml")
     try:
-        return tomllib.loads(data.decode("utf-8"))
+        text = data.decode("utf-8")
     except UnicodeDecodeError:
         raise UserInputError("not UTF-8 text: not a TOML file", source=src) from None
-    except tomllib.TOMLDecodeError as exc:
-        raise UserInputError(f"TOML syntax error: {exc}", source=src) from None
+    return parse_toml(text, src)
 
 
 #: Tables a parameter file replaces as a whole when it is laid over a preset (``--params``): a file that lists
 #: two front motors means those two, not those plus the preset's rear ones.
 WHOLE_TABLES = ("axles", "motors")
+
+
+#: The longest chain of ``base =`` files (a calibrated preset over its prior is two).
+MAX_BASE_CHAIN = 16
+
+
+def _identity(name: str) -> str:
+    """A preset's name, or a file's real path: the same file spelled differently is the same file."""
+    if name in preset_names() and not Path(name).exists():
+        return f"preset:{name}"
+    try:
+        return os.path.realpath(name)
+    except (OSError, ValueError):
+        return name
 
 
 def _read_parameter_file(name_or_path: str | Path, _chain: tuple[str, ...] = ()) -> tuple[dict[str, Any], str]:
@@ -127,7 +141,7 @@ def _read_parameter_file(name_or_path: str | Path, _chain: tuple[str, ...] = ())
     text_name = str(name_or_path)
     if text_name in preset_names() and not Path(text_name).exists():
         resource = resources.files(PRESET_PACKAGE) / f"{text_name}.toml"
-        raw, origin = tomllib.loads(resource.read_text(encoding="utf-8")), f"preset {text_name}"
+        raw, origin = parse_toml(resource.read_text(encoding="utf-8"), f"preset {text_name}"), f"preset {text_name}"
     elif Path(text_name).suffix == ".toml" or Path(text_name).exists():
         raw, origin = read_toml(text_name), text_name
     else:
@@ -139,9 +153,13 @@ def _read_parameter_file(name_or_path: str | Path, _chain: tuple[str, ...] = ())
         raise UserInputError(f"got {base!r}", source=origin, field="base", allowed="a preset name or a TOML path")
     if base not in preset_names() and not Path(base).is_absolute() and not origin.startswith("preset "):
         base = str(Path(text_name).parent / base)  # a file's base is relative to the file
-    if base in _chain or base == text_name:
-        raise UserInputError(f"{base!r} is its own base", source=origin, field="base",
-                             allowed="a chain of bases without a cycle")
+    here = _identity(text_name)
+    if _identity(base) in {_identity(c) for c in _chain} | {here}:
+        raise UserInputError(f"{base!r} is its own base (a cycle after {len(_chain) + 1} files)", source=origin,
+                             field="base", allowed="a chain of bases without a cycle")
+    if len(_chain) + 1 >= MAX_BASE_CHAIN:
+        raise UserInputError(f"a chain of more than {MAX_BASE_CHAIN} files laid over each other", source=origin,
+                             field="base", allowed=f"at most {MAX_BASE_CHAIN} files in a chain of bases")
     base_raw, base_origin = _read_parameter_file(base, _chain + (text_name,))
     for table in WHOLE_TABLES:
         if table in raw:
