@@ -337,3 +337,26 @@ case("damage-bins-one", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "tor
 case("damage-params-and-sn", "fatigue", ["damage", "{tmp}/log.csv", "--channel", "torque", "--params", "ebus-18t",
                                          "--sn", "{tmp}/sn.toml"], {"log.csv": CSV_OK, "sn.toml": "x = 1\n"},
      needle="not both")
+
+# ---- numbers are numbers, names are one name (issue 30, item 5) ---------------------------------------------
+case("params-bool-as-number", "types", ["params", "show", "{tmp}/p.toml"],
+     {"p.toml": 'base = "ebus-18t"\n[drive]\nshaft_stiffness = true\n'}, needle="expected a number")
+case("params-yes-as-bool", "types", ["params", "show", "{tmp}/p.toml"],
+     {"p.toml": 'base = "ebus-18t"\n[active_damping]\nenabled = "yes"\n'}, needle="expected true or false")
+case("params-float-as-int", "types", ["params", "show", "{tmp}/p.toml"],
+     {"p.toml": 'base = "ebus-18t"\n[road]\nseed = 2.5\n'}, needle="whole number")
+case("set-bool-as-number", "types", ["params", "show", "ebus-18t", "--set", "drive.shaft_stiffness=true"],
+     needle="expected a number")
+case("system-nfkc-twin-names", "types", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc"],
+     {"s.toml": _system('x = "-ｘ"\n"ｘ" = "x"', states='["x", "ｘ"]', guess='x = 0.1\n"ｘ" = 0.2')}, needle="NFKC")
+case("fmu-nfkc-twin-names", "types", ["export-fmu", "{tmp}/s.toml", "--out", "{tmp}/o.fmu"],
+     {"s.toml": _system('x = "-ｘ"\n"ｘ" = "x"', states='["x", "ｘ"]', guess='x = 0.1\n"ｘ" = 0.2')}, needle="NFKC")
+case("system-constant-overflows", "types", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc"],
+     {"s.toml": _system('x = "-1e308*1e308*x"')}, needle="range of a double")
+case("fmu-constant-overflows", "types", ["export-fmu", "{tmp}/s.toml", "--out", "{tmp}/o.fmu"],
+     {"s.toml": _system('x = "-1e308*1e308*x"')}, needle="range of a double")
+case("tire-eval-load-absurd", "types", ["tire", "eval", "CityBus_Pac02Tire.tir", "--fz", "1e300", "--json"],
+     needle="beyond what the file describes")
+case("fatigue-name-injection", "types", ["params", "show", "{tmp}/p.toml"],
+     {"p.toml": 'base = "ebus-18t"\n[fatigue."a]\\n[road"]\ndescription = "x"\nmethod = "rainflow"\n'
+                'reference_load = "1 kN*m"\nreference_cycles = 1e6\nexponent = 5\n'}, needle="fatigue component name")

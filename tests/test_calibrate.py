@@ -146,3 +146,36 @@ def test_no_free_parameter_is_an_error():
 
     with pytest.raises(UserInputError, match="no parameter to fit"):
         parse_free([], load_parameters("ebus-18t"))
+
+
+def test_the_written_parameter_file_cannot_be_injected_by_a_file_name(tmp_path):
+    """A recording or targets file whose name holds a newline and a table header (issue 30): the written file
+    is read back with the name as one string and no table the fit did not write."""
+    from tractionosc.bus.calibrate import Fit, fitted_toml
+    from tractionosc.params import load_parameters
+    from tractionosc.toml_input import parse_toml
+
+    name = 'run"\n[road]\nmu = 0.01\n#.csv'
+    fit = Fit(parameters=[{"key": "drive.shaft_stiffness", "value": 1.3e5, "unit": "N·m/rad", "stderr": 1e3,
+                           "identifiable": True, "reason": ""},
+                          {"key": "brake.front_max_torque", "value": 1e4, "unit": "N·m", "stderr": 1e9,
+                           "identifiable": False, "reason": 'flat\n[road]\nmu = 0.02'}],
+              cost_initial=1.0, cost_final=0.5, evaluations=3, objective="spectral shape", channels=["x"])
+    text = fitted_toml(fit, str(tmp_path / name))
+    data = parse_toml(text, "written")
+    assert set(data) == {"drive"}
+    assert name in data["drive"]["shaft_stiffness"]["source"]
+    (tmp_path / "fitted.toml").write_text(text)
+    p = load_parameters("ebus-18t", layer=tmp_path / "fitted.toml")
+    assert p.values.road.mu == load_parameters("ebus-18t").values.road.mu
+    assert p.values.drive.shaft_stiffness == pytest.approx(1.3e5)
+
+
+def test_result_metadata_quotes_every_key(tmp_path):
+    """A run's parameters attribute is written by tomlkit: a component name that needs quoting round-trips."""
+    from tractionosc.params import load_parameters
+    from tractionosc.toml_input import parse_toml
+
+    p = load_parameters("ebus-18t")
+    again = parse_toml(p.to_toml(), "metadata")
+    assert again["fatigue"]["shaft"]["exponent"] == 8.0 and again["drive"]["gear_ratio"] == 22.63

@@ -239,3 +239,19 @@ def test_a_missing_compiler_is_one_line_and_writes_nothing(cli, tmp_path, monkey
     result = cli("export-fmu", EX / "belt-coulomb.toml", "--out", out)
     assert_one_line_error(result)
     assert "CC" in result.err and not out.exists() and not list(tmp_path.iterdir())
+
+
+def test_names_and_descriptions_that_xml_or_c_cannot_hold_give_a_well_formed_fmu(tmp_path):
+    """A non-ASCII model name becomes an ASCII modelIdentifier; control characters in a description are
+    replaced, and modelDescription.xml stays well-formed (issue 30)."""
+    src = (EX / "brusselator.toml").read_text(encoding="utf-8")
+    text = src.replace('name = "brusselator"', 'name = "Модель\\u0001x"\ndescription = "a\\u0007b\\u001fc <&>"', 1)
+    path = tmp_path / "s.toml"
+    path.write_text(text, encoding="utf-8")
+    fmu = tmp_path / "m.fmu"
+    export_fmu(path, fmu)
+    with zipfile.ZipFile(fmu) as z:
+        root = ET.fromstring(z.read("modelDescription.xml"))
+    ident = root.find("ModelExchange").get("modelIdentifier")
+    assert ident.isascii() and ident.isidentifier()
+    assert validate_fmu(str(fmu)) == []

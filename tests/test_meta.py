@@ -70,7 +70,13 @@ JSON_RUNS = {
                      "12", "--map", f"{EX}/road-test-map.toml", "--free", "drive.shaft_stiffness", "--no-progress"],
     ("suppress",): ["suppress", "straight-accel-dry", "--strategy", "active_damping", "--t-end", "3", "--no-linearise",
                     "--no-progress"],
+    ("damage",): ["damage", f"{EX}/road-test-straight-accel.csv", "--channel", "T_RL", "--duty",
+                  f"{EX}/duty-road-test.toml"],
 }
+
+
+def _no_nan(text: str):
+    raise AssertionError(f"{text} is not JSON")
 
 
 def _has_json(cmd) -> bool:
@@ -100,7 +106,7 @@ def test_every_json_verb_prints_valid_json(cli, path, tmp_path):
     args = [a.replace("{tmp}", str(tmp_path)) for a in JSON_RUNS[path]]
     result = cli(*args, "--json")
     assert result.code == 0, result.err
-    json.loads(result.out)
+    json.loads(result.out, parse_constant=_no_nan)  # strict JSON: no NaN or Infinity (issue 30)
 
 
 @pytest.mark.slow

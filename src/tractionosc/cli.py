@@ -36,8 +36,46 @@ app.add_typer(scenarios_app, name="scenarios")
 JSON_HELP = "Print machine-readable JSON on stdout."
 
 
+def strict_json(data: Any) -> Any:
+    """``data`` with every NaN or infinite float replaced by None (JSON has no NaN: null where a value is
+    undefined), numpy scalars and arrays as Python values; walked without recursion."""
+    import numpy as np
+
+    def clean(v: Any) -> tuple[Any, bool]:
+        if isinstance(v, (bool, np.bool_)):
+            return bool(v), False
+        if isinstance(v, (float, np.floating)):
+            return (float(v) if math.isfinite(v) else None), False
+        if isinstance(v, np.integer):
+            return int(v), False
+        if isinstance(v, np.ndarray):
+            return v.tolist(), True
+        if isinstance(v, tuple):
+            return list(v), True
+        return v, isinstance(v, (dict, list))
+
+    root, walk = clean(data)
+    holder = [root]
+    stack = [(holder, 0)] if walk else []
+    while stack:
+        parent, key = stack.pop()
+        value = parent[key]
+        if isinstance(value, dict):
+            value = parent[key] = dict(value)
+            items = list(value.items())
+        else:
+            value = parent[key] = list(value)
+            items = list(enumerate(value))
+        for k, v in items:
+            cleaned, deeper = clean(v)
+            value[k] = cleaned
+            if deeper:
+                stack.append((value, k))
+    return holder[0]
+
+
 def _print_json(data: Any) -> None:
-    typer.echo(json.dumps(data, indent=2, allow_nan=False))
+    typer.echo(json.dumps(strict_json(data), indent=2, allow_nan=False))
 
 
 def _version_callback(value: bool) -> None:
@@ -1034,7 +1072,12 @@ def tire_eval(file: str = typer.Argument(..., help="A .tir file (or the name of 
     if len(kappas) * len(alphas) > MAX_GRID_POINTS:
         raise UserInputError(f"{len(kappas)} × {len(alphas)} = {len(kappas) * len(alphas)} points",
                              field="--kappa/--alpha", allowed=f"at most {MAX_GRID_POINTS} points")
-    rows = _tire(file, mu_road).grid(fz, kappas, alphas, gamma)
+    tire = _tire(file, mu_road)
+    # the Magic Formula's load polynomials are fitted around FNOMIN: ten times it is far past any file's data
+    if fz > 10 * tire.nominal_load:
+        raise UserInputError(f"load {fz:g} N is beyond what the file describes", field="--fz",
+                             allowed=f"0 to {10 * tire.nominal_load:g} N (ten times FNOMIN = {tire.nominal_load:g} N)")
+    rows = tire.grid(fz, kappas, alphas, gamma)
     if as_json:
         _print_json(rows)
         return

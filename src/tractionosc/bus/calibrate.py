@@ -449,23 +449,29 @@ def sensitivity(run, z: np.ndarray, free: list[FreeParameter], target: Target, s
 def fitted_toml(fit: Fit, recording: str) -> str:
     """A parameter file (TOML, for ``--params``) of the identifiable fitted values, with units and their source;
     the others are listed in comments with the reason."""
-    sections: dict[str, list[str]] = {}
-    left_out = []
+    import json
+
+    import tomlkit
+
+    # every text a user chose (file names, keys, reasons quoting them) reaches the file through tomlkit's
+    # escaping, or JSON-quoted into a comment: a name holding a newline and "[road]" stays one string
+    name = json.dumps(Path(recording).name)
+    doc = tomlkit.document()
+    doc.add(tomlkit.comment(f"written by tractionosc calibrate from {name}"))
     for p in fit.parameters:
         if not p["identifiable"]:
-            left_out.append(f"# {p['key']} left out, not identifiable: {p['reason']}")
+            doc.add(tomlkit.comment(f"{json.dumps(p['key'])} left out, not identifiable: {json.dumps(p['reason'])}"))
+    for p in fit.parameters:
+        if not p["identifiable"]:
             continue
-        section, name = p["key"].split(".", 1)
+        section, key = p["key"].split(".", 1)
         unit = p["unit"].replace("·", "*").replace("²", "**2").replace("³", "**3")
-        value = f'"{p["value"]:.6g} {unit}"' if unit else f"{p['value']:.6g}"
+        value = f"{p['value']:.6g} {unit}" if unit else float(f"{p['value']:.6g}")
         source = (f"identified by calibrate from {Path(recording).name}: {fit.objective}, residual "
                   f"{fit.cost_final:.3g} (initial {fit.cost_initial:.3g}), standard error {p['stderr']:.3g}")
-        sections.setdefault(section, []).append(f'{name} = {{ value = {value}, source = "{_escape(source)}" }}')
-    lines = [f"# written by tractionosc calibrate from {Path(recording).name}", *left_out]
-    for section, entries in sections.items():
-        lines += ["", f"[{section}]", *entries]
-    return "\n".join(lines) + "\n"
-
-
-def _escape(text: str) -> str:
-    return text.replace("\\", "\\\\").replace('"', '\\"')
+        if section not in doc:
+            doc.add(section, tomlkit.table())
+        entry = tomlkit.inline_table()
+        entry.update({"value": value, "source": source})
+        doc[section][key] = entry
+    return tomlkit.dumps(doc)

@@ -57,6 +57,7 @@ class DamageReport:
 
 
 def read_duty(path) -> Duty:
+    """A duty file (see the module docstring), every key checked."""
     from ..params.loader import read_toml
 
     src = str(path)
@@ -142,6 +143,7 @@ def _run_parameters(path) -> dict | None:
 
 
 def components_for(path, *, params=None, sn=None) -> dict:
+    """The components to rate: an S–N file's, a parameter file's, a run's own, or the preset's."""
     if sn is not None:
         return read_sn(sn)
     if params is not None:

@@ -19,9 +19,10 @@ from __future__ import annotations
 
 import datetime as _dt
 import math
+import re
 from dataclasses import dataclass
 from typing import Sequence
-from xml.sax.saxutils import quoteattr
+from xml.sax.saxutils import quoteattr as _quoteattr
 
 from ..models.base import SymbolicModel
 
@@ -97,6 +98,16 @@ def variables(model: SymbolicModel, x0: Sequence[float], p0: Sequence[float], ex
 
 def _number(v: float) -> str:
     return repr(float(v))
+
+
+#: Characters XML 1.0 cannot hold at all, escaped or not (controls but tab, newline and return; lone surrogates).
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+
+
+def quoteattr(text: str) -> str:
+    """An attribute value quoted and escaped by the standard library, with the characters XML cannot hold
+    replaced by U+FFFD (a name or description with a control character stays a well-formed file)."""
+    return _quoteattr(_NOT_XML.sub("\ufffd", str(text)))
 
 
 def model_description(model: SymbolicModel, *, identifier: str, guid: str, x0: Sequence[float],

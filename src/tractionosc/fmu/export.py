@@ -59,7 +59,7 @@ def compiler() -> str:
 
 def identifier_of(name: str) -> str:
     """A C identifier for the model (the FMU's ``modelIdentifier`` and library name)."""
-    ident = re.sub(r"\W", "_", name).strip("_") or "model"
+    ident = re.sub(r"[^A-Za-z0-9_]", "_", name, flags=re.ASCII).strip("_")[:64] or "model"  # ASCII: C and file names
     return ident if not ident[0].isdigit() else f"m_{ident}"
 
 

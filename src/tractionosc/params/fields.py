@@ -6,7 +6,9 @@ from typing import Any
 
 from pydantic import ConfigDict, Field
 
-FROZEN = ConfigDict(frozen=True, extra="forbid", validate_default=True, allow_inf_nan=False)
+#: strict: a number is a number and a boolean a boolean (`shaft_stiffness = true` is not 1 N·m/rad, `dual_tires = "yes"`
+#: is not true); an int is still taken for a float.
+FROZEN = ConfigDict(frozen=True, extra="forbid", validate_default=True, allow_inf_nan=False, strict=True)
 
 
 def quantity(kind: str, description: str, default: Any = ..., **constraints: Any) -> Any:

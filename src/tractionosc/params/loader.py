@@ -77,25 +77,18 @@ class ParameterSet:
         return nested
 
     def to_toml(self) -> str:
-        """The values as a TOML document (SI numbers, sources as comments) for result metadata."""
-        lines: list[str] = []
-        section = None
+        """The values as a TOML document (SI numbers) for result metadata, written by tomlkit (keys quoted and
+        strings escaped by the library, never pasted)."""
+        import tomlkit
+
+        nested: dict[str, Any] = {}
         for row in self.rows():
             *parents, leaf = row["key"].split(".")
-            head = ".".join(parents)
-            if head != section:
-                lines.append(f"\n[{head}]" if head else "")
-                section = head
-            lines.append(f"{leaf} = {_toml_value(row['value'])}")
-        return "\n".join(lines).strip() + "\n"
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, (int, float)):
-        return repr(value)
-    return '"' + str(value).replace("\\", "\\\\").replace('"', '\\"') + '"'
+            node = nested
+            for part in parents:
+                node = node.setdefault(part, {})
+            node[leaf] = row["value"]
+        return tomlkit.dumps(nested)
 
 
 def preset_names() -> list[str]:
@@ -371,8 +364,10 @@ def one_line_error(exc: ValidationError, origin: str, *, prefix: str = "",
         allowed = ", ".join(parent.model_fields) if parent else None
     elif kind == "missing":
         message = "missing key"
-    elif kind in ("float_type", "float_parsing", "int_type", "int_parsing", "int_from_float"):
+    elif kind in ("float_type", "float_parsing"):
         message = f"expected a number, got {first.get('input')!r}"
+    elif kind in ("int_type", "int_parsing", "int_from_float"):
+        message = f"expected a whole number, got {first.get('input')!r}"
     elif kind in ("bool_type", "bool_parsing"):
         message = f"expected true or false, got {first.get('input')!r}"
     elif kind in ("string_type",):

@@ -440,6 +440,9 @@ class BusParameters(BaseModel):
         for name in self.motors:
             if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_]{0,15}", name):
                 raise ValueError(f"motor name {name!r}: a letter, then letters, digits or _ (16 at most)")
+        for name in self.fatigue:
+            if not re.fullmatch(r"[A-Za-z][A-Za-z0-9_-]{0,31}", name):
+                raise ValueError(f"fatigue component name {name!r}: a letter, then letters, digits, _ or - (32 at most)")
         for name, block in self.motors.items():
             if block.wheel is None and name not in WHEEL_POSITIONS:
                 raise ValueError(f"motor {name}: give the wheel it drives (motors.{name}.wheel, one of "

@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import ast
 import keyword
+import math
+import unicodedata
 from dataclasses import dataclass, field
 from typing import Iterable, Mapping
 
@@ -50,7 +52,14 @@ _REFUSED_BINOPS = {ast.Mod: "'%'", ast.FloorDiv: "'//'", ast.BitXor: "'^' (use *
 
 
 def check_name(name: str, *, what: str = "name", source: str | None = None) -> str:
-    """Validate a user-chosen identifier (state, parameter or variable name)."""
+    """Validate a user-chosen identifier (state, parameter or variable name).
+
+    Python reads identifiers in Unicode normal form NFKC (``ｘ`` and ``x`` are one name to its parser, so an
+    equation written with either reads the same state): a name not in that form is refused, so that two
+    declared names can never be one name to the expression parser or to generated code."""
+    if isinstance(name, str) and name.isidentifier() and unicodedata.normalize("NFKC", name) != name:
+        raise UserInputError(f"{what} {name!r} reads as {unicodedata.normalize('NFKC', name)!r} in expressions "
+                             "(Unicode NFKC)", source=source, allowed="the name in that form")
     if (not isinstance(name, str) or not name.isidentifier() or keyword.iskeyword(name)
             or name.startswith("_") or name in FUNCTIONS or name in CONSTANTS or len(name) > 64):
         raise UserInputError(
@@ -190,6 +199,10 @@ def parse_expression(text: str, names: Iterable[str], *, source: str | None = No
         raise fail("does not evaluate to a scalar expression")
     if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
         raise fail("evaluates to an infinite or undefined constant")
+    # SymPy's floats have no overflow: 1e308*1e308 is a finite 1e616 to it, an infinite literal in C and in
+    # every compiled evaluation
+    if any(not math.isfinite(float(n)) for n in expr.atoms(sp.Number) if n.is_real):
+        raise fail("holds a constant beyond the range of a double (about 1.8e308)")
     return ParsedExpression(text=text, expr=expr, symbols=table)
 
 
