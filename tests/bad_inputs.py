@@ -360,3 +360,23 @@ case("tire-eval-load-absurd", "types", ["tire", "eval", "CityBus_Pac02Tire.tir",
 case("fatigue-name-injection", "types", ["params", "show", "{tmp}/p.toml"],
      {"p.toml": 'base = "ebus-18t"\n[fatigue."a]\\n[road"]\ndescription = "x"\nmethod = "rainflow"\n'
                 'reference_load = "1 kN*m"\nreference_cycles = 1e6\nexponent = 5\n'}, needle="fatigue component name")
+
+# ---- limits before work (issue 30, item 6) ---------------------------------------------------------------------
+case("map-1e8-cells", "limits", ["map", "straight-accel-dry", "--x", "road.mu=0.1:0.9:10000", "--y",
+                                 "drive.shaft_damping=100:400:10000", "--out", "{tmp}/m.nc"], needle="100,000")
+case("map-110k-cells", "limits", ["map", "straight-accel-dry", "--x", "road.mu=0.1:0.9:332", "--y",
+                                  "drive.shaft_damping=100:400:332", "--out", "{tmp}/m.nc"], needle="cells")
+case("grid-list-too-long", "limits", ["sweep", "straight-accel-dry", "--grid",
+                                      "road.mu=" + ",".join(["0.5"] * 10_001), "--out", "{tmp}/s", "--no-progress"],
+     needle="at most 10,000")
+case("rig-shaker-1mhz", "limits", ["rig", "quarter-car", "--frequency", "1 MHz"], needle="beyond what the rig runs")
+case("rig-ten-million-seconds", "limits", ["rig", "drive-line", "--duration", "1e7"], needle="beyond what the rig runs")
+case("rig-twist-nan", "limits", ["rig", "drive-line", "--twist", "nan"], needle="twist")
+case("sweep-t-end-beyond", "limits", ["sweep", "straight-accel-dry", "--grid", "road.mu=0.5,0.8", "--t-end", "1e9",
+                                      "--out", "{tmp}/s", "--no-progress"], needle="t-end")
+TARGET = ('[[target]]\nid = "t"\nscenario = "straight-accel-dry"\nquantity = "peak_frequency"\n'
+          'channel = "wheel_torque.RL"\nrange = ["6 Hz", "7 Hz"]\ntolerance = "0.5 Hz"\n')
+case("targets-band-beyond-nyquist", "limits", ["calibrate", "--targets", "{tmp}/t.toml", "--out", "{tmp}/o.toml"],
+     {"t.toml": TARGET + 'band = ["2 Hz", "5 kHz"]\n'}, needle="Nyquist")
+case("targets-after-the-end", "limits", ["calibrate", "--targets", "{tmp}/t.toml", "--out", "{tmp}/o.toml"],
+     {"t.toml": TARGET + 'after = "100 s"\n'}, needle="ends at")

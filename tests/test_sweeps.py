@@ -256,3 +256,15 @@ def test_bad_map_options(cli, tmp_path):
         result = cli("map", "straight-accel-dry", *args, "--out", tmp_path / "m.nc")
         assert_one_line_error(result)
         assert needle in result.err and not (tmp_path / "m.nc").exists()
+
+
+def test_map_coordinates_in_mixed_units_are_converted_not_stripped():
+    """`--x 'vehicle.mass=15 t,19000 kg'` stored [15, 19000] (issue 30); now both in kg."""
+    from tractionosc.sweeps.maps import _numeric
+
+    values, unit = _numeric(["15 t", "19000 kg"], "vehicle.mass")
+    assert values.tolist() == [15000.0, 19000.0] and unit == "kg"
+    values, unit = _numeric(["15 t", "17 t"], "vehicle.mass")
+    assert values.tolist() == [15.0, 17.0] and unit == "t"
+    values, unit = _numeric([0.4, 0.8], "road.mu")
+    assert values.tolist() == [0.4, 0.8]

@@ -71,9 +71,18 @@ def _wheel(wheel: str) -> int:
     return WHEELS.index(wheel)
 
 
+#: The bounds of a rig's settings, checked before any integration (a 10⁷ s run or a 1 MHz shaker does not end).
+RIG_LIMITS = {"--duration": 600.0, "--frequency": 100.0, "--amplitude": 0.1, "--twist": 0.5}
+
+
 def _positive(value: float, name: str) -> float:
+    """``value`` if it is finite, > 0 and within :data:`RIG_LIMITS`, else one clear error naming the option."""
+    high = RIG_LIMITS.get(name)
+    allowed = f"0 < {name.lstrip('-')} <= {high:g}" if high is not None else "> 0"
     if not (math.isfinite(value) and value > 0):
-        raise UserInputError(f"must be a finite number > 0, got {value}", field=name)
+        raise UserInputError(f"must be a finite number > 0, got {value}", field=name, allowed=allowed)
+    if high is not None and value > high:
+        raise UserInputError(f"{value:g} is beyond what the rig runs", field=name, allowed=allowed)
     return float(value)
 
 
@@ -90,6 +99,9 @@ def drive_line(twin, *, motor: str | None = None, wheel: str = "locked", twist: 
     if wheel not in ("locked", "free"):
         raise UserInputError(f"wheel {wheel!r}", field="--wheel", allowed="locked, free")
     _positive(duration, "--duration")
+    if not (math.isfinite(twist) and twist != 0 and abs(twist) <= RIG_LIMITS["--twist"]):
+        raise UserInputError(f"initial twist {twist}", field="--twist",
+                             allowed=f"a finite twist, 0 < |twist| <= {RIG_LIMITS['--twist']:g} rad")
     j, m, w = _motor(twin, motor)
     p = twin.p.copy()
     p[m + M.ETA_GEAR] = 1.0

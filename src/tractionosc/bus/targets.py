@@ -117,6 +117,16 @@ def shipped_targets() -> list[str]:
     return sorted(p.name[:-5] for p in resources.files(SHIPPED_PACKAGE).iterdir() if p.name.endswith(".toml"))
 
 
+def check_measurable(band, after: float, sample_rate: float, t_end: float, *, source: str, where: str) -> None:
+    """Refuse a target its run cannot measure: a band past the run's Nyquist frequency, a window after its end."""
+    if band[1] >= sample_rate / 2:
+        raise UserInputError(f"band up to {band[1]:g} Hz on a run sampled at {sample_rate:g} Hz", source=source,
+                             field=f"{where}.band", allowed=f"HIGH < {sample_rate / 2:g} Hz (the run's Nyquist frequency)")
+    if after >= t_end:
+        raise UserInputError(f"after = {after:g} s on a run that ends at {t_end:g} s", source=source,
+                             field=f"{where}.after", allowed=f"after < {t_end:g} s")
+
+
 def load_targets(name_or_path: str | Path) -> Targets:
     """Read and check a targets file (a shipped name such as ``klimov-2023``, or a path)."""
     from ..params.loader import read_toml
@@ -163,7 +173,7 @@ def load_targets(name_or_path: str | Path) -> Targets:
             raise UserInputError(f"channel {channel!r}", source=src, field=f"{where}.channel",
                                  allowed=f"VARIABLE.COLUMN with VARIABLE one of {', '.join(allowed_vars)}")
         try:
-            load_scenario(str(item["scenario"]))
+            scenario = load_scenario(str(item["scenario"]))
         except UserInputError as exc:
             raise UserInputError(exc.message, source=src, field=f"{where}.scenario", allowed=exc.allowed) from None
         kind = "frequency" if quantity == "peak_frequency" else VARIABLE_KINDS[variable]
@@ -197,6 +207,7 @@ def load_targets(name_or_path: str | Path) -> Targets:
         before = to_si(item["before"], "time", field=f"{where}.before", source=src) if "before" in item else math.inf
         if not before > after:
             raise UserInputError(f"before {before:g} s is not after {after:g} s", source=src, field=f"{where}.before")
+        check_measurable(band, after, scenario.sample_rate, scenario.t_end, source=src, where=where)
         during = item.get("during", "all")
         if during not in DURING:
             raise UserInputError(f"got {during!r}", source=src, field=f"{where}.during", allowed=", ".join(DURING))

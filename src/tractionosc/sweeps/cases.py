@@ -61,8 +61,12 @@ def parse_grid(text: str, *, field: str = "--grid") -> tuple[str, list[Any]]:
             raise UserInputError("N = 1 needs LO = HI", field=f"{field} {key}")
         return key, [_value(v, lo_unit) for v in np.linspace(lo, hi, n)]
     if len(parts) == 1:
+        items = spec.split(",")
+        if len(items) > MAX_GRID_POINTS:
+            raise UserInputError(f"{len(items):,} values", field=f"{field} {key}",
+                                 allowed=f"at most {MAX_GRID_POINTS:,}")
         values = []
-        for item in spec.split(","):
+        for item in items:
             number, unit = _number(item, field=f"{field} {key}")
             values.append(_value(number, unit))
         return key, values

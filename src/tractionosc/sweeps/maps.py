@@ -27,7 +27,7 @@ import numpy as np
 
 from ..errors import UserInputError
 from ..units import split_quantity
-from .cases import parse_grid
+from .cases import MAX_CASES, parse_grid
 from .executors import check_scheduler, run_cases
 from .study import bus_study
 
@@ -37,25 +37,40 @@ METRICS = ("band_amplitude", "drive_damping", "zones", "damage")
 DESIGN_LIFE_KM = 1.0e6
 
 
-def parameter_unit(key: str) -> str:
-    """The SI unit a bus parameter's plain numbers are in (``drive.shaft_stiffness`` → ``N·m/rad``), or ''."""
+def _kind(key: str) -> str | None:
+    """The unit kind of a bus parameter (``drive.shaft_stiffness`` → ``torsional_stiffness``), or None."""
     from ..params.fields import kind_of
     from ..params.loader import load_parameters
-    from ..units import unit_label
 
     section, _, name = key.partition(".")
     model = getattr(load_parameters("ebus-18t").values, section, None)
     info = type(model).model_fields.get(name) if model is not None and hasattr(type(model), "model_fields") else None
-    kind = kind_of(info) if info is not None else None
+    return kind_of(info) if info is not None else None
+
+
+def parameter_unit(key: str) -> str:
+    """The SI unit a bus parameter's plain numbers are in (``drive.shaft_stiffness`` → ``N·m/rad``), or ''."""
+    from ..units import unit_label
+
+    kind = _kind(key)
     return unit_label(kind) if kind and kind != "dimensionless" else ""
 
 
 def _numeric(values: list[Any], key: str) -> tuple[np.ndarray, str]:
-    """The grid values as numbers and their unit (as written, or the parameter's SI unit for plain numbers)."""
+    """The grid values as numbers and their unit: as written where every value has the same unit, else each
+    converted to the parameter's SI unit (``15 t,19000 kg`` → 15000, 19000 kg, never 15 and 19000)."""
+    from ..units import to_si
+
     units = {split_quantity(v)[1] if isinstance(v, str) else "" for v in values}
-    unit = units.pop() if len(units) == 1 else ""
-    return np.array([split_quantity(v)[0] if isinstance(v, str) else float(v) for v in values]), \
-        unit or parameter_unit(key)
+    if len(units) == 1:
+        unit = units.pop()
+        return np.array([split_quantity(v)[0] if isinstance(v, str) else float(v) for v in values]), \
+            unit or parameter_unit(key)
+    kind = _kind(key)
+    if kind is None:
+        raise UserInputError(f"values in different units ({', '.join(sorted(u or 'none' for u in units))}) for a key "
+                             "without a unit kind", field=key, allowed="one unit for every value")
+    return np.array([to_si(v, kind, field=key) for v in values]), parameter_unit(key)
 
 
 def design_map(target: str, x: str, y: str, *, metric: str = "band_amplitude", sets: Mapping[str, Any] | None = None,
@@ -74,7 +89,12 @@ def design_map(target: str, x: str, y: str, *, metric: str = "band_amplitude", s
     ykey, ys = parse_grid(y, field="--y")
     if xkey == ykey:
         raise UserInputError(f"--x and --y both vary {xkey}", field="--y", allowed="two different keys")
-    cases = [{xkey: xv, ykey: yv} for yv in ys for xv in xs]
+    if len(xs) * len(ys) > MAX_CASES:  # refused before any case is built (10⁸ cells would not fit in memory)
+        raise UserInputError(f"{len(xs)} × {len(ys)} = {len(xs) * len(ys):,} cells", field="--x/--y",
+                             allowed=f"at most {MAX_CASES:,}")
+    xv, xunit = _numeric(xs, xkey)  # before any run: a grid that cannot be drawn is refused first
+    yv, yunit = _numeric(ys, ykey)
+    cases = [{xkey: x_, ykey: y_} for y_ in ys for x_ in xs]
     study = bus_study(target, [xkey, ykey], cases, sets=sets, t_end=t_end, at=at, closed_loop=closed_loop,
                       params_file=params_file)
     rows: list[dict | None] = [None] * len(cases)
@@ -99,8 +119,6 @@ def design_map(target: str, x: str, y: str, *, metric: str = "band_amplitude", s
     value = {"band_amplitude": amplitude, "zones": zones, "drive_damping": damping, "damage": damage}[metric]
     safe = {"band_amplitude": amplitude < TORQUE_THRESHOLD, "zones": zones == 0,
             "drive_damping": ~(damping <= 0.0), "damage": damage <= 1.0 / DESIGN_LIFE_KM}[metric] & ~failed
-    xv, xunit = _numeric(xs, xkey)
-    yv, yunit = _numeric(ys, ykey)
     errors = np.array([r["error"] for r in rows], dtype=object).reshape(shape)
     ds = xr.Dataset(
         {"value": (("y", "x"), value, {"long_name": metric}),

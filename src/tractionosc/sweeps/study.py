@@ -62,14 +62,14 @@ def bus_study(target: str, keys: list[str], cases: list[dict], *, sets: Mapping[
               t_end: float | None = None, at: float = 0.0, closed_loop: bool = False,
               params_file: str | None = None) -> Study:
     """A study of a bus scenario; its keys are checked (a name the parameters lack is an error before any run)."""
-    from ..bus.scenario import load_scenario
+    from ..bus.scenario import T_END_MAX, load_scenario
     from ..params.loader import load_parameters
 
     scenario = load_scenario(target)
     if not math.isfinite(at) or at < 0:
         raise UserInputError(f"--at {at}", field="--at", allowed=">= 0 s")
-    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
-        raise UserInputError(f"--t-end {t_end}", field="--t-end", allowed="> 0 s")
+    if t_end is not None and not (math.isfinite(t_end) and 0 < t_end <= T_END_MAX):  # before any case fails on it
+        raise UserInputError(f"--t-end {t_end:g}", field="--t-end", allowed=f"0 < t_end <= {T_END_MAX:g} s")
     end = t_end if t_end is not None else scenario.t_end
     if at > end:
         raise UserInputError(f"--at {at} s is after the run's end ({end:g} s)", field="--at")
