@@ -3,6 +3,7 @@ killed, then resumed), failed cases recorded, and design maps whose linear bound
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -268,3 +269,72 @@ def test_map_coordinates_in_mixed_units_are_converted_not_stripped():
     assert values.tolist() == [15.0, 17.0] and unit == "t"
     values, unit = _numeric([0.4, 0.8], "road.mu")
     assert values.tolist() == [0.4, 0.8]
+
+
+# ---- schedulers (issue 30, item 3): validated addresses, peers that are not Dask, nothing left behind -----------
+@contextlib.contextmanager
+def _peer(answer: bytes | None):
+    """A loopback server that accepts one connection and sends ``answer`` (None: says nothing), bounded in time."""
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen(4)
+    server.settimeout(10)
+    stop = threading.Event()
+
+    def serve():
+        while not stop.is_set():
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                return
+            with conn:
+                if answer:
+                    conn.sendall(answer)
+                stop.wait(8)
+
+    thread = threading.Thread(target=serve, daemon=True)
+    thread.start()
+    try:
+        yield f"tcp://127.0.0.1:{server.getsockname()[1]}"
+    finally:
+        stop.set()
+        server.close()
+        thread.join(10)
+
+
+@pytest.mark.parametrize("address", ["tcp://host", "tcp://host:0", "tcp://host:99999", "tcp://:8786",
+                                     "tcp://h:8786; rm -rf ~", "tcp://h:8786/path", "tcp://h :8786", "udp://h:1"])
+def test_a_scheduler_address_is_validated(address):
+    from tractionosc.errors import UserInputError
+    from tractionosc.sweeps.executors import check_scheduler
+
+    with pytest.raises(UserInputError):
+        check_scheduler(address)
+
+
+@pytest.mark.parametrize("answer,needle", [(None, "did not answer"),
+                                           (b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n", "not as a Dask"),
+                                           (b"\x08\x00\x00\x00\x00\x00\x00\x00garbage!", "not as a Dask")],
+                         ids=["silent", "http", "garbage"])
+def test_a_peer_that_is_not_a_dask_scheduler_is_a_clean_error_and_leaves_no_store(cli, tmp_path, answer, needle):
+    with _peer(answer) as address:
+        start = time.monotonic()
+        result = cli("sweep", "straight-accel-dry", "--grid", "road.mu=0.5,0.8", "--t-end", "0.5", "--out",
+                     tmp_path / "store", "--scheduler", address, "--no-progress")
+        assert time.monotonic() - start < 8
+    assert_one_line_error(result)
+    assert needle in result.err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_real_dask_scheduler_passes_the_probe():
+    distributed = pytest.importorskip("distributed")
+    from tractionosc.sweeps.executors import probe_scheduler
+
+    with distributed.LocalCluster(n_workers=0, processes=False, protocol="tcp", host="127.0.0.1",
+                                  dashboard_address=None) as cluster:
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        probe_scheduler(cluster.scheduler_address)

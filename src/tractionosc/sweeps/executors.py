@@ -18,6 +18,10 @@ scattered anew.
 from __future__ import annotations
 
 import multiprocessing as mp
+import re
+import socket
+import struct
+import time
 import uuid
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any, Iterable, Iterator
@@ -29,11 +33,63 @@ SCHEDULERS = ("processes", "local", "tcp://HOST:PORT")
 MAX_ATTEMPTS = 4  # submissions of one case to Dask after its inputs were lost with a worker
 
 
+#: ``tcp://HOST:PORT``: a host name or IPv4 address, or an IPv6 address in brackets, and a numeric port — nothing
+#: else (no path, no query, no spaces or shell text).
+_ADDRESS = re.compile(r"tcp://(?P<host>[A-Za-z0-9](?:[A-Za-z0-9.-]{0,252})|\[[0-9A-Fa-f:.]{2,45}\]):(?P<port>[0-9]{1,5})")
+#: Seconds a scheduler has to answer the connection with its handshake.
+CONNECT_TIMEOUT = 5.0
+#: The largest handshake a scheduler sends (a few hundred bytes; garbage read as a length is refused).
+MAX_HANDSHAKE = 1 << 20
+
+
 def check_scheduler(name: str) -> str:
-    """The scheduler name, checked: ``processes``, ``local`` or a ``tcp://`` address."""
-    if name in ("processes", "local") or (name.startswith("tcp://") and len(name) > 6):
+    """The scheduler name, checked: ``processes``, ``local`` or a ``tcp://HOST:PORT`` address (port 1–65535)."""
+    if name in ("processes", "local"):
         return name
-    raise UserInputError(f"unknown scheduler {name!r}", field="--scheduler", allowed=", ".join(SCHEDULERS))
+    m = _ADDRESS.fullmatch(name) if isinstance(name, str) else None
+    if m and 1 <= int(m.group("port")) <= 65535:
+        return name
+    raise UserInputError(f"unknown scheduler {name[:80]!r}" if not name.startswith("tcp://") else
+                         f"not an address: {name[:80]!r}", field="--scheduler", allowed=", ".join(SCHEDULERS) +
+                         " (a host name or IP address and a port 1-65535)")
+
+
+def _read_exactly(sock: socket.socket, n: int, deadline: float) -> bytes:
+    data = b""
+    while len(data) < n:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            raise TimeoutError
+        sock.settimeout(left)
+        chunk = sock.recv(min(n - len(data), 65536))
+        if not chunk:
+            raise ConnectionError("closed")
+        data += chunk
+    return data
+
+
+def probe_scheduler(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Refuse a ``tcp://`` peer that is not a Dask scheduler before Dask talks to it.
+
+    A Dask server writes its handshake first, framed by an 8-byte little-endian length (``distributed.comm.tcp``):
+    a peer that accepts and never writes would hang the client, and one that writes anything else (an HTTP
+    server, garbage) has its first bytes read as a length — 450 PiB, allocated. Here: an answer within
+    ``timeout``, a length of at most :data:`MAX_HANDSHAKE`, and a handshake that names its pickle protocol."""
+    m = _ADDRESS.fullmatch(check_scheduler(address))
+    host, port = m.group("host").strip("[]"), int(m.group("port"))
+    deadline = time.monotonic() + timeout
+    try:
+        with socket.create_connection((host, port), timeout=timeout) as sock:
+            (n,) = struct.unpack("<Q", _read_exactly(sock, 8, deadline))
+            if not 0 < n <= MAX_HANDSHAKE or b"pickle-protocol" not in _read_exactly(sock, n, deadline):
+                raise UserInputError(f"{address} answers, but not as a Dask scheduler", field="--scheduler",
+                                     allowed="a running Dask scheduler's tcp://HOST:PORT")
+    except TimeoutError:
+        raise UserInputError(f"{address} did not answer as a Dask scheduler within {timeout:g} s",
+                             field="--scheduler", allowed="a running Dask scheduler's tcp://HOST:PORT") from None
+    except OSError as exc:
+        raise UserInputError(f"cannot reach the Dask scheduler at {address} ({exc.strerror or type(exc).__name__})",
+                             field="--scheduler", allowed="a running Dask scheduler's tcp://HOST:PORT") from None
 
 
 def run_cases(study: Study, indices: Iterable[int], *, scheduler: str = "processes",
@@ -72,6 +128,7 @@ def dask_client(scheduler: str, workers: int):
     if scheduler == "local":
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
         return Client(cluster), cluster
+    probe_scheduler(scheduler)
     try:
         return Client(scheduler, timeout="10s"), None
     except (OSError, TimeoutError) as exc:

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-from .executors import check_scheduler, run_cases
+from .executors import check_scheduler, probe_scheduler, run_cases
 from .store import CaseStore, read_table
 from .study import Study
 
@@ -30,6 +30,8 @@ def run_study(study: Study, store: str | Path, *, scheduler: str = "processes", 
     Time left is the mean time per case computed in this run times the cases left (cases resumed from the
     store do not count)."""
     check_scheduler(scheduler)
+    if scheduler.startswith("tcp://"):
+        probe_scheduler(scheduler)  # before the store exists: a failed connection leaves nothing behind
     cases = CaseStore(store)
     done = cases.open(study.manifest(), resume=resume)
     todo = [i for i in range(len(study.cases)) if i not in done]
