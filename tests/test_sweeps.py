@@ -210,6 +210,53 @@ def test_killing_the_whole_sweep_then_resuming_computes_only_the_missing_cases(t
     assert without_timing(json.loads(resumed.stdout)) == uninterrupted
 
 
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[1]) == pid:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _running(pid: int) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:
+        return False
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="workers end with their parent through Linux prctl")
+def test_workers_end_when_the_sweep_is_killed(tmp_path):
+    """SIGKILL of the sweep's own process (not its group): its workers are gone within seconds (issue 30)."""
+    run_file = slow_belt(tmp_path)
+    cmd = [sys.executable, "-m", "tractionosc", "sweep", str(run_file), "--grid",
+           "model.belt_speed=" + ",".join(map(str, SPEEDS)), "--out", str(tmp_path / "store"), "--workers", "2",
+           "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        deadline = time.monotonic() + 120
+        while len(_children(proc.pid)) < 2 and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.05)
+        workers = _children(proc.pid)
+        assert len(workers) >= 2, "the sweep started no workers"
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait()
+        deadline = time.monotonic() + 10
+        alive = workers
+        while alive and time.monotonic() < deadline:
+            time.sleep(0.1)
+            alive = [w for w in alive if _running(w)]
+        assert not alive, f"workers {alive} outlived the sweep"
+    finally:
+        for w in _children(proc.pid):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(w, signal.SIGKILL)
+
+
 def test_a_sweep_file_still_writes_one_table(cli, tmp_path):
     result = cli("sweep", EX / "sweep-belt-speed.toml", "--out", tmp_path / "s.nc", "--no-progress", "--json")
     assert result.code == 0, result.err
@@ -338,3 +385,105 @@ def test_a_real_dask_scheduler_passes_the_probe():
                                   dashboard_address=None) as cluster:
         assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
         probe_scheduler(cluster.scheduler_address)
+
+
+# ---- stores that cannot mix or lose (issue 30, item 2) ---------------------------------------------------------
+def _belt_store(cli, tmp_path, *extra):
+    run_file = tmp_path / "belt.toml"
+    if not run_file.exists():
+        run_file.write_text((EX / "belt-stribeck.toml").read_text())
+    store = tmp_path / "store"
+    args = ["sweep", run_file, "--grid", "model.belt_speed=0.6,0.9,1.2", "--t-end", "5", "--out", store,
+            "--no-progress", "--workers", "1", *extra]
+    return run_file, store, args
+
+
+def test_resume_refuses_a_study_whose_inputs_changed_naming_them(cli, tmp_path):
+    run_file, store, args = _belt_store(cli, tmp_path)
+    assert cli(*args).code == 0
+    run_file.write_text(run_file.read_text().replace("t_end = 200.0", "t_end = 201.0"))
+    result = cli(*args, "--resume")
+    assert_one_line_error(result)
+    assert "run file changed" in result.err
+
+
+def test_resume_of_a_bus_study_refuses_an_edited_parameter_file(cli, tmp_path):
+    params = tmp_path / "p.toml"
+    params.write_text('base = "ebus-18t"\n[drive]\ngear_efficiency = 0.96\n')
+    args = ["sweep", "straight-accel-dry", "--grid", "drive.shaft_damping=300", "--t-end", "0.5", "--out",
+            tmp_path / "store", "--params", params, "--no-progress"]
+    assert cli(*args).code == 0
+    params.write_text('base = "ebus-18t"\n[drive]\ngear_efficiency = 0.95\n')
+    result = cli(*args, "--resume")
+    assert_one_line_error(result)
+    assert "parameters changed" in result.err
+
+
+def test_damaged_case_files_are_recomputed_and_foreign_ones_refused(cli, tmp_path):
+    run_file, store, args = _belt_store(cli, tmp_path)
+    reference = without_timing(json.loads(cli(*args, "--json").out))
+    cases = store / "cases"
+    (cases / "case-000001.parquet").write_bytes((cases / "case-000001.parquet").read_bytes()[:40])  # truncated
+    (cases / "case-000002.parquet").write_bytes(b"")  # empty
+    (cases / "notes.txt").write_text("a stray file")
+    (cases / "case-abc.parquet").write_text("not a case name")
+    resumed = cli(*args, "--resume", "--json")
+    assert resumed.code == 0, resumed.err
+    assert without_timing(json.loads(resumed.out)) == reference
+    # a case file that is another case's row, and one beyond the study: refused by name, nothing recomputed
+    (cases / "case-000002.parquet").write_bytes((cases / "case-000000.parquet").read_bytes())
+    result = cli(*args, "--resume")
+    assert_one_line_error(result)
+    assert "case-000002.parquet" in result.err and "another case" in result.err
+    (cases / "case-000002.parquet").unlink()
+    (cases / "case-000009.parquet").write_bytes((cases / "case-000000.parquet").read_bytes())
+    result = cli(*args, "--resume")
+    assert_one_line_error(result)
+    assert "beyond the study" in result.err
+
+
+@pytest.mark.parametrize("content", ["[]", "null", b"\xff\xfe\x00", "{", "@fifo", "@devzero"],
+                         ids=["list", "null", "not-utf8", "truncated", "fifo", "dev-zero"])
+def test_a_damaged_study_file_is_one_clear_error(cli, tmp_path, content):
+    run_file, store, args = _belt_store(cli, tmp_path)
+    assert cli(*args).code == 0
+    manifest = store / "study.json"
+    manifest.unlink()
+    if content == "@fifo":
+        os.mkfifo(manifest)
+    elif content == "@devzero":
+        manifest.symlink_to("/dev/zero")
+    elif isinstance(content, bytes):
+        manifest.write_bytes(content)
+    else:
+        manifest.write_text(content)
+    with time_limit(20):
+        result = cli(*args, "--resume")
+    assert_one_line_error(result)
+
+
+def test_cases_folder_that_is_a_file_or_missing(cli, tmp_path):
+    run_file, store, args = _belt_store(cli, tmp_path)
+    reference = without_timing(json.loads(cli(*args, "--json").out))
+    import shutil
+
+    shutil.rmtree(store / "cases")
+    resumed = cli(*args, "--resume", "--json")  # nothing stored: every case computed again
+    assert resumed.code == 0 and without_timing(json.loads(resumed.out)) == reference
+    shutil.rmtree(store / "cases")
+    (store / "cases").write_text("a file")
+    assert_one_line_error(cli(*args, "--resume"))
+
+
+@contextlib.contextmanager
+def time_limit(seconds: int):
+    def on_alarm(signum, frame):
+        raise TimeoutError(f"no answer within {seconds} s")
+
+    old = signal.signal(signal.SIGALRM, on_alarm)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, old)

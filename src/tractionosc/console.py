@@ -15,8 +15,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     """Install the signal handling, then import and run the command line (:func:`tractionosc.cli.main`)."""
     from .interrupts import Terminated, ended_by, install
 
-    install()
     try:
+        install()  # a signal may arrive between its first handler and its last line: inside the try
         from .cli import main as run
     except (KeyboardInterrupt, Terminated) as exc:
         return ended_by(exc)

@@ -11,25 +11,24 @@ def plot_damage(results, path, *, title=""):
     """One row per (channel, result): the rainflow matrix (range × mean, counts, log colour) and the load
     duration distribution (revolutions per torque bin; seconds where the input has no rotation)."""
     plt = _pyplot()
-    from matplotlib.colors import LogNorm
-
     shown = {}
     for channel, res in results:  # one picture per channel: its counts are the same for every component
         shown.setdefault(channel, res)
     fig, axes = plt.subplots(len(shown), 2, figsize=(10, 3.4 * len(shown)), squeeze=False)
     for (channel, res), (ax_m, ax_l) in zip(shown.items(), axes):
-        m = np.where(res.matrix > 0, res.matrix, np.nan)
-        mesh = ax_m.pcolormesh(res.mean_edges / 1e3, res.range_edges / 1e3, m,
-                               norm=LogNorm(vmin=max(np.nanmin(m), 0.5), vmax=max(np.nanmax(m), 1.0))
-                               if np.isfinite(m).any() else None, cmap="viridis", shading="flat")
-        fig.colorbar(mesh, ax=ax_m, label="cycles (half = 0.5)")
+        # log10 of the counts on a linear colour scale, empty cells blank (the interactive report draws the same)
+        m = np.where(res.matrix > 0, np.log10(np.where(res.matrix > 0, res.matrix, 1.0)), np.nan)
+        mesh = ax_m.pcolormesh(res.mean_edges / 1e3, res.range_edges / 1e3, m, cmap="viridis", shading="flat")
+        fig.colorbar(mesh, ax=ax_m, label="log10 cycles (half = 0.5)")
         ax_m.set_xlabel("mean torque [kN·m]")
         ax_m.set_ylabel("torque range [kN·m]")
         ax_m.set_title(f"{channel}: rainflow matrix, {res.cycles_counted:g} cycles", fontsize=9)
         use_revs = res.revolutions > 0
         values = res.ldd if use_revs else res.ldd_time
-        centres = 0.5 * (res.torque_edges[1:] + res.torque_edges[:-1]) / 1e3
-        ax_l.bar(centres, values, width=np.diff(res.torque_edges) / 1e3, color="tab:orange", edgecolor="none")
+        # a step curve over the bins (empty bins left out on the log axis)
+        x = np.repeat(res.torque_edges / 1e3, 2)[1:-1]
+        y = np.repeat(np.where(values > 0, values, np.nan), 2)
+        ax_l.plot(x, y, color="tab:orange", lw=1.2)
         ax_l.set_yscale("log" if np.any(values > 0) else "linear")
         ax_l.set_xlabel("torque at the wheel [kN·m]")
         ax_l.set_ylabel("revolutions" if use_revs else "time [s]")

@@ -50,12 +50,44 @@ class Study:
     params_file: str | None = None
     settle: float = 0.5
     base: dict | None = None
+    #: content hashes of everything the rows depend on beyond the manifest's settings (:func:`study_inputs`)
+    inputs: dict = field(default_factory=dict)
 
     def manifest(self) -> dict[str, Any]:
         """What identifies the study in its store (``--resume`` continues only the same study)."""
         return {"kind": self.kind, "target": self.target, "keys": list(self.keys), "cases": list(self.cases),
                 "sets": self.sets, "t_end": self.t_end, "at": self.at, "closed_loop": self.closed_loop,
-                "params_file": self.params_file, "settle": self.settle}
+                "params_file": self.params_file, "settle": self.settle, "inputs": self.inputs}
+
+
+def _sha(data: bytes | str) -> str:
+    import hashlib
+
+    return hashlib.sha256(data.encode("utf-8") if isinstance(data, str) else data).hexdigest()
+
+
+def study_inputs(kind: str, target: str, params_file: str | None = None) -> dict[str, str]:
+    """What a study's rows depend on besides its settings, by content: the package version; for a bus study the
+    scenario file, the parameters it resolves to (preset, ``--params`` file and its ``base =`` chain) and the
+    tyre file; for a run file its text. ``--resume`` refuses a store whose inputs differ, naming them."""
+    from .. import __version__
+
+    out = {"tractionosc version": __version__}
+    if kind == "bus":
+        from ..bus.scenario import load_scenario
+        from ..data import tire_path
+        from ..params.loader import load_parameters
+
+        scenario = load_scenario(target)
+        params = load_parameters(scenario.preset, scenario.overrides, layer=params_file)
+        out["scenario file"] = _sha(scenario.text)
+        out["parameters"] = _sha(params.to_toml())
+        out["tyre file"] = _sha(tire_path(params.values.tire.tir_file).read_bytes())
+    else:
+        from ..io_utils import read_input
+
+        out["run file"] = _sha(read_input(target, "toml"))
+    return out
 
 
 def bus_study(target: str, keys: list[str], cases: list[dict], *, sets: Mapping[str, Any] | None = None,
@@ -78,7 +110,8 @@ def bus_study(target: str, keys: list[str], cases: list[dict], *, sets: Mapping[
     if str(target).endswith(".toml"):
         target = str(Path(target).resolve())
     return Study("bus", str(target), tuple(keys), tuple(cases), dict(sets or {}), t_end, float(at), closed_loop,
-                 str(Path(params_file).resolve()) if params_file else None)
+                 str(Path(params_file).resolve()) if params_file else None,
+                 inputs=study_inputs("bus", str(target), params_file))
 
 
 def run_file_study(path: str | Path, keys: list[str], cases: list[dict], *, settle: float = 0.5,
@@ -90,7 +123,7 @@ def run_file_study(path: str | Path, keys: list[str], cases: list[dict], *, sett
     if t_end is not None:
         base = dict(base, run={**base.get("run", {}), "t_end": t_end})
     study = Study("run-file", str(Path(path).resolve()), tuple(keys), tuple(cases), {}, t_end, 0.0, False, None,
-                  float(settle), base)
+                  float(settle), base, inputs=study_inputs("run-file", str(Path(path).resolve())))
     for i in range(len(cases)):
         _run_file_config(study, i)
     return study
