@@ -380,3 +380,76 @@ case("targets-band-beyond-nyquist", "limits", ["calibrate", "--targets", "{tmp}/
      {"t.toml": TARGET + 'band = ["2 Hz", "5 kHz"]\n'}, needle="Nyquist")
 case("targets-after-the-end", "limits", ["calibrate", "--targets", "{tmp}/t.toml", "--out", "{tmp}/o.toml"],
      {"t.toml": TARGET + 'after = "100 s"\n'}, needle="ends at")
+
+# ---- structured input over the remaining entry points (issue 30, items 4 and 8) --------------------------------
+MORE_TOML_ENTRIES = {
+    "modes-params": (["modes", "straight-accel-dry", "--params", "{tmp}/f.toml"], "f.toml"),
+    "suppress-params": (["suppress", "straight-accel-dry", "--strategy", "active_damping", "--params",
+                         "{tmp}/f.toml"], "f.toml"),
+    "rig-params": (["rig", "drive-line", "--params", "{tmp}/f.toml"], "f.toml"),
+    "simulate-bus-params": (["simulate", "straight-accel-dry", "--params", "{tmp}/f.toml", "--out", "{tmp}/o.nc",
+                             "--no-progress"], "f.toml"),
+    "sweep-params": (["sweep", "straight-accel-dry", "--grid", "road.mu=0.5", "--params", "{tmp}/f.toml", "--out",
+                      "{tmp}/s", "--no-progress"], "f.toml"),
+    "sweep-cases-toml": (["sweep", "straight-accel-dry", "--cases", "{tmp}/f.toml", "--out", "{tmp}/s",
+                          "--no-progress"], "f.toml"),
+    "cycles-system": (["cycles", "{tmp}/f.toml", "--param", "a", "--range", "0", "1"], "f.toml"),
+    "compare-map": (["compare", "{R}/wheel_speeds.csv", "{R}/wheel_speeds.csv", "--pair", "FL=FL", "--map",
+                     "{tmp}/f.toml"], "f.toml"),
+    "psd-map": (["psd", "{R}/wheel_speeds.csv", "--map", "{tmp}/f.toml"], "f.toml"),
+    "calibrate-map": (["calibrate", "{ex}/road-test-straight-accel.csv", "--scenario", "straight-accel-dry",
+                       "--map", "{tmp}/f.toml", "--free", "drive.shaft_stiffness", "--out", "{tmp}/o.toml"], "f.toml"),
+    "damage-params": (["damage", "{tmp}/log.csv", "--channel", "torque", "--params", "{tmp}/f.toml"], "f.toml"),
+    "simulate-scenario-file": (["simulate", "{tmp}/f.toml", "--out", "{tmp}/o.nc", "--no-progress"], "f.toml"),
+}
+for entry, (args, name) in MORE_TOML_ENTRIES.items():
+    for kind, text, needle in (("deep-array", DEEP_ARRAY, "levels deep"), ("deep-table", DEEP_TABLE, "levels deep"),
+                               ("deep-inline", DEEP_INLINE, "levels deep"), ("long-array", LONG_ARRAY, "200,001")):
+        case(f"toml-{kind}-{entry}", "structured input", args, {name: text, "log.csv": CSV_OK}, needle=needle)
+case("base-chain-40-simulate", "structured input", ["simulate", "straight-accel-dry", "--params", "{tmp}/c0.toml",
+                                                    "--out", "{tmp}/o.nc", "--no-progress"],
+     {f"c{k}.toml": f'base = "c{k + 1}.toml"\n' if k < 39 else 'base = "ebus-18t"\n' for k in range(40)},
+     needle="chain of more than 16")
+case("base-self-via-symlink", "structured input", ["params", "show", "{tmp}/a.toml"],
+     {"a.toml": 'base = "sub/../a.toml"\n', "sub": "@dir"}, needle="its own base")
+
+# ---- types over --set and files (issue 30, item 5) -------------------------------------------------------------
+for key, value, needle in (("vehicle.mass", "true", "expected a number"), ("road.mu", "false", "expected a number"),
+                           ("drive.gear_ratio", "true", "expected a number"),
+                           ("traction_control.enabled", "yes", "expected true or false"),
+                           ("active_damping.enabled", "on", "expected true or false"),
+                           ("regen_limiter.enabled", "1", "expected true or false"),
+                           ("road.seed", "2.5", "whole number"), ("ecu.delay_samples", "1.5", "whole number")):
+    case(f"set-type-{key}-{value}", "types", ["params", "show", "ebus-18t", "--set", f"{key}={value}"], needle=needle)
+
+# ---- scheduler addresses (issue 30, item 3) --------------------------------------------------------------------
+for label, address in (("no-port", "tcp://localhost"), ("port-zero", "tcp://localhost:0"),
+                       ("port-too-big", "tcp://localhost:70000"), ("shell-text", "tcp://h:8786;rm -rf ~"),
+                       ("path", "tcp://h:8786/x"), ("space", "tcp://h :8786"), ("empty-host", "tcp://:8786"),
+                       ("other-scheme", "udp://h:8786")):
+    case(f"scheduler-{label}", "schedulers", ["sweep", "straight-accel-dry", "--grid", "road.mu=0.5,0.8", "--out",
+                                             "{tmp}/s", "--no-progress", "--scheduler", address])
+
+# ---- messages of bounded length (issue 30, item 5): the value quoted, the line still short -----------------------
+LONG = "x" * 200_000
+for label, args, files in (
+        ("set-long-value", ["params", "show", "ebus-18t", "--set", f"vehicle.mass={LONG}"], {}),
+        ("set-long-key", ["params", "show", "ebus-18t", "--set", f"vehicle.{LONG}=1"], {}),
+        ("channel-long", ["psd", "{R}/wheel_speeds.csv", "--channel", LONG], {}),
+        ("scenario-long", ["simulate", LONG, "--out", "{tmp}/o.nc"], {}),
+        ("preset-long", ["params", "show", LONG], {}),
+        ("grid-long-key", ["sweep", "straight-accel-dry", "--grid", f"{LONG}=1,2", "--out", "{tmp}/s", "--no-progress"],
+         {}),
+        ("damage-component-long", ["damage", "{tmp}/log.csv", "--channel", "torque", "--component", LONG],
+         {"log.csv": CSV_OK}),
+        ("params-string-huge", ["params", "show", "{tmp}/p.toml"],
+         {"p.toml": f'base = "ebus-18t"\n[vehicle]\nmass = "{LONG} kg"\n'}),
+        ("params-unknown-key-long", ["params", "show", "{tmp}/p.toml"],
+         {"p.toml": f'base = "ebus-18t"\n[vehicle]\n{LONG} = 1\n'}),
+        ("tir-long-line", ["tire", "show", "{tmp}/t.tir"], {"t.tir": "[MODEL]\nFITTYP = " + LONG + "\n"}),
+        ("system-long-equation", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc"],
+         {"s.toml": _system(f'x = "{"+".join(["x"] * 50_000)}"')}),
+        ("map-mixed-units-without-kind", ["map", "straight-accel-dry", "--x", "road.iso8608_class=B,C", "--y",
+                                          "road.mu=0.4 m,0.8", "--out", "{tmp}/m.nc"], {}),
+):
+    case(f"message-{label}", "messages", args, files)

@@ -240,3 +240,19 @@ def test_the_steps_derivatives_are_those_of_the_outputs_pass(sid):
         cm.outputs(t[k], y[k], twin.p, one)
         assert np.all(np.isfinite(one))
         np.testing.assert_array_equal(twin.outputs(t[k:k + 1], y[k:k + 1])[0], one)
+
+
+@pytest.mark.parametrize("damping", [False, True], ids=["plain", "active-damping"])
+def test_a_15_t_bus_spinning_out_on_ice_runs(damping):
+    """Issue 30, item 7: a 15 t bus in the ice turn was refused ("more than 50,000 steps per simulated second
+    near t = 7.83 s"). The bus spins out (its body turns round: v_x < 0) while the rear wheels spin; the
+    transient-slip deflection sat on its windup stop, whose hard switch made the low-speed carcass damper's force
+    jump there and the steps collapse. With the stop's continuous ramp (tire.windup_factor) it runs at the cost
+    of a shipped scenario (the 1 kHz control unit's ticks set the floor with active damping on)."""
+    twin = BusTwin.from_scenario("turn-accel-ice", overrides={"vehicle.mass": 15000.0,
+                                                              "active_damping.enabled": damping})
+    ds = twin.run()
+    assert ds.attrs["t_final"] == pytest.approx(twin.scenario.t_end)
+    assert float(ds["vx"].min()) < 0.0  # the mechanism: the bus turned round
+    assert ds.attrs["n_steps_accepted"] / twin.scenario.t_end < 1500
+    assert abs(ds.attrs["power_balance_residual"]) < 1e-4

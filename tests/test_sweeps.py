@@ -251,8 +251,8 @@ def test_workers_end_when_the_sweep_is_killed(tmp_path):
             time.sleep(0.1)
             alive = [w for w in alive if _running(w)]
         assert not alive, f"workers {alive} outlived the sweep"
-    finally:
-        for w in _children(proc.pid):
+    finally:  # whatever happened, no worker of this test is left (reparented ones included)
+        for w in set(_children(proc.pid)) | set(locals().get("workers", [])):
             with contextlib.suppress(ProcessLookupError):
                 os.kill(w, signal.SIGKILL)
 

@@ -222,7 +222,9 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
                 if parts:
                     typer.echo(f"  damage per km, {wheel}: {parts} (tractionosc damage {summary['out']})")
         return
-    if not Path(config).exists():
+    from .io_utils import path_exists
+
+    if not path_exists(config):
         from .bus.scenario import scenario_ids
 
         raise UserInputError(f"no scenario or file named {config!r}", allowed="a run file or a scenario: "

@@ -40,6 +40,15 @@ FIGURE_SUFFIXES = (".png", ".svg", ".pdf", ".jpg", ".jpeg")
 NETCDF_SUFFIXES = (".nc",)
 
 
+def path_exists(path: str | Path) -> bool:
+    """Whether ``path`` names something, False for a name the system cannot even look up (too long, a NUL
+    byte, a part that is not a folder): a user's text is a name, never a crash."""
+    try:
+        return os.path.exists(path)
+    except (OSError, ValueError):
+        return False
+
+
 def _size(n: int) -> str:
     return f"{n / MiB:.0f} MiB" if n >= MiB else f"{n} bytes"
 

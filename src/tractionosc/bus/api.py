@@ -31,7 +31,9 @@ def is_scenario(id_or_path: str | Path) -> bool:
     if name in scenario_ids():
         return True
     path = Path(name)
-    if path.suffix == ".toml" and path.exists():
+    from ..io_utils import path_exists
+
+    if path.suffix == ".toml" and path_exists(path):
         from ..io_utils import read_input
 
         try:

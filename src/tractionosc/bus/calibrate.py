@@ -454,13 +454,16 @@ def fitted_toml(fit: Fit, recording: str) -> str:
     import tomlkit
 
     # every text a user chose (file names, keys, reasons quoting them) reaches the file through tomlkit's
-    # escaping, or JSON-quoted into a comment: a name holding a newline and "[road]" stays one string
-    name = json.dumps(Path(recording).name)
+    # escaping, or into a comment as it is only if it is printable on one line (else JSON-quoted): a name
+    # holding a newline and "[road]" stays one comment
+    def said(text: str) -> str:
+        return text if text.isprintable() else json.dumps(text)
+
     doc = tomlkit.document()
-    doc.add(tomlkit.comment(f"written by tractionosc calibrate from {name}"))
+    doc.add(tomlkit.comment(f"written by tractionosc calibrate from {said(Path(recording).name)}"))
     for p in fit.parameters:
         if not p["identifiable"]:
-            doc.add(tomlkit.comment(f"{json.dumps(p['key'])} left out, not identifiable: {json.dumps(p['reason'])}"))
+            doc.add(tomlkit.comment(f"{said(p['key'])} left out, not identifiable: {said(p['reason'])}"))
     for p in fit.parameters:
         if not p["identifiable"]:
             continue

@@ -37,6 +37,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from ..errors import UserInputError
+from ..io_utils import path_exists
 from ..toml_input import parse_toml
 from ..units import to_si
 from .layout import BRAKE_MODES, DRIVER_MODES
@@ -107,12 +108,12 @@ def scenario_ids() -> list[str]:
 def load_scenario(id_or_path: str | Path) -> Scenario:
     """A shipped scenario by id, or a scenario TOML file by path, parsed and checked."""
     name = str(id_or_path)
-    if name in scenario_ids() and not Path(name).exists():
+    if name in scenario_ids() and not path_exists(name):
         text = (resources.files(SCENARIO_PACKAGE) / f"{name}.toml").read_text(encoding="utf-8")
         source = f"scenario {name}"
     else:
         path = Path(name)
-        if not path.exists():
+        if not path_exists(path):
             raise UserInputError(f"no scenario or file named {name!r}", allowed=", ".join(scenario_ids()))
         from ..io_utils import read_input
 

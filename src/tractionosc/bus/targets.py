@@ -129,13 +129,14 @@ def check_measurable(band, after: float, sample_rate: float, t_end: float, *, so
 
 def load_targets(name_or_path: str | Path) -> Targets:
     """Read and check a targets file (a shipped name such as ``klimov-2023``, or a path)."""
+    from ..io_utils import path_exists
     from ..params.loader import read_toml
     from ..toml_input import parse_toml
     from ..units import to_si
     from .scenario import load_scenario
 
     text = str(name_or_path)
-    if text in shipped_targets() and not Path(text).exists():
+    if text in shipped_targets() and not path_exists(text):
         src = f"targets {text}"
         raw = parse_toml((resources.files(SHIPPED_PACKAGE) / f"{text}.toml").read_text("utf-8"), f"targets {text}")
     else:

@@ -82,11 +82,25 @@ def slip_rates(p, u, v, sk, sa, slip_velocity, vxw, vyw):
     """``(u̇, v̇)`` of the transient-slip deflections, with the windup limits."""
     du = slip_velocity - abs(vxw) * u / sk
     dv = vyw - abs(vxw) * v / sa
-    if abs(u) >= p[P.KAPPA_LIM] * sk and du * u > 0.0:
-        du = 0.0
-    if abs(v) >= p[P.TANALPHA_LIM] * sa and dv * v > 0.0:
-        dv = 0.0
+    if du * u > 0.0:
+        du *= windup_factor(abs(u), p[P.KAPPA_LIM] * sk)
+    if dv * v > 0.0:
+        dv *= windup_factor(abs(v), p[P.TANALPHA_LIM] * sa)
     return du, dv
+
+
+@nb.njit(cache=False, inline='always')
+def windup_factor(x, limit):
+    """How much of an outward deflection rate is kept at deflection ``x`` of ``limit``: 1 up to 90 % of the
+    limit, 0 at it, linear between. A hard stop (rate 1 → 0 at the limit) made the rate, and the low-speed
+    damper's force ``c u̇`` with it, jump there: a spinning wheel of a bus sliding through standstill (15 t on
+    ice, its body turned round) chattered on the stop at 50,000 steps per second. The ramp is continuous."""
+    band = 0.02 * limit
+    if x <= limit - band:
+        return 1.0
+    if x >= limit:
+        return 0.0
+    return (limit - x) / band
 
 
 @nb.njit(cache=False, inline='always')

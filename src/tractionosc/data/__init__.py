@@ -16,8 +16,10 @@ def shipped_tires() -> list[str]:
 
 def tire_path(name: str | Path) -> Path:
     """A ``.tir`` path as given, or the shipped file of that name if no such path exists."""
+    from ..io_utils import path_exists
+
     path = Path(name)
-    if path.exists():
+    if path_exists(path):
         return path
     if path.name in shipped_tires() and len(path.parts) == 1:
         return Path(str(resources.files(__name__).joinpath("tires", path.name)))

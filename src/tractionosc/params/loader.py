@@ -23,6 +23,7 @@ from typing import Any, Mapping, get_args, get_origin
 from pydantic import BaseModel, ValidationError
 
 from ..errors import UserInputError
+from ..io_utils import path_exists
 from ..toml_input import parse_toml
 from ..units import to_si, unit_label
 from .fields import kind_of
@@ -120,7 +121,7 @@ MAX_BASE_CHAIN = 16
 
 def _identity(name: str) -> str:
     """A preset's name, or a file's real path: the same file spelled differently is the same file."""
-    if name in preset_names() and not Path(name).exists():
+    if name in preset_names() and not path_exists(name):
         return f"preset:{name}"
     try:
         return os.path.realpath(name)
@@ -132,10 +133,10 @@ def _read_parameter_file(name_or_path: str | Path, _chain: tuple[str, ...] = ())
     """Raw data and origin of a preset or file; ``base = "NAME_OR_FILE"`` lays the file over another one (a
     calibrated preset over its prior: only what changed is written, with its own source)."""
     text_name = str(name_or_path)
-    if text_name in preset_names() and not Path(text_name).exists():
+    if text_name in preset_names() and not path_exists(text_name):
         resource = resources.files(PRESET_PACKAGE) / f"{text_name}.toml"
         raw, origin = parse_toml(resource.read_text(encoding="utf-8"), f"preset {text_name}"), f"preset {text_name}"
-    elif Path(text_name).suffix == ".toml" or Path(text_name).exists():
+    elif Path(text_name).suffix == ".toml" or path_exists(text_name):
         raw, origin = read_toml(text_name), text_name
     else:
         raise UserInputError(f"no preset or file named {text_name!r}", allowed=", ".join(preset_names()))
