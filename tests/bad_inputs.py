@@ -453,3 +453,12 @@ for label, args, files in (
                                           "road.mu=0.4 m,0.8", "--out", "{tmp}/m.nc"], {}),
 ):
     case(f"message-{label}", "messages", args, files)
+case("sweep-file-7e8-combinations", "limits", ["sweep", "{tmp}/s.toml", "--out", "{tmp}/o.nc", "--no-progress"],
+     {"s.toml": 'base = "belt.toml"\n[grid]\n' + "".join(f'"model.p{k}" = [' + ", ".join(["1.0"] * 30) + "]\n"
+                                                        for k in range(6)),
+      "belt.toml": "@copy:{ex}/belt-stribeck.toml"}, needle="729,000,000 cases")
+case("system-50-states-too-many-samples", "limits", ["simulate", "{tmp}/s.toml", "--out", "{tmp}/o.nc"],
+     {"s.toml": '[system]\nname = "big"\nstates = [' + ", ".join(f'"x{i}"' for i in range(50)) + ']\n[parameters]\n'
+                'a = 1.0\n[equations]\n' + "".join(f'x{i} = "-a*x{i}"\n' for i in range(50)) + '[guess]\n'
+                + "".join(f"x{i} = 0.1\n" for i in range(50)) + '[initial]\n' + "".join(f"x{i} = 0.1\n" for i in range(50))
+                + "[run]\nt_end = 49000.0\nsample_rate = 1000.0\n"}, needle="GiB")

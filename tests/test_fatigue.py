@@ -282,3 +282,32 @@ def test_bad_damage_input_is_one_clear_error(cli, tmp_path, case):
     assert_one_line_error(r)
     assert not plot.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["duty.toml", "log.csv", "sn.toml"]
+
+
+def test_the_libraries_agree_on_the_projects_own_run(bus_run):
+    """Issue 28: the two libraries and ours on a bus run's wheel torque — the same cycles (ASTM: rainflow; the
+    full cycles and residue: fatpack), hence the same damage-equivalent range."""
+    rainflow = pytest.importorskip("rainflow")
+    fatpack = pytest.importorskip("fatpack")
+    import xarray as xr
+
+    with xr.open_dataset(bus_run[0]) as ds:
+        x = ds["wheel_torque"].sel(wheel="RL").values.astype(float)
+    ours = count_cycles(x, chunk=97)
+    ref = sorted((round(r, 6), round(m, 6), n) for r, m, n, _, _ in rainflow.extract_cycles(x))
+    assert sorted(zip(np.round(ours.range, 6), np.round(ours.mean, 6), ours.count)) == ref
+    counter = RainflowCounter()
+    first = counter.feed(x)
+    last = counter.finish()  # the last point is a reversal to fatpack too: it may close one more cycle
+    full = [(a, b) for a, b, n in zip(np.r_[first.start, last.start], np.r_[first.end, last.end],
+                                      np.r_[first.count, last.count]) if n == 1.0]
+    keep = np.r_[True, np.diff(x) != 0]  # fatpack's reversals need the plateaus out
+    y = x[keep]
+    rev = y[np.r_[0, np.flatnonzero(np.diff(np.sign(np.diff(y))) != 0) + 1, y.size - 1]]
+    cyc, res = fatpack.find_rainflow_cycles(rev)
+    assert np.array_equal(np.array(full), cyc)
+    assert np.array_equal(counter.residue, res)
+    k = 8.0
+    del_ours = (np.sum(ours.count * ours.range ** k) / 1e6) ** (1 / k)
+    del_ref = (sum(n * r ** k for r, _, n in ref) / 1e6) ** (1 / k)
+    assert del_ours == pytest.approx(del_ref, rel=1e-9)

@@ -99,14 +99,21 @@ def simulate(model: SymbolicModel, initial: Mapping[str, float] | np.ndarray, se
 #: the belt oscillator's speed), so that Ctrl-C and SIGTERM, held while compiled code runs, act within
 #: a second. Shorter runs are one span, exactly as before.
 SPAN_SAMPLES = 2_000_000
+#: The most values a run's result may hold (samples × (states + time)), as for the bus twin: 2 GB of doubles.
+MAX_RESULT_VALUES = 250_000_000
 
 
 def run(model: SymbolicModel, y0: np.ndarray, p: np.ndarray, settings: RunSettings):
     """The raw run: ``(n_samples, t, y, record, stuck_flags or None)``."""
     start = time.perf_counter()
+    n_samples = int(math.floor(settings.t_end * settings.sample_rate + 1e-9)) + 1
+    values = n_samples * (len(model.state_names) + 1)
+    if values > MAX_RESULT_VALUES:  # before any allocation (a 50-state system at 4.9e7 samples asked for 18 GiB)
+        raise UserInputError(f"{n_samples:.3g} samples × {len(model.state_names) + 1} values = {values:.3g} values "
+                             f"({values * 8 / 2**30:.0f} GiB)", field="run.sample_rate",
+                             allowed=f"at most {MAX_RESULT_VALUES:.3g} values: a lower sample_rate or a shorter t_end")
     method = choose_solver(model, settings)
     dt = 1.0 / settings.sample_rate
-    n_samples = int(math.floor(settings.t_end * settings.sample_rate + 1e-9)) + 1
     out_t = np.empty(n_samples)
     out_y = np.empty((n_samples, len(model.state_names)))
     step = settings.step if settings.step is not None else dt / 4.0

@@ -80,6 +80,10 @@ def load_sweep(path: str | Path) -> SweepPlan:
             if not isinstance(values, list) or not values:
                 raise UserInputError("must be a non-empty list of values", source=source, field=f"grid.{key}")
         keys = list(grid)
+        total = math.prod(len(grid[k]) for k in keys)
+        if total > MAX_CASES:  # counted before the product is built (7e8 combinations were 3.8 GB of dicts)
+            raise UserInputError(f"{total:,} cases", source=source,
+                                 allowed=f"at most {MAX_CASES:,} cases in one sweep (split it into several)")
         cases = [dict(zip(keys, combo)) for combo in itertools.product(*(grid[k] for k in keys))]
     else:
         cases = data["cases"]
