@@ -462,3 +462,9 @@ case("system-50-states-too-many-samples", "limits", ["simulate", "{tmp}/s.toml",
                 'a = 1.0\n[equations]\n' + "".join(f'x{i} = "-a*x{i}"\n' for i in range(50)) + '[guess]\n'
                 + "".join(f"x{i} = 0.1\n" for i in range(50)) + '[initial]\n' + "".join(f"x{i} = 0.1\n" for i in range(50))
                 + "[run]\nt_end = 49000.0\nsample_rate = 1000.0\n"}, needle="GiB")
+case("hopf-power-towers-overflow", "messages", ["hopf", "{tmp}/s.toml", "--param", "a", "--range", "0", "1"],
+     {"s.toml": '[system]\nname = "t"\nstates = ["x", "y"]\n[parameters]\na = 1.0\n[equations]\n'
+                'x = "a*y - (x**y)**(y**x)"\ny = "-x + (y**x)**(x**y)"\n[guess]\nx = 0.5\ny = 0.5\n'},
+     needle="no equilibrium")
+case("tire-eval-slip-absurd", "limits", ["tire", "eval", "CityBus_Pac02Tire.tir", "--fz", "3.4e4",
+                                                 "--kappa", "1e300", "--json"])

@@ -122,8 +122,21 @@ def _figure_out(path: Optional[Path], field: str) -> Optional[Path]:
 MAX_GRID_POINTS = 1_000_000
 
 
+#: The largest |slip| a tyre evaluation takes (κ in full sliding is ±1 braking, a few spinning; α below 90°).
+SLIP_BOUNDS = {"--kappa": 100.0, "--alpha": 0.5 * math.pi}
+
+
 def _grid(text: Optional[str], option: str) -> list[float]:
     """``START:STOP:COUNT`` → COUNT evenly spaced values (both ends included); ``None`` → [0]."""
+    values = _grid_values(text, option)
+    bound = SLIP_BOUNDS.get(option)
+    if bound is not None and max(abs(values[0]), abs(values[-1])) > bound:
+        raise UserInputError(f"{max(abs(values[0]), abs(values[-1])):g} is beyond what a tyre file describes",
+                             field=option, allowed=f"|{option.lstrip('-')}| <= {bound:g}")
+    return values
+
+
+def _grid_values(text: Optional[str], option: str) -> list[float]:
     import numpy as np
 
     if text is None:
@@ -1129,6 +1142,11 @@ def main(argv: Optional[list[str]] = None) -> int:
 
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, raise_terminated)
+    # numpy's overflow and invalid-value warnings are lines on stderr before the one line of a refusal (a user's
+    # system overflowing on its way to "no equilibrium"): every result is checked for finiteness instead
+    import warnings
+
+    warnings.filterwarnings("ignore", category=RuntimeWarning)
     try:  # noqa: SIM105
         result = app(args=argv, prog_name="tractionosc", standalone_mode=False)
         if result == 130:  # typer returns Ctrl-C as 130 (no command of ours returns a number)
