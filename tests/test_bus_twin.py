@@ -123,10 +123,11 @@ def test_loss_of_contact_on_a_class_f_road_runs_without_nan():
 def test_a_class_h_road_at_speed_is_refused_as_outside_the_model():
     """On a class H road at 40 km/h the tyres see up to 2 MN (70× their static load, deflected 0.3 m): the
     transient-slip model with its load-dependent relaxation lengths then makes energy (its dissipation runs
-    backwards by two thirds of the throughput). Such a run is refused, not written."""
+    backwards by two thirds of the throughput), and the body, thrown about, rolls past 20° within about a second
+    (refused then, during the run). Such a run is refused, not written."""
     sc = _scenario(scenario={"t_end": "4 s", "initial_speed": "40 km/h", "road_profile": "iso8608"},
                    parameters={"road.iso8608_class": "H"}, driver={"table": [["0 s", 0.2, 0.0]]})
-    with pytest.raises(UserInputError, match="made energy"):
+    with pytest.raises(UserInputError, match="made energy|rolls over"):
         BusTwin.from_scenario(sc).run()
 
 
@@ -256,3 +257,11 @@ def test_a_15_t_bus_spinning_out_on_ice_runs(damping):
     assert float(ds["vx"].min()) < 0.0  # the mechanism: the bus turned round
     assert ds.attrs["n_steps_accepted"] / twin.scenario.t_end < 1500
     assert abs(ds.attrs["power_balance_residual"]) < 1e-4
+
+
+def test_a_bus_that_rolls_over_is_refused_saying_so():
+    """A centre of gravity 25 % higher in the full-pedal dry turn rolls the bus over (85° at 8 s, then a
+    step-size underflow); the twin refuses the run naming it, and the shipped scenarios stay upright."""
+    twin = BusTwin.from_scenario("turn-accel-dry", overrides={"vehicle.cg_height": 1.4375})
+    with pytest.raises(UserInputError, match="rolls over"):
+        twin.run()

@@ -339,6 +339,67 @@ def _value_strategy():
                      st.sampled_from([("set", 0.0), ("scale", -1.0), ("scale", 1e6), ("scale", 1e-6)]))
 
 
+def _within_schema(key: str, value: float) -> float:
+    """``value`` moved inside the schema's own bounds of ``key`` (an efficiency of 1.2 is not a bus)."""
+    from tractionosc.params.schema import BusParameters
+
+    model, *path, name = [BusParameters, *key.split(".")]
+    for part in path:
+        model = model.model_fields[part].annotation
+        if not isinstance(model, type):  # a table of named sections: not varied here
+            return value
+    for bound in model.model_fields[name].metadata:
+        for attr, clip in (("le", min), ("ge", max), ("lt", min), ("gt", max)):
+            limit = getattr(bound, attr, None)
+            if limit is not None:
+                value = clip(value, limit * (0.999 if attr == "lt" else 1.001 if attr == "gt" else 1.0))
+    return value
+
+
+@pytest.mark.slow
+def test_plausible_parameter_sets_run_in_every_scenario(cli, tmp_path_factory):
+    """Issue 30, item 7: a bus is a bus within ±25 % of the preset's values (masses, stiffnesses, dampings,
+    gains, the tyre, the road): every such set runs in every scenario — no refusal, a finite result, the power
+    balance closed. (The numerical constants and the fatigue data are left out: they are not the bus.)"""
+    import numpy as np
+    import xarray as xr
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    from tractionosc.bus.scenario import scenario_ids
+
+    # the body's outline is consistent in itself (tracks within the width, the wheelbase within the length):
+    # one dimension alone moved by a quarter may not be a bus, and is refused for that, rightly
+    outline = ("vehicle.width", "vehicle.length", "vehicle.front_track", "vehicle.rear_track", "vehicle.wheelbase",
+               "tire.unloaded_radius", "tire.rolling_radius", "vehicle.front_axle_load", "vehicle.rear_axle_load")
+    keys = [(k, v) for k, v in NUMERIC_KEYS if not k.startswith(("numerics.", "fatigue.", "ecu.", "road.seed"))
+            and k not in outline and v != 0]
+
+    @settings(max_examples=int(os.environ.get("TRACTIONOSC_FUZZ_EXAMPLES", 30)), deadline=None,
+              derandomize="TRACTIONOSC_FUZZ_EXAMPLES" not in os.environ,
+              suppress_health_check=[HealthCheck.function_scoped_fixture])
+    @given(st.lists(st.tuples(st.sampled_from(keys), st.floats(0.75, 1.25)), min_size=1, max_size=4,
+                    unique_by=lambda item: item[0][0]),
+           st.sampled_from(scenario_ids()))
+    def check(changes, scenario):
+        out = tmp_path_factory.mktemp("run") / "o.nc"
+        sets = []
+        for (key, preset), factor in changes:
+            sets += ["--set", f"{key}={_within_schema(key, preset * factor)!r}"]
+        span = [] if os.environ.get("TRACTIONOSC_FUZZ_FULL") else ["--t-end", "3"]  # whole scenarios: set it
+        result = cli("simulate", scenario, *span, "--no-progress", *sets, "--out", out)
+        if result.code != 0 and "rolls over" in result.err:  # a physical outcome the twin says, not a failure
+            assert_one_line_error(result)
+            return
+        assert result.code == 0, (scenario, sets, result.err[-500:])
+        with xr.open_dataset(out) as ds:
+            for name, da in ds.data_vars.items():
+                assert np.all(np.isfinite(da.values)), (name, sets)
+            assert ds.attrs["power_balance_residual"] < 1e-4, (ds.attrs["power_balance_residual"], sets)
+
+    check()
+
+
 @pytest.mark.slow
 def test_random_parameter_sets_run_clean_or_fail_clean(cli, tmp_path_factory):
     """Keys from `params show ebus-18t`, values in and a little (or far) outside their ranges: either a

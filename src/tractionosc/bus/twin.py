@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
 from functools import cached_property
 from dataclasses import dataclass
@@ -27,6 +28,8 @@ from .scenario import PATH_DS, Scenario, check_result_size, load_scenario, path_
 
 #: A speed no bus reaches (216 km/h): a run beyond it comes from parameters the twin cannot represent.
 V_PLAUSIBLE = 60.0
+#: Body roll past which the bus has rolled over (20°; the shipped scenarios reach at most 0.18 rad, 10°).
+ROLL_LIMIT = 0.35
 #: Steps per simulated second the twin may take: the shipped scenarios take 200–600, so this is ~100×;
 #: a parameter set that needs more (a damper 10⁶ × the preset's) would run for minutes per second.
 STEP_BUDGET = 50_000
@@ -144,8 +147,10 @@ class BusTwin:
                               fixed_step=0.0, out_t=out_t, out_y=out_y, sample_dt=dt, k0=k, max_events=8,
                               max_steps=int(STEP_BUDGET * (t_next - t)) + 1000, ecu_memory=w, ecu_dt=ecu_dt)
             stats += seg.stats
+            k0 = k
             k, t, y = seg.k, seg.t, seg.y
             status = seg.status
+            self._check_upright(out_t[k0:k], out_y[k0:k, S.ROLL], y, t)
             if status == -2:
                 raise UserInputError(
                     f"the twin needs more than {STEP_BUDGET:,} steps per simulated second near t = {t:.4g} s (a "
@@ -227,6 +232,23 @@ class BusTwin:
                 f"does: the parameters are outside what the twin represents{self._suspects()}",
                 field="--set" if self._suspects() else None,
                 allowed=f"parameter sets that keep |vx| <= {V_PLAUSIBLE:g} m/s")
+
+    def _check_upright(self, t: np.ndarray, roll: np.ndarray, y_end: np.ndarray, t_end: float) -> None:
+        """Refuse a run in which the bus rolls over: its suspension and tyres are small-angle models, so past
+        :data:`ROLL_LIMIT` the run is no longer a bus (a high centre of gravity in the full-pedal dry turn rolled
+        through 85° and then failed the step-size control; the shipped scenarios stay below 0.18 rad)."""
+        over = np.flatnonzero(~(np.abs(roll) <= ROLL_LIMIT))
+        if over.size:
+            at = float(t[over[0]])
+        elif not abs(float(y_end[S.ROLL])) <= ROLL_LIMIT:
+            at = t_end
+        else:
+            return
+        raise UserInputError(
+            f"the bus rolls over: its body roll passes {math.degrees(ROLL_LIMIT):.0f}° at t = {at:.4g} s, beyond "
+            f"what the twin represents (its roll and tyre models are small-angle){self._suspects()}",
+            field="--set" if self._suspects() else None,
+            allowed=f"a run that stays upright: |roll| <= {math.degrees(ROLL_LIMIT):.0f}°")
 
     def _suspects(self) -> str:
         """The keys the user changed from the preset, said where a run fails because of its parameters."""
