@@ -20,6 +20,7 @@ from tractionosc.sweeps.cases import file_cases, grid_cases, parse_grid
 from tractionosc.sweeps.store import CaseStore, read_table
 
 from .conftest import assert_one_line_error
+from .test_bad_inputs import time_limit
 
 EX = Path(__file__).resolve().parents[1] / "examples"
 SPEEDS = [0.6, 0.9, 1.2, 1.35, 1.5, 1.65, 1.8, 2.1]
@@ -474,16 +475,3 @@ def test_cases_folder_that_is_a_file_or_missing(cli, tmp_path):
     (store / "cases").write_text("a file")
     assert_one_line_error(cli(*args, "--resume"))
 
-
-@contextlib.contextmanager
-def time_limit(seconds: int):
-    def on_alarm(signum, frame):
-        raise TimeoutError(f"no answer within {seconds} s")
-
-    old = signal.signal(signal.SIGALRM, on_alarm)
-    signal.alarm(seconds)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
