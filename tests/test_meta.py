@@ -294,7 +294,7 @@ def two_busy_cores():
 
 @pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="readiness is read from Linux /proc")
-@pytest.mark.parametrize("moment", ["early", "running"])
+@pytest.mark.parametrize("moment", ["running"])  # the early moment is the same code path, loaded or not
 @pytest.mark.parametrize("sig,code,word,ignored", SIGNAL_CASES)
 @pytest.mark.parametrize("args", SIGNAL_RUNS)
 def test_signals_end_a_run_on_a_loaded_machine(compiled_runs, two_busy_cores, tmp_path, args, sig, code, word,

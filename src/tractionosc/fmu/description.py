@@ -22,7 +22,6 @@ import math
 import re
 from dataclasses import dataclass
 from typing import Sequence
-from xml.sax.saxutils import quoteattr as _quoteattr
 
 from ..models.base import SymbolicModel
 
@@ -104,67 +103,65 @@ def _number(v: float) -> str:
 _NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
 
 
-def quoteattr(text: str) -> str:
-    """An attribute value quoted and escaped by the standard library, with the characters XML cannot hold
-    replaced by U+FFFD (a name or description with a control character stays a well-formed file)."""
-    return _quoteattr(_NOT_XML.sub("\ufffd", str(text)))
+def xml_text(text: str) -> str:
+    """``text`` with the characters XML cannot hold replaced by U+FFFD (a name or description with a control
+    character stays a well-formed file); everything else is escaped by ElementTree when it writes."""
+    return _NOT_XML.sub("\ufffd", str(text))
+
+
+def _element(parent, tag: str, **attrs):
+    import xml.etree.ElementTree as ET
+
+    return ET.SubElement(parent, tag, {k.rstrip("_"): xml_text(v) for k, v in attrs.items() if v is not None})
 
 
 def model_description(model: SymbolicModel, *, identifier: str, guid: str, x0: Sequence[float],
                       p0: Sequence[float], exact: bool, n_indicators: int, t_end: float, tolerance: float,
                       step: float, tool: str) -> str:
-    """The XML text (see the module docstring)."""
+    """The XML text (see the module docstring), built as an ElementTree: every name, description and unit a
+    user wrote reaches the file through the library's escaping, never pasted into markup."""
+    import xml.etree.ElementTree as ET
+
     vs = variables(model, x0, p0, exact)
     units = sorted({v.unit for v in vs if v.unit})
-    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
-             f'<fmiModelDescription fmiVersion="2.0" modelName={quoteattr(model.name)} guid={quoteattr(guid)}',
-             f"  description={quoteattr(model.description)} generationTool={quoteattr(tool)}",
-             f'  generationDateAndTime="{_dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")}"',
-             f'  variableNamingConvention="structured" numberOfEventIndicators="{n_indicators}">',
-             f'  <ModelExchange modelIdentifier={quoteattr(identifier)} canGetAndSetFMUstate="true"'
-             ' canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>',
-             f'  <CoSimulation modelIdentifier={quoteattr(identifier)} canHandleVariableCommunicationStepSize="true"'
-             ' canGetAndSetFMUstate="true" canSerializeFMUstate="true" canNotUseMemoryManagementFunctions="true"/>']
+    root = ET.Element("fmiModelDescription", {
+        "fmiVersion": "2.0", "modelName": xml_text(model.name), "guid": guid, "description": xml_text(model.description),
+        "generationTool": xml_text(tool),
+        "generationDateAndTime": _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "variableNamingConvention": "structured", "numberOfEventIndicators": str(n_indicators)})
+    common = {"canGetAndSetFMUstate": "true", "canSerializeFMUstate": "true",
+              "canNotUseMemoryManagementFunctions": "true"}
+    _element(root, "ModelExchange", modelIdentifier=identifier, **common)
+    _element(root, "CoSimulation", modelIdentifier=identifier, canHandleVariableCommunicationStepSize="true",
+             **common)
     if units:
-        lines.append("  <UnitDefinitions>")
+        defs = _element(root, "UnitDefinitions")
         for unit in units:
+            element = _element(defs, "Unit", name=unit)
             exps = base_unit_exponents(unit)
-            attrs = " ".join(f'{k}="{_number(v) if k == "factor" else int(v) if float(v).is_integer() else v}"'
-                             for k, v in exps.items())
-            lines.append(f"    <Unit name={quoteattr(unit)}><BaseUnit {attrs}/></Unit>" if attrs
-                         else f"    <Unit name={quoteattr(unit)}/>")
-        lines.append("  </UnitDefinitions>")
-    lines.append(f'  <DefaultExperiment startTime="0.0" stopTime="{_number(t_end)}" tolerance="{_number(tolerance)}"'
-                 f' stepSize="{_number(step)}"/>')
-    lines.append("  <ModelVariables>")
+            if exps:
+                _element(element, "BaseUnit", **{k: _number(v) if k == "factor" else
+                                                 str(int(v)) if float(v).is_integer() else str(v)
+                                                 for k, v in exps.items()})
+    _element(root, "DefaultExperiment", startTime="0.0", stopTime=_number(t_end), tolerance=_number(tolerance),
+             stepSize=_number(step))
+    variables_element = _element(root, "ModelVariables")
     for index, v in enumerate(vs, start=1):
-        attrs = [f"name={quoteattr(v.name)}", f'valueReference="{v.vr}"', f'causality="{v.causality}"',
-                 f'variability="{v.variability}"']
-        if v.initial:
-            attrs.append(f'initial="{v.initial}"')
-        if v.description:
-            attrs.append(f"description={quoteattr(v.description)}")
-        inner = []
-        if v.start is not None:
-            inner.append(f'start="{_number(v.start)}"')
-        if v.unit:
-            inner.append(f"unit={quoteattr(v.unit)}")
-        if v.nominal is not None:
-            inner.append(f'nominal="{_number(v.nominal)}"')
-        if v.derivative is not None:
-            inner.append(f'derivative="{v.derivative}"')
-        lines.append(f"    <!-- index {index} -->")
-        lines.append(f"    <ScalarVariable {' '.join(attrs)}><{v.kind} {' '.join(inner)}/></ScalarVariable>")
-    lines.append("  </ModelVariables>")
+        variables_element.append(ET.Comment(f" index {index} "))
+        scalar = _element(variables_element, "ScalarVariable", name=v.name, valueReference=str(v.vr),
+                          causality=v.causality, variability=v.variability, initial=v.initial,
+                          description=v.description or None)
+        _element(scalar, v.kind, start=None if v.start is None else _number(v.start), unit=v.unit or None,
+                 nominal=None if v.nominal is None else _number(v.nominal),
+                 derivative=None if v.derivative is None else str(v.derivative))
     index = {v.name: i for i, v in enumerate(vs, start=1)}
     outputs = [index[v.name] for v in vs if v.causality == "output"]
     derivatives = [index[v.name] for v in vs if v.derivative is not None]
-    lines.append("  <ModelStructure>")
+    structure = _element(root, "ModelStructure")
     for tag, items in (("Outputs", outputs), ("Derivatives", derivatives), ("InitialUnknowns", sorted(outputs + derivatives))):
         if items:
-            lines.append(f"    <{tag}>")
-            lines += [f'      <Unknown index="{i}"/>' for i in items]
-            lines.append(f"    </{tag}>")
-    lines.append("  </ModelStructure>")
-    lines.append("</fmiModelDescription>")
-    return "\n".join(lines) + "\n"
+            group = _element(structure, tag)
+            for i in items:
+                _element(group, "Unknown", index=str(i))
+    ET.indent(root, space="  ")
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
