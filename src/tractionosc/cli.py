@@ -36,45 +36,9 @@ app.add_typer(scenarios_app, name="scenarios")
 JSON_HELP = "Print machine-readable JSON on stdout."
 
 
-def strict_json(data: Any) -> Any:
-    """``data`` with every NaN or infinite float replaced by None (JSON has no NaN: null where a value is
-    undefined), numpy scalars and arrays as Python values; walked without recursion."""
-    import numpy as np
-
-    def clean(v: Any) -> tuple[Any, bool]:
-        if isinstance(v, (bool, np.bool_)):
-            return bool(v), False
-        if isinstance(v, (float, np.floating)):
-            return (float(v) if math.isfinite(v) else None), False
-        if isinstance(v, np.integer):
-            return int(v), False
-        if isinstance(v, np.ndarray):
-            return v.tolist(), True
-        if isinstance(v, tuple):
-            return list(v), True
-        return v, isinstance(v, (dict, list))
-
-    root, walk = clean(data)
-    holder = [root]
-    stack = [(holder, 0)] if walk else []
-    while stack:
-        parent, key = stack.pop()
-        value = parent[key]
-        if isinstance(value, dict):
-            value = parent[key] = dict(value)
-            items = list(value.items())
-        else:
-            value = parent[key] = list(value)
-            items = list(enumerate(value))
-        for k, v in items:
-            cleaned, deeper = clean(v)
-            value[k] = cleaned
-            if deeper:
-                stack.append((value, k))
-    return holder[0]
-
-
 def _print_json(data: Any) -> None:
+    from .io_utils import strict_json
+
     typer.echo(json.dumps(strict_json(data), indent=2, allow_nan=False))
 
 
@@ -801,8 +765,6 @@ def damage(file: Path = typer.Argument(..., help=RECORDING_HELP + " A bus run ne
     with Goodman), per km and per hour. Loads are torques at the wheel, N*m."""
     from .fatigue.api import damage_file
 
-    if params is not None and sn is not None:
-        raise UserInputError("give --params or --sn, not both", field="--sn")
     plot = _figure_out(plot, "--plot")
     result = damage_file(file, channels=channel, components=component, exponent=exponent,
                          reference_cycles=reference_cycles, duty=duty, params=params, sn=sn, bins=bins, dbc=dbc,

@@ -21,7 +21,7 @@ import os
 import stat
 import tempfile
 from pathlib import Path
-from typing import Iterable, Iterator
+from typing import Any, Iterable, Iterator
 
 from .errors import UserInputError
 from .interrupts import Terminated, committing, temporary
@@ -213,3 +213,43 @@ def deferred_interrupts() -> Iterator[None]:
             if pending[0] == signal.SIGINT:
                 raise KeyboardInterrupt
             raise Terminated()
+
+
+def strict_json(data: Any) -> Any:
+    """``data`` with every NaN or infinite float replaced by None (JSON has no NaN: null where a value is
+    undefined), numpy scalars and arrays as Python values; walked without recursion."""
+    import math
+
+    import numpy as np
+
+    def clean(v: Any) -> tuple[Any, bool]:
+        if isinstance(v, (bool, np.bool_)):
+            return bool(v), False
+        if isinstance(v, (float, np.floating)):
+            return (float(v) if math.isfinite(v) else None), False
+        if isinstance(v, np.integer):
+            return int(v), False
+        if isinstance(v, np.ndarray):
+            return v.tolist(), True
+        if isinstance(v, tuple):
+            return list(v), True
+        return v, isinstance(v, (dict, list))
+
+    root, walk = clean(data)
+    holder = [root]
+    stack = [(holder, 0)] if walk else []
+    while stack:
+        parent, key = stack.pop()
+        value = parent[key]
+        if isinstance(value, dict):
+            value = parent[key] = dict(value)
+            items = list(value.items())
+        else:
+            value = parent[key] = list(value)
+            items = list(enumerate(value))
+        for k, v in items:
+            cleaned, deeper = clean(v)
+            value[k] = cleaned
+            if deeper:
+                stack.append((value, k))
+    return holder[0]

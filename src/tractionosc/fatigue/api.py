@@ -224,6 +224,8 @@ def damage_file(path, *, channels: Sequence[str] = (), components: Sequence[str]
         raise UserInputError(f"must be a positive number, got {reference_cycles:g}", field="--reference-cycles")
     if not 2 <= bins <= 1000:
         raise UserInputError(f"{bins} bins", field="--bins", allowed="2 to 1000")
+    if params is not None and sn is not None:
+        raise UserInputError("give --params or --sn, not both", field="--sn")
     the_duty = read_duty(duty) if duty is not None else None
     comps = components_for(path, params=params, sn=sn)
     if components:
@@ -231,10 +233,7 @@ def damage_file(path, *, channels: Sequence[str] = (), components: Sequence[str]
         if missing:
             raise UserInputError(f"no component {missing[0]!r}", field="--component", allowed=", ".join(comps))
         comps = {c: comps[c] for c in components}
-    if channel_map is not None or dbc is not None or time_column is not None:
-        rec = load(path, dbc=dbc, channel_map=channel_map, time_column=time_column)
-    else:
-        rec = load(path)
+    rec = load(path, dbc=dbc, channel_map=channel_map, time_column=time_column)
     is_run = rec.format == "netcdf" and any(c.startswith("wheel_torque.") for c in rec.names)
     if the_duty is None:
         if not is_run and not channels:
@@ -282,30 +281,32 @@ def damage_file(path, *, channels: Sequence[str] = (), components: Sequence[str]
 RUN_COMPONENTS = ("reducer", "shaft")
 
 
-def run_damage(ds, fatigue: dict, *, components: Sequence[str] = RUN_COMPONENTS) -> dict[str, dict[str, float]]:
-    """Damage per km of each driven wheel of a bus run ``ds`` (the §9.1 dataset in memory):
-    ``{wheel: {component: damage_per_km}}`` for the ``components`` that ``fatigue`` (the run's
-    ``[fatigue]``) lists; NaN where the run covers no distance or the torque never changes."""
+def run_results(ds, fatigue: dict, components: Sequence[str] | None = None):
+    """``(wheel, component, DamageResult or None)`` for each driven wheel of a bus run ``ds`` (the §9.1 dataset in
+    memory) and each of ``components`` (default: all) that ``fatigue`` lists; None where the torque holds no
+    cycle (too short, not finite, constant)."""
     torque = ds["wheel_torque"]
     t = np.asarray(ds["time"].values, float)
     speed = np.asarray(ds["vx"].values, float)
     wheels = [str(w) for w in ds["motor_wheel"].values] if "motor_wheel" in ds.coords else []
-    out: dict[str, dict[str, float]] = {}
     for wheel in dict.fromkeys(wheels):
         x = np.asarray(torque.sel(wheel=wheel).values, float)
         omega = np.asarray(ds["wheel_speed"].sel(wheel=wheel).values, float)
-        row = {}
-        for name in components:
+        countable = t.size >= 3 and np.all(np.isfinite(x)) and np.ptp(x) > 0
+        for name in fatigue if components is None else components:
             comp = fatigue.get(name)
-            if comp is None:
-                continue
-            if t.size < 3 or not np.all(np.isfinite(x)) or np.ptp(x) == 0:
-                row[name] = float("nan")
-                continue
-            res = history_damage(name, comp, x, t, omega=omega, speed=speed)
-            per_km = res.damage_per_km
-            row[name] = float(per_km) if per_km is not None else float("nan")
-        out[wheel] = row
+            if comp is not None:
+                yield wheel, name, history_damage(name, comp, x, t, omega=omega, speed=speed) if countable else None
+
+
+def run_damage(ds, fatigue: dict, *, components: Sequence[str] = RUN_COMPONENTS) -> dict[str, dict[str, float]]:
+    """Damage per km of each driven wheel of a bus run: ``{wheel: {component: damage_per_km}}`` for the
+    ``components`` that ``fatigue`` (the run's ``[fatigue]``) lists; NaN where the run covers no distance or
+    the torque holds no cycle."""
+    out: dict[str, dict[str, float]] = {}
+    for wheel, name, res in run_results(ds, fatigue, components):
+        per_km = res.damage_per_km if res is not None else None
+        out.setdefault(wheel, {})[name] = float(per_km) if per_km is not None else float("nan")
     return out
 
 

@@ -31,7 +31,7 @@ def aligned_edges(low: float, high: float, bins: int) -> np.ndarray:
     """About ``bins`` equal bins over [low, high] with an edge at zero (the two signs never share a bin)."""
     span = max(high - low, abs(high), abs(low), 1e-12)
     width = span / bins
-    lo = math.floor(min(low, 0.0) / width) * width if low < 0 else math.floor(low / width) * width
+    lo = math.floor(low / width) * width  # multiples of the width: zero is an edge wherever the range crosses it
     hi = math.ceil(high / width) * width
     if hi <= lo:
         hi = lo + width

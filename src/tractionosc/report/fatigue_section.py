@@ -13,25 +13,18 @@ SCENARIOS = ("turn-accel-dry", "turn-regen-ice", "straight-accel-dry")
 
 def scenario_damage(sid: str, *, flat: bool = False):
     """``(rows, results)`` of ``tractionosc damage`` on a run of ``sid`` (on a flat road if ``flat``)."""
-    from ..bus.layout import WHEELS
     from ..bus.scenario import load_scenario
     from ..bus.twin import BusTwin
-    from ..fatigue.api import result_row
-    from ..fatigue.damage import history_damage
+    from ..fatigue.api import result_row, run_results
 
     sc = load_scenario(sid)
     if flat:
         sc = dataclasses.replace(sc, road_profile="flat")
     twin = BusTwin.from_scenario(sc)
     ds = twin.run()
-    t = ds["time"].values
     rows, results = [], []
-    for w in dict.fromkeys(twin.layout.motor_wheels):
-        wheel = WHEELS[w]
-        x = ds["wheel_torque"].values[:, w]
-        omega = ds["wheel_speed"].values[:, w]
-        for name, comp in twin.params.values.fatigue.items():
-            res = history_damage(name, comp, x, t, omega=omega, speed=ds["vx"].values)
+    for wheel, _, res in run_results(ds, dict(twin.params.values.fatigue)):
+        if res is not None:
             rows.append(result_row(f"wheel_torque.{wheel}", "N*m", res, with_cycles=False))
             results.append((f"{sid} {wheel}", res))
     return rows, results

@@ -29,6 +29,8 @@ from typing import Any, Iterator
 
 import numpy as np
 
+from ..io_utils import strict_json
+
 #: Samples of one trace above which it is reduced for display (see the module docstring).
 MAX_POINTS = 2400
 #: Pixels per inch of the matplotlib figure size, for the interactive figure's height.
@@ -450,18 +452,6 @@ def plotly_spec(fig: Any) -> dict[str, Any]:
     if suptitle is not None and suptitle.get_text():
         layout["title"] = {"text": suptitle.get_text(), "x": 0.5, "font": {"size": 13}}
         layout["margin"]["t"] = 70
-    return _json_safe({"data": data, "layout": layout, "width": int(round(width * PIXELS_PER_INCH * 1.4)),
-                       "skipped": sorted(set(skipped))})
-
-
-def _json_safe(value: Any) -> Any:
-    """Non-finite numbers (an empty map cell, a range of no data) as null, which Plotly draws as a gap."""
-    if isinstance(value, dict):
-        return {k: _json_safe(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_safe(v) for v in value]
-    if isinstance(value, (float, np.floating)):
-        return float(value) if np.isfinite(value) else None
-    if isinstance(value, np.integer):
-        return int(value)
-    return value
+    # non-finite numbers (an empty map cell, a range of no data) as null, which Plotly draws as a gap
+    return strict_json({"data": data, "layout": layout, "width": int(round(width * PIXELS_PER_INCH * 1.4)),
+                        "skipped": sorted(set(skipped))})
