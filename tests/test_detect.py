@@ -4,6 +4,7 @@ and simulation results read as recordings."""
 
 import json
 import math
+from dataclasses import replace
 import subprocess
 import sys
 
@@ -181,7 +182,9 @@ def test_streaming_equals_offline_however_chunked():
         single.update(v)
     single.process(x[3000:])
     single.finish()
-    assert chunked.zones == offline == single.zones and len(offline) == 1
+    # the same zones; offline adds the nature, which needs the samples a streaming detector does not keep
+    bare = [replace(z, nature=None, nature_evidence=None) for z in offline]
+    assert chunked.zones == bare == single.zones and len(offline) == 1 and offline[0].nature == "self-excited"
     # the end lags by the envelope's fall to the start level: τ_env ln((300/(2.5 × 13))²) ≈ 0.75 s
     assert 22.0 <= offline[0].end <= 22.9
     assert offline[0].mean == pytest.approx(2000.0, abs=5.0)

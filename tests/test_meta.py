@@ -51,6 +51,7 @@ JSON_RUNS = {
                "0.5", "--out", "{tmp}/m.nc"],
     ("scenarios", "list"): ["scenarios", "list"],
     ("modes",): ["modes", "straight-accel-dry"],
+    ("nature",): ["nature", "straight-accel-dry"],
     ("sweep",): ["sweep", f"{EX}/sweep-belt-speed.toml", "--no-progress", "--out", "{tmp}/s.nc"],
     ("analyze",): ["analyze"],
     ("hopf",): ["hopf", f"{EX}/brusselator.toml", "--param", "B", "--range", "1", "3"],
@@ -87,7 +88,8 @@ def test_the_walk_finds_every_verb():
     names = {" ".join(p) for p in COMMANDS}
     assert {"reproduce", "simulate", "modes", "sweep", "analyze", "hopf", "cycles", "psd", "detect", "compare",
             "params show", "laws list", "laws plot", "tire show", "tire eval", "tire plot", "scenarios list",
-            "rig wheel-drum", "rig quarter-car", "rig drive-line", "suppress", "calibrate", "export-fmu", "map"} <= names
+            "rig wheel-drum", "rig quarter-car", "rig drive-line", "suppress", "calibrate", "export-fmu", "map",
+            "nature"} <= names
     missing = [" ".join(p) for p, c in COMMANDS.items() if _has_json(c) and p not in JSON_RUNS]
     assert not missing, f"verbs with --json but no sample run here: {missing}"
 

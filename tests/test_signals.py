@@ -196,8 +196,9 @@ def test_cli_psd_detect_json(cli, tmp_path):
     row = json.loads(result.out)[0]
     assert {"channel", "fs", "df", "window", "averages", "peak_hz", "peak_hz_uncertainty"} <= set(row)
     assert (tmp_path / "p.png").exists()
-    zones = json.loads(cli("detect", CAR, "--json").out)
-    assert zones == {"zones": []}  # the car has road events (impulse pairs), no auto-oscillation
+    out = json.loads(cli("detect", CAR, "--json").out)
+    assert out["zones"] == []  # the car has road events (impulse pairs), no auto-oscillation
+    assert [r["nature"] for r in out["records"]] == ["transient"] * 4  # bursts: envelope contrast far above 1
 
 
 def test_cli_compare(cli, tmp_path):

@@ -355,6 +355,31 @@ def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario 
 
 
 @app.command()
+def nature(scenario: str = typer.Argument(..., help="Bus scenario id or scenario TOML file."),
+           set_: List[str] = typer.Option([], "--set", help="Override a parameter KEY=VALUE (units allowed), repeatable."),
+           params: Optional[Path] = typer.Option(None, "--params", help=PARAMS_HELP),
+           as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Say of every oscillation zone of a bus run whether it is self-excited, forced or transient, with the
+    evidence: the wheel torque's envelope (what a recording would say), the closed-loop drive-line damping at
+    the zone, and the same run on a flat road."""
+    from .bus.api import scenario_zone_natures
+
+    rows = scenario_zone_natures(scenario, overrides=_key_values(set_, "--set"), params_file=params)
+    if as_json:
+        _print_json(rows)
+        return
+    if not rows:
+        typer.echo("no oscillation zone")
+    for r in rows:
+        e = r["nature_evidence"]
+        zeta = "none" if e["closed_loop_damping"] is None else f"{e['closed_loop_damping']:.3f}"
+        typer.echo(f"{r['wheel']} {r['start_s']:.2f}–{r['end_s']:.2f} s, {r['frequency_hz']:.3g} Hz: {r['nature']} "
+                   f"(signal {e['signal']}, envelope contrast {e['signal_evidence']['contrast']:.2f}; closed-loop "
+                   f"drive-line damping {zeta}; flat road {e['smooth_road_amplitude_Nm']:.0f} of "
+                   f"{e['rough_road_amplitude_Nm']:.0f} N·m)")
+
+
+@app.command()
 def suppress(scenarios: Optional[List[str]] = typer.Argument(None, help="Bus scenario ids or files (default: every "
                                                                        "shipped scenario)."),
              strategy: List[str] = typer.Option([], "--strategy", help="active_damping, regen_limiter or "
@@ -707,7 +732,10 @@ def detect(file: Path = typer.Argument(..., help=RECORDING_HELP),
            duplicates: str = typer.Option("error", "--duplicates", help=DUPLICATES_HELP),
            as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """Find auto-oscillation zones (sustained or growing, not decaying transients): start, end, frequency,
-    amplitude and mean in the channel's unit. Relative and absolute levels both hold when both are given."""
+    amplitude and mean in the channel's unit, and the nature of each zone and of each channel's whole record —
+    self-excited (a limit cycle: nearly constant envelope), forced (narrow-band response to random excitation:
+    a Rayleigh envelope) or transient (ringing that decays) — with the statistics behind it (--json:
+    nature_evidence). Relative and absolute levels both hold when both are given."""
     from .signals.api import detect_file
     from .signals.detect import DetectorSettings
 
@@ -722,7 +750,7 @@ def detect(file: Path = typer.Argument(..., help=RECORDING_HELP),
                          disorder=disorder, duplicates=duplicates)
     _notes(result.notes)
     if as_json:
-        _print_json({"zones": result.rows})
+        _print_json({"zones": result.rows, "records": result.records})
         return
     if not result.rows:
         typer.echo("no oscillation zone")
@@ -730,7 +758,11 @@ def detect(file: Path = typer.Argument(..., help=RECORDING_HELP),
         unit = f" {z['unit']}" if z["unit"] else ""
         typer.echo(f"{z['channel']}: {z['start']:.3f}–{z['end']:.3f} s, {z['frequency_hz']:.3g} Hz, amplitude "
                    f"{z['amplitude']:.4g}{unit} (floor {z['floor']:.3g}), mean {z['mean']:.5g}{unit}, confirmed at "
-                   f"{z['confirmed_at']:.3f} s")
+                   f"{z['confirmed_at']:.3f} s, {z['nature']} (contrast {z['nature_evidence']['contrast']:.2f})")
+    for r in result.records:
+        e = r["nature_evidence"]
+        typer.echo(f"{r['channel']}, whole record: {r['nature']} at {e['frequency_hz']:.3g} Hz (envelope contrast "
+                   f"{e['contrast']:.2f}: 0 a limit cycle, 1 a narrow-band response; {e['rings']} ring(s))")
 
 
 @app.command()

@@ -85,6 +85,17 @@ def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mappin
     return [dict(m.as_dict(), loop=loop, drive_line=id(m) in line) for m in found]
 
 
+def scenario_zone_natures(id_or_path: str | Path, *, overrides: Mapping[str, Any] | None = None,
+                          params_file: str | Path | None = None) -> list[dict]:
+    """The §6.2 zones of a scenario's run, each with its nature and the evidence (:mod:`.zone_nature`: the
+    signal's verdict, the closed-loop damping at the zone, the same run on a flat road)."""
+    from .paper import run_one
+    from .zone_nature import zone_natures
+
+    run = run_one(id_or_path, overrides, params_file=params_file)
+    return zone_natures(id_or_path, run, overrides=overrides, params_file=params_file)
+
+
 def run_rig(rig: str, *, scenario: str = "straight-accel-dry", overrides: Mapping[str, Any] | None = None,
             params_file: str | Path | None = None, **settings: Any) -> dict:
     """Run a subsystem rig (:mod:`.rigs`: ``wheel-drum``, ``quarter-car``, ``drive-line``) on the twin of

@@ -16,6 +16,7 @@ from ..units import to_unit
 from .channelmap import apply_map, load_map
 from .compare import compare_series
 from .detect import DetectorSettings, detect
+from .nature import classify_record
 from .readers import read_recording
 from .recording import Recording
 from .spectra import PSD, dominant_frequency, welch
@@ -29,6 +30,7 @@ class FileResult:
     rows: list[dict[str, Any]]
     curves: list[tuple[str, PSD]] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    records: list[dict[str, Any]] = field(default_factory=list)  # per channel: the whole record's verdict
 
 
 def load(path, *, channels: Sequence[str] = (), dbc=None, channel_map=None, time_column=None) -> Recording:
@@ -82,8 +84,11 @@ def psd_file(path, *, channels=(), dbc=None, channel_map=None, band=None, df=0.2
 def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=DetectorSettings(), min_amplitude=None,
                 fs=None, method="linear", nans="error", max_gap=None, time_column=None, disorder="error",
                 duplicates="error") -> FileResult:
-    """Zones per channel. ``min_amplitude`` is a number in each channel's unit or a quantity string
-    (``"200 N*m"``) converted to it; it replaces ``settings.min_amplitude``."""
+    """Zones per channel, each with its nature, and in ``records`` the nature of each channel's strongest
+    oscillation in the band over the whole record (:func:`.nature.classify_record`: the verdict where no zone
+    is found, e.g. a forced response that never rises from its own level). ``min_amplitude`` is a number in
+    each channel's unit or a quantity string (``"200 N*m"``) converted to it; it replaces
+    ``settings.min_amplitude``."""
     rec = load(path, channels=channels, dbc=dbc, channel_map=channel_map, time_column=time_column)
     result = FileResult([], notes=notes_of(rec))
     for name in rec.names:
@@ -99,6 +104,7 @@ def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=Detec
             continue
         for zone in detect(x, rate, t0=float(t[0]), channel=name, settings=channel_settings):
             result.rows.append({**zone.to_dict(), "unit": rec.channel(name).unit})
+        result.records.append({"channel": name, **classify_record(x, rate, settings.band).to_dict()})
     return result
 
 

@@ -120,7 +120,10 @@ class DetectorSettings:
 @dataclass(frozen=True)
 class Zone:
     """An oscillation zone. ``amplitude`` is the peak envelope, ``mean`` the signal's mean over the
-    zone and ``floor`` the noise-floor amplitude it was confirmed against, all in the signal's unit."""
+    zone and ``floor`` the noise-floor amplitude it was confirmed against, all in the signal's unit.
+    ``nature`` (self-excited, forced or transient) and ``nature_evidence`` come from
+    :func:`.nature.classify` over the zone's samples: :func:`detect` gives them; a
+    :class:`StreamingDetector` keeps no samples and leaves them None."""
 
     channel: str
     start: float
@@ -130,6 +133,8 @@ class Zone:
     confirmed_at: float
     mean: float = math.nan
     floor: float = math.nan
+    nature: str | None = None
+    nature_evidence: dict | None = None
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -486,4 +491,18 @@ def detect(x, fs: float, *, t0: float = 0.0, channel: str = "", settings: Detect
     # (spectral_floor may say None: the floor is then learnt from the first block)
     det.process(x)
     det.finish()
-    return det.zones
+    return [with_nature(z, x, fs, t0, settings.band) for z in det.zones]
+
+
+def with_nature(zone: Zone, x: np.ndarray, fs: float, t0: float, band: tuple[float, float]) -> Zone:
+    """``zone`` with its nature judged from the samples ``x`` (uniform at ``fs`` from ``t0``) it covers, at the
+    zone's frequency (the band's centre when the zone counted no crossing)."""
+    from dataclasses import replace
+
+    from .nature import classify
+
+    a = max(0, int(round((zone.start - t0) * fs)))
+    b = min(x.size, int(round((zone.end - t0) * fs)) + 1)
+    f = zone.frequency_hz if band[0] / 2 < zone.frequency_hz < fs / 2 else math.sqrt(band[0] * band[1])
+    verdict = classify(x, fs, f, start=a, end=max(b, a + 1))
+    return replace(zone, nature=verdict.nature, nature_evidence=verdict.evidence)

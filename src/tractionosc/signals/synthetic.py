@@ -8,7 +8,10 @@ rate (a logger at 400–500 Hz does not sample uniformly) and, on top, a known o
 * ``growing``: a soft onset, A₀·e^{(t − onset)/τ} capped at ``amplitude`` (self-excitation
   growing from almost nothing, e-folding time ``tau``);
 * ``from_start``: present from the first sample for ``duration`` s (the rest quiet);
-* ``bumps``: decaying responses A·e^{−ζωt}·sin(ω_d t) at the given times (no auto-oscillation).
+* ``bumps``: decaying responses A·e^{−ζωt}·sin(ω_d t) at the given times (no auto-oscillation);
+* ``forced``: from ``onset`` on, the response of a stable mode (``frequency``, damping ratio ``zeta``)
+  to white excitation — a narrow-band Gaussian process, scaled so that its RMS is ``amplitude``/√2,
+  the RMS of a sinusoid of that amplitude (what a rough road makes of a damped drive-line mode).
 
 It knows its true onset: for ``step`` and ``from_start`` the switch; for ``growing`` the moment the
 oscillation's amplitude reaches the in-band noise amplitude (before that no detector can see it,
@@ -29,7 +32,7 @@ from .recording import Channel, Recording
 
 @dataclass(frozen=True)
 class SyntheticLog:
-    kind: str = "step"  # step, growing, from_start, bumps, none
+    kind: str = "step"  # step, growing, from_start, bumps, forced, none
     duration: float = 30.0  # s, the log's length
     fs: float = 450.0  # Hz, the logger's nominal rate
     jitter: float = 0.15  # standard deviation of the time steps over the nominal step
@@ -41,7 +44,7 @@ class SyntheticLog:
     tau: float = 1.0  # s, e-folding time (growing)
     start_amplitude: float = 2.0  # N·m (growing)
     bumps: tuple[float, ...] = field(default=(4.0, 11.0, 19.0, 26.0))  # s (bumps)
-    zeta: float = 0.1  # damping ratio of the bumps
+    zeta: float = 0.1  # damping ratio of the bumps and of the forced mode
     seed: int = 0
 
     def times(self) -> np.ndarray:
@@ -73,7 +76,24 @@ class SyntheticLog:
             for tb in self.bumps:
                 s = np.clip(t - tb, 0.0, None)
                 x = x + np.where(t >= tb, self.amplitude * np.exp(-self.zeta * wn * s) * np.sin(wd * s), 0.0)
+        if self.kind == "forced":
+            x = x + np.where(t >= self.onset, self.forced_response(t), 0.0)
         return x
+
+    def forced_response(self, t: np.ndarray) -> np.ndarray:
+        """The ``forced`` kind's narrow-band process at ``t``: white noise through ω²/(s² + 2ζωs + ω²)
+        (bilinear, at 20 × the mode's frequency or 1 kHz, whichever is more, after 30 time constants of
+        settling), interpolated onto the log's stamps."""
+        from scipy import signal
+
+        rng = np.random.default_rng(self.seed + 2000)
+        w = 2 * math.pi * self.frequency
+        rate = max(1000.0, 20.0 * self.frequency)
+        settle = int(30.0 / (self.zeta * w) * rate)
+        b, a = signal.bilinear([w * w], [1.0, 2.0 * self.zeta * w, w * w], rate)
+        y = signal.lfilter(b, a, rng.standard_normal(settle + int((t[-1] + 1.0) * rate)))[settle:]
+        y *= self.amplitude / math.sqrt(2.0) / y.std()
+        return np.interp(t, np.arange(y.size) / rate, y)
 
     def in_band_noise_amplitude(self, band: tuple[float, float] = (3.0, 12.0)) -> float:
         """√2 × the standard deviation of the white noise inside ``band`` (uniform sampling at fs)."""

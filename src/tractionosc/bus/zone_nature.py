@@ -1,0 +1,100 @@
+"""The nature of the twin's oscillation zones (SPEC §7, issue 24 item 3): the signal's verdict, and what only a
+model knows.
+
+For every §6.2 zone of a run (:func:`.metrics.oscillation_metric`) three pieces of evidence:
+
+* ``signal`` — :func:`tractionosc.signals.nature.classify` on the wheel torque over the zone, at the zone's
+  frequency (zero crossings of the metric's band-passed torque): what a recording would say;
+* ``closed_loop_damping`` — the least damping ratio of the drive-line modes of the closed loop (plant and
+  control unit, :func:`.modes.modes` with ``closed_loop=True``) at the zone's middle, the vehicle's state
+  frozen there: ζ ≤ 0 is a mode that has lost its damping, the linear mark of self-excitation;
+* ``smooth_road_ratio`` — the same run on a flat road (the scenario with ``road_profile = "flat"``, all else
+  equal): the zone's band amplitude there over its amplitude on the scenario's road. A forced response goes
+  with its excitation; a self-excited oscillation needs none.
+
+The verdict: ``self-excited`` when a drive-line mode is undamped at the zone (ζ ≤ 0), or when the
+oscillation survives the smooth road (ratio ≥ :data:`SURVIVES`) and the signal says self-excited (a limit
+cycle of a mode that is damped in the small: hard excitation); ``transient`` when the signal says so; else
+``forced``. The evidence holds every number.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+
+from ..signals.nature import classify
+from .layout import WHEELS
+from .metrics import band_pass
+from .modes import drive_damping, modes
+from .scenario import load_scenario
+
+#: Share of the zone's amplitude that must remain on a smooth road for the oscillation to count as its own.
+SURVIVES = 0.5
+
+
+def _band_amplitude(ds, w: int, band, start: float, end: float) -> float:
+    """√2 × the RMS of the band-passed wheel torque over [start, end] (a sinusoid's amplitude, N·m)."""
+    t = ds["time"].values
+    fs = 1.0 / float(np.median(np.diff(t)))
+    x = band_pass(ds["wheel_torque"].values[:, w], band, fs)
+    sel = (t >= start) & (t <= end)
+    return float(math.sqrt(2.0 * np.mean(x[sel] ** 2))) if sel.any() else math.nan
+
+
+def zone_frequency(ds, w: int, band, start: float, end: float) -> float:
+    """Zero crossings of the band-passed wheel torque over the zone, as a frequency (Hz)."""
+    t = ds["time"].values
+    fs = 1.0 / float(np.median(np.diff(t)))
+    x = band_pass(ds["wheel_torque"].values[:, w], band, fs)
+    seg = x[(t >= start) & (t <= end)]
+    crossings = np.count_nonzero(np.diff(np.signbit(seg)))
+    f = crossings / (2.0 * (end - start)) if end > start else math.nan
+    return f if band[0] / 2 <= f <= band[1] * 2 else math.sqrt(band[0] * band[1])
+
+
+def verdict(signal_nature: str, damping: float | None, ratio: float) -> str:
+    """The twin's verdict from the three pieces of evidence (module docstring)."""
+    if damping is not None and damping <= 0.0:
+        return "self-excited"
+    if signal_nature == "self-excited" and ratio >= SURVIVES:
+        return "self-excited"
+    if signal_nature == "transient":
+        return "transient"
+    return "forced"
+
+
+def zone_natures(sid, run, *, overrides=None, preset: str | None = None, params_file=None, smooth=None) -> list[dict]:
+    """Rows ``{wheel, start_s, end_s, frequency_hz, nature, nature_evidence}`` for the zones of ``run`` (a
+    :class:`.paper.Run` of scenario ``sid`` — an id or a file — with ``overrides``, ``preset`` and
+    ``params_file``); ``smooth`` is the same run on a flat road, made here when not given."""
+    from .paper import run_one
+
+    if smooth is None and run.metric.zones:
+        smooth = run_one(dataclasses.replace(load_scenario(sid), road_profile="flat"), overrides, preset=preset,
+                         params_file=params_file)
+    band = run.metric.band
+    rows = []
+    for z in run.metric.zones:
+        w = WHEELS.index(z.wheel)
+        t = run.ds["time"].values
+        fs = 1.0 / float(np.median(np.diff(t)))
+        f = zone_frequency(run.ds, w, band, z.start, z.end)
+        a = int(np.searchsorted(t, z.start))
+        b = int(np.searchsorted(t, z.end, side="right"))
+        signal = classify(run.ds["wheel_torque"].values[:, w], fs, f, start=a, end=max(b, a + 1))
+        damping = drive_damping(modes(run.twin, 0.5 * (z.start + z.end), closed_loop=True))
+        rough = _band_amplitude(run.ds, w, band, z.start, z.end)
+        flat_amp = _band_amplitude(smooth.ds, w, band, z.start, z.end)
+        ratio = flat_amp / rough if rough > 0 else math.nan
+        evidence = {"signal": signal.nature, "signal_evidence": signal.evidence, "closed_loop_damping": damping,
+                    "rough_road_amplitude_Nm": rough, "smooth_road_amplitude_Nm": flat_amp, "smooth_road_ratio": ratio,
+                    "rule": "self-excited if a drive-line mode is undamped (zeta <= 0) or the signal's limit cycle "
+                            f"keeps >= {SURVIVES:g} of its amplitude on a flat road; transient if the signal "
+                            "decays; else forced"}
+        rows.append({"wheel": z.wheel, "start_s": z.start, "end_s": z.end, "frequency_hz": f,
+                     "nature": verdict(signal.nature, damping, ratio), "nature_evidence": evidence})
+    return rows
+
