@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from tractionosc.errors import UserInputError
-from tractionosc.signals.detect import StreamingDetector, detect
+from tractionosc.signals.detect import DetectorSettings, StreamingDetector, detect
 from tractionosc.signals.nature import (CONTRAST_LIMIT, classify, classify_envelope, classify_record,
                                         decaying_episodes)
 from tractionosc.signals.nature_evaluation import error_rates
@@ -147,8 +147,7 @@ def test_stick_slip_of_the_belt_oscillator_is_self_excited():
     model = belt_oscillator(law, mass=1.0, stiffness=1.0, belt_speed=1.5)
     ds = simulate(model, {"x": float(law(1.5)) + 0.01}, RunSettings(t_end=300.0, sample_rate=20.0))
     v = ds["v"].values
-    zones = detect(v, 20.0, settings=__import__("tractionosc.signals.detect", fromlist=["x"]).DetectorSettings(
-        band=(0.05, 0.5)))
+    zones = detect(v, 20.0, settings=DetectorSettings(band=(0.05, 0.5)))
     assert zones and all(z.nature == "self-excited" for z in zones)
 
 

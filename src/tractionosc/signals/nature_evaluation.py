@@ -29,10 +29,6 @@ from .nature import NATURES, classify, classify_record
 from .synthetic import SyntheticLog
 from .timebase import resample
 
-TRUTH = {"from_start": "self-excited", "step": "self-excited", "growing": "self-excited", "forced": "forced",
-         "bumps": "transient"}
-
-
 @dataclass(frozen=True)
 class Case:
     log: SyntheticLog
