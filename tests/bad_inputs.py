@@ -468,3 +468,8 @@ case("hopf-power-towers-overflow", "messages", ["hopf", "{tmp}/s.toml", "--param
      needle="no equilibrium")
 case("tire-eval-slip-absurd", "limits", ["tire", "eval", "CityBus_Pac02Tire.tir", "--fz", "3.4e4",
                                                  "--kappa", "1e300", "--json"])
+# ---- issue 24: the road's track coherence ------------------------------------------------------------
+for key, value in [("road.coherence", "gaussian"), ("road.coherence_decay", "-1"), ("road.track_separation", "0 m"),
+                   ("road.track_separation", "-2 m"), ("road.coherence_decay", "nan")]:
+    case(f"coherence-{key}-{value}", "quantity", ["simulate", "straight-accel-dry", "--t-end", "0.2", "--no-progress",
+                                                  "--set", f"{key}={value}", "--out", "{tmp}/o.nc"])

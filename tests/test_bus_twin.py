@@ -159,8 +159,9 @@ def test_results_follow_the_schema_9_1():
     assert ds.sizes["time"] == 401 and ds["time"].values[-1] == pytest.approx(2.0)
     scalars = ["vx", "vy", "yaw_rate", "X", "Y", "yaw", "sideslip", "pedal", "brake_pedal", "steer_angle"]
     per_wheel = ["wheel_speed", "wheel_torque", "fx", "fy", "fz", "slip", "slip_angle", "sliding_velocity",
-                 "tire_deflection"]
-    per_motor = ["motor_torque", "motor_torque_at_wheel", "rotor_speed", "phase_current",
+                 "tire_deflection", "abs_wheel_speed"]
+    per_motor = ["motor_torque", "motor_torque_at_wheel", "rotor_speed", "phase_current", "rotor_wheel_speed",
+                 "torque_estimate",
                  "tcs_factor", "tcs_measured_slip"]  # outputs of the traction control, a controller of this scenario
     assert set(ds.data_vars) == set(scalars + per_wheel + per_motor)
     for name in scalars:

@@ -103,7 +103,9 @@ class BusTwin:
         v_cap = max(sc.initial_speed, float(sc.table[:, 3].max()), 25.0)
         length = v_cap * sc.t_end + 60.0
         road_class = bp.road.iso8608_class if sc.road_profile == "iso8608" else None
-        road = road_mod.generate(road_class, length, bp.road.seed, fade_in=(bp.vehicle.wheelbase + 1.0, 10.0))
+        separation = bp.road.track_separation or 0.5 * (bp.vehicle.front_track + bp.vehicle.rear_track)
+        road = road_mod.generate(road_class, length, bp.road.seed, fade_in=(bp.vehicle.wheelbase + 1.0, 10.0),
+                                 coherence=bp.road.coherence, separation=separation, decay=bp.road.coherence_decay)
         path = path_polyline(sc.segments, extra_straight=length)
         tyre = tire_data(bp, bp.road.mu)
         tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=tyre.coefficients, law=sc.tire_law,
@@ -285,6 +287,19 @@ class BusTwin:
                                {"units": "rad/s", "long_name": "wheel spin speed"})
         data["rotor_speed"] = (("time", "motor"), y[:, lay.motor_slice("ROTOR")].copy(),
                                {"units": "rad/s", "long_name": "rotor speed"})
+        from .layout import M, motor_row
+        from .sensors import logger_channels
+
+        ratios = [self.p[motor_row(self.p, j) + M.RATIO] for j in range(len(lay.motors))]
+        seen = logger_channels(t, data["wheel_speed"][1], data["rotor_speed"][1], data["motor_torque"][1], ratios,
+                               lay.motor_wheels, self.params.values.sensors)
+        rate = f"held at the logger rate {self.params.values.sensors.logger_rate:g} Hz"
+        data["abs_wheel_speed"] = (("time", "wheel"), seen["abs_wheel_speed"],
+                                   {"units": "rad/s", "long_name": f"wheel speed as the ABS sensor gives it ({rate})"})
+        data["rotor_wheel_speed"] = (("time", "motor"), seen["rotor_wheel_speed"],
+                                     {"units": "rad/s", "long_name": f"rotor speed over the reducer ratio ({rate})"})
+        data["torque_estimate"] = (("time", "motor"), seen["torque_estimate"],
+                                   {"units": "N*m", "long_name": f"the inverter's air-gap torque estimate ({rate})"})
         coords = {"time": ("time", t.copy(), {"units": "s", "long_name": "time"}),
                   "wheel": ("wheel", list(WHEELS), {"long_name": "wheel position (SPEC §1 order)"}),
                   "motor": ("motor", list(lay.motors), {"long_name": "traction motor (by name, [motors])"}),

@@ -167,6 +167,13 @@ class Road(BaseModel):
     mu: float = quantity("dimensionless", "peak tyre-road friction coefficient", gt=0, le=1.5)
     iso8608_class: str = Field(description="ISO 8608 road class A–H")
     seed: int = Field(description="seed of the random road profile", ge=0)
+    coherence: Literal["independent", "isotropic", "exponential"] = Field(
+        "independent", description="coherence of the left and right tracks (tractionosc.bus.road): independent; "
+        "isotropic (Dodds & Robson 1973: rho = kB K1(kB), no free parameter); exponential (rho = exp(-a n B))")
+    coherence_decay: float = quantity("dimensionless", "exponential coherence: a in rho(n) = exp(-a n B)",
+                                      default=1.0, ge=0)
+    track_separation: float | None = quantity("length", "lateral distance B of the two road tracks (omitted: the "
+                                              "mean of the front and rear tracks)", default=None, gt=0)
 
     @field_validator("iso8608_class")
     @classmethod
@@ -205,6 +212,21 @@ class Ecu(BaseModel):
                                   "tick, held in between (zero-order hold)", default=1000.0, ge=50.0, le=20000.0)
     delay_samples: int = Field(1, description="computation delay in ticks: a command computed from the "
                                "measurements of tick k acts from tick k + delay", ge=0, le=4)
+
+
+class Sensors(BaseModel):
+    """The channels as the paper's loggers saw them (issue 24): the ABS wheel-speed sensor, the inverter's torque
+    estimate and the rate they are logged at (:mod:`tractionosc.bus.sensors`)."""
+    model_config = FROZEN
+    abs_teeth: int = Field(100, description="teeth of the ABS tone ring (the sensor gives one edge a tooth)",
+                           ge=4, le=1000)
+    abs_timeout: float = quantity("time", "after this long without an edge the ABS speed falls as one tooth pitch "
+                                  "over the time since the last edge", default=0.1, gt=0, le=10.0)
+    torque_estimate_time_constant: float = quantity(
+        "time", "first-order lag of the inverter's torque estimate (from its measured phase currents)",
+        default=0.002, ge=0, le=1.0)
+    logger_rate: float = quantity("frequency", "rate the sensor channels are sampled and held at (CAN)",
+                                  default=100.0, gt=0, le=10000.0)
 
 
 class ActiveDamping(BaseModel):
@@ -400,6 +422,7 @@ class BusParameters(BaseModel):
     traction_control: TractionControl
     driver: Driver
     ecu: Ecu = Ecu()
+    sensors: Sensors = Sensors()
     active_damping: ActiveDamping = ActiveDamping()
     regen_limiter: RegenLimiter = RegenLimiter()
     axles: Axles = Axles()
