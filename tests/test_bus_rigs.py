@@ -360,3 +360,16 @@ def test_only_eq_20_is_a_brake_law():
 
 
 
+
+
+@pytest.mark.parametrize("height,wavelength,grade", [(0.02, 1.0, 0.02), (0.05, 0.5, 0.08), (0.01, 3.0, 0.005)])
+def test_cleat_rig_against_the_two_point_follower_and_the_grade(twin, height, wavelength, grade):
+    """Issue 24: over a step the effective slope is h/l_s and the ramp l_s (+ the table's own interval); a sine is
+    attenuated by |cos(π l_s/λ)|; on a grade the tilted contact adds −Σ F_z β."""
+    from tractionosc.bus.rigs import cleat
+
+    r = cleat(twin, height=height, wavelength=wavelength, grade=grade)
+    err = r.relative_error()
+    assert err["step_effective_slope"] < 1e-12 and err["grade_force"] < 1e-9
+    assert err["step_ramp_length"] < 3e-3 and err["wave_attenuation"] < 2e-3
+    assert r.expected["grade_force"] == pytest.approx(-grade * twin.params.values.vehicle.mass * 9.80665, rel=0.01)

@@ -44,6 +44,31 @@ def test_power_balance_closes_over_every_scenario(sid):
     assert _energy_residual(twin, y) < 1e-3
 
 
+#: Every mechanism of issue 24 that is built, on.
+MECHANISMS_ON = {"mechanisms.tilted_contact": True, "mechanisms.enveloping": True, "road.coherence": "isotropic"}
+
+
+@pytest.mark.parametrize("sid", scenario_ids())
+def test_power_balance_closes_with_every_mechanism_on(sid):
+    """Issue 24: the tilted contact's work (−F_z β at the wheel centre's velocity) and the enveloped road's in the
+    balance, to 1e-4 in every scenario."""
+    twin = BusTwin.from_scenario(sid, overrides=MECHANISMS_ON)
+    t, y, stats, status, wall = twin.integrate()
+    assert np.all(np.isfinite(y))
+    assert _energy_residual(twin, y) < 1e-4
+
+
+def test_the_mechanisms_change_the_run_and_off_they_do_not():
+    base = BusTwin.from_scenario("straight-accel-dry", t_end=6.0)
+    off = BusTwin.from_scenario("straight-accel-dry", t_end=6.0, overrides={
+        "mechanisms.tilted_contact": False, "mechanisms.enveloping": False, "road.coherence": "independent",
+        "mechanisms.enveloping_spacing": "0.5 m", "road.coherence_decay": 3.0})
+    np.testing.assert_array_equal(base.integrate()[1], off.integrate()[1])
+    for key in ("mechanisms.tilted_contact", "mechanisms.enveloping"):
+        on = BusTwin.from_scenario("straight-accel-dry", t_end=6.0, overrides={key: True})
+        assert not np.allclose(on.integrate()[1][-1], base.integrate()[1][-1], rtol=1e-9, atol=0), key
+
+
 def test_static_equilibrium_gives_the_table_2_axle_loads():
     twin = BusTwin.from_scenario(_scenario(scenario={"t_end": "20 s"}))
     y0 = twin.y0.copy()

@@ -67,6 +67,7 @@ JSON_RUNS = {
     ("rig", "wheel-drum"): ["rig", "wheel-drum", "--slip", "0.05"],
     ("rig", "quarter-car"): ["rig", "quarter-car", "--frequency", "2 Hz"],
     ("rig", "drive-line"): ["rig", "drive-line"],
+    ("rig", "cleat"): ["rig", "cleat"],
     ("calibrate",): ["calibrate", f"{EX}/road-test-straight-accel.csv", "--scenario", "straight-accel-dry", "--t-end",
                      "12", "--map", f"{EX}/road-test-map.toml", "--free", "drive.shaft_stiffness", "--no-progress"],
     ("suppress",): ["suppress", "straight-accel-dry", "--strategy", "active_damping", "--t-end", "3", "--no-linearise",

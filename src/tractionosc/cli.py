@@ -309,6 +309,18 @@ def rig_drive_line(motor: Optional[str] = typer.Option(None, "--motor", help="Mo
          duration=_quantity(duration, "time", "--duration"))
 
 
+@rig_app.command("cleat")
+def rig_cleat(height: str = typer.Option("20 mm", "--height", help="Height of the step."),
+              wavelength: str = typer.Option("1 m", "--wavelength", help="Wavelength of the sinusoidal road."),
+              grade: float = typer.Option(0.02, "--grade", help="Constant grade (rise over run) for the tilt check."),
+              scenario: str = RIG_SCENARIO, set_: List[str] = RIG_SET, params: Optional[Path] = RIG_PARAMS,
+              as_json: bool = RIG_JSON) -> None:
+    """The road as the tyre feels it: the two-point follower over a step and a sine against its closed forms, and
+    the tilted contact force on a grade against the grade resistance."""
+    _rig("cleat", scenario, set_, params, as_json, height=_quantity(height, "length", "--height"),
+         wavelength=_quantity(wavelength, "length", "--wavelength"), grade=grade)
+
+
 @scenarios_app.command("list")
 def scenarios_list(as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """List the shipped bus scenarios (SPEC §6.1)."""

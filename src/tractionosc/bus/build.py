@@ -173,6 +173,9 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     p[P.WHEELBASE] = v.wheelbase
     p[P.V_STOP], p[P.STOP_ON] = nu.standstill_speed, 1.0 if scenario.stop_at_standstill else 0.0
     p[P.MF_COMBINED] = 1.0 if mf_combined else 0.0
+    mech = bp.mechanisms
+    p[P.ENV_HALF] = 0.5 * mech.enveloping_spacing if mech.enveloping else 0.0
+    p[P.TILT] = 1.0 if mech.tilted_contact else 0.0
     blocks = []
     offset = P.SIZE
     rd = tables.road

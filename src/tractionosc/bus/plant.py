@@ -24,7 +24,7 @@ import numpy as np
 from ..laws.pacejka.mf_kernel import LANE_WORK
 from . import brakes, chassis, drive, layout, suspension, tire
 from .layout import MOTOR_COMMAND, M, O, P, S, U
-from .road_kernel import road_height
+from .road_kernel import effective_road
 
 
 #: Length of the work array :func:`plant_into` slices its per-wheel vectors from.
@@ -61,6 +61,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
     fz = scratch[22:26]
     fs = scratch[26:30]
     wheel_torque = scratch[30:34]
+    f_tilt = scratch[34:38]  # the contact force's component along the road (tilted contact)
     f_arb = scratch[46:50]
     m_arb_axle = scratch[50:52]
     lanes_in = scratch[60:76]  # the four wheels' Magic Formula inputs and forces (tire.forces4)
@@ -91,7 +92,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
     for w in range(4):
         track = w % 2
         s_road = y[S.DIST] + p[P.ROAD_AHEAD + w]
-        zr, slope = road_height(p, track, s_road)
+        zr, slope, beta = effective_road(p, track, s_road)
         dzr = slope * vx
         zw, vw = suspension.unsprung_at_tire(p, y, w)
         e = zr - zw
@@ -99,6 +100,9 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         f_total, f_spring = tire.vertical(p, w, e, de)
         fz[w] = f_total
         work += f_total * dzr
+        # tilted contact (issue 24): the force normal to the effective road plane has a component −F_z β along the
+        # road, on the wheel centre; its power at the centre's velocity is the road's work against the climb
+        f_tilt[w] = -f_total * beta if p[P.TILT] > 0.5 else 0.0
         diss += (f_total - f_spring) * de
         if outputs != 0.0:
             out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
@@ -134,8 +138,10 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
             fx += dfx
             fy += dfy
         diss += fx * slip_v - fy * vyw
-        fxb[w] = fx * c - fy * s
+        fxb[w] = fx * c - fy * s + f_tilt[w]
         fyb[w] = fx * s + fy * c
+        if f_tilt[w] != 0.0:
+            work += f_tilt[w] * (vx - r * p[P.WY + w] + y[S.HUB_V + w])
         # wheel spin, driven by the drive lines of the wheel's motors
         t_shaft = 0.0
         if p[P.DRIVEN + w] > 0.5:
@@ -244,7 +250,7 @@ def energy(y, p):
         f, d, dd = suspension.spring_force(p, y, w)
         e += 0.5 * p[P.K_SUSP + w] * d * d - p[P.FS0 + w] * d
         s_road = y[S.DIST] + p[P.ROAD_AHEAD + w]
-        zr, slope = road_height(p, w % 2, s_road)
+        zr = effective_road(p, w % 2, s_road)[0]
         zw, vw = suspension.unsprung_at_tire(p, y, w)
         e += tire.radial_energy(p, w, zr - zw)
     e += suspension.antiroll_energy(p, y)

@@ -14,6 +14,10 @@ independent reference value of each measured quantity, and their relative differ
   slip that is the root of ``r F_x(κ) = T`` with ``F_x`` of :class:`~tractionosc.laws.pacejka.MagicFormulaTire`
   (the ``.tir`` file, independently of the coefficient-vector kernel) or of the scenario's §2 law, and the
   shaft torque ``η i T_m``.
+* :func:`cleat` — the road as the tyre feels it (issue 24, ``mechanisms.enveloping``): the effective height and
+  slope of the two-point follower over a step and over a sinusoidal road; reference: a ramp of length ``l_s``
+  and slope ``h/l_s`` over the step (length ``l_s + Δx``: the table's own step takes one grid interval), a wave of length λ attenuated by ``|cos(π l_s/λ)|``; and the tilted
+  contact force on a constant grade against the grade resistance ``Σ F_z · β``.
 * :func:`quarter_car` — a corner (its share of the sprung mass on the spring, the unsprung mass on the radial
   tyre) on a shaker of sinusoidal road height; reference: the body amplitude of the linear two-mass transfer
   function while the tyre stays on the road; the share of time out of contact is measured.
@@ -31,7 +35,7 @@ from ..errors import UserInputError
 from ..params.schema import G
 from .layout import M, P, S, WHEELS, motor_row
 
-RIGS = ("wheel-drum", "quarter-car", "drive-line")
+RIGS = ("wheel-drum", "quarter-car", "drive-line", "cleat")
 
 
 @dataclass(frozen=True)
@@ -72,7 +76,8 @@ def _wheel(wheel: str) -> int:
 
 
 #: The bounds of a rig's settings, checked before any integration (a 10⁷ s run or a 1 MHz shaker does not end).
-RIG_LIMITS = {"--duration": 600.0, "--frequency": 100.0, "--amplitude": 0.1, "--twist": 0.5}
+RIG_LIMITS = {"--duration": 600.0, "--frequency": 100.0, "--amplitude": 0.1, "--twist": 0.5, "--height": 0.3,
+              "--wavelength": 100.0, "--grade": 0.3}
 
 
 def _positive(value: float, name: str) -> float:
@@ -293,3 +298,71 @@ def quarter_car(twin, *, corner: str = "FL", frequency: float = 1.0, amplitude: 
     expected = {"body_transmissibility": float(abs(x[0]))} if measured["contact_lost_share"] == 0 else {}
     return RigResult("quarter-car", {"corner": corner, "frequency_hz": frequency, "amplitude_m": amplitude,
                                      "duration_s": duration}, measured, expected)
+
+
+# ---- cleat: the road as the tyre feels it ------------------------------------------------------------------
+def _road_table(p: np.ndarray, z: np.ndarray, dz: np.ndarray) -> np.ndarray:
+    """A copy of ``p`` whose road (both tracks) is the profile ``z``, ``dz`` on the twin's own grid."""
+    q = p.copy()
+    off, n = int(p[P.ROAD_OFF]), int(p[P.ROAD_N])
+    for track in range(2):
+        base = off + track * 2 * n
+        q[base:base + n] = z
+        q[base + n:base + 2 * n] = dz
+    return q
+
+
+def cleat(twin, *, height: float = 0.02, wavelength: float = 1.0, grade: float = 0.02) -> RigResult:
+    """The two-point follower of ``mechanisms.enveloping`` (on, with the twin's spacing, whatever the scenario
+    says) over a step of ``height`` and a sine of ``wavelength`` (module docstring), and the tilted contact on a
+    ``grade`` at the bus's static loads: the sum of the wheels' forces along the road against ``−Σ F_z β``."""
+    from .road_kernel import effective_road
+
+    height = _positive(height, "--height")
+    wavelength = _positive(wavelength, "--wavelength")
+    grade = _positive(grade, "--grade")
+    p = twin.p
+    spacing = twin.params.values.mechanisms.enveloping_spacing
+    n, s0, dx = int(p[P.ROAD_N]), p[P.ROAD_S0], p[P.ROAD_DX]
+    s = s0 + dx * np.arange(n)
+    mid = s0 + dx * (n // 2)
+    step = _road_table(p, np.where(s >= mid, height, 0.0), np.zeros(n))
+    step[P.ENV_HALF] = 0.5 * spacing
+    probe = np.linspace(mid - 2 * spacing, mid + 2 * spacing, 4001)
+    z_e = np.array([effective_road(step, 0, x)[0] for x in probe])
+    beta = np.array([effective_road(step, 0, x)[2] for x in probe])
+    inside = probe[(z_e > 1e-12 * height) & (z_e < (1 - 1e-12) * height)]
+    k = 2 * np.pi / wavelength
+    wave = _road_table(p, np.sin(k * s), k * np.cos(k * s))
+    wave[P.ENV_HALF] = 0.5 * spacing
+    far = np.linspace(s0 + 0.25 * n * dx, s0 + 0.25 * n * dx + 5 * wavelength, 2001)
+    z_w = np.array([effective_road(wave, 0, x)[0] for x in far])
+    # the grade: every wheel on the ramp z = β s, the bus in its initial state: the plant's total longitudinal
+    # force (the momentum rate of body and wheel centres, :mod:`.chassis`) with the tilt on and off
+    from .layout import N_FIXED_SIGNALS, N_MOTOR_SIGNALS, O, reset_signals
+    from .plant import plant
+
+    y = twin.y0.copy()
+    y[S.DIST] = s0 + 0.5 * n * dx  # well inside the table (a wheel reads s = DIST + its ROAD_AHEAD)
+    ramp = _road_table(p, grade * (s - y[S.DIST]), np.full(n, grade))  # 0 under the rear axle
+    ramp[P.ENV_HALF] = 0.0
+    lift = grade * p[P.WHEELBASE]  # the front axle stands that much higher: its tyres at their static deflection
+    y[S.ZU] = lift
+    y[S.ZU + 1] = 0.0 if p[P.BEAM] > 0.5 else lift
+    u = np.empty(N_FIXED_SIGNALS + N_MOTOR_SIGNALS * int(p[P.N_MOTORS]))
+    total, fz_sum = {}, 0.0
+    for tilt in (0.0, 1.0):
+        q = ramp.copy()
+        q[P.TILT] = tilt
+        reset_signals(q, u)
+        dy, out = np.empty_like(y), np.zeros(int(q[P.N_OUTPUTS]))
+        plant(0.0, y, u, q, dy, out)
+        ax = dy[S.VX] - y[S.YAW_RATE] * y[S.VY]
+        total[tilt] = p[P.MASS_BODY] * ax + sum(p[P.HUB_M + w] * (ax + dy[S.HUB_V + w]) for w in range(4))
+        fz_sum = float(out[O.FZ:O.FZ + 4].sum())
+    measured = {"step_effective_slope": float(beta.max()), "step_ramp_length": float(inside[-1] - inside[0]),
+                "wave_attenuation": float(0.5 * np.ptp(z_w)), "grade_force": float(total[1.0] - total[0.0])}
+    expected = {"step_effective_slope": height / spacing, "step_ramp_length": spacing + dx,
+                "wave_attenuation": abs(math.cos(math.pi * spacing / wavelength)), "grade_force": -fz_sum * grade}
+    return RigResult("cleat", {"height": height, "wavelength": wavelength, "grade": grade, "spacing": spacing},
+                     measured, expected)

@@ -214,6 +214,18 @@ class Ecu(BaseModel):
                                "measurements of tick k acts from tick k + delay", ge=0, le=4)
 
 
+class Mechanisms(BaseModel):
+    """Paths by which traction and vertical motion feed each other (issue 24), each switchable so that its effect
+    can be measured; all off reproduces the twin before them."""
+    model_config = FROZEN
+    tilted_contact: bool = Field(False, description="the contact force normal to the effective road plane: a "
+                                 "component -F_z * slope along the road on each wheel centre")
+    enveloping: bool = Field(False, description="the road as the tyre feels it: the two-point follower (Zegelaar "
+                             "1998, Schmeitz 2004) instead of the point under the wheel centre")
+    enveloping_spacing: float = quantity("length", "the two-point follower's spacing l_s (about 0.8 x the contact "
+                                         "length)", default=0.28, gt=0, le=2.0)
+
+
 class Sensors(BaseModel):
     """The channels as the paper's loggers saw them (issue 24): the ABS wheel-speed sensor, the inverter's torque
     estimate and the rate they are logged at (:mod:`tractionosc.bus.sensors`)."""
@@ -423,6 +435,7 @@ class BusParameters(BaseModel):
     driver: Driver
     ecu: Ecu = Ecu()
     sensors: Sensors = Sensors()
+    mechanisms: Mechanisms = Mechanisms()
     active_damping: ActiveDamping = ActiveDamping()
     regen_limiter: RegenLimiter = RegenLimiter()
     axles: Axles = Axles()
