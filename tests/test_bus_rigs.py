@@ -373,3 +373,15 @@ def test_cleat_rig_against_the_two_point_follower_and_the_grade(twin, height, wa
     assert err["step_effective_slope"] < 1e-12 and err["grade_force"] < 1e-9
     assert err["step_ramp_length"] < 3e-3 and err["wave_attenuation"] < 2e-3
     assert r.expected["grade_force"] == pytest.approx(-grade * twin.params.values.vehicle.mass * 9.80665, rel=0.01)
+
+
+@pytest.mark.parametrize("deflection", [0.005, 0.015, 0.03])
+def test_links_rig_gives_the_anti_squat_pair_and_the_housing_reaction(twin, deflection):
+    """Issue 24: the links' vertical force pair F_x tan θ on body and axle (equal and opposite), from the contact
+    patch with the torques on the housing, from the wheel centre with them on the body; the difference is the
+    wheel torque's reaction on the housing over the links' lever."""
+    from tractionosc.bus.rigs import links
+
+    r = links(twin, deflection=deflection)
+    assert max(r.relative_error().values()) < 1e-9
+    assert r.settings["fx_rear_N"] > 0 and r.measured["housing_pair_on_body"] > 0 > r.measured["body_pair_on_body"]

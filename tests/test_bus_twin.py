@@ -45,7 +45,8 @@ def test_power_balance_closes_over_every_scenario(sid):
 
 
 #: Every mechanism of issue 24 that is built, on.
-MECHANISMS_ON = {"mechanisms.tilted_contact": True, "mechanisms.enveloping": True, "road.coherence": "isotropic"}
+MECHANISMS_ON = {"mechanisms.tilted_contact": True, "mechanisms.enveloping": True, "road.coherence": "isotropic",
+                 "mechanisms.load_dependent_radius": True, "mechanisms.anti_squat": True}
 
 
 @pytest.mark.parametrize("sid", scenario_ids())
@@ -64,9 +65,36 @@ def test_the_mechanisms_change_the_run_and_off_they_do_not():
         "mechanisms.tilted_contact": False, "mechanisms.enveloping": False, "road.coherence": "independent",
         "mechanisms.enveloping_spacing": "0.5 m", "road.coherence_decay": 3.0})
     np.testing.assert_array_equal(base.integrate()[1], off.integrate()[1])
-    for key in ("mechanisms.tilted_contact", "mechanisms.enveloping"):
+    for key in ("mechanisms.tilted_contact", "mechanisms.enveloping", "mechanisms.load_dependent_radius",
+                "mechanisms.anti_squat"):
         on = BusTwin.from_scenario("straight-accel-dry", t_end=6.0, overrides={key: True})
         assert not np.allclose(on.integrate()[1][-1], base.integrate()[1][-1], rtol=1e-9, atol=0), key
+
+
+@pytest.mark.parametrize("load", [0.5, 1.0, 1.5])
+def test_rolling_and_loaded_radius_follow_the_file_formula(load):
+    """MF-Tyre 5.2 / PAC2002 effective rolling radius R0 − ρ_Fz0 (D atan(B ρ_d) + F ρ_d) at three loads (the .tir's
+    [VERTICAL] read here independently), the loaded radius R0 − ρ; off, both are rolling_radius."""
+    from tractionosc.bus import tire
+    from tractionosc.data import tire_path
+    from tractionosc.laws.pacejka.tir import read_tir
+
+    twin = BusTwin.from_scenario("straight-accel-dry", overrides={"mechanisms.load_dependent_radius": True})
+    tir = read_tir(tire_path(twin.params.values.tire.tir_file))
+    b, d, f, fnom = (float(tir.get("VERTICAL", k)) for k in ("BREFF", "DREFF", "FREFF", "FNOMIN"))
+    cz = twin.params.values.tire.vertical_stiffness
+    r0 = twin.params.values.tire.unloaded_radius
+    rho = load * fnom / cz
+    r_e, r_l = tire.radii(twin.p, 2, rho)
+    rho0 = fnom / cz
+    assert r_e == pytest.approx(r0 - rho0 * (d * math.atan(b * rho / rho0) + f * rho / rho0), rel=1e-14)
+    assert r_l == pytest.approx(r0 - rho, rel=1e-14)
+    assert r_e < r0
+    if load >= 1.0:  # from the nominal load on, between the loaded and the free radius (the fit's initial slope
+        assert r_l < r_e  # D_reff B_reff = 1.75 puts it below the loaded one at light loads, as MF's fits do)
+    assert tire.radii(twin.p, 2, -0.01) == (r0, r0)  # off the road
+    off = BusTwin.from_scenario("straight-accel-dry")
+    assert tire.radii(off.p, 2, rho) == (off.params.values.tire.rolling_radius,) * 2
 
 
 def test_static_equilibrium_gives_the_table_2_axle_loads():

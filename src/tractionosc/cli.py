@@ -321,6 +321,16 @@ def rig_cleat(height: str = typer.Option("20 mm", "--height", help="Height of th
          wavelength=_quantity(wavelength, "length", "--wavelength"), grade=grade)
 
 
+@rig_app.command("links")
+def rig_links(deflection: str = typer.Option("15 mm", "--deflection", help="Forward contact deflection of both "
+                                             "rear tyres (a traction force)."),
+              scenario: str = RIG_SCENARIO, set_: List[str] = RIG_SET, params: Optional[Path] = RIG_PARAMS,
+              as_json: bool = RIG_JSON) -> None:
+    """The rear axle's links on a traction force: the vertical force pair between body and axle (anti-squat) with
+    the torques reacted on the housing or on the body, against F_x tan(theta) and the housing's T / l_ic."""
+    _rig("links", scenario, set_, params, as_json, deflection=_quantity(deflection, "length", "--deflection"))
+
+
 @scenarios_app.command("list")
 def scenarios_list(as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """List the shipped bus scenarios (SPEC §6.1)."""

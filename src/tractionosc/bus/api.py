@@ -104,7 +104,7 @@ def run_rig(rig: str, *, scenario: str = "straight-accel-dry", overrides: Mappin
     from .twin import BusTwin
 
     functions = {"wheel-drum": rigs.wheel_drum, "quarter-car": rigs.quarter_car, "drive-line": rigs.drive_line,
-                 "cleat": rigs.cleat}
+                 "cleat": rigs.cleat, "links": rigs.links}
     if rig not in functions:
         raise UserInputError(f"no rig {rig!r}", allowed=", ".join(functions))
     twin = BusTwin.from_scenario(scenario, overrides=overrides, params_file=params_file)

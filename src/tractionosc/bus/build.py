@@ -88,6 +88,7 @@ class TireData:
     coefficients: np.ndarray
     combined: bool
     side: str
+    radius: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)  # BREFF, DREFF, FREFF, FNOMIN of [VERTICAL]
 
 
 def tire_data(bp: BusParameters, mu: float) -> TireData:
@@ -99,11 +100,13 @@ def tire_data(bp: BusParameters, mu: float) -> TireData:
     c = coefficient_set(flat, mu_road=mu)
     combined = int(abs(tir.get("MODEL", "USE_MODE", 4.0))) % 10 >= 4
     side = str(tir.get("MODEL", "TYRESIDE", "LEFT")).strip("'\" ").upper()
-    return TireData(coefficient_vector(c), combined, side)
+    vertical = tuple(float(tir.get("VERTICAL", key, default)) for key, default in
+                     (("BREFF", 0.0), ("DREFF", 0.0), ("FREFF", 0.0), ("FNOMIN", flat.get("FNOMIN", 0.0))))
+    return TireData(coefficient_vector(c), combined, side, vertical)
 
 
 def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers, mf_combined: bool,
-                     tire_side: str) -> np.ndarray:
+                     tire_side: str, tire_radius: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
     """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables, the scenario and
     its chain of ``controllers`` (:func:`.controllers.chain`), whose parameter blocks and slots it holds."""
     from .controllers import BuildContext, memories, parameter_blocks
@@ -176,6 +179,15 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     mech = bp.mechanisms
     p[P.ENV_HALF] = 0.5 * mech.enveloping_spacing if mech.enveloping else 0.0
     p[P.TILT] = 1.0 if mech.tilted_contact else 0.0
+    p[P.AS_ON] = 1.0 if mech.anti_squat else 0.0
+    p[P.AS_BODY] = 1.0 if mech.drive_reaction == "body" else 0.0
+    p[P.AS_AHEAD], p[P.AS_HEIGHT] = mech.rear_instant_centre_ahead, mech.rear_instant_centre_height
+    p[P.RADIUS_ON] = 1.0 if mech.load_dependent_radius else 0.0
+    p[P.R0] = t.unloaded_radius
+    p[P.BREFF], p[P.DREFF], p[P.FREFF] = tire_radius[:3]
+    # the file's nominal deflection with the twin's own radial stiffness per tyre: ρ/ρ_Fz0 is then the spring's
+    # share of the load over FNOMIN, as in the file's fit
+    p[P.RHO_FZ0] = tire_radius[3] / t.vertical_stiffness if tire_radius[3] > 0 else 0.0
     blocks = []
     offset = P.SIZE
     rd = tables.road
@@ -239,6 +251,23 @@ def motor_table(bp: BusParameters) -> np.ndarray:
     return np.concatenate(rows)
 
 
+def static_rolling_radii(bp: BusParameters) -> np.ndarray:
+    """The effective rolling radius of each wheel position at its static load (``rolling_radius`` unless
+    ``mechanisms.load_dependent_radius``: then :func:`.tire.radii`'s formula at the static deflection)."""
+    t = bp.tire
+    if not bp.mechanisms.load_dependent_radius:
+        return np.full(4, t.rolling_radius)
+    breff, dreff, freff, fnomin = tire_data(bp, bp.road.mu).radius
+    s = bp.suspension
+    fz0 = np.array([geometry(bp).sprung_front / 2] * 2 + [geometry(bp).sprung_rear / 2] * 2) * G
+    fz0 = fz0 + np.array([s.front_unsprung_mass] * 2 + [s.rear_axle_mass / 2] * 2) * G
+    per_tyre = np.repeat([2.0 if bp.dual_tires(axle) else 1.0 for axle in ("front", "rear")], 2)
+    rho = fz0 / (t.vertical_stiffness * per_tyre)
+    rho0 = fnomin / t.vertical_stiffness if fnomin > 0 else 0.0
+    rd = rho / rho0 if rho0 > 0 else 0.0 * rho
+    return t.unloaded_radius - rho0 * (dreff * np.arctan(breff * rd) + freff * rd)
+
+
 def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers=()) -> np.ndarray:
     """Rest in static equilibrium (or rolling freely at ``speed``), rear axle at the path start; the controllers'
     states at zero."""
@@ -249,8 +278,8 @@ def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers
     y[S.Y] = geo.b * np.sin(yaw)
     y[S.YAW] = yaw
     y[S.VX] = speed
-    omega = speed / bp.tire.rolling_radius
+    omega = speed / static_rolling_radii(bp)
     y[S.OMEGA:S.OMEGA + 4] = omega
     for j, spec in enumerate(bp.motor_specs()):
-        y[lay.state_index("ROTOR", j)] = omega * spec.drive.gear_ratio
+        y[lay.state_index("ROTOR", j)] = omega[lay.motor_wheels[j]] * spec.drive.gear_ratio
     return y

@@ -108,6 +108,8 @@ P = _enum("P", (
     ("V_STOP", 1), ("STOP_ON", 1),
     ("ROAD_OFF", 1), ("ROAD_N", 1), ("ROAD_S0", 1), ("ROAD_DX", 1),
     ("ENV_HALF", 1), ("TILT", 1),               # issue 24: two-point follower's half spacing (0: point), tilted force
+    ("RADIUS_ON", 1), ("R0", 1), ("RHO_FZ0", 1), ("BREFF", 1), ("DREFF", 1), ("FREFF", 1),  # load-dependent radii
+    ("AS_ON", 1), ("AS_BODY", 1), ("AS_AHEAD", 1), ("AS_HEIGHT", 1),  # rear links: anti-squat, drive reaction
     ("N_CONTROLLERS", 1), ("CTRL_OFF", 1),       # the controller table: per controller, its parameter block's
     #                                              offset, its first state, first output and memory index
     ("ECU_DT", 1), ("ECU_DELAY", 1),             # the control unit's tick (s) and computation delay (ticks)

@@ -62,6 +62,9 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
     fs = scratch[26:30]
     wheel_torque = scratch[30:34]
     f_tilt = scratch[34:38]  # the contact force's component along the road (tilted contact)
+    spring_rate = scratch[38:42]  # each corner's spring extension rate (the links' force pair works on it)
+    r_eff = scratch[52:56]  # effective rolling and loaded radius per wheel (tire.radii)
+    r_arm = scratch[56:60]
     f_arb = scratch[46:50]
     m_arb_axle = scratch[50:52]
     lanes_in = scratch[60:76]  # the four wheels' Magic Formula inputs and forces (tire.forces4)
@@ -88,6 +91,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
     for w in range(4):
         f, d, dd = suspension.spring_force(p, y, w)
         fs[w] = f
+        spring_rate[w] = dd
         diss += p[P.C_SUSP + w] * dd * dd
     for w in range(4):
         track = w % 2
@@ -104,12 +108,13 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         # road, on the wheel centre; its power at the centre's velocity is the road's work against the climb
         f_tilt[w] = -f_total * beta if p[P.TILT] > 0.5 else 0.0
         diss += (f_total - f_spring) * de
+        deflection = p[P.FZ0 + w] / p[P.KT + w] + e
+        r_eff[w], r_arm[w] = tire.radii(p, w, deflection)
         if outputs != 0.0:
-            out[O.TIRE_DEFLECTION + w] = p[P.FZ0 + w] / p[P.KT + w] + e
+            out[O.TIRE_DEFLECTION + w] = deflection
 
     # ---- tyres, wheels, drive lines -------------------------------------------------------
     # in two passes around one four-wheel Magic Formula call (tire.forces4): its atan/sin/cos run four at a time
-    r_e = p[P.R_ROLL]
     for w in range(4):
         delta_w = 0.0
         if p[P.STEERED + w] > 0.5:
@@ -120,7 +125,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n_t)
         u_c = y[S.TIRE_U + w]  # contact deflections
         v_c = y[S.TIRE_V + w]
-        slip_v = y[S.OMEGA + w] * r_e - vxw
+        slip_v = y[S.OMEGA + w] * r_eff[w] - vxw
         du, dv = tire.slip_rates(p, u_c, v_c, sk, sa, slip_v, vxw, vyw)
         dy[S.TIRE_U + w] = du
         dy[S.TIRE_V + w] = dv
@@ -167,11 +172,21 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
                     out[layout.motor_output(p, 1, j)] = y[i_tq] * p[m + M.RATIO]
                     out[layout.motor_output(p, 2, j)] = y[i_tq] / p[m + M.KT_MOTOR]
         t_brake = brakes.friction_torque(p, y[S.BRAKE + w], omega)
-        t_roll = -p[P.F_RR] * fz[w] * r_e * brakes.sat(omega / p[P.OMEGA_EPS])
+        r_l = r_arm[w]
+        t_roll = -p[P.F_RR] * fz[w] * r_l * brakes.sat(omega / p[P.OMEGA_EPS])
         diss -= (t_brake + t_roll) * omega
-        dy[S.OMEGA + w] = (t_shaft + t_brake + t_roll - r_e * fx) / p[P.J_WHEEL + w]
+        dy[S.OMEGA + w] = (t_shaft + t_brake + t_roll - r_l * fx) / p[P.J_WHEEL + w]
+        # F_x acts on the loaded radius, the slip is measured on the effective one: the power F_x ω (R_e − R_l) of
+        # the tread's in-plane shear (not a state of the ring) is booked as work (zero when one radius is used)
+        work += fx * omega * (r_eff[w] - r_l)
         dy[S.BRAKE + w] = (u[U.FRICTION + w] - y[S.BRAKE + w]) / p[P.TAU_B]
         wheel_torque[w] = t_shaft + t_brake
+        # the rear links' force pair (anti-squat): up on the body, down on the axle, at the spring; its power on the
+        # spring's extension rate is the links' work (their kinematics are not states of the twin)
+        f_link = fx * suspension.link_tangent(p, w, r_l)
+        if f_link != 0.0:
+            fs[w] += f_link
+            work += f_link * spring_rate[w]
         # wheel-centre compliance
         hub_v[w] = y[S.HUB_V + w]
         fhub[w] = p[P.HUB_K + w] * y[S.HUB_X + w] + p[P.HUB_C + w] * hub_v[w]

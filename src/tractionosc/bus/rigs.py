@@ -18,6 +18,10 @@ independent reference value of each measured quantity, and their relative differ
   slope of the two-point follower over a step and over a sinusoidal road; reference: a ramp of length ``l_s``
   and slope ``h/l_s`` over the step (length ``l_s + Δx``: the table's own step takes one grid interval), a wave of length λ attenuated by ``|cos(π l_s/λ)|``; and the tilted
   contact force on a constant grade against the grade resistance ``Σ F_z · β``.
+* :func:`links` — the rear axle's links (``mechanisms.anti_squat``, ``drive_reaction``) on a traction force: the
+  vertical force pair ``F_x tan θ`` they put between body and axle, read from the plant's accelerations, against
+  ``F_x h_ic / l_ic`` (torques reacted on the housing) and ``F_x (h_ic − R_l)/l_ic`` (on the body); their
+  difference is the wheel torque's reaction on the housing over the links' lever, ``T/l_ic``.
 * :func:`quarter_car` — a corner (its share of the sprung mass on the spring, the unsprung mass on the radial
   tyre) on a shaker of sinusoidal road height; reference: the body amplitude of the linear two-mass transfer
   function while the tyre stays on the road; the share of time out of contact is measured.
@@ -35,7 +39,7 @@ from ..errors import UserInputError
 from ..params.schema import G
 from .layout import M, P, S, WHEELS, motor_row
 
-RIGS = ("wheel-drum", "quarter-car", "drive-line", "cleat")
+RIGS = ("wheel-drum", "quarter-car", "drive-line", "cleat", "links")
 
 
 @dataclass(frozen=True)
@@ -77,7 +81,7 @@ def _wheel(wheel: str) -> int:
 
 #: The bounds of a rig's settings, checked before any integration (a 10⁷ s run or a 1 MHz shaker does not end).
 RIG_LIMITS = {"--duration": 600.0, "--frequency": 100.0, "--amplitude": 0.1, "--twist": 0.5, "--height": 0.3,
-              "--wavelength": 100.0, "--grade": 0.3}
+              "--wavelength": 100.0, "--grade": 0.3, "--deflection": 0.2}
 
 
 def _positive(value: float, name: str) -> float:
@@ -366,3 +370,45 @@ def cleat(twin, *, height: float = 0.02, wavelength: float = 1.0, grade: float =
                 "wave_attenuation": abs(math.cos(math.pi * spacing / wavelength)), "grade_force": -fz_sum * grade}
     return RigResult("cleat", {"height": height, "wavelength": wavelength, "grade": grade, "spacing": spacing},
                      measured, expected)
+
+
+# ---- links: anti-squat and the drive's reaction ----------------------------------------------------------
+def links(twin, *, deflection: float = 0.015) -> RigResult:
+    """The bus on its springs at 10 m/s with both rear contacts deflected forwards by ``deflection`` (a traction
+    force, the tyre file's at that transient slip): the plant's body-heave and axle-heave accelerations with the
+    links' mechanism on (each drive reaction) and off give the force pair; references in the module docstring."""
+    from .layout import N_FIXED_SIGNALS, N_MOTOR_SIGNALS, O, reset_signals
+    from .plant import plant
+
+    deflection = _positive(deflection, "--deflection")
+    p = twin.p
+    if p[P.BEAM + 1] < 0.5:
+        raise UserInputError("the links' rig needs a beam rear axle", field="axles.rear.suspension", allowed="beam")
+    y = twin.y0.copy()
+    y[S.VX] = 10.0
+    y[S.OMEGA:S.OMEGA + 4] = 10.0 / p[P.R_ROLL]
+    y[S.TIRE_U + 2:S.TIRE_U + 4] = deflection
+    u = np.empty(N_FIXED_SIGNALS + N_MOTOR_SIGNALS * int(p[P.N_MOTORS]))
+    runs = {}
+    for name, on, body in (("off", 0.0, 0.0), ("housing", 1.0, 0.0), ("body", 1.0, 1.0)):
+        q = p.copy()
+        q[P.AS_ON], q[P.AS_BODY], q[P.RADIUS_ON] = on, body, 0.0
+        out = np.zeros(int(q[P.N_OUTPUTS]))
+        dy = np.empty_like(y)
+        reset_signals(q, u)
+        plant(0.0, y, u, q, dy, out)
+        runs[name] = (dy, out)
+    fx = runs["off"][1][O.FX + 2:O.FX + 4]
+    ms, mu = p[P.SPRUNG_MASS], p[P.M_U + 1]
+    measured, expected = {}, {}
+    for name in ("housing", "body"):
+        dy_on, dy_off = runs[name][0], runs["off"][0]
+        measured[f"{name}_pair_on_body"] = float((dy_on[S.HEAVE_RATE] - dy_off[S.HEAVE_RATE]) * ms)
+        measured[f"{name}_pair_on_axle"] = float(-(dy_on[S.WU + 2] - dy_off[S.WU + 2]) * mu)
+        arm = p[P.AS_HEIGHT] - (p[P.R_ROLL] if name == "body" else 0.0)
+        expected[f"{name}_pair_on_body"] = expected[f"{name}_pair_on_axle"] = float(fx.sum() * arm / p[P.AS_AHEAD])
+    measured["housing_reaction"] = measured["housing_pair_on_body"] - measured["body_pair_on_body"]
+    expected["housing_reaction"] = float(fx.sum() * p[P.R_ROLL] / p[P.AS_AHEAD])  # the wheel torque over l_ic
+    return RigResult("links", {"deflection": deflection, "fx_rear_N": float(fx.sum()),
+                               "instant_centre_ahead": float(p[P.AS_AHEAD]),
+                               "instant_centre_height": float(p[P.AS_HEIGHT])}, measured, expected)

@@ -123,3 +123,18 @@ def unsprung_energy(p, y):
             for w in (left, left + 1):
                 e += 0.5 * mass * y[S.WU + w] ** 2 + mass * g * y[S.ZU + w]
     return e
+
+
+@nb.njit(cache=False, inline='always')
+def link_tangent(p, w, r_loaded):
+    """``tan θ`` of corner ``w``'s links (issue 24, ``mechanisms.anti_squat``): the slope of the side-view line from
+    where the wheel's torque reacts to the instant centre of the rear axle's links — from the contact patch when
+    drive and brake torques react on the axle housing (a portal axle with hub motors), from the wheel centre when
+    they react on the body (inboard motors: the shaft turns, the housing carries no torque). A longitudinal tyre
+    force ``F_x`` then pulls the body up and the axle down by ``F_x tan θ`` (Milliken & Milliken, *Race Car Vehicle
+    Dynamics*, ch. 17; Gillespie, *Fundamentals of Vehicle Dynamics*, ch. 8: anti-squat = tan θ / (h/L)). Zero
+    at the front axle and with the mechanism off."""
+    if p[P.AS_ON] < 0.5 or w < 2:
+        return 0.0
+    height = p[P.AS_HEIGHT] - (r_loaded if p[P.AS_BODY] > 0.5 else 0.0)
+    return height / p[P.AS_AHEAD]

@@ -211,3 +211,19 @@ def radial_energy(p, w, e):
     if f0 + k * e <= 0.0:
         return -f0 * f0 / (2.0 * k)
     return f0 * e + 0.5 * k * e * e
+
+
+@nb.njit(cache=False, inline='always')
+def radii(p, w, deflection):
+    """``(R_e, R_l)`` of position ``w`` at its radial ``deflection`` (m): with ``mechanisms.load_dependent_radius``
+    the effective rolling radius of MF-Tyre 5.2 / PAC2002 (Pacejka & Besselink, *Tire and Vehicle Dynamics*, 3rd
+    ed., §7.2.4; the TNO MF-Tyre 5.2 equation manual), ``R_e = R0 − ρ_Fz0 (D_reff atan(B_reff ρ_d) + F_reff ρ_d)``
+    with ``ρ_d = ρ/ρ_Fz0``, and the loaded radius ``R_l = R0 − ρ`` (ρ ≥ 0: a tyre off the road has both at R0);
+    otherwise ``rolling_radius`` for both."""
+    if p[P.RADIUS_ON] < 0.5:
+        return p[P.R_ROLL], p[P.R_ROLL]
+    rho = deflection if deflection > 0.0 else 0.0
+    r0 = p[P.R0]
+    rho0 = p[P.RHO_FZ0]
+    rd = rho / rho0 if rho0 > 0.0 else 0.0
+    return r0 - rho0 * (p[P.DREFF] * math.atan(p[P.BREFF] * rd) + p[P.FREFF] * rd), r0 - rho

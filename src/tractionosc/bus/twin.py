@@ -111,7 +111,7 @@ class BusTwin:
         tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=tyre.coefficients, law=sc.tire_law,
                         brake_law=sc.brake_law)
         p = parameter_vector(bp, tables, scenario=sc, controllers=controllers, mf_combined=tyre.combined,
-                             tire_side=tyre.side)
+                             tire_side=tyre.side, tire_radius=tyre.radius)
         from .controllers import BuildContext, memories
 
         parts = memories(list(controllers), BuildContext(bp, sc, lay, {}, PATH_DS))

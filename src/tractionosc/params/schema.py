@@ -224,6 +224,19 @@ class Mechanisms(BaseModel):
                              "1998, Schmeitz 2004) instead of the point under the wheel centre")
     enveloping_spacing: float = quantity("length", "the two-point follower's spacing l_s (about 0.8 x the contact "
                                          "length)", default=0.28, gt=0, le=2.0)
+    anti_squat: bool = Field(False, description="the rear axle's links turn its longitudinal tyre forces into a "
+                             "vertical force pair between body and axle, F_x tan(theta) (anti-squat and anti-lift)")
+    drive_reaction: Literal["housing", "body"] = Field(
+        "housing", description="where the rear wheels' drive and brake torques react: on the axle housing (a portal "
+        "axle with hub motors: tan(theta) from the contact patch to the links' instant centre) or on the body "
+        "(inboard motors with drive shafts: from the wheel centre)")
+    rear_instant_centre_ahead: float = quantity("length", "side-view instant centre of the rear axle's links: "
+                                                "distance ahead of the axle", default=4.0, gt=0.05, le=100.0)
+    rear_instant_centre_height: float = quantity("length", "side-view instant centre of the rear axle's links: "
+                                                 "height above the road", default=0.35, ge=0.0, le=5.0)
+    load_dependent_radius: bool = Field(False, description="the effective rolling radius from the .tir file's BREFF, "
+                                        "DREFF, FREFF at the tyre's deflection, and the loaded radius R0 - rho as the "
+                                        "arm of F_x (instead of one rolling_radius for both)")
 
 
 class Sensors(BaseModel):
