@@ -40,6 +40,9 @@ import time
 import numpy as np
 
 SCENARIOS = ("straight-accel-dry", "turn-accel-ice")
+#: Every mechanism of issue 24 on (its target: >= 500x real time on one core for straight-accel-dry).
+MECHANISMS = {"mechanisms.tilted_contact": True, "mechanisms.enveloping": True, "road.coherence": "isotropic",
+              "mechanisms.load_dependent_radius": True, "mechanisms.anti_squat": True}
 
 _COLD = """
 import time, json
@@ -80,10 +83,10 @@ def _python(code: str, *args: str, env: dict | None = None) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def warm(sid: str, repeat: int):
+def warm(sid: str, repeat: int, overrides: dict | None = None):
     from tractionosc.bus.twin import BusTwin
 
-    twin = BusTwin.from_scenario(sid)
+    twin = BusTwin.from_scenario(sid, overrides=overrides)
     twin.integrate()  # warm-up: compilation or cache load
     times = []
     for _ in range(repeat):
@@ -189,6 +192,10 @@ def main() -> None:
         target = 500 if sid == "straight-accel-dry" else 100
         print(f"  {sid}: {1.0 / per_s:.0f}x faster than real time (target >= {target}), "
               f"{base_per_s / per_s:.0f}x faster than the uncompiled baseline (target >= 50)")
+    mech_per_s, _, _, mech_stats, _ = warm("straight-accel-dry", args.repeat, MECHANISMS)
+    default_per_s = rows[0][1]
+    print(f"  straight-accel-dry with every issue-24 mechanism on: {1.0 / mech_per_s:.0f}x faster than real time "
+          f"(target >= 500; {mech_stats[0]} RHS evaluations; {default_per_s / mech_per_s:.2f} of the default's speed)")
     print(f"  cold start {cold['wall']:.1f} s (target < 30 s)")
     from tractionosc.vecmath import BACKEND
 

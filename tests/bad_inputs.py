@@ -473,3 +473,10 @@ for key, value in [("road.coherence", "gaussian"), ("road.coherence_decay", "-1"
                    ("road.track_separation", "-2 m"), ("road.coherence_decay", "nan")]:
     case(f"coherence-{key}-{value}", "quantity", ["simulate", "straight-accel-dry", "--t-end", "0.2", "--no-progress",
                                                   "--set", f"{key}={value}", "--out", "{tmp}/o.nc"])
+# ---- issue 24: mechanisms and link geometry ----------------------------------------------------------------
+for key, value in [("mechanisms.power_hop", "true"), ("mechanisms.rear_instant_centre_height", "-0.1 m"),
+                   ("mechanisms.rear_instant_centre_ahead", "0 m"), ("mechanisms.drive_reaction", "chassis"),
+                   ("mechanisms.enveloping_spacing", "0 m"), ("mechanisms.tilted_contact", "yes"),
+                   ("sensors.abs_teeth", "0"), ("sensors.logger_rate", "-100 Hz")]:
+    case(f"mechanism-{key}-{value}", "quantity", ["simulate", "straight-accel-dry", "--t-end", "0.2", "--no-progress",
+                                                  "--set", f"{key}={value}", "--out", "{tmp}/o.nc"])
