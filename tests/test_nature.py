@@ -163,10 +163,12 @@ def test_the_twin_verdict_follows_its_evidence():
     from tractionosc.bus.zone_nature import verdict
 
     assert verdict("forced", -0.01, 0.0) == "self-excited"  # an undamped mode at the zone
-    assert verdict("self-excited", 0.15, 0.8) == "self-excited"  # a limit cycle that needs no road
+    assert verdict("self-excited", 0.15, 0.8, periods=40) == "self-excited"  # a limit cycle that needs no road
+    assert verdict("self-excited", 0.15, 0.8, periods=5) == "transient"  # no longer than a ring of ζ 0.15
+    assert verdict("forced", 0.09, 1.0, periods=4) == "transient"  # the manoeuvre's own step rings the drive line
     assert verdict("self-excited", 0.15, 0.05) == "forced"  # gone with the road's excitation
     assert verdict("transient", 0.15, 0.05) == "transient"
-    assert verdict("forced", None, 0.9) == "forced"
+    assert verdict("forced", None, 0.3) == "forced"
 
 
 def test_the_dry_turn_oscillates_because_of_the_road(cli):

@@ -23,7 +23,8 @@ def test_reproduce_writes_report(reproduced):
     for sid in ("turn-accel-dry", "turn-regen-ice", "straight-accel-dry", "urban-route"):
         assert f"figures/bus-{sid}.png" in text
     assert "| `turn-accel-dry` |" in text and "**reproduced**" in text
-    assert "Over 8 road profiles" in text and "inner wheel locks first in" in text
+    assert "Every statement over 8 road profiles" in text and "inner wheel locks first in" in text
+    assert "| zones' nature |" in text and "f_torque 5." in text  # peak frequencies with their spread, natures
     # the suppression section: the comparison table with computed reductions, the robustness table, figures
     assert "## Suppressing the oscillations (SPEC §8, issue 11)" in text and "### Robust to model error" in text
     assert "| `tcs-slip` | traction_control | RL | 5,594 → " in text

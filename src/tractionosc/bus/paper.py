@@ -74,23 +74,47 @@ def run_all(ids=None, progress: Callable[[str], None] | None = None, overrides=N
     return runs
 
 
-def seed_study(seeds=range(1, 9)) -> list[dict]:
-    """The three turn claims over road profiles: each row one scenario, with the spread over ``seeds``.
+def seed_study(seeds=range(1, 9), ids=None, *, natures: bool = True) -> list[dict]:
+    """Every §6.2 claim of :data:`CHECKS` (or of ``ids``) over road profiles: each row one scenario, with the
+    verdicts' counts, each numeric measure's ``(min, median, max)`` over ``seeds``, each peak frequency's
+    ``(median, standard deviation)`` as ``uncertainty_<name>``, and — with ``natures`` — the nature of every
+    zone of every road (:func:`.zone_nature.zone_natures`: the signal, the closed-loop damping at the zone, the
+    same run on a flat road, which is the same for every seed and made once).
 
-    The turns run near the bus's limits (inner wheel close to lift-off, skids), so amplitudes depend
-    on the road under the wheels; this says which statements survive another road."""
+    The runs depend on the road under the wheels (the turns run near the bus's limits, a peak frequency of one
+    road is noisy), so a statement is judged by what survives other roads."""
+    import dataclasses
+
+    from .scenario import load_scenario
+    from .zone_nature import zone_natures
+
     rows = []
-    for sid, check, keys in (("turn-accel-dry", turn_accel_dry, ("rms_RL", "rms_RR", "p2p_RL")),
-                             ("turn-accel-ice", turn_accel_ice, ("p2p_RL", "p2p_RR")),
-                             ("turn-regen-ice", turn_regen_ice, ("lock_RL", "lock_RR", "speed_rms"))):
-        claims_ = [check(run_one(sid, {"road.seed": int(seed)})) for seed in seeds]
-        row = {"scenario": sid, "seeds": len(claims_),
-               "verdicts": {v: sum(c.verdict == v for c in claims_) for v in ("reproduced", "partly", "differs")}}
+    for sid in ids or CHECKS:
+        check = CHECKS[sid]
+        runs = [run_one(sid, {"road.seed": int(seed)}) for seed in seeds]
+        claims_ = [check(r) for r in runs]
+        row: dict = {"scenario": sid, "seeds": len(claims_),
+                     "verdicts": {v: sum(c.verdict == v for c in claims_) for v in ("reproduced", "partly", "differs")}}
+        keys = [k for k, v in claims_[0].numbers.items() if isinstance(v, (int, float)) and not isinstance(v, bool)]
         for key in keys:
             vals = np.array([c.numbers[key] for c in claims_], float)
-            row[key] = (float(vals.min()), float(np.median(vals)), float(vals.max()))
+            finite = vals[np.isfinite(vals)]
+            row[key] = ((float(finite.min()), float(np.median(finite)), float(finite.max())) if finite.size
+                        else (float("nan"),) * 3)
+            if key.startswith("f_") and finite.size:
+                row[f"uncertainty_{key}"] = (float(np.median(finite)), float(finite.std(ddof=1)) if finite.size > 1
+                                             else float("nan"))
         if sid == "turn-regen-ice":
             row["inner_first"] = sum(c.numbers["lock_RL"] < c.numbers["lock_RR"] for c in claims_)
+        if natures:
+            counts = {"self-excited": 0, "forced": 0, "transient": 0}
+            smooth = None
+            for run in runs:
+                if run.metric.zones and smooth is None:
+                    smooth = run_one(dataclasses.replace(load_scenario(sid), road_profile="flat"))
+                for z in zone_natures(sid, run, smooth=smooth):
+                    counts[z["nature"]] += 1
+            row["natures"] = counts
         rows.append(row)
     return rows
 

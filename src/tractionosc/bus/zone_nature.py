@@ -13,9 +13,12 @@ For every §6.2 zone of a run (:func:`.metrics.oscillation_metric`) three pieces
   with its excitation; a self-excited oscillation needs none.
 
 The verdict: ``self-excited`` when a drive-line mode is undamped at the zone (ζ ≤ 0), or when the
-oscillation survives the smooth road (ratio ≥ :data:`SURVIVES`) and the signal says self-excited (a limit
-cycle of a mode that is damped in the small: hard excitation); ``transient`` when the signal says so; else
-``forced``. The evidence holds every number.
+oscillation survives the smooth road (ratio ≥ :data:`SURVIVES`), the signal says self-excited and it lasts
+longer than a ring of the damped mode could (:data:`RING_PERIODS` / ζ periods: a ring falls by e every
+1/(2πζ) periods, so from its peak to the zone's level in about 0.4/ζ) — a limit cycle of a mode that is damped in
+the small, hard excitation; ``transient`` when it survives the smooth road but is no longer than that (the
+manoeuvre's own step, e.g. the torque reversal of a regenerative brake, rings the damped drive line), or when
+the signal decays; else ``forced`` (it goes with the road). The evidence holds every number.
 """
 
 from __future__ import annotations
@@ -33,6 +36,8 @@ from .scenario import load_scenario
 
 #: Share of the zone's amplitude that must remain on a smooth road for the oscillation to count as its own.
 SURVIVES = 0.5
+#: A zone longer than this many periods over ζ is no ring of a mode of damping ratio ζ (module docstring).
+RING_PERIODS = 1.2
 
 
 def _band_amplitude(ds, w: int, band, start: float, end: float) -> float:
@@ -55,12 +60,13 @@ def zone_frequency(ds, w: int, band, start: float, end: float) -> float:
     return f if band[0] / 2 <= f <= band[1] * 2 else math.sqrt(band[0] * band[1])
 
 
-def verdict(signal_nature: str, damping: float | None, ratio: float) -> str:
-    """The twin's verdict from the three pieces of evidence (module docstring)."""
+def verdict(signal_nature: str, damping: float | None, ratio: float, periods: float = math.inf) -> str:
+    """The twin's verdict from the evidence (module docstring); ``periods`` is the zone's length in periods."""
     if damping is not None and damping <= 0.0:
         return "self-excited"
-    if signal_nature == "self-excited" and ratio >= SURVIVES:
-        return "self-excited"
+    if ratio >= SURVIVES:
+        ring = RING_PERIODS / damping if damping else math.inf
+        return "self-excited" if signal_nature == "self-excited" and periods > ring else "transient"
     if signal_nature == "transient":
         return "transient"
     return "forced"
@@ -91,10 +97,13 @@ def zone_natures(sid, run, *, overrides=None, preset: str | None = None, params_
         ratio = flat_amp / rough if rough > 0 else math.nan
         evidence = {"signal": signal.nature, "signal_evidence": signal.evidence, "closed_loop_damping": damping,
                     "rough_road_amplitude_Nm": rough, "smooth_road_amplitude_Nm": flat_amp, "smooth_road_ratio": ratio,
-                    "rule": "self-excited if a drive-line mode is undamped (zeta <= 0) or the signal's limit cycle "
-                            f"keeps >= {SURVIVES:g} of its amplitude on a flat road; transient if the signal "
-                            "decays; else forced"}
+                    "rule": "self-excited if a drive-line mode is undamped (zeta <= 0), or the signal's limit "
+                            f"cycle keeps >= {SURVIVES:g} of its amplitude on a flat road and outlasts a ring "
+                            f"({RING_PERIODS:g}/zeta periods); transient if it keeps its amplitude but is no longer, "
+                            "or the signal decays; else forced"}
+        periods = (z.end - z.start) * f
+        evidence["periods"] = periods
         rows.append({"wheel": z.wheel, "start_s": z.start, "end_s": z.end, "frequency_hz": f,
-                     "nature": verdict(signal.nature, damping, ratio), "nature_evidence": evidence})
+                     "nature": verdict(signal.nature, damping, ratio, periods), "nature_evidence": evidence})
     return rows
 

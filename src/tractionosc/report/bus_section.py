@@ -136,16 +136,21 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
         k = calibrated.get((c.scenario, c.paper))
         after = f"{k.twin}; {k.metric} | **{k.verdict}**" if k else "— | —"
         lines.append(f"| `{c.scenario}` | {c.paper} | {c.twin}; {c.metric} | **{c.verdict}** | {after} |")
-    lines += ["", "The turns run near the bus's limits, so their amplitudes depend on the road under the wheels. "
-              "Over 8 road profiles (`road.seed` 1–8; min / median / max):", "",
-              "| scenario | verdicts | measures |", "|---|---|---|"]
+    lines += ["", "Every statement over 8 road profiles (`road.seed` 1–8): the verdicts, each measure's min / median "
+              "/ max, each peak frequency's median ± standard deviation over the roads, and the nature of every zone "
+              "of every road (`tractionosc nature`: the wheel torque's envelope, the closed-loop drive-line damping at "
+              "the zone, the same run on a flat road):", "",
+              "| scenario | verdicts | measures | peak frequencies | zones' nature |", "|---|---|---|---|---|"]
     for row in seed_study():
         verdicts = ", ".join(f"{n} {v}" for v, n in row["verdicts"].items() if n)
         measures = "; ".join(f"{k} " + " / ".join(_number(x) for x in v) for k, v in row.items()
-                             if isinstance(v, tuple))
+                             if isinstance(v, tuple) and not k.startswith(("uncertainty_", "f_")))
         if "inner_first" in row:
             measures += f"; inner wheel locks first in {row['inner_first']} of {row['seeds']}"
-        lines.append(f"| `{row['scenario']}` | {verdicts} | {measures} |")
+        peaks = "; ".join(f"{k[len('uncertainty_'):]} {v[0]:.2f} ± {v[1]:.2f} Hz" for k, v in row.items()
+                          if k.startswith("uncertainty_")) or "—"
+        nature = ", ".join(f"{n} {v}" for v, n in row.get("natures", {}).items() if n) or "no zone"
+        lines.append(f"| `{row['scenario']}` | {verdicts} | {measures or '—'} | {peaks} | {nature} |")
     lines.append("")
     if "straight-accel-dry" in runs:
         run = runs["straight-accel-dry"]
