@@ -219,3 +219,20 @@ def test_every_slice_of_the_models():
                         shaft_stiffness=1.0, radius=0.5, motor_torque=0.0)
     assert slices(drive) == [("x1", "V1"), ("x2", "V2"), ("phi_k", "omega_k"), ("phi_m", "omega_m")]
     assert slices(belt_oscillator(law, mass=1.0, stiffness=1.0, belt_speed=0.1)) == [("x", "v")]
+
+
+def test_the_bus_corner_with_its_tyre_file_self_excites_only_past_the_adhesion_peak():
+    """Issue 24, item 2: the preset's rear corner with the .tir Magic Formula at frozen speed. On the rising
+    branch every mode is damped; just past the peak the free drive-line mode (rotor against wheel) crosses ζ = 0
+    in a supercritical Hopf (soft excitation) at low speed, where the steady slip itself runs away (a real
+    eigenvalue > 0); at 15 m/s the tyre's negative damping (∝ 1/V) no longer outweighs the drive line's."""
+    from tractionosc.analysis.corner import corner_analysis
+
+    slow, fast = corner_analysis(mus=(0.35,), speeds=(8.0, 15.0))
+    assert slow["least_damping_rising"] > 0.05 and slow["largest_real_eigenvalue_falling"] > 0
+    first = slow["hopf"][0]
+    assert first["criticality"] == "supercritical" and first["l1"] < 0 and first["excitation"] == "soft"
+    assert slow["peak_slip"] < first["slip"] < 1.5 * slow["peak_slip"]
+    assert 0.95 * slow["free_drive_line_hz"] < first["frequency_hz"] < slow["free_drive_line_hz"]
+    assert slow["least_damping_falling"] < 0
+    assert fast["hopf"] == [] and fast["least_damping_falling"] >= 0

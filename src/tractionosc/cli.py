@@ -584,9 +584,34 @@ def map_cmd(scenario: str = typer.Argument(..., help="Bus scenario (id or scenar
 # ---- analysis -------------------------------------------------------------------------------------
 @app.command()
 def analyze(preset: str = typer.Option("ebus-18t", "--preset", help="Parameter preset of the wheel analysed."),
+            corner: bool = typer.Option(False, "--corner", help="Instead: one rear corner of the preset with its "
+                                        "tyre file, at frozen speeds: Hopf points and l1 on its steady-slip branch "
+                                        "through the adhesion peak (issue 24: does the bus's drive line self-excite?)."),
+            mu: List[float] = typer.Option([], "--mu", help="--corner: road mu (repeatable; default 0.8, 0.35, 0.2)."),
+            speed: List[float] = typer.Option([], "--speed", help="--corner: frozen vehicle speed in m/s "
+                                              "(repeatable; default 3, 8, 15)."),
             as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
-    """The paper's ten conclusions (SPEC §4.6): its Bendixson/eq. (3) reading beside Hopf analysis and simulation."""
+    """The paper's ten conclusions (SPEC §4.6): its Bendixson/eq. (3) reading beside Hopf analysis and simulation;
+    with --corner, the paper's §2 question asked of the bus's own drive line and tyre file."""
     from .analysis.conclusions import conclusions_table
+
+    if corner:
+        from .analysis.corner import corner_analysis
+
+        rows = corner_analysis(preset, mus=mu or (0.8, 0.35, 0.2), speeds=speed or (3.0, 8.0, 15.0))
+        if as_json:
+            _print_json(rows)
+            return
+        for r in rows:
+            hopf = "; ".join(f"{h['criticality']} Hopf ({h['excitation']} excitation) at {h['frequency_hz']:.2f} Hz, "
+                             f"slip {h['slip']:.3f}, l1 {h['l1']:.3g}" for h in r["hopf"]) or "no Hopf point"
+            growth = r["largest_real_eigenvalue_falling"]
+            typer.echo(f"mu {r['mu']:g}, {r['speed_m_s']:g} m/s: {hopf}; least damping ratio rising branch "
+                       f"{r['least_damping_rising']:+.3f}, falling {r['least_damping_falling']:+.3f}; slip runaway "
+                       f"on the falling branch {growth:+.3g} 1/s")
+        return
+    if mu or speed:
+        raise UserInputError("--mu and --speed belong to --corner", field="--corner")
 
     if as_json:
         _print_json(conclusions_table(preset))

@@ -1,0 +1,108 @@
+"""Does the bus's own drive line self-excite? One driven corner of the preset with its tyre file (issue 24, item 2).
+
+The model is the paper's Fig. 1 drive (eq. 11 corrected, :func:`~tractionosc.models.oscillators.drive_model`)
+with the bus's values — a rear wheel's share of the sprung mass, the axle's share as the wheel mass on the
+longitudinal carcass compliance and its damping, the rotor inertia reflected through the reducer, the drive
+line's stiffness and damping, the rolling radius — and, instead of the paper's laws, the longitudinal Magic
+Formula F_x(κ) of the preset's ``.tir`` file at the wheel's static load and the road's μ
+(:class:`~tractionosc.laws.pacejka.magic_formula.Pacejka`). A dual wheel is two identical halves: one tyre
+at half the wheel's load with half of every mass, inertia, stiffness and damping (same frequencies, same
+damping ratios). In relative coordinates at a frozen vehicle speed (:func:`.reduced.reduce_drive`) steady
+slip is an equilibrium; it is continued in the motor torque by pseudo-arclength through the adhesion peak
+(a fold) onto the falling branch of μ(κ), and :func:`.hopf.find_hopf` gives the Hopf points with their first
+Lyapunov coefficient (l1 < 0 supercritical: soft excitation; l1 > 0 subcritical: hard) — the paper's §2
+question asked of the bus.
+
+On the traction branch κ ≥ 0, so the Magic Formula's ``sign(κ)`` terms (the curvature factor's PEX4) are
+replaced by 1: the derivatives the Lyapunov coefficient needs then exist (a ``sign`` has none at 0).
+
+What it leaves out (the twin has them): the vertical dynamics and the load's fluctuation, the tyre's
+relaxation length, the other wheel, the control unit. It answers whether the drive line *can* lose its
+damping at some steady slip; the twin's closed-loop modes along a run say whether the bus gets there.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Any, Sequence
+
+import numpy as np
+import sympy as sp
+
+from ..errors import UserInputError
+from ..params import load_parameters
+from ..params.schema import G
+
+
+def corner_model(preset: str = "ebus-18t", mu: float | None = None, overrides=None):
+    """``(reduced model, info)``: one rear corner of ``preset`` (module docstring); ``info`` holds the law's peak
+    force and its slip per tyre, the number of tyres and the torque the peak holds."""
+    from ..data import tire_path
+    from ..laws.pacejka.magic_formula import Pacejka
+    from ..models.oscillators import drive_model
+    from .reduced import reduce_drive
+
+    b = load_parameters(preset, overrides or {}).values
+    mu = b.road.mu if mu is None else float(mu)
+    if not (math.isfinite(mu) and 0 < mu <= 1.5):
+        raise UserInputError(f"mu {mu!r}", field="--mu", allowed="0 < mu <= 1.5")
+    tyres = 2 if b.tire.rear_dual else 1
+    axle = b.suspension.rear_axle_mass
+    wheel_load = b.vehicle.rear_axle_load * G / 2
+    law = Pacejka(tir=str(tire_path(b.tire.tir_file)), fz=wheel_load / tyres, mu_road=mu)
+    whole = {"sprung_mass": (b.vehicle.rear_axle_load - axle) / 2, "wheel_mass": axle / 2,
+             "stiffness": tyres * b.tire.longitudinal_stiffness, "damping": tyres * b.suspension.longitudinal_damping,
+             "wheel_inertia": b.tire.rear_wheel_inertia, "rotor_inertia": b.drive.rotor_inertia * b.drive.gear_ratio**2,
+             "shaft_stiffness": b.drive.shaft_stiffness, "shaft_damping": b.drive.shaft_damping}
+    half = {k: v / tyres for k, v in whole.items()}
+    model = drive_model(law, mode="traction", radius=b.tire.rolling_radius, motor_torque=0.0, **half)
+    red = reduce_drive(model)
+    red = dataclasses.replace(red, rhs={k: v.replace(sp.sign, lambda *a: sp.Integer(1)) for k, v in red.rhs.items()})
+    kappa = np.linspace(1e-4, 1.0, 4001)
+    force = np.asarray(law(kappa), float)
+    k = int(np.argmax(force))
+    info = {"mu": mu, "tyres": tyres, "wheel_load_N": wheel_load, "peak_force_N": float(force[k]) * tyres,
+            "peak_slip": float(kappa[k]), "adhesion_torque_Nm": float(force[k]) * tyres * b.tire.rolling_radius,
+            "radius": b.tire.rolling_radius,
+            "free_drive_line_hz": math.sqrt(whole["shaft_stiffness"] * (1 / whole["wheel_inertia"]
+                                                                        + 1 / whole["rotor_inertia"])) / (2 * math.pi)}
+    return red, info
+
+
+def corner_analysis(preset: str = "ebus-18t", mus: Sequence[float] = (0.8, 0.35, 0.2),
+                    speeds: Sequence[float] = (3.0, 8.0, 15.0), overrides=None) -> list[dict[str, Any]]:
+    """One row per (μ, speed): the Hopf points on the corner's steady-slip branch (motor torque at the wheel, slip,
+    frequency, l1, criticality), the least damping ratio of its oscillatory modes on the rising and on the falling
+    branch of μ(κ), and the largest real eigenvalue on the falling branch (> 0: the slip runs away there)."""
+    from .hopf import find_hopf
+
+    rows = []
+    for mu in mus:
+        red, info = corner_model(preset, mu, overrides)
+        tyres = info["tyres"]
+        for speed in speeds:
+            if not (math.isfinite(speed) and 0.5 <= speed <= 40.0):
+                raise UserInputError(f"speed {speed!r}", field="--speed", allowed="0.5 <= speed <= 40 m/s")
+            red.parameters["speed"] = float(speed)
+            per_tyre = info["adhesion_torque_Nm"] / tyres
+            points, branch = find_hopf(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, guess={"w": 0.01})
+            iw = red.state_names.index("w")
+            slip = branch.states[:, iw] / speed
+            falling = slip > info["peak_slip"]
+
+            def least(mask):
+                z = [float(-lam.real / abs(lam)) for ev in branch.eigenvalues[mask] for lam in ev if abs(lam.imag) > 1e-6]
+                return min(z) if z else None
+
+            rows.append({
+                "mu": mu, "speed_m_s": float(speed), "adhesion_torque_Nm": info["adhesion_torque_Nm"],
+                "peak_slip": info["peak_slip"], "free_drive_line_hz": info["free_drive_line_hz"],
+                "hopf": [{"motor_torque_Nm": h.value * tyres, "torque_share_of_adhesion": h.value / per_tyre,
+                          "slip": h.state["w"] / speed, "frequency_hz": h.omega / (2 * math.pi), "l1": h.l1,
+                          "criticality": h.criticality,
+                          "excitation": "soft" if h.l1 < 0 else "hard"} for h in points],
+                "least_damping_rising": least(~falling), "least_damping_falling": least(falling),
+                "largest_real_eigenvalue_falling": float(branch.max_real[falling].max()) if falling.any() else None,
+            })
+    return rows
