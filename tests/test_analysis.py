@@ -236,3 +236,25 @@ def test_the_bus_corner_with_its_tyre_file_self_excites_only_past_the_adhesion_p
     assert 0.95 * slow["free_drive_line_hz"] < first["frequency_hz"] < slow["free_drive_line_hz"]
     assert slow["least_damping_falling"] < 0
     assert fast["hopf"] == [] and fast["least_damping_falling"] >= 0
+
+
+def test_the_corner_s_cycle_near_its_hopf_point_has_the_amplitude_l1_predicts():
+    """hopf and cycles agree on the bus corner: the periodic orbit shot next to the first Hopf point (μ 0.35,
+    8 m/s) has the normal form's amplitude √(−μ'δ/l1) and period 2π/ω; it is unstable — the steady slip it
+    surrounds runs away (a real multiplier outside the unit circle)."""
+    import math
+
+    from tractionosc.analysis.corner import corner_model
+    from tractionosc.analysis.cycles import continue_cycles
+    from tractionosc.analysis.hopf import find_hopf
+
+    red, info = corner_model(mu=0.35)
+    red.parameters["speed"] = 8.0
+    per_tyre = info["adhesion_torque_Nm"] / info["tyres"]
+    h = find_hopf(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, guess={"w": 0.01})[0][0]
+    cycle = continue_cycles(red, h, 0.02 * per_tyre, 1.3 * per_tyre, max_points=1,
+                            first_offset=1e-4 * 1.28 * per_tyre).cycles[0]
+    predicted = h.amplitudes(cycle.value)
+    for name in ("dth", "w"):
+        assert cycle.amplitude[name] == pytest.approx(predicted[name], rel=0.01)
+    assert cycle.period == pytest.approx(2 * math.pi / h.omega, rel=1e-3) and not cycle.stable
