@@ -258,3 +258,27 @@ def test_the_corner_s_cycle_near_its_hopf_point_has_the_amplitude_l1_predicts():
     for name in ("dth", "w"):
         assert cycle.amplitude[name] == pytest.approx(predicted[name], rel=0.01)
     assert cycle.period == pytest.approx(2 * math.pi / h.omega, rel=1e-3) and not cycle.stable
+
+
+def test_the_corner_s_zeta_zero_boundary_in_speed():
+    """Below the critical speed the drive-line mode is undamped somewhere on the falling branch, above it damped:
+    consistent with the Hopf points at 8 m/s and none at 15 m/s."""
+    from tractionosc.analysis.corner import critical_speed
+
+    c = critical_speed(mu=0.35, low=5.0, high=20.0, tol=0.25)
+    assert c["least_damping_at_low"] < 0 < c["least_damping_at_high"]
+    assert 8.0 < c["critical_speed_m_s"] < 15.0
+
+
+def test_the_corner_s_stability_map_has_its_unstable_tongue_past_the_peak(tmp_path):
+    """The map's undamped cells lie past the adhesion peak's slip and below the critical speed; it draws."""
+    import numpy as np
+
+    from tractionosc.analysis.corner import corner_map
+    from tractionosc.report.corner_figures import plot_corner_map
+
+    m = corner_map(mu=0.35, speeds=(4.0, 18.0))
+    undamped = m["damping"] < 0
+    assert undamped[0].any() and not undamped[1].any()
+    assert np.all(m["slips"][undamped[0]] > m["peak_slip"])
+    assert plot_corner_map([m], tmp_path / "map.png").stat().st_size > 10_000

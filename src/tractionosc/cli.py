@@ -590,17 +590,26 @@ def analyze(preset: str = typer.Option("ebus-18t", "--preset", help="Parameter p
             mu: List[float] = typer.Option([], "--mu", help="--corner: road mu (repeatable; default 0.8, 0.35, 0.2)."),
             speed: List[float] = typer.Option([], "--speed", help="--corner: frozen vehicle speed in m/s "
                                               "(repeatable; default 3, 8, 15)."),
+            plot: Optional[Path] = typer.Option(None, "--plot", help="--corner: draw the stability map (least "
+                                                "damping ratio over speed and slip, zeta = 0 marked) to this file."),
             as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """The paper's ten conclusions (SPEC §4.6): its Bendixson/eq. (3) reading beside Hopf analysis and simulation;
     with --corner, the paper's §2 question asked of the bus's own drive line and tyre file."""
     from .analysis.conclusions import conclusions_table
 
     if corner:
-        from .analysis.corner import corner_analysis
+        from .analysis.corner import corner_analysis, critical_speed
 
-        rows = corner_analysis(preset, mus=mu or (0.8, 0.35, 0.2), speeds=speed or (3.0, 8.0, 15.0))
+        mus = mu or (0.8, 0.35, 0.2)
+        rows = corner_analysis(preset, mus=mus, speeds=speed or (3.0, 8.0, 15.0))
+        critical = [critical_speed(preset, m) for m in mus]
+        if plot is not None:
+            from .analysis.corner import corner_map
+            from .report.corner_figures import plot_corner_map
+
+            plot_corner_map([corner_map(preset, m) for m in mus], plot, title=f"{preset}: one rear corner, .tir tyre")
         if as_json:
-            _print_json(rows)
+            _print_json({"corners": rows, "critical_speeds": critical})
             return
         for r in rows:
             hopf = "; ".join(f"{h['criticality']} Hopf ({h['excitation']} excitation) at {h['frequency_hz']:.2f} Hz, "
@@ -609,9 +618,14 @@ def analyze(preset: str = typer.Option("ebus-18t", "--preset", help="Parameter p
             typer.echo(f"mu {r['mu']:g}, {r['speed_m_s']:g} m/s: {hopf}; least damping ratio rising branch "
                        f"{r['least_damping_rising']:+.3f}, falling {r['least_damping_falling']:+.3f}; slip runaway "
                        f"on the falling branch {growth:+.3g} 1/s")
+        for c in critical:
+            v = c["critical_speed_m_s"]
+            typer.echo(f"mu {c['mu']:g}: " + ("the drive line is damped on the whole branch from 0.5 m/s" if v is None
+                       else f"undamped somewhere past the adhesion peak below {v:.2f} m/s ({v * 3.6:.0f} km/h), "
+                            "damped above (the zeta = 0 boundary in speed)"))
         return
-    if mu or speed:
-        raise UserInputError("--mu and --speed belong to --corner", field="--corner")
+    if mu or speed or plot is not None:
+        raise UserInputError("--mu, --speed and --plot belong to --corner", field="--corner")
 
     if as_json:
         _print_json(conclusions_table(preset))

@@ -106,3 +106,60 @@ def corner_analysis(preset: str = "ebus-18t", mus: Sequence[float] = (0.8, 0.35,
                 "largest_real_eigenvalue_falling": float(branch.max_real[falling].max()) if falling.any() else None,
             })
     return rows
+
+
+def _falling_damping(red, info, speed: float) -> float:
+    """Least damping ratio of the oscillatory modes on the falling branch at ``speed`` (the corner's branch)."""
+    from .hopf import follow_equilibria
+
+    red.parameters["speed"] = float(speed)
+    per_tyre = info["adhesion_torque_Nm"] / info["tyres"]
+    branch = follow_equilibria(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, guess={"w": 0.01})
+    falling = branch.states[:, red.state_names.index("w")] / speed > info["peak_slip"]
+    z = [float(-lam.real / abs(lam)) for ev in branch.eigenvalues[falling] for lam in ev if abs(lam.imag) > 1e-6]
+    return min(z) if z else math.inf
+
+
+def critical_speed(preset: str = "ebus-18t", mu: float | None = None, *, low: float = 0.5, high: float = 40.0,
+                   tol: float = 0.01, overrides=None) -> dict[str, Any]:
+    """The ζ = 0 boundary of the corner in speed: below ``critical_speed_m_s`` the drive-line mode is undamped
+    somewhere on the falling branch of μ(κ) (between the two Hopf points of :func:`corner_analysis`), above it
+    damped everywhere — by bisection on the falling branch's least damping ratio (``tol`` in m/s). None when the
+    mode is damped at ``low`` already, ``high`` when it is still undamped there."""
+    red, info = corner_model(preset, mu, overrides)
+    z_low, z_high = _falling_damping(red, info, low), _falling_damping(red, info, high)
+    out = {"mu": info["mu"], "least_damping_at_low": z_low, "least_damping_at_high": z_high}
+    if z_low >= 0:
+        return {**out, "critical_speed_m_s": None}
+    if z_high < 0:
+        return {**out, "critical_speed_m_s": high}
+    a, b = low, high
+    while b - a > tol:
+        m = 0.5 * (a + b)
+        a, b = (m, b) if _falling_damping(red, info, m) < 0 else (a, m)
+    return {**out, "critical_speed_m_s": 0.5 * (a + b)}
+
+
+def corner_map(preset: str = "ebus-18t", mu: float | None = None,
+               speeds: Sequence[float] = tuple(np.linspace(1.0, 20.0, 20)), overrides=None) -> dict[str, Any]:
+    """The least damping ratio of the corner's oscillatory modes over (speed, slip) on its steady-slip branch:
+    ``{"mu", "peak_slip", "speeds", "slips" (the common log grid), "damping" (speeds × slips, NaN where the branch
+    has no point)}``; its ζ = 0 contour is the stability boundary (the Hopf points' locus)."""
+    from .hopf import follow_equilibria
+
+    red, info = corner_model(preset, mu, overrides)
+    per_tyre = info["adhesion_torque_Nm"] / info["tyres"]
+    slips = np.geomspace(1e-3, 2.0, 240)
+    grid = np.full((len(speeds), slips.size), np.nan)
+    for i, speed in enumerate(speeds):
+        red.parameters["speed"] = float(speed)
+        branch = follow_equilibria(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, guess={"w": 0.01})
+        s = branch.states[:, red.state_names.index("w")] / speed
+        z = np.array([min((float(-lam.real / abs(lam)) for lam in ev if abs(lam.imag) > 1e-6), default=np.nan)
+                      for ev in branch.eigenvalues])
+        order = np.argsort(s)
+        s, z = s[order], z[order]
+        inside = (slips >= s[0]) & (slips <= s[-1])
+        grid[i, inside] = np.interp(slips[inside], s, z)
+    return {"mu": info["mu"], "peak_slip": info["peak_slip"], "speeds": np.asarray(speeds, float), "slips": slips,
+            "damping": grid}
