@@ -70,31 +70,46 @@ def corner_model(preset: str = "ebus-18t", mu: float | None = None, overrides=No
     return red, info
 
 
+def _branch(red, info, speed: float, deriv) -> tuple[Any, np.ndarray, np.ndarray]:
+    """``(branch, slip, least ζ)`` of the corner's steady-slip branch at ``speed``: the equilibria continued in the
+    motor torque from 2 % to 130 % of the adhesion torque (through the fold at the peak onto the falling branch),
+    each point's slip and the least damping ratio of its oscillatory modes (NaN where it has none). ``deriv`` is
+    the model's :class:`.hopf.SymbolicDerivatives`, lambdified once for every speed (the speed is a parameter)."""
+    from .hopf import follow_equilibria
+
+    if not (math.isfinite(speed) and 0.5 <= speed <= 40.0):
+        raise UserInputError(f"speed {speed!r}", field="--speed", allowed="0.5 <= speed <= 40 m/s")
+    red.parameters["speed"] = float(speed)
+    per_tyre = info["adhesion_torque_Nm"] / info["tyres"]
+    branch = follow_equilibria(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, guess={"w": 0.01}, deriv=deriv)
+    slip = branch.states[:, red.state_names.index("w")] / speed
+    least = np.array([min((float(-lam.real / abs(lam)) for lam in ev if abs(lam.imag) > 1e-6), default=np.nan)
+                      for ev in branch.eigenvalues])
+    return branch, slip, least
+
+
+def _least(values: np.ndarray) -> float | None:
+    finite = values[np.isfinite(values)]
+    return float(finite.min()) if finite.size else None
+
+
 def corner_analysis(preset: str = "ebus-18t", mus: Sequence[float] = (0.8, 0.35, 0.2),
                     speeds: Sequence[float] = (3.0, 8.0, 15.0), overrides=None) -> list[dict[str, Any]]:
     """One row per (μ, speed): the Hopf points on the corner's steady-slip branch (motor torque at the wheel, slip,
     frequency, l1, criticality), the least damping ratio of its oscillatory modes on the rising and on the falling
     branch of μ(κ), and the largest real eigenvalue on the falling branch (> 0: the slip runs away there)."""
-    from .hopf import find_hopf
+    from .hopf import SymbolicDerivatives, find_hopf
 
     rows = []
     for mu in mus:
         red, info = corner_model(preset, mu, overrides)
         tyres = info["tyres"]
+        per_tyre = info["adhesion_torque_Nm"] / tyres
+        deriv = SymbolicDerivatives(red, "motor_torque")
         for speed in speeds:
-            if not (math.isfinite(speed) and 0.5 <= speed <= 40.0):
-                raise UserInputError(f"speed {speed!r}", field="--speed", allowed="0.5 <= speed <= 40 m/s")
-            red.parameters["speed"] = float(speed)
-            per_tyre = info["adhesion_torque_Nm"] / tyres
-            points, branch = find_hopf(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, guess={"w": 0.01})
-            iw = red.state_names.index("w")
-            slip = branch.states[:, iw] / speed
+            branch, slip, least = _branch(red, info, speed, deriv)
+            points, _ = find_hopf(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, branch=branch)
             falling = slip > info["peak_slip"]
-
-            def least(mask):
-                z = [float(-lam.real / abs(lam)) for ev in branch.eigenvalues[mask] for lam in ev if abs(lam.imag) > 1e-6]
-                return min(z) if z else None
-
             rows.append({
                 "mu": mu, "speed_m_s": float(speed), "adhesion_torque_Nm": info["adhesion_torque_Nm"],
                 "peak_slip": info["peak_slip"], "free_drive_line_hz": info["free_drive_line_hz"],
@@ -102,22 +117,17 @@ def corner_analysis(preset: str = "ebus-18t", mus: Sequence[float] = (0.8, 0.35,
                           "slip": h.state["w"] / speed, "frequency_hz": h.omega / (2 * math.pi), "l1": h.l1,
                           "criticality": h.criticality,
                           "excitation": "soft" if h.l1 < 0 else "hard"} for h in points],
-                "least_damping_rising": least(~falling), "least_damping_falling": least(falling),
+                "least_damping_rising": _least(least[~falling]), "least_damping_falling": _least(least[falling]),
                 "largest_real_eigenvalue_falling": float(branch.max_real[falling].max()) if falling.any() else None,
             })
     return rows
 
 
-def _falling_damping(red, info, speed: float) -> float:
-    """Least damping ratio of the oscillatory modes on the falling branch at ``speed`` (the corner's branch)."""
-    from .hopf import follow_equilibria
-
-    red.parameters["speed"] = float(speed)
-    per_tyre = info["adhesion_torque_Nm"] / info["tyres"]
-    branch = follow_equilibria(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, guess={"w": 0.01})
-    falling = branch.states[:, red.state_names.index("w")] / speed > info["peak_slip"]
-    z = [float(-lam.real / abs(lam)) for ev in branch.eigenvalues[falling] for lam in ev if abs(lam.imag) > 1e-6]
-    return min(z) if z else math.inf
+def _falling_damping(red, info, speed: float, deriv) -> float:
+    """Least damping ratio of the oscillatory modes on the falling branch at ``speed`` (inf without one)."""
+    _, slip, least = _branch(red, info, speed, deriv)
+    value = _least(least[slip > info["peak_slip"]])
+    return math.inf if value is None else value
 
 
 def critical_speed(preset: str = "ebus-18t", mu: float | None = None, *, low: float = 0.5, high: float = 40.0,
@@ -126,8 +136,11 @@ def critical_speed(preset: str = "ebus-18t", mu: float | None = None, *, low: fl
     somewhere on the falling branch of μ(κ) (between the two Hopf points of :func:`corner_analysis`), above it
     damped everywhere — by bisection on the falling branch's least damping ratio (``tol`` in m/s). None when the
     mode is damped at ``low`` already, ``high`` when it is still undamped there."""
+    from .hopf import SymbolicDerivatives
+
     red, info = corner_model(preset, mu, overrides)
-    z_low, z_high = _falling_damping(red, info, low), _falling_damping(red, info, high)
+    deriv = SymbolicDerivatives(red, "motor_torque")
+    z_low, z_high = _falling_damping(red, info, low, deriv), _falling_damping(red, info, high, deriv)
     out = {"mu": info["mu"], "least_damping_at_low": z_low, "least_damping_at_high": z_high}
     if z_low >= 0:
         return {**out, "critical_speed_m_s": None}
@@ -136,7 +149,7 @@ def critical_speed(preset: str = "ebus-18t", mu: float | None = None, *, low: fl
     a, b = low, high
     while b - a > tol:
         m = 0.5 * (a + b)
-        a, b = (m, b) if _falling_damping(red, info, m) < 0 else (a, m)
+        a, b = (m, b) if _falling_damping(red, info, m, deriv) < 0 else (a, m)
     return {**out, "critical_speed_m_s": 0.5 * (a + b)}
 
 
@@ -145,18 +158,14 @@ def corner_map(preset: str = "ebus-18t", mu: float | None = None,
     """The least damping ratio of the corner's oscillatory modes over (speed, slip) on its steady-slip branch:
     ``{"mu", "peak_slip", "speeds", "slips" (the common log grid), "damping" (speeds × slips, NaN where the branch
     has no point)}``; its ζ = 0 contour is the stability boundary (the Hopf points' locus)."""
-    from .hopf import follow_equilibria
+    from .hopf import SymbolicDerivatives
 
     red, info = corner_model(preset, mu, overrides)
-    per_tyre = info["adhesion_torque_Nm"] / info["tyres"]
+    deriv = SymbolicDerivatives(red, "motor_torque")
     slips = np.geomspace(1e-3, 2.0, 240)
     grid = np.full((len(speeds), slips.size), np.nan)
     for i, speed in enumerate(speeds):
-        red.parameters["speed"] = float(speed)
-        branch = follow_equilibria(red, "motor_torque", 0.02 * per_tyre, 1.3 * per_tyre, guess={"w": 0.01})
-        s = branch.states[:, red.state_names.index("w")] / speed
-        z = np.array([min((float(-lam.real / abs(lam)) for lam in ev if abs(lam.imag) > 1e-6), default=np.nan)
-                      for ev in branch.eigenvalues])
+        _, s, z = _branch(red, info, speed, deriv)
         order = np.argsort(s)
         s, z = s[order], z[order]
         inside = (slips >= s[0]) & (slips <= s[-1])

@@ -251,26 +251,11 @@ def motor_table(bp: BusParameters) -> np.ndarray:
     return np.concatenate(rows)
 
 
-def static_rolling_radii(bp: BusParameters) -> np.ndarray:
-    """The effective rolling radius of each wheel position at its static load (``rolling_radius`` unless
-    ``mechanisms.load_dependent_radius``: then :func:`.tire.radii`'s formula at the static deflection)."""
-    t = bp.tire
-    if not bp.mechanisms.load_dependent_radius:
-        return np.full(4, t.rolling_radius)
-    breff, dreff, freff, fnomin = tire_data(bp, bp.road.mu).radius
-    s = bp.suspension
-    fz0 = np.array([geometry(bp).sprung_front / 2] * 2 + [geometry(bp).sprung_rear / 2] * 2) * G
-    fz0 = fz0 + np.array([s.front_unsprung_mass] * 2 + [s.rear_axle_mass / 2] * 2) * G
-    per_tyre = np.repeat([2.0 if bp.dual_tires(axle) else 1.0 for axle in ("front", "rear")], 2)
-    rho = fz0 / (t.vertical_stiffness * per_tyre)
-    rho0 = fnomin / t.vertical_stiffness if fnomin > 0 else 0.0
-    rd = rho / rho0 if rho0 > 0 else 0.0 * rho
-    return t.unloaded_radius - rho0 * (dreff * np.arctan(breff * rd) + freff * rd)
-
-
-def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers=()) -> np.ndarray:
+def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers=(), p: np.ndarray | None = None
+                  ) -> np.ndarray:
     """Rest in static equilibrium (or rolling freely at ``speed``), rear axle at the path start; the controllers'
-    states at zero."""
+    states at zero. The wheels roll on their effective radius at the static load (:func:`.tire.radii` of the
+    parameter vector ``p``; ``rolling_radius`` without it)."""
     geo = geometry(bp)
     lay = Layout.of(bp, [c.module for c in controllers])
     y = np.zeros(lay.n_states)
@@ -278,7 +263,13 @@ def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers
     y[S.Y] = geo.b * np.sin(yaw)
     y[S.YAW] = yaw
     y[S.VX] = speed
-    omega = speed / static_rolling_radii(bp)
+    if p is None:
+        radii = np.full(4, bp.tire.rolling_radius)
+    else:
+        from .tire import radii as tire_radii
+
+        radii = np.array([tire_radii(p, w, p[P.FZ0 + w] / p[P.KT + w])[0] for w in range(4)])
+    omega = speed / radii
     y[S.OMEGA:S.OMEGA + 4] = omega
     for j, spec in enumerate(bp.motor_specs()):
         y[lay.state_index("ROTOR", j)] = omega[lay.motor_wheels[j]] * spec.drive.gear_ratio

@@ -333,8 +333,7 @@ def cleat(twin, *, height: float = 0.02, wavelength: float = 1.0, grade: float =
     step = _road_table(p, np.where(s >= mid, height, 0.0), np.zeros(n))
     step[P.ENV_HALF] = 0.5 * spacing
     probe = np.linspace(mid - 2 * spacing, mid + 2 * spacing, 4001)
-    z_e = np.array([effective_road(step, 0, x)[0] for x in probe])
-    beta = np.array([effective_road(step, 0, x)[2] for x in probe])
+    z_e, _, beta = np.array([effective_road(step, 0, x) for x in probe]).T
     inside = probe[(z_e > 1e-12 * height) & (z_e < (1 - 1e-12) * height)]
     k = 2 * np.pi / wavelength
     wave = _road_table(p, np.sin(k * s), k * np.cos(k * s))

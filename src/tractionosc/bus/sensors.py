@@ -72,9 +72,9 @@ def first_order_lag(t: np.ndarray, x: np.ndarray, tau: float) -> np.ndarray:
     return y
 
 
-def logger_channels(t, wheel_speed, rotor_speed, torque, ratios, motor_wheels, sensors) -> dict[str, np.ndarray]:
+def logger_channels(t, wheel_speed, rotor_speed, torque, ratios, sensors) -> dict[str, np.ndarray]:
     """``abs_wheel_speed`` (time, wheel), ``rotor_wheel_speed`` and ``torque_estimate`` (time, motor), held at the
-    logger rate. ``sensors`` is the parameters' ``[sensors]`` block; ``ratios`` and ``motor_wheels`` per motor."""
+    logger rate. ``sensors`` is the parameters' ``[sensors]`` block; ``ratios`` the reducer ratio per motor."""
     rate = sensors.logger_rate
     abs_speed = np.column_stack([abs_wheel_speed(t, wheel_speed[:, w], sensors.abs_teeth, sensors.abs_timeout)
                                  for w in range(wheel_speed.shape[1])])

@@ -116,7 +116,7 @@ class BusTwin:
 
         parts = memories(list(controllers), BuildContext(bp, sc, lay, {}, PATH_DS))
         memory = np.concatenate(parts) if parts else np.zeros(0)
-        return cls(params, sc, p, initial_state(bp, sc.initial_speed, controllers=controllers), road, controllers,
+        return cls(params, sc, p, initial_state(bp, sc.initial_speed, controllers=controllers, p=p), road, controllers,
                    memory)
 
     # ---- running ---------------------------------------------------------------------------
@@ -292,7 +292,7 @@ class BusTwin:
 
         ratios = [self.p[motor_row(self.p, j) + M.RATIO] for j in range(len(lay.motors))]
         seen = logger_channels(t, data["wheel_speed"][1], data["rotor_speed"][1], data["motor_torque"][1], ratios,
-                               lay.motor_wheels, self.params.values.sensors)
+                               self.params.values.sensors)
         rate = f"held at the logger rate {self.params.values.sensors.logger_rate:g} Hz"
         data["abs_wheel_speed"] = (("time", "wheel"), seen["abs_wheel_speed"],
                                    {"units": "rad/s", "long_name": f"wheel speed as the ABS sensor gives it ({rate})"})

@@ -4,7 +4,8 @@ model knows.
 For every §6.2 zone of a run (:func:`.metrics.oscillation_metric`) three pieces of evidence:
 
 * ``signal`` — :func:`tractionosc.signals.nature.classify` on the wheel torque over the zone, at the zone's
-  frequency (zero crossings of the metric's band-passed torque): what a recording would say;
+  frequency (zero crossings of the metric's band-passed torque, :func:`crossing_frequency`): what a recording
+  would say;
 * ``closed_loop_damping`` — the least damping ratio of the drive-line modes of the closed loop (plant and
   control unit, :func:`.modes.modes` with ``closed_loop=True``) at the zone's middle, the vehicle's state
   frozen there: ζ ≤ 0 is a mode that has lost its damping, the linear mark of self-excitation;
@@ -40,24 +41,28 @@ SURVIVES = 0.5
 RING_PERIODS = 1.2
 
 
-def _band_amplitude(ds, w: int, band, start: float, end: float) -> float:
-    """√2 × the RMS of the band-passed wheel torque over [start, end] (a sinusoid's amplitude, N·m)."""
-    t = ds["time"].values
-    fs = 1.0 / float(np.median(np.diff(t)))
-    x = band_pass(ds["wheel_torque"].values[:, w], band, fs)
+def _band_amplitude(x: np.ndarray, t: np.ndarray, start: float, end: float) -> float:
+    """√2 × the RMS of the band-passed torque ``x`` over [start, end] (a sinusoid's amplitude, N·m)."""
     sel = (t >= start) & (t <= end)
     return float(math.sqrt(2.0 * np.mean(x[sel] ** 2))) if sel.any() else math.nan
 
 
-def zone_frequency(ds, w: int, band, start: float, end: float) -> float:
-    """Zero crossings of the band-passed wheel torque over the zone, as a frequency (Hz)."""
-    t = ds["time"].values
-    fs = 1.0 / float(np.median(np.diff(t)))
-    x = band_pass(ds["wheel_torque"].values[:, w], band, fs)
+def crossing_frequency(x: np.ndarray, t: np.ndarray, band, start: float, end: float) -> float:
+    """Zero crossings of the band-passed torque ``x`` over the zone, as a frequency (Hz); the band's centre when
+    they give none inside it. (The §6.2 frequency claim takes the periodogram peak instead,
+    :func:`.paper.zone_frequency`: on broadband content crossings drift to the band's centre — here they only
+    set the analysis band of the envelope, which is a third of an octave wide.)"""
     seg = x[(t >= start) & (t <= end)]
     crossings = np.count_nonzero(np.diff(np.signbit(seg)))
     f = crossings / (2.0 * (end - start)) if end > start else math.nan
     return f if band[0] / 2 <= f <= band[1] * 2 else math.sqrt(band[0] * band[1])
+
+
+def _band_passed(ds, band) -> tuple[np.ndarray, np.ndarray, float]:
+    """``(t, wheel torque band-passed with the metric's filter (time × wheel), fs)`` of a run."""
+    t = ds["time"].values
+    fs = 1.0 / float(np.median(np.diff(t)))
+    return t, band_pass(ds["wheel_torque"].values, band, fs), fs
 
 
 def verdict(signal_nature: str, damping: float | None, ratio: float, periods: float = math.inf) -> str:
@@ -78,22 +83,24 @@ def zone_natures(sid, run, *, overrides=None, preset: str | None = None, params_
     ``params_file``); ``smooth`` is the same run on a flat road, made here when not given."""
     from .paper import run_one
 
-    if smooth is None and run.metric.zones:
+    if not run.metric.zones:
+        return []
+    if smooth is None:
         smooth = run_one(dataclasses.replace(load_scenario(sid), road_profile="flat"), overrides, preset=preset,
                          params_file=params_file)
     band = run.metric.band
+    t, rough_x, fs = _band_passed(run.ds, band)
+    t_flat, flat_x, _ = _band_passed(smooth.ds, band)
     rows = []
     for z in run.metric.zones:
         w = WHEELS.index(z.wheel)
-        t = run.ds["time"].values
-        fs = 1.0 / float(np.median(np.diff(t)))
-        f = zone_frequency(run.ds, w, band, z.start, z.end)
+        f = crossing_frequency(rough_x[:, w], t, band, z.start, z.end)
         a = int(np.searchsorted(t, z.start))
         b = int(np.searchsorted(t, z.end, side="right"))
         signal = classify(run.ds["wheel_torque"].values[:, w], fs, f, start=a, end=max(b, a + 1))
         damping = drive_damping(modes(run.twin, 0.5 * (z.start + z.end), closed_loop=True))
-        rough = _band_amplitude(run.ds, w, band, z.start, z.end)
-        flat_amp = _band_amplitude(smooth.ds, w, band, z.start, z.end)
+        rough = _band_amplitude(rough_x[:, w], t, z.start, z.end)
+        flat_amp = _band_amplitude(flat_x[:, w], t_flat, z.start, z.end)
         ratio = flat_amp / rough if rough > 0 else math.nan
         evidence = {"signal": signal.nature, "signal_evidence": signal.evidence, "closed_loop_damping": damping,
                     "rough_road_amplitude_Nm": rough, "smooth_road_amplitude_Nm": flat_amp, "smooth_road_ratio": ratio,

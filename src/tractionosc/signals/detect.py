@@ -54,13 +54,14 @@ floor gives identical zones, however the samples are chunked.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numba as nb
 import numpy as np
 from scipy import signal, stats
 
 from ..errors import UserInputError
+from .nature import classify
 
 #: A zone confirmed at ``min_amplitude`` ends when its amplitude falls below this fraction of it.
 END_FRACTION = 0.5
@@ -497,10 +498,6 @@ def detect(x, fs: float, *, t0: float = 0.0, channel: str = "", settings: Detect
 def with_nature(zone: Zone, x: np.ndarray, fs: float, t0: float, band: tuple[float, float]) -> Zone:
     """``zone`` with its nature judged from the samples ``x`` (uniform at ``fs`` from ``t0``) it covers, at the
     zone's frequency (the band's centre when the zone counted no crossing)."""
-    from dataclasses import replace
-
-    from .nature import classify
-
     a = max(0, int(round((zone.start - t0) * fs)))
     b = min(x.size, int(round((zone.end - t0) * fs)) + 1)
     f = zone.frequency_hz if band[0] / 2 < zone.frequency_hz < fs / 2 else math.sqrt(band[0] * band[1])

@@ -24,14 +24,22 @@ evidence carries the number of envelope correlation times in the window (``corre
 reader can judge, and docs/validation-bus.md gives the measured error rates over SNR, bandwidth, duration
 and sample rate (``benchmarks/nature.py`` prints them).
 
-The decay is measured by a least-squares line through log A(t): its slope λ (1/s, negative when decaying)
-gives the logarithmic decrement per period ``decrement = −λ/f`` and the fitted change of amplitude over
-the window; its correlation coefficient r says how well an exponential describes the envelope. A window is
-**transient** when the fit is good (r ≤ −:data:`TREND_R`) and the fitted amplitude falls to at most
-:data:`DECAY_FRACTION` of its starting value — a wandering Rayleigh envelope seldom follows one exponential
-that far, a ring always does. A growing envelope (r ≥ +TREND_R, rising by the inverse factor) is the onset
-of a self-excited oscillation and is called so; the contrast is then measured about the fitted exponential
-(the intensity divided by the fit), so that growth itself does not count as wandering.
+The rules, in order, on the window's **active span** (from where the envelope, smoothed over a period, first
+reaches half its 90th percentile to where it last does — quiet time or a growth before or after an oscillation is
+left out, :func:`active_span`):
+
+1. **transient** when the oscillation's energy comes in rings (at least :data:`RING_SHARE` of it in the
+   decaying episodes of :func:`decaying_episodes`, found on the causally filtered envelope), or in isolated
+   bursts (contrast above :data:`BURST_CONTRAST`, which no Gaussian process reaches however long), or when
+   log A over the active span follows a line (r ≤ −:data:`TREND_R`) down to at most :data:`DECAY_FRACTION` of
+   its start;
+2. **self-excited** when log A follows a line up by the inverse factor (the growth of an onset);
+3. otherwise by the contrast: **self-excited** below :data:`CONTRAST_LIMIT`, **forced** above. Where log A
+   follows a line (|r| ≥ TREND_R) the contrast is measured about it (the intensity over the fitted
+   exponential), so that a trend does not count as wandering.
+
+The evidence also carries the whole window's line: ``decrement`` (the logarithmic decrement per period,
+−λ/f for a slope λ of log A), ``amplitude_change`` and ``trend_r``.
 
 How the window is cut from a detector zone: the signal is band-passed around the zone's frequency (2nd-order
 Butterworth, f/1.35 … 1.35 f, forwards and backwards: no phase lag) with context on both sides, and the
@@ -125,13 +133,12 @@ def decaying_episodes(a: np.ndarray, fs: float, frequency: float) -> list[dict]:
 
     Peaks are taken from the highest down, each excursion (from where the envelope last rose through half
     the peak to where it falls to a quarter of it, or the window's end) masked before the next; the search
-    stops at peaks below three times the envelope's 5th percentile; a candidate lower than the envelope
-    within a period of it, or whose excursion runs into one already taken, is a flank of that one and
-    is skipped (the noise or the oscillation's own
-    floor). An excursion is a ring when log A over its fall follows a line (r ≤ −:data:`TREND_R`) for at
-    least two periods, the amplitude falls to half or less, and the rise took less than half the time the
-    fall to half took — the time asymmetry no stationary Gaussian process has (it is time-reversible), and a
-    limit cycle has no such excursions at all.
+    stops at peaks below three times the envelope's 5th percentile (the noise or the oscillation's own floor).
+    A candidate lower than the envelope within a period of it, or whose excursion runs into one already
+    taken, is a flank of that one and is skipped. An excursion is a ring when its fall lasts at least 1.5
+    periods, log A over it follows a line (r ≤ −:data:`TREND_R`), the amplitude falls to half or less, and the
+    rise took less than half the time the fall to half took — the time asymmetry no stationary Gaussian process
+    has (it is time-reversible), and a limit cycle has no such excursions at all.
     """
     period = max(1, int(round(fs / frequency)))
     s = _smooth(a, period)
