@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -26,11 +27,17 @@ def test_version(cli):
     assert result.code == 0 and result.out.strip() == f"tractionosc {__version__}"
 
 
+MF62 = str(Path(__file__).parent / "data" / "tires" / "bus_mf62.tir")
+
+
 def test_tire_eval_json_grid(cli):
     result = cli("tire", "eval", TIRES[1], "--fz", "30000", "--kappa", "-0.2:0.2:5", "--alpha", "0:0.1:3", "--json")
     assert result.code == 0, result.err
     rows = json.loads(result.out)
-    assert len(rows) == 15 and set(rows[0]) == {"fz", "kappa", "alpha", "fx", "fy"}
+    from tractionosc.laws.pacejka.evaluate import OUTPUTS
+
+    # an MF 5.2 file: no pressure column; every output of the model on every row
+    assert len(rows) == 15 and set(rows[0]) == {"fz", "kappa", "alpha", "gamma", "vx", "phit", *OUTPUTS}
     assert rows[0]["kappa"] == -0.2 and rows[0]["alpha"] == 0.0 and rows[1]["alpha"] == 0.05
     from tractionosc.laws import MagicFormulaTire
 
@@ -82,7 +89,14 @@ def test_plots_are_written(cli, tmp_path):
 @pytest.mark.parametrize("args", [
     ["nonsense"],
     ["tire", "show", "missing.tir"],
-    ["tire", "eval", TIRES[1]],
+    ["tire", "eval", TIRES[1], "--pressure", "8 bar"],  # an MF 5.2 file has no pressure model
+    ["tire", "eval", MF62, "--pressure", "-1 bar"],
+    ["tire", "eval", MF62, "--pressure", "800 kg"],
+    ["tire", "eval", MF62, "--phit", "3"],  # beyond 1/R0
+    ["tire", "eval", TIRES[1], "--phit", "0.1"],  # no [TURNSLIP_COEFFICIENTS]
+    ["tire", "eval", MF62, "--fz", "0:1e5:2000", "--kappa", "0:1:2000"],  # 4e6 points
+    ["tire", "eval", MF62, "--speed", "0"],
+    ["tire", "eval", MF62, "--out", "table.xlsx"],
     ["tire", "eval", TIRES[1], "--fz", "abc"],
     ["tire", "eval", TIRES[1], "--fz", "-5"],
     ["tire", "eval", TIRES[1], "--fz", "nan"],

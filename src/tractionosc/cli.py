@@ -1141,50 +1141,95 @@ def _tire(file: str, mu_road: Optional[float]):
     return MagicFormulaTire(tire_path(file), mu_road=mu_road)
 
 
+TIRE_FRAME = ("Frame and signs: ISO-W (TYDEX W-axis: x forward, z up, y to the left), SI units, angles in rad; "
+              "kappa = -V_sx/|V_x|, alpha = atan(V_sy/|V_x|), turn slip phit in 1/m (as MFeval's input).")
+
+
 @tire_app.command("show")
 def tire_show(file: str = typer.Argument(..., help="A .tir file (or the name of a shipped one)."),
               mu_road: Optional[float] = typer.Option(None, "--mu-road", help=MU_HELP),
               as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
-    """Nominal load, peak μx and μy, slip stiffnesses, radius and relaxation lengths of a tyre."""
+    """The file's version and model, what it contains, keys the model does not know; nominal load, peak μx and μy,
+    slip stiffnesses, radius and relaxation lengths."""
     summary = _tire(file, mu_road).summary()
     if as_json:
         _print_json(summary)
         return
     for key, value in summary.items():
-        typer.echo(f"{key:<32} {value:.6g}" if isinstance(value, float) else f"{key:<32} {value}")
+        if isinstance(value, list):
+            typer.echo(f"{key:<32} {'; '.join(map(str, value)) if value else '-'}")
+        else:
+            typer.echo(f"{key:<32} {value:.6g}" if isinstance(value, float) else f"{key:<32} {value}")
 
 
-@tire_app.command("eval")
+def _quantity_grid(text: Optional[str], kind: Optional[str], option: str) -> Optional[list[float]]:
+    """``VALUE`` or ``START:STOP:COUNT``, with an optional unit after a space (``"700:900:3 kPa"``) where the
+    input has a physical kind; the units' factors are linear (no offsets), so the grid is scaled once."""
+    from .units import to_si
+
+    if text is None:
+        return None
+    tokens = text.split()
+    if len(tokens) not in (1, 2) or (len(tokens) == 2 and kind is None):
+        raise UserInputError(f"cannot read {text!r}", field=option,
+                             allowed="VALUE or START:STOP:COUNT" + (" with an optional unit" if kind else ""))
+    values = _grid_values(tokens[0], option)
+    if len(tokens) == 2:
+        factor = to_si(f"1 {tokens[1]}", kind, field=option)
+        values = [v * factor for v in values]
+    return values
+
+
+@tire_app.command("eval", epilog=TIRE_FRAME)
 def tire_eval(file: str = typer.Argument(..., help="A .tir file (or the name of a shipped one)."),
-              fz: float = typer.Option(..., "--fz", help="Vertical load in N."),
-              kappa: Optional[str] = typer.Option(None, "--kappa", help="Longitudinal slip START:STOP:COUNT (default 0)."),
-              alpha: Optional[str] = typer.Option(None, "--alpha", help="Slip angle in rad START:STOP:COUNT (default 0)."),
-              gamma: float = typer.Option(0.0, "--gamma", help="Camber angle in rad."),
+              fz: Optional[str] = typer.Option(None, "--fz", help="Vertical load: N, or START:STOP:COUNT "
+                                                                   "(default FNOMIN). A unit may follow: '30 kN'."),
+              kappa: Optional[str] = typer.Option(None, "--kappa", help="Longitudinal slip, or START:STOP:COUNT (default 0)."),
+              alpha: Optional[str] = typer.Option(None, "--alpha", help="Slip angle in rad, or START:STOP:COUNT (default 0)."),
+              gamma: Optional[str] = typer.Option(None, "--gamma", help="Inclination (camber) in rad, or START:STOP:COUNT."),
+              pressure: Optional[str] = typer.Option(None, "--pressure", help="Inflation pressure, e.g. '850 kPa' or "
+                                                                             "'700:900:3 kPa' (MF 6.x; default INFLPRES)."),
+              speed: Optional[str] = typer.Option(None, "--speed", help="Forward speed, e.g. '16.7 m/s' (default LONGVL)."),
+              phit: Optional[str] = typer.Option(None, "--phit", help="Turn slip in 1/m, or START:STOP:COUNT (default 0)."),
+              no_turn_slip: bool = typer.Option(False, "--no-turn-slip", help="Turn slip off (default: on where the file "
+                                                                              "has [TURNSLIP_COEFFICIENTS])."),
+              pure: bool = typer.Option(False, "--pure", help="Pure slip: no combined-slip weighting (default: the "
+                                                              "file's USE_MODE)."),
+              no_limits: bool = typer.Option(False, "--no-limit-checks", help="Do not clamp the inputs to the file's "
+                                                                              "ranges nor apply the low-speed model."),
               mu_road: Optional[float] = typer.Option(None, "--mu-road", help=MU_HELP),
+              out: Optional[Path] = typer.Option(None, "--out", help="Write the table to FILE (.csv, .npz or .nc) "
+                                                                    "instead of printing it."),
               as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
-    """Steady-state Fx and Fy (N) on a κ × α grid (κ outer, α inner), ISO signs, TYRESIDE as in the file."""
-    import math
+    """Steady-state forces, moments, radii, contact patch, stiffnesses and friction of a tyre on the outer product of
+    the inputs (F_z outermost, then κ, α, γ, p, V_x, φ_t): rows with the inputs and fx, fy, mx, my, mz, trail,
+    residual_moment, loaded_radius, effective_radius, deflection, vertical_stiffness, contact_length,
+    contact_width, kxk, kya, sigma_x, sigma_y, mu_x, mu_y, omega."""
+    from .laws.pacejka.api import table_rows, tire_table, write_table
 
-    if not (math.isfinite(fz) and fz >= 0):
-        raise UserInputError(f"load must be a finite number >= 0, got {fz}", field="--fz")
-    if not math.isfinite(gamma):
-        raise UserInputError("camber must be finite", field="--gamma")
-    kappas, alphas = _grid(kappa, "--kappa"), _grid(alpha, "--alpha")
-    if len(kappas) * len(alphas) > MAX_GRID_POINTS:
-        raise UserInputError(f"{len(kappas)} × {len(alphas)} = {len(kappas) * len(alphas)} points",
-                             field="--kappa/--alpha", allowed=f"at most {MAX_GRID_POINTS} points")
+    if out is not None:
+        from .io_utils import check_output
+
+        out = check_output(out, suffixes=(".csv", ".npz", ".nc"), field="--out")
+    values = {"fz": _quantity_grid(fz, "force", "--fz"), "kappa": _quantity_grid(kappa, None, "--kappa"),
+              "alpha": _quantity_grid(alpha, None, "--alpha"), "gamma": _quantity_grid(gamma, None, "--gamma"),
+              "pressure": _quantity_grid(pressure, "pressure", "--pressure"),
+              "vx": _quantity_grid(speed, "speed", "--speed"), "phit": _quantity_grid(phit, None, "--phit")}
     tire = _tire(file, mu_road)
-    # the Magic Formula's load polynomials are fitted around FNOMIN: ten times it is far past any file's data
-    if fz > 10 * tire.nominal_load:
-        raise UserInputError(f"load {fz:g} N is beyond what the file describes", field="--fz",
-                             allowed=f"0 to {10 * tire.nominal_load:g} N (ten times FNOMIN = {tire.nominal_load:g} N)")
-    rows = tire.grid(fz, kappas, alphas, gamma)
-    if as_json:
-        _print_json(rows)
+    table = tire_table(tire, **{k: (v if v is not None else (0.0 if k in ("kappa", "alpha", "gamma", "phit") else None))
+                                for k, v in values.items()},
+                       turn_slip=False if no_turn_slip else None, combined=False if pure else None,
+                       limit_checks=not no_limits)
+    if out is not None:
+        typer.echo(str(write_table(table, out)))
         return
-    typer.echo(f"{'fz':>10} {'kappa':>10} {'alpha':>10} {'fx':>12} {'fy':>12}")
-    for r in rows:
-        typer.echo(f"{r['fz']:10.1f} {r['kappa']:10.4f} {r['alpha']:10.4f} {r['fx']:12.2f} {r['fy']:12.2f}")
+    if as_json:
+        _print_json(table_rows(table))
+        return
+    cols = ("fz", "kappa", "alpha", "gamma", "fx", "fy", "mx", "my", "mz", "loaded_radius")
+    typer.echo(" ".join(f"{c:>13}" for c in cols))
+    for row in table_rows(table, cols):
+        typer.echo(" ".join(f"{row[c]:13.6g}" for c in cols))
 
 
 @tire_app.command("plot")

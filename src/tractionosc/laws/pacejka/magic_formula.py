@@ -23,6 +23,8 @@ from ...errors import LawDomainError, UserInputError
 from ...symbolic.namespaces import NUMPY, SYMPY
 from ..base import Law, compile_expression, param, register_law
 from . import formulas as mf
+from . import steady_state
+from .evaluate import evaluate
 from ...data import tire_path
 from .tir import TirFile, read_tir
 
@@ -43,6 +45,11 @@ class MagicFormulaTire:
         use_mode = int(abs(self.tir.get("MODEL", "USE_MODE", 4.0))) % 10
         self.combined = use_mode >= 4
         self.side = str(self.tir.get("MODEL", "TYRESIDE", "LEFT")).upper()
+        self.fittyp = self.tir.fittyp
+        flat = self.tir.coefficients()
+        if mu_road is not None:  # the same road rescaling as the force kernels (see formulas.coefficient_set)
+            flat = {**flat, "LMUX": self.c["LMUX"], "LMUY": self.c["LMUY"]}
+        self.c6 = steady_state.coefficient_set(flat, self.fittyp)
 
     # ---- properties of the file -----------------------------------------------------------
     @property
@@ -53,28 +60,87 @@ class MagicFormulaTire:
     def unloaded_radius(self) -> float:
         return self.c["UNLOADED_RADIUS"]
 
+    def _at(self, fz: float | None, gamma: float) -> dict[str, np.ndarray]:
+        return self.evaluate(fz=fz, gamma=gamma, limit_checks=False)
+
     def peak_mu(self, fz: float | None = None, gamma: float = 0.0) -> tuple[float, float]:
         """Closed-form peak coefficients ``(|D_x|/F_z, |D_y|/F_z)`` (4.E13, 4.E23) at ``fz`` (default nominal)."""
         fz = self.nominal_load if fz is None else fz
+        if self.fittyp in (61, 62):
+            out = self._at(fz, gamma)
+            return abs(float(out["mu_x"])), abs(float(out["mu_y"]))
         return abs(float(mf.mu_x(fz, gamma, self.c, NUMPY))), abs(float(mf.mu_y(fz, gamma, self.c, NUMPY)))
 
     def slip_stiffness(self, fz: float | None = None, gamma: float = 0.0) -> tuple[float, float]:
         """Closed-form ``(K_xκ in N, K_yα in N/rad)`` (4.E15, 4.E25) at ``fz`` (default nominal)."""
         fz = self.nominal_load if fz is None else fz
+        if self.fittyp in (61, 62):
+            out = self._at(fz, gamma)
+            return float(out["kxk"]), float(out["kya"])
         return float(mf.kx(fz, self.c, NUMPY)), float(mf.ky(fz, gamma, self.c, NUMPY))
 
     def relaxation_lengths(self, fz: float | None = None, gamma: float = 0.0) -> tuple[float, float]:
-        """``(σκ, σα)`` in m; zero where the file has no PTX/PTY coefficients."""
+        """``(σκ, σα)`` in m; zero where the file has no PTX/PTY coefficients (MF 6.x: K/C of the carcass)."""
         fz = self.nominal_load if fz is None else fz
+        if self.fittyp in (61, 62):
+            out = self._at(fz, gamma)
+            return float(np.nan_to_num(out["sigma_x"])), float(np.nan_to_num(out["sigma_y"]))
         return (float(mf.relaxation_length_x(fz, self.c, NUMPY)),
                 float(mf.relaxation_length_y(fz, gamma, self.c, NUMPY)))
+
+    @property
+    def has_pressure(self) -> bool:
+        """MF 6.x files model the inflation pressure (NOMPRES and the PP* coefficients); MF 5.2 files do not."""
+        return self.fittyp in (61, 62)
+
+    @property
+    def has_turn_slip(self) -> bool:
+        return "TURNSLIP_COEFFICIENTS" in self.tir.sections
+
+    def contents(self) -> list[str]:
+        """What the file describes, as the model reads it."""
+        parts = ["pure and combined slip forces F_x, F_y", "moments M_x, M_y, M_z (trail, residual torque)"]
+        if self.has_pressure:
+            parts.append(f"inflation pressure (nominal {self.c6['NOMPRES']:g} Pa, inflated {self.c6['INFLPRES']:g} Pa)")
+        if self.has_turn_slip:
+            parts.append("turn slip ([TURNSLIP_COEFFICIENTS])")
+        parts.append("loaded radius by the MF 6.2 vertical model" if self.fittyp == 62
+                     else "loaded radius by the MF 5.2/6.1 quadratic deflection")
+        parts.append("effective rolling radius, contact patch, relaxation lengths")
+        return parts
+
+    def evaluate(self, *, fz: Any = None, kappa: Any = 0.0, alpha: Any = 0.0, gamma: Any = 0.0, phit: Any = 0.0,
+                 vx: Any = None, pressure: Any = None, omega: Any = None, combined: bool | None = None,
+                 turn_slip: bool = False, limit_checks: bool = True) -> dict[str, np.ndarray]:
+        """Every steady-state output (:data:`~.evaluate.OUTPUTS`) at broadcast inputs, ISO-W frame, SI units.
+
+        ``vx`` defaults to the file's LONGVL, ``pressure`` to its INFLPRES; ``combined`` to the file's
+        USE_MODE; ``turn_slip`` needs the file's [TURNSLIP_COEFFICIENTS]; ``limit_checks`` clamps the inputs
+        to the file's ranges and applies the low-speed model (TNO's default). Coefficients as in the file
+        (TYRESIDE as written).
+        """
+        if turn_slip and not self.has_turn_slip:
+            raise UserInputError("the file has no [TURNSLIP_COEFFICIENTS]: turn slip cannot be evaluated",
+                                 source=self.tir.path, field="turn slip", allowed="turn slip off for this file")
+        if pressure is not None:
+            if not self.has_pressure:
+                raise UserInputError(f"a {self.tir.version_label} file has no pressure model", source=self.tir.path,
+                                     field="pressure", allowed="an MF 6.1 or 6.2 file (NOMPRES, PP* coefficients)")
+            if not np.all(np.asarray(pressure, float) > 0):
+                raise UserInputError("inflation pressure must be > 0", field="pressure", allowed="> 0 Pa")
+        modes = steady_state.Modes(combined=self.combined if combined is None else combined, turn_slip=turn_slip,
+                                   limit_checks=limit_checks)
+        return evaluate(self.c6, modes, fz=self.nominal_load if fz is None else fz, kappa=kappa, alpha=alpha,
+                        gamma=gamma, phit=phit, vx=vx, p=pressure, omega=omega)
 
     def summary(self) -> dict[str, Any]:
         mux, muy = self.peak_mu()
         kxk, kya = self.slip_stiffness()
         sx, sy = self.relaxation_lengths()
         return {
-            "file": self.tir.path, "format": self.tir.format_label, "tyreside": self.side,
+            "file": self.tir.path, "format": self.tir.format_label, "fittyp": self.fittyp,
+            "file_version": self.tir.get("MDI_HEADER", "FILE_VERSION"), "tyreside": self.side,
+            "contains": self.contents(), "unknown_keys": self.tir.unknown,
             "use_mode": int(self.tir.get("MODEL", "USE_MODE", 4.0)), "combined_slip": self.combined,
             "nominal_load_N": self.nominal_load, "unloaded_radius_m": self.unloaded_radius,
             "peak_mu_x": mux, "peak_mu_y": muy,
@@ -89,6 +155,8 @@ class MagicFormulaTire:
         """Steady-state ``(Fx, Fy)`` in N; arrays broadcast. ``Fz <= 0`` gives zero forces."""
         if fz is None:
             fz = self.nominal_load
+        if self.fittyp in (61, 62):
+            return self._forces6(kappa, alpha, gamma, fz, xp)
         sgn = -1.0 if self.mirror else 1.0
         if xp is NUMPY:
             kappa, alpha, gamma, fz = (np.asarray(a, dtype=float) for a in (kappa, alpha, gamma, fz))
@@ -105,6 +173,21 @@ class MagicFormulaTire:
         if xp is NUMPY:
             fx, fy = np.where(loaded, fx, 0.0), np.where(loaded, fy, 0.0)
         return fx, fy
+
+    def _forces6(self, kappa: Any, alpha: Any, gamma: Any, fz: Any, xp: Any) -> tuple[Any, Any]:
+        """MF 6.x ``(Fx, Fy)`` of :mod:`.steady_state` at the file's LONGVL and INFLPRES, no limit checks."""
+        sgn = -1.0 if self.mirror else 1.0
+        modes = steady_state.Modes(combined=self.combined, limit_checks=False)
+        c = self.c6
+        if xp is NUMPY:
+            kappa, alpha, gamma, fz = np.broadcast_arrays(*(np.asarray(a, float) for a in (kappa, alpha, gamma, fz)))
+            out = evaluate(c, modes, fz=fz, kappa=kappa, alpha=sgn * alpha, gamma=sgn * gamma)
+            loaded = fz > 0
+            return np.where(loaded, out["fx"], 0.0), np.where(loaded, sgn * out["fy"], 0.0)
+        i = steady_state.Inputs(c, modes, xp, fz=fz, kappa=kappa, alpha=sgn * alpha, gamma=sgn * gamma,
+                                vx=c["LONGVL"], p=c["INFLPRES"], phi=0, phit=0)
+        out = steady_state.forces_and_moments(i, c, modes, xp)
+        return out["fx"], sgn * out["fy"]
 
     def grid(self, fz: float, kappa: Any = (0.0,), alpha: Any = (0.0,), gamma: float = 0.0) -> list[dict[str, float]]:
         """Forces on the grid κ × α (κ outer, α inner) at one load: ``[{fz, kappa, alpha, fx, fy}, ...]``."""

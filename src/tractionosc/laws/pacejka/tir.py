@@ -4,7 +4,13 @@ Layout: ``[SECTION]`` headers; ``KEY = value`` lines where value is a number or 
 ``$`` starts a trailing comment, ``!`` a comment line; some sections (``[SHAPE]``,
 ``[BOTTOMING_CURVE]``…) hold tables of numbers, optionally after a ``{col col}`` header line.
 The reader keeps every section; :class:`TirFile` then checks that the file is one this package can
-evaluate (PAC2002, MF-Tyre 5.x / ``MF_05``, SI units) and names the file, line and key on any error.
+evaluate and names the file, line and key on any error. Versions: ``FITTYP`` 5, 6 or 21 (MF 5.x / 5.2,
+PAC2002), 61 (MF 6.1) and 62 (MF 6.2), ``FILE_VERSION`` 2.x or 3.x, SI units; a file without
+``FITTYP`` is placed by its ``PROPERTY_FILE_FORMAT`` (PAC2002, MF_05…). LF, CRLF and CR line ends
+are all read (a known trap of other readers). Keys the model does not know are kept and listed in
+:attr:`TirFile.unknown`; a coefficient of the other generation (an MF 5.2 key in an MF 6.x file or the
+reverse) that is not zero is refused with its key named, as the file's version and its coefficients then
+disagree (the model of the stated version would silently ignore it).
 """
 
 from __future__ import annotations
@@ -18,7 +24,19 @@ from typing import Any
 from ...errors import UserInputError
 
 SUPPORTED_FORMATS = {"PAC2002": "PAC2002", "MF_05": "MF 5.x", "MF_52": "MF 5.2", "MF_5.2": "MF 5.2",
-                     "MF-TYRE 5.2": "MF 5.2"}
+                     "MF-TYRE 5.2": "MF 5.2", "MF_61": "MF 6.1", "MF_62": "MF 6.2", "USER": "USER"}
+#: FITTYP → (label, the FITTYP the model evaluates it as)
+FITTYPES = {5: ("MF 5.x", 6), 6: ("MF 5.2", 6), 21: ("MF 5.2", 21), 61: ("MF 6.1", 61), 62: ("MF 6.2", 62)}
+#: the model's generation of a file without FITTYP, by its PROPERTY_FILE_FORMAT
+_FORMAT_FITTYP = {"PAC2002": 6, "MF_05": 6, "MF_52": 6, "MF_5.2": 6, "MF-TYRE 5.2": 6, "MF_61": 61, "MF_62": 62}
+#: coefficients only MF 5.x / PAC2002 files have (MF 6 dropped them)
+MF52_ONLY = frozenset("PHY3 PTX1 PTX2 PTX3 PTY1 PTY2 LGAX LGAY LGAZ LSGKP LSGAL LGYR QBZ6 QDZ5 QTZ1 MBELT".split())
+#: coefficients only MF 6.x files have: pressure, the MF 6 camber and moment terms, the carcass stiffness fit
+MF6_ONLY = frozenset(("PPX1 PPX2 PPX3 PPX4 PPY1 PPY2 PPY3 PPY4 PPY5 PPZ1 PPZ2 PPMX1 PKY4 PKY5 PKY6 PKY7 PEY5 "
+                      "RBX3 RBY4 QSX12 QSX13 QSX14 QSY5 QSY6 QSY7 QSY8 PCFX1 PCFX2 PCFX3 PCFY1 PCFY2 PCFY3 "
+                      "PCMZ1 Q_RA1 Q_RA2 Q_RB1 Q_RB2 LKYC LKZC LMP").split())
+#: MF 6.2 only: the vertical model's camber and lateral-force terms
+MF62_ONLY = frozenset("Q_FCY2 Q_CAM1 Q_CAM2 Q_CAM3 Q_FYS1 Q_FYS2 Q_FYS3".split())
 REQUIRED = {"DIMENSION": ("UNLOADED_RADIUS",), "VERTICAL": ("FNOMIN",),
             "LONGITUDINAL_COEFFICIENTS": ("PCX1", "PDX1", "PKX1"),
             "LATERAL_COEFFICIENTS": ("PCY1", "PDY1", "PKY1", "PKY2")}
@@ -34,6 +52,30 @@ class TirFile:
     path: str
     sections: dict[str, dict[str, Any]]
     tables: dict[str, list[tuple[float, ...]]] = field(default_factory=dict)
+    lines: dict[str, int] = field(default_factory=dict)  # KEY → line number, for errors that name the line
+
+    @property
+    def fittyp(self) -> int:
+        """The Magic Formula generation the model evaluates the file as: 6 or 21 (MF 5.2), 61 or 62."""
+        value = self.get("MODEL", "FITTYP")
+        if isinstance(value, float):
+            return FITTYPES[int(value)][1]
+        return _FORMAT_FITTYP[self.format]
+
+    @property
+    def version_label(self) -> str:
+        value = self.get("MODEL", "FITTYP")
+        if isinstance(value, float):
+            return FITTYPES[int(value)][0]
+        return SUPPORTED_FORMATS[self.format]
+
+    @property
+    def unknown(self) -> list[str]:
+        """``[SECTION] KEY`` of every numeric entry the model does not read (kept in :attr:`sections`)."""
+        from .known_keys import KNOWN
+
+        return [f"[{sec}] {key}" for sec, entries in self.sections.items() for key, v in entries.items()
+                if isinstance(v, float) and key not in KNOWN]
 
     def get(self, section: str, key: str, default: Any = None) -> Any:
         return self.sections.get(section, {}).get(key, default)
@@ -44,7 +86,7 @@ class TirFile:
 
     @property
     def format_label(self) -> str:
-        return SUPPORTED_FORMATS.get(self.format, self.format)
+        return self.version_label
 
     def coefficients(self) -> dict[str, float]:
         """All numeric entries of every section in one flat dict (keys are unique across MF sections)."""
@@ -65,9 +107,10 @@ def read_tir(path: str | Path) -> TirFile:
     raw = read_input(path, "tir")
     if b"\0" in raw:
         raise UserInputError("binary data: not a .tir tyre property file", source=src)
-    text = raw.decode("utf-8", errors="replace")
+    text = raw.decode("utf-8", errors="replace").replace("\r\n", "\n").replace("\r", "\n")
     sections: dict[str, dict[str, Any]] = {}
     tables: dict[str, list[tuple[float, ...]]] = {}
+    lines: dict[str, int] = {}
     current: str | None = None
     for lineno, line in enumerate(text.splitlines(), start=1):
         stripped = line.strip()
@@ -90,7 +133,11 @@ def read_tir(path: str | Path) -> TirFile:
         match = _KEY.match(body)
         if match:
             key, value_text = match.group(1).upper(), match.group(2).strip()
+            if not value_text:
+                raise UserInputError(f"line {lineno}: {key} has no value", source=src, field=key,
+                                     allowed="KEY = a number or a quoted string")
             sections[current][key] = _parse_value(value_text, src, lineno, key)
+            lines.setdefault(key, lineno)
             continue
         parts = body.split()
         try:
@@ -101,7 +148,7 @@ def read_tir(path: str | Path) -> TirFile:
             raise UserInputError(f"line {lineno}: cannot read {body[:60]!r} (expected KEY = value or a table row)",
                                  source=src) from None
         tables.setdefault(current, []).append(row)
-    tir = TirFile(path=src, sections=sections, tables=tables)
+    tir = TirFile(path=src, sections=sections, tables=tables, lines=lines)
     _check(tir)
     return tir
 
@@ -129,11 +176,22 @@ def _check(tir: TirFile) -> None:
     if "MODEL" not in tir.sections:
         raise UserInputError("no [MODEL] section: not an ADAMS .tir tyre property file", source=src)
     fmt = tir.format
-    if not fmt:
-        raise UserInputError("[MODEL] has no PROPERTY_FILE_FORMAT", source=src, field="PROPERTY_FILE_FORMAT")
-    if fmt not in SUPPORTED_FORMATS:
+    fittyp = tir.get("MODEL", "FITTYP")
+    if fittyp is not None:
+        if not (isinstance(fittyp, float) and fittyp.is_integer() and int(fittyp) in FITTYPES):
+            raise UserInputError(f"FITTYP = {fittyp!r} is not a Magic Formula version this reader knows",
+                                 source=src, field=_where(tir, "MODEL", "FITTYP"),
+                                 allowed="5, 6, 21 (MF 5.x/5.2, PAC2002), 61 (MF 6.1), 62 (MF 6.2)")
+    elif not fmt:
+        raise UserInputError("[MODEL] has neither FITTYP nor PROPERTY_FILE_FORMAT", source=src, field="[MODEL] FITTYP")
+    elif fmt not in _FORMAT_FITTYP:
         raise UserInputError(f"property file format {fmt!r} is not supported", source=src,
-                             field="PROPERTY_FILE_FORMAT", allowed=", ".join(SUPPORTED_FORMATS))
+                             field="PROPERTY_FILE_FORMAT", allowed=", ".join(_FORMAT_FITTYP) + ", or any with FITTYP")
+    version = tir.get("MDI_HEADER", "FILE_VERSION")
+    if version is not None and not (isinstance(version, float) and 2 <= version < 4):
+        raise UserInputError(f"FILE_VERSION = {version!r} is not one this reader knows", source=src,
+                             field=_where(tir, "MDI_HEADER", "FILE_VERSION"), allowed="2.x or 3.x")
+    _check_generation(tir)
     for key, allowed in _SI_UNITS.items():
         unit = tir.get("UNITS", key)
         if unit is not None and str(unit).lower() not in allowed:
@@ -148,7 +206,52 @@ def _check(tir: TirFile) -> None:
     for section, key in (("VERTICAL", "FNOMIN"), ("DIMENSION", "UNLOADED_RADIUS")):
         if not tir.get(section, key) > 0:
             raise UserInputError(f"must be > 0, got {tir.get(section, key)}", source=src, field=f"[{section}] {key}")
+    _check_singular(tir)
     side = str(tir.get("MODEL", "TYRESIDE", "LEFT")).upper()
     if side not in ("LEFT", "RIGHT", "UNKNOWN", "SYMMETRIC"):
         raise UserInputError(f"TYRESIDE {side!r} not understood", source=src, field="[MODEL] TYRESIDE",
                              allowed="LEFT, RIGHT, UNKNOWN, SYMMETRIC")
+
+
+def _where(tir: TirFile, section: str, key: str) -> str:
+    line = tir.lines.get(key)
+    return f"[{section}] {key}" + (f" (line {line})" if line else "")
+
+
+def _check_generation(tir: TirFile) -> None:
+    """Refuse a file whose FITTYP and coefficients belong to different Magic Formula generations."""
+    fittyp = tir.fittyp
+    flat = tir.coefficients()
+    other = MF6_ONLY | MF62_ONLY if fittyp in (6, 21) else MF52_ONLY
+    for section, entries in tir.sections.items():
+        for key, value in entries.items():
+            if key in other and isinstance(value, float) and value != 0:  # zeros: harmless, PAC2002 files carry them
+                gen = "MF 6.x" if key in MF6_ONLY | MF62_ONLY else "MF 5.x / PAC2002"
+                raise UserInputError(f"{key} is an {gen} coefficient but the file is {tir.version_label}: its version "
+                                     "and its coefficients disagree", source=tir.path, field=_where(tir, section, key),
+                                     allowed=f"the coefficients of {tir.version_label}, or the FITTYP of the file's generation")
+    if fittyp in (61, 62):
+        for key in ("NOMPRES",):
+            if not flat.get(key, 0.0) > 0:
+                raise UserInputError(f"an {tir.version_label} file needs {key} > 0 (the pressure model's reference)",
+                                     source=tir.path, field=_where(tir, "OPERATING_CONDITIONS", key), allowed="> 0 Pa")
+
+
+def _check_singular(tir: TirFile) -> None:
+    """Coefficients that make the model divide by zero: named, with the line."""
+    flat = tir.coefficients()
+    for key, section, why in (("PCX1", "LONGITUDINAL_COEFFICIENTS", "the shape factor C_x (B_x = K_x/(C_x D_x))"),
+                              ("PCY1", "LATERAL_COEFFICIENTS", "the shape factor C_y (B_y = K_y/(C_y D_y))"),
+                              ("PKY2", "LATERAL_COEFFICIENTS", "the load of peak cornering stiffness (F_z/(PKY2 F_z0))")):
+        if flat.get(key, 0.0) == 0:
+            raise UserInputError(f"{key} = 0 makes the model singular: it is {why}", source=tir.path,
+                                 field=_where(tir, section, key), allowed="a non-zero value")
+    if "QDRP1" in flat and flat["QDRP1"] == 0:
+        raise UserInputError("QDRP1 = 0 makes the turn-slip residual torque singular (D_Drφ = M_zφ∞/sin(π/2 QDRP1))",
+                             source=tir.path, field=_where(tir, "TURNSLIP_COEFFICIENTS", "QDRP1"),
+                             allowed="a non-zero value")
+    cz, r0, fz0, q2 = (flat.get(k, 0.0) for k in ("VERTICAL_STIFFNESS", "UNLOADED_RADIUS", "FNOMIN", "Q_FZ2"))
+    if cz > 0 and (cz * r0 / fz0) ** 2 - 4 * q2 < 0:
+        raise UserInputError("Q_FZ2 is too large for VERTICAL_STIFFNESS: Q_FZ1 = sqrt((C_z0 R0/F_z0)^2 - 4 Q_FZ2) "
+                             "is not real", source=tir.path, field=_where(tir, "VERTICAL", "Q_FZ2"),
+                             allowed=f"Q_FZ2 <= {(cz * r0 / fz0) ** 2 / 4:g}")

@@ -1,0 +1,3 @@
+% Octave shim: MATLAB Coder's coder.extrinsic (MFeval calls it for code generation) does nothing here
+function extrinsic(varargin)
+end
