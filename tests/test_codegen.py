@@ -75,3 +75,17 @@ def test_importing_the_twin_generates_and_writes_nothing(tmp_path):
     subprocess.run([sys.executable, "-c", code], env=env, check=True)
     # numba makes its (empty) cache folders when a cache=True function is decorated; no file is written
     assert not [f for f in cache.rglob("*") if f.is_file()] and not [f for f in numba_cache.rglob("*") if f.is_file()]
+
+
+def test_the_shipped_mf6_kernel_is_what_the_equations_print():
+    """laws/pacejka/mf6_kernel.py is generated text kept in the package; two of its variants (an MF 6.x combined
+    one, an MF 5.2 pure one with turn slip) and the vertical model must be what laws/pacejka/steady_state.py
+    prints today (the whole module takes ~100 s to print: `python -m tractionosc.laws.pacejka.kernel6`)."""
+    from tractionosc.laws.pacejka import kernel6
+    from tractionosc.laws.pacejka.steady_state import Modes
+
+    shipped = kernel6.SHIPPED.read_text()
+    for fittyp, modes in ((61.0, Modes(combined=True)), (6.0, Modes(combined=False, turn_slip=True))):
+        assert kernel6.variant_source(fittyp, modes) in shipped, "run: python -m tractionosc.laws.pacejka.kernel6"
+    assert kernel6.vertical_source() in shipped
+    assert shipped.count("\ndef points_") == 8

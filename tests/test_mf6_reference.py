@@ -27,12 +27,12 @@ LENGTHS = {"effective_radius", "loaded_radius", "deflection"}
 CASES = sorted(p.stem for p in REF.glob("*.npz"))
 
 
-def _ours(name: str, use_mode: int) -> tuple[dict, np.ndarray, np.ndarray]:
+def _ours(name: str, use_mode: int, compiled: bool | None = None) -> tuple[dict, np.ndarray, np.ndarray]:
     data = np.load(REF / f"{name.rsplit('_', 1)[0]}_{use_mode}.npz")
     x, ref = data["inputs"], data["outputs"]
     tire = MagicFormulaTire(TIRES[name.rsplit("_", 1)[0]])
     kw = dict(fz=x[:, 0], kappa=x[:, 1], alpha=x[:, 2], gamma=x[:, 3], phit=x[:, 4], vx=x[:, 5], combined=True,
-              turn_slip=use_mode % 10 == 2, limit_checks=use_mode // 100 == 1)
+              turn_slip=use_mode % 10 == 2, limit_checks=use_mode // 100 == 1, compiled=compiled)
     if x.shape[1] > 6:
         kw["pressure"] = x[:, 6]
     return tire.evaluate(**kw), x, ref
@@ -61,6 +61,22 @@ def test_every_output_agrees_with_mfeval(case):
         assert d <= tol, f"{case}: {key} differs from MFeval by {d:.3g} (tolerance {tol:.3g})"
 
 
+@pytest.mark.parametrize("case", ["bus_mf62_112", "bus_mf61_211", "CityBus_Pac02Tire_111"])
+def test_compiled_kernel_is_the_numpy_form(case):
+    """The generated numba kernel and the NumPy form of the same equations agree to rounding on every output."""
+    name, mode = case.rsplit("_", 1)
+    fast, _, _ = _ours(case, int(mode), compiled=True)
+    slow, _, _ = _ours(case, int(mode), compiled=False)
+    for key in fast:
+        scale = max(np.max(np.abs(slow[key])), 1e-300)
+        # the MF 6.2 loaded radius is a root to 1e-9 m: rounding in F_x, F_y moves it within that
+        if key in ("loaded_radius", "deflection"):
+            assert np.max(np.abs(fast[key] - slow[key])) <= 2e-9, key
+            continue
+        tol = 1e-6 if key == "vertical_stiffness" else 1e-12  # F_z/ρ_z with ρ_z a root to 1e-9 m
+        assert np.max(np.abs(fast[key] - slow[key])) <= tol * scale, key
+
+
 def _mfeval_kz_gamma_r0(fz, dfz, gamma, c, xp):
     """MFeval's K_zγr0, as its Solver.m codes it (a product where the book and TNO have a sum)."""
     return fz * c["UNLOADED_RADIUS"] * (c["QDZ8"] * c["QDZ9"] * dfz + (c["QDZ10"] + c["QDZ11"] * dfz * xp.abs(gamma))) * c["LKZC"]
@@ -72,7 +88,7 @@ def test_turn_slip_aligning_moment_is_mfevals_but_for_kz_gamma_r0(case, monkeypa
     of the spin chain (ζ0…ζ8, D_rφ, M_zφ90, the camber spin) is the same; at φ_t = 0 MFeval gives NaN (0/0)."""
     monkeypatch.setattr(steady_state, "kz_gamma_r0", _mfeval_kz_gamma_r0)
     name, mode = case.rsplit("_", 1)
-    ours, x, ref = _ours(case, int(mode))
+    ours, x, ref = _ours(case, int(mode), compiled=False)  # the NumPy form, where the patch takes effect
     for key in ("mz", "residual_moment"):
         r = ref[:, COLUMNS[key]]
         finite = np.isfinite(r)

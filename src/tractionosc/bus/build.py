@@ -95,6 +95,12 @@ def tire_data(bp: BusParameters, mu: float) -> TireData:
     """The Magic Formula coefficients of the preset's .tir file, adapted to the tyre size and road friction
     ``mu``."""
     tir = read_tir(tire_path(bp.tire.tir_file))
+    if tir.fittyp in (61, 62):
+        # the twin's compiled four-tyre kernel evaluates the MF 5.2 equations: an MF 6.x file's pressure, PKY4..7
+        # and MF 6 lateral shift would be silently dropped, so it is refused until the twin has the MF 6 kernel
+        raise UserInputError(f"the bus twin evaluates MF 5.2 / PAC2002 tyre files; {tir.version_label} files are "
+                             "read by `tractionosc tire` but not yet by the twin", source=tir.path,
+                             field="tire.tir_file", allowed="an MF 5.x / 5.2 / PAC2002 .tir file")
     flat = dict(tir.coefficients())
     flat["UNLOADED_RADIUS"] = bp.tire.unloaded_radius
     c = coefficient_set(flat, mu_road=mu)

@@ -17,7 +17,7 @@ import sympy as sp
 SYMPY = SimpleNamespace(
     name="sympy",
     sin=sp.sin, cos=sp.cos, tan=sp.tan, exp=sp.exp, log=sp.log, sqrt=sp.sqrt,
-    abs=sp.Abs, sign=sp.sign, tanh=sp.tanh, atan=sp.atan, atan2=sp.atan2,
+    abs=sp.Abs, sign=sp.sign, tanh=sp.tanh, atan=sp.atan, atan2=sp.atan2, acos=sp.acos,
     minimum=lambda a, b: sp.Min(a, b), maximum=lambda a, b: sp.Max(a, b),
     pi=sp.pi,
 )
@@ -25,7 +25,7 @@ SYMPY = SimpleNamespace(
 NUMPY = SimpleNamespace(
     name="numpy",
     sin=np.sin, cos=np.cos, tan=np.tan, exp=np.exp, log=np.log, sqrt=np.sqrt,
-    abs=np.abs, sign=np.sign, tanh=np.tanh, atan=np.arctan, atan2=np.arctan2,
+    abs=np.abs, sign=np.sign, tanh=np.tanh, atan=np.arctan, atan2=np.arctan2, acos=np.arccos,
     minimum=np.minimum, maximum=np.maximum,
     pi=math.pi,
 )

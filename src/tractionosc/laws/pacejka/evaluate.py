@@ -64,14 +64,25 @@ def condition(c: Mapping[str, float], modes: ss.Modes, *, fz, kappa, alpha, gamm
         vc = np.where(np.abs(vx) < c["VXLOW"], c["VXLOW"] * np.where(vx >= 0, 1.0, -1.0), vc)
         # spin φ = (ψ̇ − (1 − ε_γ) Ω sin γ)/V'_c with ψ̇ = −φ_t V'_c (4.75, 4.76), z up as in ISO-W
         phi = -phit - (1 - eps_g) * omega * np.sin(gamma) / vc
+    fzmin = c["FZMIN"]
+    fz_mx, fz_my = fz, free["fz"]
+    if fzmin > 0:  # TNO: the overturning and rolling moments' load fades below FZMIN (MFeval)
+        fz_mx = np.where(fz < fzmin, fz * (fz / fzmin) ** 2, fz)
+        fz_my = np.where(fz_my < fzmin, fz_my * (fz_my / fzmin), fz_my)
     inputs = ss.Inputs(c, modes, NUMPY, fz=fz, kappa=kappa, alpha=alpha, gamma=gamma, vx=vx, p=p, phi=phi,
-                       phit=phit, fz_low=fz_low, reduction=reduction)
+                       phit=phit, fz_low=fz_low, reduction=reduction, fz_mx=fz_mx, fz_my=fz_my)
     return inputs, free, omega
 
 
 def evaluate(c: Mapping[str, float], modes: ss.Modes, *, fz: Any, kappa: Any = 0.0, alpha: Any = 0.0, gamma: Any = 0.0,
-             phit: Any = 0.0, vx: Any = None, p: Any = None, omega: Any = None) -> dict[str, np.ndarray]:
-    """Every output of :data:`OUTPUTS` at the broadcast inputs (arrays of one shape)."""
+             phit: Any = 0.0, vx: Any = None, p: Any = None, omega: Any = None,
+             compiled: bool | None = None) -> dict[str, np.ndarray]:
+    """Every output of :data:`OUTPUTS` at the broadcast inputs (arrays of one shape).
+
+    ``compiled``: the forces and moments by the generated numba kernel (:mod:`.kernel6`) or by the NumPy
+    form of the same equations; default the kernel from 64 points on (below, its first compilation would
+    cost more than it saves).
+    """
     vx = c["LONGVL"] if vx is None else vx
     p = c["INFLPRES"] if p is None else p
     arrays = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (fz, kappa, alpha, gamma, phit, vx, p)))
@@ -80,8 +91,18 @@ def evaluate(c: Mapping[str, float], modes: ss.Modes, *, fz: Any, kappa: Any = 0
         omega = np.broadcast_to(np.asarray(omega, float), fz.shape) + np.finfo(float).eps
     i, free, omega = condition(c, modes, fz=fz, kappa=kappa, alpha=alpha, gamma=gamma, phit=phit, vx=vx, p=p,
                                omega=omega)
-    out = ss.forces_and_moments(i, c, modes, NUMPY)
-    out["my"] = ss.my(i, c, out["fx"], NUMPY, fz_free=free["fz"], vx=free["vx"], kappa_free=free["kappa"])
+    if compiled is None:
+        compiled = fz.size >= 64
+    if compiled:
+        from .kernel6 import points
+
+        flat = {"kappa": i.kappa, "alpha": i.alpha, "gamma": i.gamma, "fz": i.fz, "p": i.p, "vx": i.vx,
+                "phi": i.phi, "phit": i.phit, "fz_low": i.fz_low,
+                "reduction": 1.0 if i.reduction is None else i.reduction, "fz_mx": i.fz_mx, "fz_my": i.fz_my}
+        out = points(c["FITTYP"], modes, c, flat, fz.shape)
+    else:
+        out = ss.forces_and_moments(i, c, modes, NUMPY)
+    out["my"] = ss.my_fade(out["my"], c, free["vx"], free["kappa"])
     loaded = i.fz > 0
     out["mu_x"] = np.where(loaded, out["mu_x"], 0.0)
     out["mu_y"] = np.where(loaded, np.abs(out["mu_y"]) if modes.limit_checks else out["mu_y"], 0.0)

@@ -111,13 +111,15 @@ class MagicFormulaTire:
 
     def evaluate(self, *, fz: Any = None, kappa: Any = 0.0, alpha: Any = 0.0, gamma: Any = 0.0, phit: Any = 0.0,
                  vx: Any = None, pressure: Any = None, omega: Any = None, combined: bool | None = None,
-                 turn_slip: bool = False, limit_checks: bool = True) -> dict[str, np.ndarray]:
+                 turn_slip: bool = False, limit_checks: bool = True,
+                 compiled: bool | None = None) -> dict[str, np.ndarray]:
         """Every steady-state output (:data:`~.evaluate.OUTPUTS`) at broadcast inputs, ISO-W frame, SI units.
 
         ``vx`` defaults to the file's LONGVL, ``pressure`` to its INFLPRES; ``combined`` to the file's
         USE_MODE; ``turn_slip`` needs the file's [TURNSLIP_COEFFICIENTS]; ``limit_checks`` clamps the inputs
         to the file's ranges and applies the low-speed model (TNO's default). Coefficients as in the file
-        (TYRESIDE as written).
+        (TYRESIDE as written). ``compiled``: the generated numba kernel or the NumPy form of the same equations
+        (default: the kernel from 64 points on).
         """
         if turn_slip and not self.has_turn_slip:
             raise UserInputError("the file has no [TURNSLIP_COEFFICIENTS]: turn slip cannot be evaluated",
@@ -131,7 +133,7 @@ class MagicFormulaTire:
         modes = steady_state.Modes(combined=self.combined if combined is None else combined, turn_slip=turn_slip,
                                    limit_checks=limit_checks)
         return evaluate(self.c6, modes, fz=self.nominal_load if fz is None else fz, kappa=kappa, alpha=alpha,
-                        gamma=gamma, phit=phit, vx=vx, p=pressure, omega=omega)
+                        gamma=gamma, phit=phit, vx=vx, p=pressure, omega=omega, compiled=compiled)
 
     def summary(self) -> dict[str, Any]:
         mux, muy = self.peak_mu()

@@ -15,7 +15,7 @@ and the vertical model (loaded radius, contact patch), which needs a root solve,
 Where this model is right and a well-known implementation is not:
 - turn slip on and φ_t → 0: the residual-torque shape factor ζ7 = (2/π) arccos(M_zφ90/|D_rφ|) is
   0/0 at φ_t = 0 in MFeval (NaN M_z); here the ratio is taken by its limit, which is finite;
-- the MF 6.2 loaded radius is a bracketed root (regula falsi with bisection safeguard) to 1e-10 m,
+- the MF 6.2 loaded radius is a bracketed root (regula falsi with bisection safeguard) to 1e-9 m,
   not a 20-step secant that may stop unconverged;
 - turn slip: the residual torque's camber stiffness K_zγr0 (4.99) as the TNO manual writes it, not
   MFeval's ``QDZ8·QDZ9·dfz`` (:func:`kz_gamma_r0`);
@@ -86,8 +86,21 @@ def _sign1(x: Any, xp: Any) -> Any:
     return sp.Piecewise((1.0, x >= 0), (-1.0, True))
 
 
-def _clip1(e: Any, on: bool, xp: Any) -> Any:
-    return xp.minimum(e, 1.0) if on else e
+def _select(cond: Any, a: Any, b: Any, xp: Any) -> Any:
+    """``a`` where ``cond`` holds, else ``b`` (NumPy ``where``, SymPy ``Piecewise``)."""
+    if xp.name == "numpy":
+        return np.where(cond, a, b)
+    import sympy as sp
+
+    return sp.Piecewise((a, cond), (b, True))
+
+
+def _clip1(e: Any, i: "Inputs", modes: Modes, xp: Any) -> Any:
+    """E ≤ 1 where the limit checks are on. With ``i.clip`` (the compiled kernels' input, 1 or 0) as
+    e − clip·max(e − 1, 0), so one kernel serves both settings."""
+    if i.clip is not None:
+        return e - i.clip * xp.maximum(e - 1.0, 0.0)
+    return xp.minimum(e, 1.0) if modes.limit_checks else e
 
 
 def _mf(B: Any, C: Any, E: Any, x: Any, xp: Any) -> Any:
@@ -97,7 +110,8 @@ def _mf(B: Any, C: Any, E: Any, x: Any, xp: Any) -> Any:
 
 
 def _zeta(x: Any, xp: Any) -> Any:
-    """cos(atan x) = 1/sqrt(1 + x²): the form of every turn-slip reduction factor ζ."""
+    """cos(atan x) = 1/sqrt(1 + x²) (exact for every real x): the form of every turn-slip reduction factor ζ
+    and of the combined-slip slope factors, without two transcendental calls."""
     return 1 / xp.sqrt(1 + x * x)
 
 
@@ -105,10 +119,15 @@ class Inputs:
     """The conditioned inputs: ``fz, kappa, alpha, gamma, vx, p, phi, phit`` and the quantities every part shares."""
 
     def __init__(self, c: Mapping[str, float], modes: Modes, xp: Any, *, fz, kappa, alpha, gamma, vx, p, phi,
-                 phit, fz_low=None, reduction=None) -> None:
+                 phit, fz_low=None, reduction=None, fz_mx=None, fz_my=None, clip=None) -> None:
         self.fz, self.kappa, self.alpha, self.gamma, self.vx, self.p = fz, kappa, alpha, gamma, vx, p
         self.phi, self.phit = phi, phit
         self.fz_low = fz if fz_low is None else fz_low  # F_z raised to FZMIN for some moments (TNO)
+        # TNO: below FZMIN the overturning and rolling moments' load falls as F_z (F_z/FZMIN)^2 and
+        # F_z (F_z/FZMIN) (MFeval, against TNO's solver); :func:`.evaluate.condition` gives them
+        self.fz_mx = fz if fz_mx is None else fz_mx
+        self.fz_my = fz if fz_my is None else fz_my
+        self.clip = clip  # None: E ≤ 1 as ``modes.limit_checks`` says; else 1 or 0 (the compiled kernels' input)
         self.reduction = reduction  # the low-speed factor of the shifts (None: none)
         self.fz0p = c["LFZO"] * c["FNOMIN"]                      # (4.E1)
         self.dfz = (fz - self.fz0p) / self.fz0p                   # (4.E2a)
@@ -132,7 +151,7 @@ def fx_pure(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any) -> tuple[A
     fz, dfz, dpi = i.fz, i.dfz, i.dpi
     zeta1 = 1.0
     if modes.turn_slip:
-        bxp = c["PDXP1"] * (1 + c["PDXP2"] * dfz) * xp.cos(xp.atan(c["PDXP3"] * i.kappa))   # (4.106)
+        bxp = c["PDXP1"] * (1 + c["PDXP2"] * dfz) * _zeta(c["PDXP3"] * i.kappa, xp)   # (4.106)
         zeta1 = _zeta(bxp * c["UNLOADED_RADIUS"] * i.phi, xp)                             # (4.105)
     gx = i.gstar * c["LGAX"]
     Cx = c["PCX1"] * c["LCX"]                                                             # (4.E11)
@@ -176,7 +195,7 @@ def fy_pure(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, gamma_z
     if modes.turn_slip:
         phi = i.phi
         zeta3 = _zeta(c["PKYP1"] * R0 ** 2 * phi ** 2, xp)                                          # (4.79)
-        byp = c["PDYP1"] * (1 + c["PDYP2"] * dfz) * xp.cos(xp.atan(c["PDYP3"] * xp.tan(i.alpha)))   # (4.78)
+        byp = c["PDYP1"] * (1 + c["PDYP2"] * dfz) * _zeta(c["PDYP3"] * xp.tan(i.alpha), xp)   # (4.78)
         zeta2 = _zeta(byp * (R0 * xp.abs(phi) + c["PDYP4"] * xp.sqrt(R0 * xp.abs(phi))), xp)          # (4.77)
 
     def kya_at(gg):
@@ -199,7 +218,7 @@ def fy_pure(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, gamma_z
         kya0p = kya0 + EPS * _sign1(kya0, xp)
         chyp = c["PHYP1"]                                                                            # (4.85)
         dhyp = (c["PHYP2"] + c["PHYP3"] * dfz) * xp.sign(i.vx)                                       # (4.86)
-        ehyp = _clip1(c["PHYP4"], modes.limit_checks, xp)                                            # (4.87)
+        ehyp = _clip1(c["PHYP4"], i, modes, xp)                                            # (4.87)
         bhyp = (kyg0 / (1 - eps_g)) / (chyp * dhyp * kya0p)                                          # (4.88), (4.89)
         shyp = dhyp * xp.sin(_mf(bhyp, chyp, ehyp, R0 * i.phi, xp)) * xp.sign(i.vx)                  # (4.80)
         zeta0 = 0.0                                                                                  # (4.83)
@@ -218,11 +237,11 @@ def fy_pure(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, gamma_z
     Dy = muy * fz * zeta2                                                                            # (4.E22)
     Ey = ((c["PEY1"] + c["PEY2"] * dfz) * (1 + c["PEY5"] * gy ** 2 - (c["PEY3"] + c["PEY4"] * gy) * _sign1(ay, xp))
           * c["LEY"])                                                                                # (4.E24)
-    Ey = _clip1(Ey, modes.limit_checks, xp)
+    Ey = _clip1(Ey, i, modes, xp)
     By = kya / (Cy * Dy + EPS * _sign1(Dy, xp))                                                      # (4.E26)
     fy0 = Dy * xp.sin(_mf(By, Cy, Ey, ay, xp)) + svy                                                 # (4.E19)
-    if modes.alpha_star and xp.name == "numpy":
-        fy0 = np.where(i.vx < 0, -fy0, fy0)
+    if modes.alpha_star:
+        fy0 = _select(i.vx < 0, -fy0, fy0, xp)
     return Lateral(fy0, muy, kya, shy, svy, By, Cy, zeta2)
 
 
@@ -232,7 +251,7 @@ def gxa(i: Inputs, c: Mapping[str, float], xp: Any) -> Any:
     cxa = c["RCX1"]                                                                        # (4.E55)
     exa = c["REX1"] + c["REX2"] * i.dfz                                                    # (4.E56)
     shxa = c["RHX1"]                                                                       # (4.E57)
-    bxa = (c["RBX1"] + c["RBX3"] * i.gstar ** 2) * xp.cos(xp.atan(c["RBX2"] * i.kappa)) * c["LXAL"]  # (4.E54)
+    bxa = (c["RBX1"] + c["RBX3"] * i.gstar ** 2) * _zeta(c["RBX2"] * i.kappa, xp) * c["LXAL"]  # (4.E54)
     return xp.cos(_mf(bxa, cxa, exa, i.astar + shxa, xp)) / xp.cos(_mf(bxa, cxa, exa, shxa, xp))      # (4.E51–53)
 
 
@@ -241,29 +260,21 @@ def gyk(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, muy: Any, zeta
     dfz = i.dfz
     gy = i.gstar * c["LGAY"]
     dvyk = (muy * i.fz * (c["RVY1"] + c["RVY2"] * dfz + c["RVY3"] * gy)
-            * xp.cos(xp.atan(c["RVY4"] * i.astar)) * zeta2)                                  # (4.E67)
+            * _zeta(c["RVY4"] * i.astar, xp) * zeta2)                                  # (4.E67)
     svyk = i.reduced(dvyk * xp.sin(c["RVY5"] * xp.atan(c["RVY6"] * i.kappa)) * c["LVYKA"])   # (4.E66)
     shyk = c["RHY1"] + c["RHY2"] * dfz                                                       # (4.E65)
-    eyk = _clip1(c["REY1"] + c["REY2"] * dfz, modes.limit_checks, xp)                        # (4.E64)
+    eyk = _clip1(c["REY1"] + c["REY2"] * dfz, i, modes, xp)                        # (4.E64)
     cyk = c["RCY1"]                                                                          # (4.E63)
-    byk = (c["RBY1"] + c["RBY4"] * i.gstar ** 2) * xp.cos(xp.atan(c["RBY2"] * (i.astar - c["RBY3"]))) * c["LYKA"]  # (4.E62)
+    byk = (c["RBY1"] + c["RBY4"] * i.gstar ** 2) * _zeta(c["RBY2"] * (i.astar - c["RBY3"]), xp) * c["LYKA"]  # (4.E62)
     g = xp.cos(_mf(byk, cyk, eyk, i.kappa + shyk, xp)) / xp.cos(_mf(byk, cyk, eyk, shyk, xp))  # (4.E59–61)
     return g, svyk
 
 
 # ---- moments ---------------------------------------------------------------------------------------
-def _low_load(fz: Any, c: Mapping[str, float], power: int, xp: Any) -> Any:
-    """TNO: below FZMIN the moments' load falls as F_z (F_z/FZMIN)^power (MFeval, against TNO's solver)."""
-    fzmin = c.get("FZMIN", 0.0)
-    if not fzmin > 0 or xp.name != "numpy":
-        return fz
-    return np.where(fz < fzmin, fz * (fz / fzmin) ** power, fz)
-
-
 def mx(i: Inputs, c: Mapping[str, float], fy: Any, xp: Any) -> Any:
     """Overturning couple M_x (4.E69) in the TNO manual's form with QSX12–QSX14 and the pressure factor PPMX1."""
     R0, fz0 = c["UNLOADED_RADIUS"], c["FNOMIN"]
-    fz = _low_load(i.fz, c, 2, xp)
+    fz = i.fz_mx
     g = i.gamma
     return (R0 * fz * c["LMX"] * (c["QSX1"] * c["LVMX"] - c["QSX2"] * g * (1 + c["PPMX1"] * i.dpi) + c["QSX3"] * fy / fz0
                                   + c["QSX4"] * xp.cos(c["QSX5"] * xp.atan((c["QSX6"] * fz / fz0) ** 2))
@@ -272,33 +283,35 @@ def mx(i: Inputs, c: Mapping[str, float], fy: Any, xp: Any) -> Any:
             + R0 * c["LMX"] * (fy * (c["QSX13"] + c["QSX14"] * xp.abs(g)) - fz * c["QSX12"] * g * xp.abs(g)))
 
 
-def my(i: Inputs, c: Mapping[str, float], fx: Any, xp: Any, *, fz_free: Any, vx: Any, kappa_free: Any) -> Any:
-    """Rolling-resistance moment M_y, negative when rolling forward (ISO).
+def my(i: Inputs, c: Mapping[str, float], fx: Any, xp: Any) -> Any:
+    """Rolling-resistance moment M_y, negative when rolling forward (ISO), before the low-speed fade.
 
     MF 6.x: the paper's (A48) form, ``-R0 F_z0 λ_My (QSY1 + QSY2 Fx/Fz0 + QSY3|Vx/V0| + QSY4 (Vx/V0)⁴
     + (QSY5 + QSY6 Fz/Fz0) γ²) (Fz/Fz0)^QSY7 (p/p0)^QSY8`` (the book's (4.E70) has the opposite sign in
     ISO and F_z in front; TNO agrees with (A48)); MF 5.2: the MF-Tyre manual's form. With the input
-    (unclamped) load, speed and slip, and the TNO low-speed fade near zero wheel speed.
+    (unclamped) load; backward running changes the sign. :func:`my_fade` adds TNO's fade near zero
+    wheel speed.
     """
-    R0, fz0, v0 = c["UNLOADED_RADIUS"], c["FNOMIN"], c["LONGVL"]
-    fz = _low_load(fz_free, c, 1, xp)
+    R0, fz0, v0, vx = c["UNLOADED_RADIUS"], c["FNOMIN"], c["LONGVL"], i.vx
+    fz = i.fz_my
     base = (c["QSY1"] + c["QSY2"] * fx / fz0 + c["QSY3"] * xp.abs(vx / v0) + c["QSY4"] * (vx / v0) ** 4)
     if c["FITTYP"] in (6.0, 21.0):
         m = -R0 * fz * c["LMY"] * base
     else:
         m = (-R0 * fz0 * c["LMY"] * (base + (c["QSY5"] + c["QSY6"] * fz / fz0) * i.gamma ** 2)
              * ((fz / fz0) ** c["QSY7"] * (i.p / c["NOMPRES"]) ** c["QSY8"]))
-    if xp.name != "numpy":
-        return m
-    m = np.where(vx < 0, -m, m)
+    return _select(vx < 0, -m, m, xp)
+
+
+def my_fade(m: np.ndarray, c: Mapping[str, float], vx: np.ndarray, kappa: np.ndarray) -> np.ndarray:
+    """TNO's low-speed M_y: near zero wheel speed (1 + κ)|V_x| < VXLOW the moment fades as
+    sin(π/2 · (1 + κ)|V_x|/VXLOW) and changes sign with the wheel's spin; zero at V_x = 0 (MFeval)."""
     with np.errstate(divide="ignore", invalid="ignore"):
         high = c["VXLOW"] / np.abs(vx) - 1
-    low = -1 - c["VXLOW"] - high
-    fade = (kappa_free >= low) & (kappa_free <= high)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        # the wheel's own rolling speed (1 + κ)|Vx| below VXLOW: M_y fades as sin(π/2 · that speed / VXLOW)
-        m = np.where(fade, m * np.sin((np.pi / 2) * (kappa_free + 1) / (high + 1)), m)
-    m = np.where(kappa_free < low, -m, m)
+        low = -1 - c["VXLOW"] - high
+        fade = (kappa >= low) & (kappa <= high)
+        m = np.where(fade, m * np.sin((np.pi / 2) * (kappa + 1) / (high + 1)), m)
+    m = np.where(kappa < low, -m, m)
     return np.where(vx == 0, 0.0, m)
 
 
@@ -346,8 +359,7 @@ def mz(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, lat: Lateral
         zeta6 = _zeta(c["QBRP1"] * R0 * phi, xp)                                                # (4.102)
         eps_g = c["PECP1"] * (1 + c["PECP2"] * dfz)                                             # (4.90)
         mzp_inf = c["QCRP1"] * xp.abs(lat.muy) * R0 * fzm * xp.sqrt(fzm / i.fz0p) * c["LMP"]    # (4.95)
-        if xp.name == "numpy":
-            mzp_inf = np.where(mzp_inf < 0, 1e-6, mzp_inf)
+        mzp_inf = _select(mzp_inf < 0, 1e-6, mzp_inf, xp)  # > 0 (TNO)
         cdrp = c["QDRP1"]                                                                       # (4.96)
         ddrp = mzp_inf / xp.sin(0.5 * xp.pi * cdrp)                                             # (4.94)
         kzgr0 = kz_gamma_r0(fzm, dfz, g, c, xp)                                                 # (4.99)
@@ -357,17 +369,15 @@ def mz(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, lat: Lateral
         q = c["QCRP2"] * R0
         mzp90 = mzp_inf * (2 / xp.pi) * xp.atan(q * xp.abs(phit)) * g_yk                        # (4.103)
         # ζ7 = (2/π) acos(M_zφ90/|D_rφ|) (4.102): both vanish as φ_t → 0, their ratio tends to
-        # (2/π) q M_zφ∞ G_yκ / |D_Drφ C_Drφ B_Drφ R0|, the value used where φ_t is below 1e-12/R0
-        small = xp.abs(phit) * R0 < 1e-12
+        # (2/π) q M_zφ∞ G_yκ / |D_Drφ C_Drφ B_Drφ R0|, the value used where |φ_t| R0 is below 1e-12;
+        # acos of a ratio beyond ±1 is taken as its real part (as TNO and MFeval do): acos of the clipped ratio
         limit = mzp_inf * (2 / xp.pi) * q * g_yk / xp.abs(ddrp * cdrp * bdrp * R0)
         if xp.name == "numpy":
             with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = np.where(small, limit, mzp90 / np.abs(drp))
-            zeta7 = (2 / np.pi) * np.real(np.arccos(ratio.astype(complex)))
+                ratio = np.where(np.abs(phit) * R0 < 1e-12, limit, mzp90 / np.abs(drp))
         else:
-            import sympy as sp
-
-            zeta7 = (2 / sp.pi) * sp.acos(mzp90 / sp.Abs(drp))
+            ratio = _select(xp.abs(phit) * R0 < 1e-12, limit, mzp90 / xp.abs(drp), xp)
+        zeta7 = (2 / xp.pi) * xp.acos(xp.minimum(xp.maximum(ratio, -1.0), 1.0))
         zeta8 = 1 + drp
     # peak trail (A60) and the trail's shape (A58), (4.E41), (4.E44)
     dt = ((c["QDZ1"] + c["QDZ2"] * dfz) * (1 - c["PPZ1"] * dpi) * (1 + c["QDZ3"] * g + c["QDZ4"] * g ** 2)
@@ -376,7 +386,7 @@ def mz(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, lat: Lateral
     ct = c["QCZ1"]
     et = ((c["QEZ1"] + c["QEZ2"] * dfz + c["QEZ3"] * dfz ** 2)
           * (1 + (c["QEZ4"] + c["QEZ5"] * gs) * (2 / xp.pi) * xp.atan(bt * ct * at)))
-    et = _clip1(et, modes.limit_checks, xp)
+    et = _clip1(et, i, modes, xp)
     dr = (fzm * R0 * ((c["QDZ6"] + c["QDZ7"] * dfz) * c["LRES"] * zeta2
                       + ((c["QDZ8"] + c["QDZ9"] * dfz) * (1 + c["PPZ2"] * dpi) + (c["QDZ10"] + c["QDZ11"] * dfz) * xp.abs(gs))
                       * gs * c["LKZC"] * zeta0)
@@ -406,7 +416,8 @@ def mz(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, lat: Lateral
 
 # ---- the whole steady state (forces and moments) ---------------------------------------------------
 def forces_and_moments(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any) -> dict[str, Any]:
-    """``fx, fy, mx, my, mz, trail, residual_moment, mu_x, mu_y, kxk, kya`` at conditioned inputs ``i``."""
+    """``fx, fy, mx, my, mz, trail, residual_moment, mu_x, mu_y, kxk, kya`` at conditioned inputs ``i``
+    (M_y before the low-speed fade of :func:`my_fade`)."""
     fx0, mux, kxk = fx_pure(i, c, modes, xp)
     lat = fy_pure(i, c, modes, xp)
     if modes.combined:
@@ -415,8 +426,7 @@ def forces_and_moments(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any)
         fy = g_yk * lat.fy0 + svyk                                                 # (4.E58)
     else:
         fx, fy, svyk = fx0, lat.fy0, 0.0
-    if xp.name == "numpy":
-        fx = np.where(i.vx < 0, -fx, fx)  # backward running: the pure Fx0 changes sign (TNO)
+    fx = _select(i.vx < 0, -fx, fx, xp)  # backward running: the pure Fx0 changes sign (TNO)
     al = mz(i, c, modes, xp, lat=lat, fx=fx, fy=fy, kxk=kxk, svyk=svyk)
-    return {"fx": fx, "fy": fy, "mx": mx(i, c, fy, xp), "mz": al.mz, "trail": al.trail, "residual_moment": al.mzr,
+    return {"fx": fx, "fy": fy, "mx": mx(i, c, fy, xp), "my": my(i, c, fx, xp), "mz": al.mz, "trail": al.trail, "residual_moment": al.mzr,
             "mu_x": mux, "mu_y": lat.muy, "kxk": kxk, "kya": lat.kya}

@@ -14,6 +14,9 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from ...symbolic.namespaces import NUMPY
+from . import steady_state as ss
+
 
 def free_radius(c: Mapping[str, float], omega: Any) -> Any:
     """R_Ω = R0 (Q_RE0 + Q_V1 (Ω R0 / V0)²): the free radius grown by the centrifugal force (paper (1))."""
@@ -65,73 +68,52 @@ def loaded_radius_61(c: Mapping[str, float], fz: Any, fx: Any, fy: Any, dpi: Any
     return np.maximum(free_radius(c, omega) - rho, 0.0), rho
 
 
-def fz_62(c: Mapping[str, float], rl: Any, gamma: Any, fx: Any, fy: Any, dpi: Any, omega: Any) -> tuple[Any, Any]:
+def fz_62(c: Mapping[str, float], rl: Any, gamma: Any, fx: Any, fy: Any, dpi: Any, omega: Any,
+          xp: Any = NUMPY) -> tuple[Any, Any]:
     """``(F_z, ρ_z)`` of MF 6.2 at loaded radius R_l: deflection with the camber terms, stiffened by speed,
-    softened by F_x and by F_y less its camber-induced asymmetric part (MF-Tyre/MF-Swift 6.2 manual)."""
+    softened by F_x and by F_y less its camber-induced asymmetric part (MF-Tyre/MF-Swift 6.2 manual).
+
+    The camber deflection's ((Q_CAM1 R_l + Q_CAM2 R_l²) γ)² / ((Q_CAM1 R_Ω + Q_CAM2 R_Ω²) γ)² is written with γ
+    cancelled (it is 0/0 at γ = 0 as the manual writes it; the term is then 0 through |tan γ|).
+    """
     R0, fz0 = c["UNLOADED_RADIUS"], c["FNOMIN"]
-    r_om = free_radius(c, omega)
+    r_om = R0 * (c["Q_RE0"] + c["Q_V1"] * (omega * R0 / c["LONGVL"]) ** 2)
     sfyg = (c["Q_FYS1"] + c["Q_FYS2"] * (rl / r_om) + c["Q_FYS3"] * (rl / r_om) ** 2) * gamma
-    rho_fr = np.maximum(r_om - rl, 0.0)
+    rho_fr = xp.maximum(r_om - rl, 0.0)
     rtw = (1.075 - 0.5 * c["ASPECT_RATIO"]) * c["WIDTH"]  # reference tread width
-    k1 = (c["Q_CAM1"] * rl + c["Q_CAM2"] * rl ** 2) * gamma
-    k0 = (c["Q_CAM1"] * r_om + c["Q_CAM2"] * r_om ** 2) * gamma
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rho_g = k1 ** 2 * (rtw / 8) * np.abs(np.tan(gamma)) / k0 ** 2 - c["Q_CAM3"] * rho_fr * np.abs(gamma)
-    rho_g = np.where(np.isnan(rho_g), 0.0, rho_g)  # γ = 0: 0/0, the camber deflection is 0
-    rho = np.maximum(rho_fr + rho_g, 1e-12)
-    fcorr = (1 + c["Q_V2"] * (R0 / c["LONGVL"]) * np.abs(omega) - (c["Q_FCX"] * fx / fz0) ** 2
+    k0 = c["Q_CAM1"] * r_om + c["Q_CAM2"] * r_om ** 2
+    ratio = ss._select(k0 == 0, 0.0, (c["Q_CAM1"] * rl + c["Q_CAM2"] * rl ** 2) / (k0 + ss._select(k0 == 0, 1.0, 0.0, xp)), xp)
+    rho_g = ratio ** 2 * (rtw / 8) * xp.abs(xp.tan(gamma)) - c["Q_CAM3"] * rho_fr * xp.abs(gamma)
+    rho = xp.maximum(rho_fr + rho_g, 1e-12)
+    fcorr = (1 + c["Q_V2"] * (R0 / c["LONGVL"]) * xp.abs(omega) - (c["Q_FCX"] * fx / fz0) ** 2
              - ((rho / R0) ** c["Q_FCY2"] * (c["Q_FCY"] * (fy - sfyg) / fz0)) ** 2) * (1 + c["PFZ1"] * dpi)
-    return fcorr * (_q_fz1(c) * rho / R0 + c["Q_FZ2"] * (rho / R0) ** 2) * fz0, rho
+    q_fz1 = xp.sqrt((c["VERTICAL_STIFFNESS"] * R0 / fz0) ** 2 - 4 * c["Q_FZ2"])  # paper (4)
+    return fcorr * (q_fz1 * rho / R0 + c["Q_FZ2"] * (rho / R0) ** 2) * fz0, rho
 
 
 def loaded_radius_62(c: Mapping[str, float], fz: Any, gamma: Any, fx: Any, fy: Any, dpi: Any, omega: Any,
-                     *, tol: float = 1e-10) -> tuple[Any, Any, Any]:
+                     *, tol: float = 1e-9) -> tuple[Any, Any, Any]:
     """``(R_l, ρ_z, converged)``: the root of F_z,62(R_l) = F_z to ``tol`` metres.
 
     Illinois regula falsi (the bracket always holds the root) with a bisection step where the secant would
-    leave the bracket, on the points still open only. The bracket is first the MF 6.1 deflection ± 25 %
-    (which the camber and asymmetry terms move little), else [R_Ω − R0/2, R_Ω]. A point no bracket holds
-    (a load the deflection cannot carry) is reported unconverged and given the nearer end.
+    leave the bracket, point by point in the compiled kernel (:mod:`.kernel6`). The bracket is first the
+    MF 6.1 deflection ± 25 % (which the camber and asymmetry terms move little), else
+    [R_Ω − R0/2, R_Ω]. A point no bracket holds (a load the deflection cannot carry) is reported
+    unconverged and given the nearer end.
     """
+    from .kernel6 import coefficient_vector, kernel
+
     shape = np.broadcast(fz, gamma, fx, fy, dpi, omega).shape
-    fz, gamma, fx, fy, dpi, omega = (np.broadcast_to(np.asarray(v, float), shape).ravel()
+    fz, gamma, fx, fy, dpi, omega = (np.ascontiguousarray(np.broadcast_to(np.asarray(v, float), shape).ravel())
                                      for v in (fz, gamma, fx, fy, dpi, omega))
     r_om = free_radius(c, omega)
     _, rho61 = loaded_radius_61(c, fz, fx, fy, dpi, omega)
     width = np.maximum(0.25 * rho61, 1e-4)
-    a, b = r_om - rho61 - width, np.minimum(r_om - rho61 + width, r_om)
-
-    def g(r, idx):
-        return fz_62(c, r, gamma[idx], fx[idx], fy[idx], dpi[idx], omega[idx])[0] - fz[idx]
-
-    every = np.arange(fz.size)
-    ga, gb = g(a, every), g(b, every)
-    wide = ~((ga >= 0) & (gb <= 0))  # g falls with R_l: g(a) >= 0 >= g(b) where the root is bracketed
-    if np.any(wide):
-        a[wide], b[wide] = r_om[wide] - 0.5 * c["UNLOADED_RADIUS"], r_om[wide]
-        ga[wide], gb[wide] = g(a[wide], every[wide]), g(b[wide], every[wide])
-    ok = (ga >= 0) & (gb <= 0)
-    rl = np.where(ok, b, np.where(gb > 0, b, a))
-    rl = np.where(ok & (ga == 0), a, rl)
-    idx = every[ok & (ga != 0) & (gb != 0)]
-    a, b, ga, gb = a[idx], b[idx], ga[idx], gb[idx]
-    for _ in range(200):
-        if idx.size == 0:
-            break
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r = b - gb * (b - a) / (gb - ga)
-        r = np.where(np.isfinite(r) & (r > np.minimum(a, b)) & (r < np.maximum(a, b)), r, 0.5 * (a + b))
-        gr = g(r, idx)
-        flip = gr * gb < 0
-        a, ga = np.where(flip, b, a), np.where(flip, gb, ga / 2)
-        b, gb = r, gr
-        rl[idx] = r
-        still = (gr != 0) & (np.abs(b - a) > tol)
-        idx, a, b, ga, gb = idx[still], a[still], b[still], ga[still], gb[still]
-    rl = rl.reshape(shape)
-    _, rho = fz_62(c, rl, gamma.reshape(shape), fx.reshape(shape), fy.reshape(shape), dpi.reshape(shape),
-                   omega.reshape(shape))
-    return rl, rho, ok.reshape(shape)
+    lo, hi = r_om - rho61 - width, np.minimum(r_om - rho61 + width, r_om)
+    Y = np.stack([fz, gamma, fx, fy, dpi, omega, lo, hi, r_om - 0.5 * c["UNLOADED_RADIUS"], r_om])
+    rl, rho, ok = np.empty(fz.size), np.empty(fz.size), np.empty(fz.size)
+    kernel().loaded_radius_62(Y, coefficient_vector(c), tol, rl, rho, ok)
+    return rl.reshape(shape), rho.reshape(shape), ok.reshape(shape) > 0
 
 
 def contact_patch(c: Mapping[str, float], fz: Any, dpi: Any) -> tuple[Any, Any]:

@@ -1,0 +1,224 @@
+"""The MF 5.2 / 6.1 / 6.2 forces and moments of :mod:`.steady_state` as compiled kernels of a coefficient vector.
+
+The equations are taken once more with every coefficient a SymPy symbol and printed by
+:mod:`tractionosc.codegen` as numba functions reading ``p[j]`` (the order of :data:`COEFFICIENTS`) and
+the conditioned inputs ``y`` (the order of :data:`INPUTS`), one function per variant of
+:class:`~.steady_state.Modes` and generation (MF 5.2 or MF 6.x). The printed text is shipped as
+:mod:`.mf6_kernel` (importing generates nothing; numba compiles a function on its first call and caches
+it); a test checks the shipped text is what :func:`kernel_source` prints now, and
+``python -m tractionosc.laws.pacejka.kernel6`` rewrites it after a change of the equations.
+
+``<variant>(y, p, out)`` writes :data:`OUTPUTS` for one point; ``points_<variant>(Y, p, OUT)`` loops over
+the columns of ``Y`` (len(INPUTS) × n) into ``OUT`` (len(OUTPUTS) × n), on every core: one row per
+quantity, so that filling the inputs and reading the outputs are contiguous copies.
+"""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+from types import ModuleType
+from typing import Any, Mapping
+
+import numpy as np
+import sympy as sp
+
+from ...symbolic.namespaces import NUMPY, SYMPY
+from . import steady_state as ss
+
+INPUTS = ("kappa", "alpha", "gamma", "fz", "p", "vx", "phi", "phit", "fz_low", "reduction", "fz_mx", "fz_my",
+          "clip")
+#: inputs of the MF 6.2 vertical force ``mf62_fz(y, p, out)``: out = (F_z, ρ_z) at loaded radius rl
+VERTICAL_INPUTS = ("rl", "gamma", "fx", "fy", "dpi", "omega")
+OUTPUTS = ("fx", "fy", "mx", "my", "mz", "trail", "residual_moment", "mu_x", "mu_y", "kxk", "kya")
+
+
+def variant_name(fittyp: float, modes: ss.Modes) -> str:
+    family = "mf52" if fittyp in (5.0, 6.0, 21.0) else "mf6"
+    return f"{family}_{'combined' if modes.combined else 'pure'}{'_turnslip' if modes.turn_slip else ''}"
+
+
+def _variants():
+    """One kernel per generation, slip mode and turn slip; the limit checks' E ≤ 1 is the input ``clip``."""
+    for family, combined, turn_slip in itertools.product((6.0, 61.0), (True, False), (False, True)):
+        yield family, ss.Modes(combined=combined, turn_slip=turn_slip, limit_checks=True)
+
+
+class _Recorder(ss.Coefficients):
+    """Coefficients that note every key the equations read (their values: any non-degenerate number)."""
+
+    def __init__(self, fittyp: float) -> None:
+        super().__init__(FITTYP=fittyp)
+        self.read: set[str] = set()
+
+    def __getitem__(self, key: str) -> float:
+        if key != "FITTYP":
+            self.read.add(key)
+            return 0.7
+        return super().__getitem__(key)
+
+
+def _coefficient_names() -> tuple[str, ...]:
+    from .vertical import fz_62
+
+    names: set[str] = set()
+    with np.errstate(all="ignore"):
+        for fittyp, modes in _variants():
+            c = _Recorder(fittyp)
+            i = ss.Inputs(c, modes, NUMPY, **{k: np.array([0.3]) for k in INPUTS})
+            ss.forces_and_moments(i, c, modes, NUMPY)
+            names |= c.read
+        c = _Recorder(62.0)
+        fz_62(c, *(np.array([0.3]) for _ in VERTICAL_INPUTS))
+        names |= c.read
+    return tuple(sorted(names))
+
+
+COEFFICIENTS: tuple[str, ...] = _coefficient_names()
+
+
+def coefficient_vector(c: Mapping[str, float]) -> np.ndarray:
+    """A tyre's coefficients (:func:`.steady_state.coefficient_set`) as the vector the kernels read."""
+    return np.array([float(c[name]) for name in COEFFICIENTS])
+
+
+def _symbols():
+    return (tuple(sp.Symbol(n, real=True) for n in INPUTS), tuple(sp.Symbol(f"c_{n}", real=True) for n in COEFFICIENTS))
+
+
+def variant_source(fittyp: float, modes: ss.Modes) -> str:
+    """Source of one variant's point function and its loop over points."""
+    from ...codegen import numba_function
+
+    y_syms, p_syms = _symbols()
+    c = ss.Coefficients(dict(zip(COEFFICIENTS, p_syms)), FITTYP=fittyp)
+    i = ss.Inputs(c, modes, SYMPY, **dict(zip(INPUTS, y_syms)))
+    out = ss.forces_and_moments(i, c, modes, SYMPY)
+    name = variant_name(fittyp, modes)
+    return (numba_function(name, "y, p, out", [out[k] for k in OUTPUTS], "out", None, y_syms, p_syms,
+                           sp.Symbol("t_unused"))
+            + f"{_POINTS_DECORATOR}\ndef points_{name}(Y, p, OUT):\n"
+              f"    for k in numba.prange(Y.shape[1]):\n        {name}(Y[:, k], p, OUT[:, k])\n\n\n")
+
+
+def vertical_source() -> str:
+    """Source of the MF 6.2 vertical force ``mf62_fz`` and the loaded-radius root loop over points."""
+    from ...codegen import numba_function
+    from .vertical import fz_62
+
+    _, p_syms = _symbols()
+    v_syms = tuple(sp.Symbol(n, real=True) for n in VERTICAL_INPUTS)
+    c = ss.Coefficients(dict(zip(COEFFICIENTS, p_syms)), FITTYP=62.0)
+    return (numba_function("mf62_fz", "y, p, out", list(fz_62(c, *v_syms, xp=SYMPY)), "out", None, v_syms, p_syms,
+                           sp.Symbol("t_unused"))
+            + _ROOT.replace("@DECORATOR", _POINTS_DECORATOR))
+
+
+def kernel_source() -> str:
+    """Python source of every variant's kernel, generated from the SymPy form of :mod:`.steady_state`."""
+    from ...codegen import HEADER
+
+    header = HEADER.replace("SymPy definitions; do not edit",
+                            "the Magic Formula equations of laws/pacejka/steady_state.py; do not edit:\n"
+                            "# regenerate with `python -m tractionosc.laws.pacejka.kernel6`")
+    parts = [header.replace("import numba\n", "import numba\nimport numpy as np\n", 1)]
+    parts += [variant_source(fittyp, modes) for fittyp, modes in _variants()]
+    parts.append(vertical_source())
+    return "".join(parts).rstrip() + "\n"
+
+
+#: the loops over points run on every core (numba's threads; the points are independent)
+_POINTS_DECORATOR = "@numba.njit(cache=True, fastmath=False, error_model='numpy', parallel=True)"
+
+#: the MF 6.2 loaded radius, point by point: Illinois regula falsi on the bracket [lo, hi] (Y rows 6, 7),
+#: else [wide_lo, wide_hi] (8, 9), to ``tol`` metres; a bisection step where the secant leaves the bracket
+_ROOT = '''
+@DECORATOR
+def loaded_radius_62(Y, p, tol, RL, RHO, OK):
+    for k in numba.prange(Y.shape[1]):
+        w = np.empty(2)
+        y = np.empty(6)
+        fzt = Y[0, k]
+        for j in range(1, 6):
+            y[j] = Y[j, k]
+        a = Y[6, k]
+        b = Y[7, k]
+        y[0] = a
+        mf62_fz(y, p, w)
+        ga = w[0] - fzt
+        y[0] = b
+        mf62_fz(y, p, w)
+        gb = w[0] - fzt
+        if not (ga >= 0.0 and gb <= 0.0):
+            a = Y[8, k]
+            b = Y[9, k]
+            y[0] = a
+            mf62_fz(y, p, w)
+            ga = w[0] - fzt
+            y[0] = b
+            mf62_fz(y, p, w)
+            gb = w[0] - fzt
+        if not (ga >= 0.0 and gb <= 0.0):
+            OK[k] = 0.0
+            y[0] = b if gb > 0.0 else a
+            mf62_fz(y, p, w)
+            RL[k] = y[0]
+            RHO[k] = w[1]
+            continue
+        OK[k] = 1.0
+        if ga == 0.0:
+            y[0] = a
+            mf62_fz(y, p, w)
+            RL[k] = a
+            RHO[k] = w[1]
+            continue
+        for _ in range(200):
+            if gb == 0.0 or abs(b - a) <= tol:
+                break
+            r = b - gb * (b - a) / (gb - ga)
+            if not (r > min(a, b) and r < max(a, b)):
+                r = 0.5 * (a + b)
+            y[0] = r
+            mf62_fz(y, p, w)
+            gr = w[0] - fzt
+            if gr * gb < 0.0:
+                a = b
+                ga = gb
+            else:
+                ga = ga / 2.0
+            b = r
+            gb = gr
+        y[0] = b
+        mf62_fz(y, p, w)
+        RL[k] = b
+        RHO[k] = w[1]
+'''
+
+
+
+SHIPPED = Path(__file__).with_name("mf6_kernel.py")
+
+
+def kernel() -> ModuleType:
+    """The kernel module (:mod:`.mf6_kernel`, the shipped text of :func:`kernel_source`)."""
+    from . import mf6_kernel
+
+    return mf6_kernel
+
+
+def points(fittyp: float, modes: ss.Modes, c: Mapping[str, float], columns: Mapping[str, Any],
+           shape: tuple[int, ...]) -> dict[str, np.ndarray]:
+    """:data:`OUTPUTS` (arrays of ``shape``) at the points given as one array (or scalar) per :data:`INPUTS`
+    name, each broadcast to ``shape``."""
+    n = int(np.prod(shape))
+    Y = np.empty((len(INPUTS), n))
+    for j, name in enumerate(INPUTS):
+        Y[j].reshape(shape)[...] = 1.0 * modes.limit_checks if name == "clip" else columns[name]  # one copy each
+    out = np.empty((len(OUTPUTS), n))
+    getattr(kernel(), f"points_{variant_name(fittyp, modes)}")(Y, coefficient_vector(c), out)
+    return {name: out[j].reshape(shape) for j, name in enumerate(OUTPUTS)}
+
+
+if __name__ == "__main__":
+    SHIPPED.write_text(kernel_source())
+    print(f"wrote {SHIPPED}")
