@@ -103,23 +103,29 @@ def hysteresis_loop(law: Law, amplitude: float, frequency: float, periods: float
 
 
 def plot_tire(tire: MagicFormulaTire, path: str | Path, loads: Sequence[float] | None = None) -> Path:
-    """Fx–κ and Fy–α curves of a Magic Formula tyre at several loads, pure slip."""
+    """Forces and moments of a Magic Formula tyre at several loads: F_x–κ, F_y–α, M_z–α (aligning), M_x–α
+    (overturning), M_y–κ (rolling resistance) and the pneumatic trail t–α; the other slip zero, ISO-W signs."""
     plt = _pyplot()
     fz0 = tire.nominal_load
     loads = list(loads) if loads else [0.5 * fz0, fz0, 1.5 * fz0]
     kappa = np.linspace(-1.0, 1.0, 801)
     alpha = np.radians(np.linspace(-20, 20, 801))
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.5, 4.2))
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7.5))
+    panels = [(axes[0, 0], "kappa", "fx", "Fx [kN]", 1e3), (axes[0, 1], "alpha", "fy", "Fy [kN]", 1e3),
+              (axes[0, 2], "alpha", "mz", "Mz [N·m]", 1.0), (axes[1, 0], "alpha", "mx", "Mx [N·m]", 1.0),
+              (axes[1, 1], "kappa", "my", "My [N·m]", 1.0), (axes[1, 2], "alpha", "trail", "trail t [mm]", 1e-3)]
     for fz in loads:
-        ax1.plot(kappa, tire.fx(kappa, 0.0, 0.0, fz) / 1e3, label=f"Fz = {fz / 1e3:.1f} kN")
-        ax2.plot(np.degrees(alpha), tire.fy(alpha, 0.0, 0.0, fz) / 1e3, label=f"Fz = {fz / 1e3:.1f} kN")
-    ax1.set_xlabel("longitudinal slip κ [-]")
-    ax1.set_ylabel("Fx [kN]")
-    ax2.set_xlabel("slip angle α [deg]")
-    ax2.set_ylabel("Fy [kN]")
+        along_k = tire.evaluate(fz=fz, kappa=kappa)
+        along_a = tire.evaluate(fz=fz, alpha=alpha)
+        for ax, axis, key, _, scale in panels:
+            x, out = (kappa, along_k) if axis == "kappa" else (np.degrees(alpha), along_a)
+            ax.plot(x, out[key] / scale, label=f"Fz = {fz / 1e3:.1f} kN")
+    for ax, axis, _, label, _ in panels:
+        ax.set_xlabel("longitudinal slip κ [-]" if axis == "kappa" else "slip angle α [deg]")
+        ax.set_ylabel(label)
     road = f", μ_road = {tire.mu_road:g}" if tire.mu_road else ""
-    fig.suptitle(f"{Path(tire.tir.path).name} ({tire.tir.format_label}{road})", fontsize=10)
-    for ax in (ax1, ax2):
+    fig.suptitle(f"{Path(tire.tir.path).name} ({tire.tir.format_label}{road}; ISO-W, limit checks on)", fontsize=10)
+    for ax in axes.ravel():
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
         ax.axhline(0, color="0.7", lw=0.5)
