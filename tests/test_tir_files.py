@@ -105,3 +105,17 @@ def test_an_mf6_file_is_refused_by_the_twin_until_it_has_the_mf6_kernel():
     bp = load_parameters("ebus-18t", overrides={"tire.tir_file": str(MF62)}).values
     with pytest.raises(UserInputError, match="MF 6.2 files are read by `tractionosc tire` but not yet by the twin"):
         tire_data(bp, 0.8)
+
+
+def test_eval_states_its_modes_and_writes_them_with_the_table(cli, tmp_path):
+    text = cli("tire", "eval", str(MF62), "--alpha", "0.05", "--pure", "--no-limit-checks")
+    assert text.code == 0 and text.out.splitlines()[0].startswith("# MF 6.2, pure slip, turn slip on, limit checks off")
+    out = tmp_path / "t.nc"
+    assert cli("tire", "eval", str(MF62), "--alpha", "0:0.1:3", "--no-turn-slip", "--out", str(out)).code == 0
+    import xarray as xr
+
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["model"] == "MF 6.2" and ds.attrs["turn_slip"] == "False" and ds.sizes["point"] == 3
+        assert ds["mz"].attrs["units"] == "N·m"
+        direct = MagicFormulaTire(MF62).evaluate(alpha=np.array([0.0, 0.05, 0.1]), turn_slip=False)
+        assert np.allclose(ds["mz"].values, direct["mz"], rtol=1e-12, atol=1e-9)

@@ -1205,7 +1205,7 @@ def tire_eval(file: str = typer.Argument(..., help="A .tir file (or the name of 
     the inputs (F_z outermost, then κ, α, γ, p, V_x, φ_t): rows with the inputs and fx, fy, mx, my, mz, trail,
     residual_moment, loaded_radius, effective_radius, deflection, vertical_stiffness, contact_length,
     contact_width, kxk, kya, sigma_x, sigma_y, mu_x, mu_y, omega."""
-    from .laws.pacejka.api import table_rows, tire_table, write_table
+    from .laws.pacejka.api import modes_used, table_rows, tire_table, write_table
 
     if out is not None:
         from .io_utils import check_output
@@ -1216,17 +1216,19 @@ def tire_eval(file: str = typer.Argument(..., help="A .tir file (or the name of 
               "pressure": _quantity_grid(pressure, "pressure", "--pressure"),
               "vx": _quantity_grid(speed, "speed", "--speed"), "phit": _quantity_grid(phit, None, "--phit")}
     tire = _tire(file, mu_road)
+    modes = dict(turn_slip=False if no_turn_slip else None, combined=False if pure else None, limit_checks=not no_limits)
     table = tire_table(tire, **{k: (v if v is not None else (0.0 if k in ("kappa", "alpha", "gamma", "phit") else None))
-                                for k, v in values.items()},
-                       turn_slip=False if no_turn_slip else None, combined=False if pure else None,
-                       limit_checks=not no_limits)
+                                for k, v in values.items()}, **modes)
+    stated = modes_used(tire, **modes)
     if out is not None:
-        typer.echo(str(write_table(table, out)))
+        typer.echo(str(write_table(table, out, attrs=stated)))
         return
     if as_json:
         _print_json(table_rows(table))
         return
     cols = ("fz", "kappa", "alpha", "gamma", "fx", "fy", "mx", "my", "mz", "loaded_radius")
+    typer.echo(f"# {stated['model']}, {stated['slip']} slip, turn slip {'on' if stated['turn_slip'] else 'off'}, "
+               f"limit checks {'on' if stated['limit_checks'] else 'off'}; {stated['frame']} (--json: every output)")
     typer.echo(" ".join(f"{c:>13}" for c in cols))
     for row in table_rows(table, cols):
         typer.echo(" ".join(f"{row[c]:13.6g}" for c in cols))

@@ -62,6 +62,15 @@ def check_inputs(tire: MagicFormulaTire, grid: Mapping[str, np.ndarray], *, turn
                              field="phit", allowed=f"|phit| <= 1/R0 = {1 / r0:.4g} 1/m (path radius at least R0)")
 
 
+def modes_used(tire: MagicFormulaTire, *, turn_slip: bool | None = None, combined: bool | None = None,
+               limit_checks: bool = True) -> dict[str, Any]:
+    """The model and modes a :func:`tire_table` call with these arguments evaluates, stated."""
+    return {"model": tire.tir.version_label, "fittyp": tire.fittyp,
+            "slip": "combined" if (tire.combined if combined is None else combined) else "pure",
+            "turn_slip": bool(tire.has_turn_slip if turn_slip is None else turn_slip),
+            "limit_checks": bool(limit_checks), "frame": "ISO-W (TYDEX W-axis), SI units, radians"}
+
+
 def tire_table(tire: MagicFormulaTire | str | Path, *, fz: Any = None, kappa: Any = 0.0, alpha: Any = 0.0,
                gamma: Any = 0.0, pressure: Any = None, vx: Any = None, phit: Any = 0.0,
                turn_slip: bool | None = None, combined: bool | None = None,
@@ -103,8 +112,9 @@ def table_rows(table: Mapping[str, np.ndarray], columns: Sequence[str] | None = 
     return [dict(zip(columns, map(float, values))) for values in zip(*data)]
 
 
-def write_table(table: Mapping[str, np.ndarray], path: str | Path) -> Path:
-    """Write the table atomically: ``.csv`` (a header of names, SI units), ``.npz`` or ``.nc`` (xarray)."""
+def write_table(table: Mapping[str, np.ndarray], path: str | Path, attrs: Mapping[str, Any] | None = None) -> Path:
+    """Write the table atomically: ``.csv`` (a header of names, SI units), ``.npz`` or ``.nc`` (xarray, with
+    ``attrs`` — the modes of :func:`modes_used` — as the file's attributes)."""
     from ...io_utils import atomic_path
 
     path = Path(path)
@@ -124,7 +134,8 @@ def write_table(table: Mapping[str, np.ndarray], path: str | Path) -> Path:
         else:
             import xarray as xr
 
+            meta = {k: (str(v) if isinstance(v, bool) else v) for k, v in (attrs or {}).items()}
             ds = xr.Dataset({k: ("point", np.asarray(v), {"units": units.get(k, "-")}) for k, v in table.items()},
-                            attrs={"frame": "ISO-W (TYDEX W-axis), SI units, radians"})
+                            attrs={"frame": "ISO-W (TYDEX W-axis), SI units, radians", **meta})
             ds.to_netcdf(tmp)
     return path

@@ -143,6 +143,9 @@ class MagicFormulaTire:
             "file": self.tir.path, "format": self.tir.format_label, "fittyp": self.fittyp,
             "file_version": self.tir.get("MDI_HEADER", "FILE_VERSION"), "tyreside": self.side,
             "contains": self.contents(), "unknown_keys": self.tir.unknown,
+            "default_modes": (f"{'combined' if self.combined else 'pure'} slip (USE_MODE), turn slip "
+                              f"{'on' if self.has_turn_slip else 'off (no [TURNSLIP_COEFFICIENTS])'}, limit checks on; "
+                              "ISO-W, SI units, radians"),
             "use_mode": int(self.tir.get("MODEL", "USE_MODE", 4.0)), "combined_slip": self.combined,
             "nominal_load_N": self.nominal_load, "unloaded_radius_m": self.unloaded_radius,
             "peak_mu_x": mux, "peak_mu_y": muy,

@@ -35,6 +35,9 @@ MF52_ONLY = frozenset("PHY3 PTX1 PTX2 PTX3 PTY1 PTY2 LGAX LGAY LGAZ LSGKP LSGAL 
 MF6_ONLY = frozenset(("PPX1 PPX2 PPX3 PPX4 PPY1 PPY2 PPY3 PPY4 PPY5 PPZ1 PPZ2 PPMX1 PKY4 PKY5 PKY6 PKY7 PEY5 "
                       "RBX3 RBY4 QSX12 QSX13 QSX14 QSY5 QSY6 QSY7 QSY8 PCFX1 PCFX2 PCFX3 PCFY1 PCFY2 PCFY3 "
                       "PCMZ1 Q_RA1 Q_RA2 Q_RB1 Q_RB2 LKYC LKZC LMP").split())
+#: the value of an entry that leaves the other generation's model unchanged (else 0)
+_NEUTRAL = {"LGAX": 1.0, "LGAY": 1.0, "LGAZ": 1.0, "LSGKP": 1.0, "LSGAL": 1.0, "LGYR": 1.0, "LKYC": 1.0,
+            "LKZC": 1.0, "LMP": 1.0, "PKY4": 2.0}
 #: MF 6.2 only: the vertical model's camber and lateral-force terms
 MF62_ONLY = frozenset("Q_FCY2 Q_CAM1 Q_CAM2 Q_CAM3 Q_FYS1 Q_FYS2 Q_FYS3".split())
 REQUIRED = {"DIMENSION": ("UNLOADED_RADIUS",), "VERTICAL": ("FNOMIN",),
@@ -225,7 +228,9 @@ def _check_generation(tir: TirFile) -> None:
     other = MF6_ONLY | MF62_ONLY if fittyp in (6, 21) else MF52_ONLY
     for section, entries in tir.sections.items():
         for key, value in entries.items():
-            if key in other and isinstance(value, float) and value != 0:  # zeros: harmless, PAC2002 files carry them
+            # a neutral value (0, a scaling factor's 1, PKY4's implied 2) changes nothing: PAC2002 and converted
+            # MF 6.1 files carry such entries of the other generation
+            if key in other and isinstance(value, float) and value != _NEUTRAL.get(key, 0.0):
                 gen = "MF 6.x" if key in MF6_ONLY | MF62_ONLY else "MF 5.x / PAC2002"
                 raise UserInputError(f"{key} is an {gen} coefficient but the file is {tir.version_label}: its version "
                                      "and its coefficients disagree", source=tir.path, field=_where(tir, section, key),
