@@ -25,8 +25,7 @@ import numpy as np
 from tractionosc.laws import MagicFormulaTire
 from tractionosc.laws.pacejka.api import tire_table
 
-ROOT = Path(__file__).parents[1]
-FILES = [ROOT / "tests/data/tires/bus_mf62.tir", ROOT / "tests/data/tires/bus_mf61.tir", "CityBus_Pac02Tire.tir"]
+FILES = ["bus_mf62.tir", "bus_mf61.tir", "CityBus_Pac02Tire.tir"]
 TARGET_S = 2.0
 
 
@@ -58,7 +57,7 @@ def main() -> None:
         print(f"{Path(str(path)).name:32s} {tire.tir.version_label:8s} compiled {fast:6.2f} s   NumPy {slow:6.2f} s   "
               f"ratio {slow / fast:4.1f}x   (10^6 points)")
     with tempfile.TemporaryDirectory() as tmp:
-        cmd = [sys.executable, "-m", "tractionosc", "tire", "eval", str(FILES[0]), "--fz", "5000:60000:10",
+        cmd = [sys.executable, "-m", "tractionosc", "tire", "eval", FILES[0], "--fz", "5000:60000:10",
                "--kappa=-0.5:0.5:100", "--alpha=-0.2:0.2:100", "--gamma", "0:0.05:10", "--no-turn-slip",
                "--out", str(Path(tmp) / "t.npz")]
         whole = median_time(lambda: subprocess.run(cmd, check=True, capture_output=True), 3)

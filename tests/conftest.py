@@ -11,6 +11,8 @@ from tractionosc.cli import main
 from tractionosc.data import shipped_tires, tire_path
 
 TIRES = [tire_path(n) for n in shipped_tires()]
+#: the shipped MF 5.x / 5.2 / PAC2002 files: what laws/pacejka/formulas.py (the twin's kernel) evaluates
+TIRES52 = [p for p in TIRES if not p.name.startswith("bus_mf6")]
 
 
 @dataclass
@@ -32,6 +34,11 @@ def cli(capsys):
 
 @pytest.fixture(params=TIRES, ids=[p.name for p in TIRES])
 def tir_path(request) -> Path:
+    return request.param
+
+
+@pytest.fixture(params=TIRES52, ids=[p.name for p in TIRES52])
+def tir52_path(request) -> Path:
     return request.param
 
 

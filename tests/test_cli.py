@@ -27,7 +27,7 @@ def test_version(cli):
     assert result.code == 0 and result.out.strip() == f"tractionosc {__version__}"
 
 
-MF62 = str(Path(__file__).parent / "data" / "tires" / "bus_mf62.tir")
+MF62 = "bus_mf62.tir"  # shipped, synthetic
 
 
 def test_tire_eval_json_grid(cli):

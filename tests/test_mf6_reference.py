@@ -17,8 +17,7 @@ from tractionosc.laws.pacejka import steady_state
 from tractionosc.symbolic.namespaces import NUMPY
 
 REF = Path(__file__).parent / "reference" / "mf6"
-TIRES = {"bus_mf61": Path(__file__).parent / "data" / "tires" / "bus_mf61.tir",
-         "bus_mf62": Path(__file__).parent / "data" / "tires" / "bus_mf62.tir",
+TIRES = {"bus_mf61": "bus_mf61.tir", "bus_mf62": "bus_mf62.tir",
          "CityBus_Pac02Tire": "CityBus_Pac02Tire.tir", "mf_185_80R14": "mf_185_80R14.tir"}
 COLUMNS = {"fx": 0, "fy": 1, "mx": 3, "my": 4, "mz": 5, "effective_radius": 12, "deflection": 13,
            "contact_length": 14, "trail": 15, "mu_x": 16, "mu_y": 17, "loaded_radius": 19,

@@ -10,7 +10,7 @@ from tractionosc.laws import MagicFormulaTire, make_law, read_tir
 from tractionosc.laws.pacejka import formulas as mf
 from tractionosc.symbolic.namespaces import NUMPY
 
-from .conftest import TIRES
+from .conftest import TIRES52
 from .reference.mf52 import RefTire
 
 
@@ -22,9 +22,9 @@ def test_every_shared_file_loads(tir_path):
     assert s["slip_stiffness_x_N"] > 0
 
 
-def test_fx_at_minus_shx_equals_vertical_shift(tir_path):
+def test_fx_at_minus_shx_equals_vertical_shift(tir52_path):
     """Pure slip: Fx0(κ = −S_Hx) = S_Vx exactly, and Fx0(0) = S_Vx + K_x S_Hx to first order."""
-    tire = MagicFormulaTire(tir_path)
+    tire = MagicFormulaTire(tir52_path)
     c = tire.c
     for fz in (0.6 * tire.nominal_load, tire.nominal_load, 1.3 * tire.nominal_load):
         _, dfz = mf.load_terms(fz, c)
@@ -35,8 +35,8 @@ def test_fx_at_minus_shx_equals_vertical_shift(tir_path):
         assert mf.fx_pure(0.0, fz, 0.0, c, NUMPY) == pytest.approx(svx + kx * shx, abs=1e-2 * abs(kx * shx) + 1e-9 * fz)
 
 
-def test_peak_and_slip_stiffness_equal_closed_forms(tir_path):
-    tire = MagicFormulaTire(tir_path)
+def test_peak_and_slip_stiffness_equal_closed_forms(tir52_path):
+    tire = MagicFormulaTire(tir52_path)
     c = tire.c
     for fz in (0.7 * tire.nominal_load, tire.nominal_load):
         _, dfz = mf.load_terms(fz, c)
@@ -58,9 +58,9 @@ def test_peak_and_slip_stiffness_equal_closed_forms(tir_path):
 
 
 @pytest.mark.parametrize("mu_road", [None, 0.35, 0.8])
-def test_values_agree_with_independent_implementation(tir_path, mu_road):
-    tire = MagicFormulaTire(tir_path, mu_road=mu_road)
-    ref = RefTire(tir_path, mu_road=mu_road)
+def test_values_agree_with_independent_implementation(tir52_path, mu_road):
+    tire = MagicFormulaTire(tir52_path, mu_road=mu_road)
+    ref = RefTire(tir52_path, mu_road=mu_road)
     rng = np.random.default_rng(7)
     for _ in range(150):
         kappa = rng.uniform(-1, 1)
@@ -74,15 +74,15 @@ def test_values_agree_with_independent_implementation(tir_path, mu_road):
 
 
 def test_mu_road_scales_peak():
-    tire = MagicFormulaTire(TIRES[1], mu_road=0.35)
+    tire = MagicFormulaTire(TIRES52[1], mu_road=0.35)
     mux, muy = tire.peak_mu()
     assert mux == pytest.approx(0.35) and muy == pytest.approx(0.35)
     with pytest.raises(UserInputError):
-        MagicFormulaTire(TIRES[1], mu_road=0.0)
+        MagicFormulaTire(TIRES52[1], mu_road=0.0)
 
 
-def test_symbolic_and_compiled_forces_agree(tir_path):
-    tire = MagicFormulaTire(tir_path)
+def test_symbolic_and_compiled_forces_agree(tir52_path):
+    tire = MagicFormulaTire(tir52_path)
     fx_e, fy_e = tire.expressions()
     fx_c, fy_c = tire.compiled
     from tractionosc.laws.pacejka.magic_formula import SYMBOLS as S
@@ -97,21 +97,21 @@ def test_symbolic_and_compiled_forces_agree(tir_path):
 
 
 def test_mirror_flips_lateral():
-    tire = MagicFormulaTire(TIRES[1])
-    other = MagicFormulaTire(TIRES[1], mirror=True)
+    tire = MagicFormulaTire(TIRES52[1])
+    other = MagicFormulaTire(TIRES52[1], mirror=True)
     fx1, fy1 = tire.forces(0.1, 0.05, 0.01, 30000.0)
     fx2, fy2 = other.forces(0.1, -0.05, -0.01, 30000.0)
     assert float(fx2) == pytest.approx(float(fx1)) and float(fy2) == pytest.approx(-float(fy1))
 
 
 def test_zero_load_gives_zero_force():
-    tire = MagicFormulaTire(TIRES[1])
+    tire = MagicFormulaTire(TIRES52[1])
     fx, fy = tire.forces(np.array([0.1, 0.1]), 0.1, 0.0, np.array([0.0, -10.0]))
     assert np.all(fx == 0) and np.all(fy == 0)
 
 
 def test_relaxation_lengths_closed_form():
-    tire = MagicFormulaTire(TIRES[1])  # CityBus: PTX1 1.5, PTY1 1.2, PTY2 2.5
+    tire = MagicFormulaTire(TIRES52[1])  # CityBus: PTX1 1.5, PTY1 1.2, PTY2 2.5
     sx, sy = tire.relaxation_lengths()
     assert sx == pytest.approx(1.5 * 0.548)  # Fz = Fz0: σκ = PTX1 R0
     assert sy == pytest.approx(1.2 * math.sin(2 * math.atan(1 / 2.5)) * 0.548)
@@ -119,7 +119,7 @@ def test_relaxation_lengths_closed_form():
 
 def test_pacejka_law_from_file_section(tmp_path):
     law = make_law("pacejka", {"tir": "CityBus_Pac02Tire.tir", "fz": "30 kN"})
-    assert law(0.1) == pytest.approx(float(MagicFormulaTire(TIRES[1]).fx(0.1, 0, 0, 30000.0)))
+    assert law(0.1) == pytest.approx(float(MagicFormulaTire(TIRES52[1]).fx(0.1, 0, 0, 30000.0)))
     assert law.compiled(0.1) == pytest.approx(law(0.1))
 
 
@@ -145,14 +145,14 @@ def test_bad_tir_files_get_one_clear_error(tmp_path, name):
 
 
 def test_truncated_real_file_is_refused(tmp_path):
-    text = TIRES[1].read_text()
+    text = TIRES52[1].read_text()
     path = tmp_path / "cut.tir"
     path.write_text(text[: len(text) // 3])
     with pytest.raises(UserInputError, match="missing or non-numeric required coefficient"):
         read_tir(path)
 
 
-@pytest.mark.parametrize("tir_path", TIRES, ids=lambda p: p.name)
+@pytest.mark.parametrize("tir_path", TIRES52, ids=lambda p: p.name)
 def test_coefficient_vector_kernel_agrees_with_numpy(tir_path):
     """The bus twin's compiled kernel (coefficients as a vector) gives the NumPy forces, σ and K."""
     from tractionosc.laws.pacejka.kernel import coefficient_vector, kernel

@@ -5,18 +5,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from tractionosc.data import tire_path
 from tractionosc.errors import UserInputError
 from tractionosc.laws import MagicFormulaTire, read_tir
 from tractionosc.laws.pacejka.api import tire_table
 
 from .conftest import assert_one_line_error
 
-DATA = Path(__file__).parent / "data" / "tires"
-MF61, MF62 = DATA / "bus_mf61.tir", DATA / "bus_mf62.tir"
+MF61, MF62 = tire_path("bus_mf61.tir"), tire_path("bus_mf62.tir")
 
 
 def _edited(tmp_path: Path, source: Path, replace: dict[str, str] | None = None, append: str = "",
-            cut: float | None = None, newline: str | None = None) -> Path:
+            cut: float | None = None, cut_mid_line: bool = False, newline: str | None = None) -> Path:
     text = source.read_bytes().decode().replace("\r\n", "\n")
     for key, line in (replace or {}).items():
         lines = text.split("\n")
@@ -25,8 +25,9 @@ def _edited(tmp_path: Path, source: Path, replace: dict[str, str] | None = None,
         lines[hits[0]] = line
         text = "\n".join(lines)
     text += append
-    if cut is not None:
+    if cut is not None:  # a file that ends early: at a line's end, or inside a key's name
         text = text[: int(len(text) * cut)]
+        text = text[: text.rfind("\n") + 1] + ("PCX" if cut_mid_line else "")
     if newline:
         text = text.replace("\n", newline)
     path = tmp_path / f"edited{source.suffix}"
@@ -60,6 +61,7 @@ def test_unknown_keys_are_kept_and_listed(tmp_path, cli):
 
 @pytest.mark.parametrize("edit, words", [
     (dict(cut=0.4), "missing or non-numeric required coefficient"),                       # truncated
+    (dict(cut=0.4, cut_mid_line=True), "cannot read 'PCX' (expected KEY = value"),
     (dict(replace={"PCX1": "PCX1 = "}), "PCX1 has no value"),
     (dict(replace={"FITTYP": "FITTYP = 52"}), "FITTYP = 52.0 is not a Magic Formula version"),
     (dict(replace={"PDY2": "PDY2 = NaN"}), "not finite"),

@@ -1,11 +1,13 @@
-"""Write the MF 6.1 and MF 6.2 test files of a city-bus tyre: ``bus_mf61.tir`` (LF) and ``bus_mf62.tir`` (CRLF).
+"""Write the MF 6.1 and MF 6.2 files of a city-bus tyre shipped with the package: ``bus_mf61.tir`` (LF) and
+``bus_mf62.tir`` (CRLF), in src/tractionosc/data/tires/.
 
-Test data, not a measured tyre. The force coefficients are the shipped PAC2002 truck tyre's
+Synthetic data for trying and testing the MF 6 model, not a measured tyre. The force coefficients are the shipped PAC2002 truck tyre's
 (``CityBus_Pac02Tire.tir``, 315/80 R22.5, the Pacejka book's example as Chrono ships it); every
 coefficient MF 6.x adds (pressure, the MF 6 camber terms, moments, turn slip, the MF 6.2 vertical model,
 the carcass stiffness fit) is given a non-zero value of the size such files carry, so that every term of
 the model is exercised by the comparison with the independent reference (tests/reference/mf6/).
-Run ``python tests/data/tires/make_test_tires.py`` to write them again.
+Run ``python tests/data/tires/make_test_tires.py`` to write them again (they are derived from a Chrono file and
+carry its BSD-3 licence, LICENSE-chrono beside them).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from pathlib import Path
 from tractionosc.data import tire_path
 from tractionosc.laws.pacejka.tir import MF52_ONLY, read_tir
 
-HERE = Path(__file__).parent
+HERE = Path(__file__).parents[3] / "src" / "tractionosc" / "data" / "tires"
 
 MF6 = {
     "OPERATING_CONDITIONS": {"INFLPRES": 850000, "NOMPRES": 800000},
@@ -74,7 +76,8 @@ def sections(fittyp: int) -> dict[str, dict[str, object]]:
 
 def write(path: Path, fittyp: int, newline: str) -> None:
     secs = sections(fittyp)
-    lines = [f"! city-bus tyre, MF {fittyp / 10:.1f} test file written by tests/data/tires/make_test_tires.py"]
+    lines = [f"! city-bus tyre, MF {fittyp / 10:.1f}: SYNTHETIC (not measured), written by tests/data/tires/make_test_tires.py",
+             "! force coefficients of CityBus_Pac02Tire.tir (Project Chrono, BSD-3, LICENSE-chrono); MF 6 terms chosen"]
     for name in ORDER + [n for n in secs if n not in ORDER]:
         if name not in secs:
             continue

@@ -27,8 +27,8 @@ import numpy as np
 HERE = Path(__file__).parent
 ROOT = HERE.parents[2]
 TYRES = {
-    "bus_mf61": ROOT / "tests/data/tires/bus_mf61.tir",
-    "bus_mf62": ROOT / "tests/data/tires/bus_mf62.tir",
+    "bus_mf61": ROOT / "src/tractionosc/data/tires/bus_mf61.tir",
+    "bus_mf62": ROOT / "src/tractionosc/data/tires/bus_mf62.tir",
     "CityBus_Pac02Tire": ROOT / "src/tractionosc/data/tires/CityBus_Pac02Tire.tir",
     "mf_185_80R14": ROOT / "src/tractionosc/data/tires/mf_185_80R14.tir",
 }

@@ -34,6 +34,7 @@ OUTPUTS = ("fx", "fy", "mx", "my", "mz", "trail", "residual_moment", "mu_x", "mu
 
 
 def variant_name(fittyp: float, modes: ss.Modes) -> str:
+    """The kernel function of a generation (FITTYP) and modes: ``mf52_pure``, ``mf6_combined_turnslip`` …"""
     family = "mf52" if fittyp in (5.0, 6.0, 21.0) else "mf6"
     return f"{family}_{'combined' if modes.combined else 'pure'}{'_turnslip' if modes.turn_slip else ''}"
 
