@@ -111,7 +111,7 @@ def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, d
         tick(f"law {family}")
     lines += ["", "Checks:", "", *checks, ""]
 
-    lines += ["## Tyres (Magic Formula, pure slip curves)", "",
+    lines += ["## Tyres (Magic Formula: forces and moments, the other slip zero)", "",
               "| file | format | F_z0 [N] | R0 [m] | μ_x peak | μ_y peak | K_xκ [N] | K_yα [N/rad] | σ_κ [m] | σ_α [m] |",
               "|---|---|---|---|---|---|---|---|---|---|"]
     for name in tires:
