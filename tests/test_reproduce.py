@@ -3,11 +3,11 @@
 def test_reproduce_writes_report(reproduced):
     result, calls = reproduced
     text = result.summary.read_text()
-    # laws and tyres, engine and analysis, bus, the suppression section's before/after figures of the cases
+    # laws and tyres (five shipped files: three Chrono, two synthetic MF 6 examples), engine and analysis, bus, the suppression section's before/after figures of the cases
     # that oscillate (≥ 300 N·m off: active damping in two scenarios, the slip controller, the regeneration
     # limiter), and the design maps (two pairs of keys, active damping off and on), the calibration's spectra and
     # the fatigue section's rainflow matrices and load duration distributions (three scenarios)
-    assert len(result.figures) == 18 + 8 + 2 + 6 + 4 + 1 + 3 and all(p.stat().st_size > 1000 for p in result.figures)
+    assert len(result.figures) == 20 + 8 + 2 + 6 + 4 + 1 + 3 and all(p.stat().st_size > 1000 for p in result.figures)
     assert "| 1 | 0.6 | 1 | 1 | 0.2 | 8.06888787" in text  # simulated stick-slip period, exact 8.068887872
     assert "local max at V = 1.00000" in text and "local min at V = 2.00000" in text
     assert "numerical peak μ = 0.800000 at s = 0.10000" in text
