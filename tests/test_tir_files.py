@@ -121,3 +121,15 @@ def test_eval_states_its_modes_and_writes_them_with_the_table(cli, tmp_path):
         assert ds["mz"].attrs["units"] == "N·m"
         direct = MagicFormulaTire(MF62).evaluate(alpha=np.array([0.0, 0.05, 0.1]), turn_slip=False)
         assert np.allclose(ds["mz"].values, direct["mz"], rtol=1e-12, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["bus_mf62.tir", "bus_mf61.tir", "CityBus_Pac02Tire.tir"])
+def test_no_load_gives_no_force_and_no_moment(name):
+    """F_z = 0 (a wheel off the ground): every force and moment 0 and every output finite, turn slip on or off."""
+    tire = MagicFormulaTire(name)
+    for turn_slip in ([False, True] if tire.has_turn_slip else [False]):
+        for n in (1, 100):  # the NumPy form and the compiled kernel
+            out = tire.evaluate(fz=np.zeros(n), kappa=np.full(n, 0.1), alpha=np.full(n, 0.05), gamma=0.02,
+                                phit=0.01 if turn_slip else 0.0, turn_slip=turn_slip)
+            assert all(np.all(np.isfinite(v)) for v in out.values())
+            assert all(np.all(out[k] == 0) for k in ("fx", "fy", "mx", "my", "mz", "trail", "residual_moment"))

@@ -101,9 +101,14 @@ def evaluate(c: Mapping[str, float], modes: ss.Modes, *, fz: Any, kappa: Any = 0
                 "reduction": 1.0 if i.reduction is None else i.reduction, "fz_mx": i.fz_mx, "fz_my": i.fz_my}
         out = points(c["FITTYP"], modes, c, flat, fz.shape)
     else:
-        out = ss.forces_and_moments(i, c, modes, NUMPY)
+        with np.errstate(divide="ignore", invalid="ignore"):  # F_z = 0's 0/0 in the turn-slip chain, masked below
+            out = ss.forces_and_moments(i, c, modes, NUMPY)
     out["my"] = ss.my_fade(out["my"], c, free["vx"], free["kappa"])
     loaded = i.fz > 0
+    # no load, no contact: every force and moment is 0 (the turn-slip chain of M_z is 0/0 there, and the
+    # free rolling wheel has no rolling resistance)
+    for key in ("fx", "fy", "mx", "my", "mz", "trail", "residual_moment"):
+        out[key] = np.where(loaded, out[key], 0.0)
     out["mu_x"] = np.where(loaded, out["mu_x"], 0.0)
     out["mu_y"] = np.where(loaded, np.abs(out["mu_y"]) if modes.limit_checks else out["mu_y"], 0.0)
     dpi = i.dpi
