@@ -1,5 +1,6 @@
 """Tyre property files as suppliers deliver them: versions, line ends, unknown keys, and one clear error per bad file."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -74,7 +75,7 @@ def test_unknown_keys_are_kept_and_listed(tmp_path, cli):
 ])
 def test_a_bad_file_is_one_clear_error(tmp_path, cli, edit, words):
     path = _edited(tmp_path, MF62, **edit)
-    with pytest.raises(UserInputError, match=words.replace("(", r"\(").replace(")", r"\)").replace(".", r"\.")):
+    with pytest.raises(UserInputError, match=re.escape(words)):
         read_tir(path)
     result = cli("tire", "show", str(path))
     assert_one_line_error(result)

@@ -82,23 +82,6 @@ def _figure_out(path: Optional[Path], field: str) -> Optional[Path]:
     return None if path is None else check_output(path, suffixes=FIGURE_SUFFIXES, field=field)
 
 
-#: The largest grid of points a command evaluates (tire eval: κ × α).
-MAX_GRID_POINTS = 1_000_000
-
-
-#: The largest |slip| a tyre evaluation takes (κ in full sliding is ±1 braking, a few spinning; α below 90°).
-SLIP_BOUNDS = {"--kappa": 100.0, "--alpha": 0.5 * math.pi}
-
-
-def _grid(text: Optional[str], option: str) -> list[float]:
-    """``START:STOP:COUNT`` → COUNT evenly spaced values (both ends included); ``None`` → [0]."""
-    values = _grid_values(text, option)
-    bound = SLIP_BOUNDS.get(option)
-    if bound is not None and max(abs(values[0]), abs(values[-1])) > bound:
-        raise UserInputError(f"{max(abs(values[0]), abs(values[-1])):g} is beyond what a tyre file describes",
-                             field=option, allowed=f"|{option.lstrip('-')}| <= {bound:g}")
-    return values
-
 
 def _grid_values(text: Optional[str], option: str) -> list[float]:
     import numpy as np
@@ -1217,8 +1200,7 @@ def tire_eval(file: str = typer.Argument(..., help="A .tir file (or the name of 
               "vx": _quantity_grid(speed, "speed", "--speed"), "phit": _quantity_grid(phit, None, "--phit")}
     tire = _tire(file, mu_road)
     modes = dict(turn_slip=False if no_turn_slip else None, combined=False if pure else None, limit_checks=not no_limits)
-    table = tire_table(tire, **{k: (v if v is not None else (0.0 if k in ("kappa", "alpha", "gamma", "phit") else None))
-                                for k, v in values.items()}, **modes)
+    table = tire_table(tire, **values, **modes)
     stated = modes_used(tire, **modes)
     if out is not None:
         typer.echo(str(write_table(table, out, attrs=stated)))

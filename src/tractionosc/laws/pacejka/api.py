@@ -30,7 +30,8 @@ def _values(name: str, values: Any) -> np.ndarray:
 
 
 def check_inputs(tire: MagicFormulaTire, grid: Mapping[str, np.ndarray], *, turn_slip: bool) -> None:
-    """Refuse inputs outside what the model describes, naming the input and the allowed range."""
+    """Refuse inputs outside what the model describes, naming the input and the allowed range (the pressure and
+    a turn slip the file cannot evaluate: :meth:`MagicFormulaTire.evaluate`)."""
     fnom, r0 = tire.nominal_load, tire.unloaded_radius
     fz = grid["fz"]
     if np.any(fz < 0) or np.any(fz > 10 * fnom):
@@ -41,14 +42,6 @@ def check_inputs(tire: MagicFormulaTire, grid: Mapping[str, np.ndarray], *, turn
     for key in ("alpha", "gamma"):
         if np.any(np.abs(grid[key]) >= 0.5 * np.pi):
             raise UserInputError("angle beyond ±π/2", field=key, allowed="|angle| < pi/2 rad")
-    if "pressure" in grid:
-        p = grid["pressure"]
-        if np.any(p <= 0):
-            raise UserInputError(f"inflation pressure must be > 0, got {p[p <= 0][0]:g} Pa", field="pressure",
-                                 allowed="> 0 Pa")
-        if not tire.has_pressure:
-            raise UserInputError(f"a {tire.tir.version_label} file has no pressure model", source=tire.tir.path,
-                                 field="pressure", allowed="an MF 6.1 or 6.2 file (NOMPRES and the PP* coefficients)")
     if np.any(grid["vx"] == 0) or np.any(np.abs(grid["vx"]) > 150):
         raise UserInputError("forward speed must be non-zero and at most 150 m/s", field="vx",
                              allowed="0 < |vx| <= 150 m/s")
@@ -71,24 +64,24 @@ def modes_used(tire: MagicFormulaTire, *, turn_slip: bool | None = None, combine
             "limit_checks": bool(limit_checks), "frame": "ISO-W (TYDEX W-axis), SI units, radians"}
 
 
-def tire_table(tire: MagicFormulaTire | str | Path, *, fz: Any = None, kappa: Any = 0.0, alpha: Any = 0.0,
-               gamma: Any = 0.0, pressure: Any = None, vx: Any = None, phit: Any = 0.0,
+def tire_table(tire: MagicFormulaTire | str | Path, *, fz: Any = None, kappa: Any = None, alpha: Any = None,
+               gamma: Any = None, pressure: Any = None, vx: Any = None, phit: Any = None,
                turn_slip: bool | None = None, combined: bool | None = None,
                limit_checks: bool = True) -> dict[str, np.ndarray]:
     """Inputs and every output of :data:`~.evaluate.OUTPUTS` on the outer product of the given values.
 
-    ``fz`` defaults to FNOMIN, ``vx`` to LONGVL, ``pressure`` to INFLPRES; ``turn_slip`` to on where the
+    ``None`` is an input's default: FNOMIN for ``fz``, LONGVL for ``vx``, INFLPRES for ``pressure``, 0 for the
+    slips, camber and turn slip; ``turn_slip`` defaults to on where the
     file has [TURNSLIP_COEFFICIENTS]; ``combined`` to the file's USE_MODE. Returns flat arrays keyed by the
     input names of :data:`INPUTS` and the output names.
     """
     tire = tire if isinstance(tire, MagicFormulaTire) else MagicFormulaTire(tire)
     if turn_slip is None:
         turn_slip = tire.has_turn_slip
-    elif turn_slip and not tire.has_turn_slip:
-        raise UserInputError("the file has no [TURNSLIP_COEFFICIENTS]", source=tire.tir.path, field="turn slip",
-                             allowed="turn slip off for this file")
-    given = {"fz": tire.nominal_load if fz is None else fz, "kappa": kappa, "alpha": alpha, "gamma": gamma,
-             "pressure": pressure, "vx": tire.c6["LONGVL"] if vx is None else vx, "phit": phit}
+    zero = 0.0
+    given = {"fz": tire.nominal_load if fz is None else fz, "kappa": zero if kappa is None else kappa,
+             "alpha": zero if alpha is None else alpha, "gamma": zero if gamma is None else gamma,
+             "pressure": pressure, "vx": tire.c6["LONGVL"] if vx is None else vx, "phit": zero if phit is None else phit}
     grid = {k: _values(k, v) for k, v in given.items() if v is not None}
     count = int(np.prod([v.size for v in grid.values()]))
     if count > MAX_POINTS:

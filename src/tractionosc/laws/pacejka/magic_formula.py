@@ -127,9 +127,11 @@ class MagicFormulaTire:
         if pressure is not None:
             if not self.has_pressure:
                 raise UserInputError(f"a {self.tir.version_label} file has no pressure model", source=self.tir.path,
-                                     field="pressure", allowed="an MF 6.1 or 6.2 file (NOMPRES, PP* coefficients)")
-            if not np.all(np.asarray(pressure, float) > 0):
-                raise UserInputError("inflation pressure must be > 0", field="pressure", allowed="> 0 Pa")
+                                     field="pressure", allowed="an MF 6.1 or 6.2 file (NOMPRES and the PP* coefficients)")
+            p = np.asarray(pressure, float)
+            if not np.all(p > 0):
+                raise UserInputError(f"inflation pressure must be > 0, got {p[~(p > 0)].flat[0]:g} Pa",
+                                     field="pressure", allowed="> 0 Pa")
         modes = steady_state.Modes(combined=self.combined if combined is None else combined, turn_slip=turn_slip,
                                    limit_checks=limit_checks)
         return evaluate(self.c6, modes, fz=self.nominal_load if fz is None else fz, kappa=kappa, alpha=alpha,

@@ -2259,6 +2259,14 @@ def mf62_fz(y, p, out):
 
 
 
+@numba.njit(cache=True, fastmath=False, error_model='numpy')
+def _excess_62(r, y, p, w, fzt):
+    """F_z,62(r) - F_z; w[1] is the deflection at r."""
+    y[0] = r
+    mf62_fz(y, p, w)
+    return w[0] - fzt
+
+
 @numba.njit(cache=True, fastmath=False, error_model='numpy', parallel=True)
 def loaded_radius_62(Y, p, tol, RL, RHO, OK):
     for k in numba.prange(Y.shape[1]):
@@ -2267,54 +2275,27 @@ def loaded_radius_62(Y, p, tol, RL, RHO, OK):
         fzt = Y[0, k]
         for j in range(1, 6):
             y[j] = Y[j, k]
-        a = Y[6, k]
-        b = Y[7, k]
-        y[0] = a
-        mf62_fz(y, p, w)
-        ga = w[0] - fzt
-        y[0] = b
-        mf62_fz(y, p, w)
-        gb = w[0] - fzt
+        a, b = Y[6, k], Y[7, k]
+        ga, gb = _excess_62(a, y, p, w, fzt), _excess_62(b, y, p, w, fzt)
         if not (ga >= 0.0 and gb <= 0.0):
-            a = Y[8, k]
-            b = Y[9, k]
-            y[0] = a
-            mf62_fz(y, p, w)
-            ga = w[0] - fzt
-            y[0] = b
-            mf62_fz(y, p, w)
-            gb = w[0] - fzt
-        if not (ga >= 0.0 and gb <= 0.0):
-            OK[k] = 0.0
-            y[0] = b if gb > 0.0 else a
-            mf62_fz(y, p, w)
-            RL[k] = y[0]
-            RHO[k] = w[1]
-            continue
-        OK[k] = 1.0
-        if ga == 0.0:
-            y[0] = a
-            mf62_fz(y, p, w)
-            RL[k] = a
-            RHO[k] = w[1]
-            continue
+            a, b = Y[8, k], Y[9, k]
+            ga, gb = _excess_62(a, y, p, w, fzt), _excess_62(b, y, p, w, fzt)
+        OK[k] = 1.0 if (ga >= 0.0 and gb <= 0.0) else 0.0
+        if OK[k] == 0.0 or ga == 0.0:  # no root in the bracket: its nearer end; a root at a
+            b = b if (OK[k] == 0.0 and gb > 0.0) else a
+            gb = 0.0
         for _ in range(200):
             if gb == 0.0 or abs(b - a) <= tol:
                 break
             r = b - gb * (b - a) / (gb - ga)
             if not (r > min(a, b) and r < max(a, b)):
                 r = 0.5 * (a + b)
-            y[0] = r
-            mf62_fz(y, p, w)
-            gr = w[0] - fzt
+            gr = _excess_62(r, y, p, w, fzt)
             if gr * gb < 0.0:
-                a = b
-                ga = gb
+                a, ga = b, gb
             else:
                 ga = ga / 2.0
-            b = r
-            gb = gr
-        y[0] = b
-        mf62_fz(y, p, w)
+            b, gb = r, gr
+        _excess_62(b, y, p, w, fzt)
         RL[k] = b
         RHO[k] = w[1]

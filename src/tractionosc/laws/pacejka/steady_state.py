@@ -32,13 +32,11 @@ import numpy as np
 #: the small numbers of (4.E6a): keep B = K/(C D + ε), V_c + ε finite at zero load or speed
 EPS = 1e-6
 
-FITTYPES = {6: "MF 5.2", 21: "MF 5.2", 61: "MF 6.1", 62: "MF 6.2"}
-
 #: scaling factors: 1 when a file omits them
 SCALING = ("LFZO LCX LMUX LEX LKX LHX LVX LGAX LCY LMUY LEY LKY LHY LVY LGAY LKYC LKZC LTR LRES LGAZ "
-           "LXAL LYKA LVYKA LS LSGKP LSGAL LGYR LMX LMY LVMX LMP LMUV").split()
+           "LXAL LYKA LVYKA LS LSGKP LSGAL LGYR LMX LMY LVMX LMP").split()
 #: coefficients that default to something other than 0 when a file omits them (the MF-Tyre defaults)
-DEFAULTS = {"PKY4": 2.0, "RCX1": 1.0, "RCY1": 1.0, "LMUV": 0.0, "LONGVL": 16.7, "VXLOW": 1.0,
+DEFAULTS = {"PKY4": 2.0, "RCX1": 1.0, "RCY1": 1.0, "LONGVL": 16.7, "VXLOW": 1.0,
             "QDRP1": 1.0, "PHYP1": 1.0, "Q_RE0": 1.0}
 
 

@@ -57,20 +57,21 @@ class TirFile:
     tables: dict[str, list[tuple[float, ...]]] = field(default_factory=dict)
     lines: dict[str, int] = field(default_factory=dict)  # KEY → line number, for errors that name the line
 
+    def _generation(self) -> tuple[str, int]:
+        """``(label, FITTYP evaluated as)`` from FITTYP, else from PROPERTY_FILE_FORMAT."""
+        value = self.get("MODEL", "FITTYP")
+        if isinstance(value, float):
+            return FITTYPES[int(value)]
+        return SUPPORTED_FORMATS[self.format], _FORMAT_FITTYP[self.format]
+
     @property
     def fittyp(self) -> int:
         """The Magic Formula generation the model evaluates the file as: 6 or 21 (MF 5.2), 61 or 62."""
-        value = self.get("MODEL", "FITTYP")
-        if isinstance(value, float):
-            return FITTYPES[int(value)][1]
-        return _FORMAT_FITTYP[self.format]
+        return self._generation()[1]
 
     @property
     def version_label(self) -> str:
-        value = self.get("MODEL", "FITTYP")
-        if isinstance(value, float):
-            return FITTYPES[int(value)][0]
-        return SUPPORTED_FORMATS[self.format]
+        return self._generation()[0]
 
     @property
     def unknown(self) -> list[str]:
