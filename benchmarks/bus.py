@@ -18,9 +18,13 @@
   profile's slope, white up to 5 cycle/m, is what the error control resolves on the wheels' vertical and
   longitudinal compliances).
 
+* **tyre files** (issue 26): ``straight-accel-dry`` with the preset's PAC2002 file and with the shipped MF 6.2
+  example (``bus_mf62.tir``), each with the tyre's moments off and on (``mechanisms.tyre_moments``), in
+  interleaved rounds; each case's speed and its time relative to the PAC2002 run's.
+
 Targets (issue 10, item 7): ≥ 500× faster than real time after warm-up on one core for
-``straight-accel-dry``, cold start < 30 s; (issue 5) ≥ 50× faster than the uncompiled baseline. The last
-lines print the ratios.
+``straight-accel-dry``, cold start < 30 s; (issue 5) ≥ 50× faster than the uncompiled baseline; (issue 26) the
+same ≥ 500× with an MF 6.2 file. The last lines print the ratios.
 
 Run: ``python benchmarks/bus.py [--repeat N] [--baseline-seconds S]``
 """
@@ -154,6 +158,26 @@ def floors(sid: str) -> dict:
     return {"tyre_seconds": per_eval, "tyre4_seconds": per_eval4, "nfev": int(stats[0]), "flat_nfev": int(flat[0]), "t_end": twin.scenario.t_end}
 
 
+#: issue 26: the preset with the shipped MF 6.2 example file, its moments off and on, beside its PAC2002 file
+TYRE_CASES = {"PAC2002": {}, "PAC2002, moments on": {"mechanisms.tyre_moments": True},
+              "MF 6.2": {"tire.tir_file": "bus_mf62.tir"},
+              "MF 6.2, moments on": {"tire.tir_file": "bus_mf62.tir", "mechanisms.tyre_moments": True}}
+
+
+def tyre_files(repeat: int) -> dict[str, tuple[float, int]]:
+    """``straight-accel-dry`` with each tyre of :data:`TYRE_CASES`, run in interleaved rounds (so that the
+    machine's drift falls on all alike): wall time per simulated second (median) and RHS evaluations."""
+    from tractionosc.bus.twin import BusTwin
+
+    twins = {label: BusTwin.from_scenario("straight-accel-dry", overrides=ov) for label, ov in TYRE_CASES.items()}
+    nfev = {label: int(twin.integrate()[2][0]) for label, twin in twins.items()}  # warm-up: compile or load
+    times: dict[str, list[float]] = {label: [] for label in twins}
+    for _ in range(repeat):
+        for label, twin in twins.items():
+            times[label].append(twin.integrate()[4] / twin.scenario.t_end)
+    return {label: (statistics.median(times[label]), nfev[label]) for label in twins}
+
+
 def _timed(f) -> float:
     t0 = time.perf_counter()
     f()
@@ -198,6 +222,12 @@ def main() -> None:
           f"({off_stats[0]} RHS evaluations; the preset with them on runs at {off_per_s / default_per_s:.2f} of "
           f"that speed)")
     print(f"  cold start {cold['wall']:.1f} s (target < 30 s)")
+    rounds = tyre_files(args.repeat)
+    base = rounds["PAC2002"]
+    print("  straight-accel-dry by tyre file (interleaved rounds, medians; issue 26's target: >= 500x with MF 6.2):")
+    for label, (per_s, nfev) in rounds.items():
+        print(f"    {label}: {1.0 / per_s:.0f}x faster than real time, {per_s / base[0]:.2f}x the PAC2002 run's time "
+              f"({nfev} RHS evaluations)")
     from tractionosc.vecmath import BACKEND
 
     f = floors("straight-accel-dry")

@@ -11,7 +11,7 @@ from tractionosc.cli import main
 from tractionosc.data import shipped_tires, tire_path
 
 TIRES = [tire_path(n) for n in shipped_tires()]
-#: the shipped MF 5.x / 5.2 / PAC2002 files: what laws/pacejka/formulas.py (the twin's kernel) evaluates
+#: the shipped MF 5.x / 5.2 / PAC2002 files: what laws/pacejka/formulas.py (the twin's MF 5.2 kernel) evaluates
 TIRES52 = [p for p in TIRES if not p.name.startswith("bus_mf6")]
 
 

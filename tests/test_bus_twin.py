@@ -223,9 +223,10 @@ def test_results_follow_the_schema_9_1():
     ds = BusTwin.from_scenario("tcs-slip", t_end=2.0).run()
     assert list(ds["wheel"].values) == list(WHEELS) and list(ds["motor"].values) == ["RL", "RR"]
     assert ds.sizes["time"] == 401 and ds["time"].values[-1] == pytest.approx(2.0)
-    scalars = ["vx", "vy", "yaw_rate", "X", "Y", "yaw", "sideslip", "pedal", "brake_pedal", "steer_angle"]
+    scalars = ["vx", "vy", "yaw_rate", "X", "Y", "yaw", "sideslip", "pedal", "brake_pedal", "steer_angle",
+               "steer_torque"]
     per_wheel = ["wheel_speed", "wheel_torque", "fx", "fy", "fz", "slip", "slip_angle", "sliding_velocity",
-                 "tire_deflection", "abs_wheel_speed"]
+                 "tire_deflection", "abs_wheel_speed", "mz", "my"]
     per_motor = ["motor_torque", "motor_torque_at_wheel", "rotor_speed", "phase_current", "rotor_wheel_speed",
                  "torque_estimate",
                  "tcs_factor", "tcs_measured_slip"]  # outputs of the traction control, a controller of this scenario
@@ -293,10 +294,9 @@ def test_the_steps_derivatives_are_those_of_the_outputs_pass(sid):
     bit those of the allocating ``plant``, which writes them, at states of a steered, braking, sliding run (a
     derivative moved inside an ``if outputs`` block would differ), and the outputs of one sample those of the
     compiled loop over samples."""
-    from tractionosc.bus.plant import plant
-
     twin = BusTwin.from_scenario(sid)
     cm = twin.compiled()
+    plant = cm.plant
     t, y, *_ = twin.integrate(t_end=4.0)
     n, n_plant = twin.layout.n_states, twin.layout.n_plant_states
     for k in range(0, len(t), max(1, len(t) // 12)):

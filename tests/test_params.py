@@ -17,7 +17,7 @@ def test_preset_holds_table_2():
     assert p.suspension.front_type.startswith("independent") and "pneumatic" in p.suspension.rear_type
 
 
-@pytest.mark.parametrize("preset", ["ebus-18t", "ebus-18t-calibrated"])
+@pytest.mark.parametrize("preset", ["ebus-18t", "ebus-18t-calibrated", "ebus-18t-mf62"])
 def test_every_value_has_a_source(preset):
     pset = load_parameters(preset)
     for row in pset.rows():

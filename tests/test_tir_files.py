@@ -101,15 +101,6 @@ def test_bad_operating_points_are_refused_by_the_api(kwargs, words):
         tire_table(MF62, **kwargs)
 
 
-def test_an_mf6_file_is_refused_by_the_twin_until_it_has_the_mf6_kernel():
-    from tractionosc.bus.build import tire_data
-    from tractionosc.params import load_parameters
-
-    bp = load_parameters("ebus-18t", overrides={"tire.tir_file": str(MF62)}).values
-    with pytest.raises(UserInputError, match="MF 6.2 files are read by `tractionosc tire` but not yet by the twin"):
-        tire_data(bp, 0.8)
-
-
 def test_eval_states_its_modes_and_writes_them_with_the_table(cli, tmp_path):
     text = cli("tire", "eval", str(MF62), "--alpha", "0.05", "--pure", "--no-limit-checks")
     assert text.code == 0 and text.out.splitlines()[0].startswith("# MF 6.2, pure slip, turn slip on, limit checks off")

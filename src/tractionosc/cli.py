@@ -1253,7 +1253,7 @@ def main(argv: Optional[list[str]] = None) -> int:
     import threading
 
     from .interrupts import Terminated, ended_by, raise_terminated, report
-    from .simulate.solvers import SolverError
+    from .errors import SolverError
 
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, raise_terminated)

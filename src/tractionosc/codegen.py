@@ -123,6 +123,7 @@ def _decorator(*, cache: bool) -> str:
 LANE_FUNCTIONS = {sp.atan: "atan4", sp.sin: "sin4", sp.cos: "cos4", sp.exp: "exp4"}
 #: points a lane kernel evaluates at once: the width of the :mod:`tractionosc.vecmath` functions
 LANES = 4
+_SCALAR_OF = {name: func for func, name in LANE_FUNCTIONS.items()}
 
 
 def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequence[sp.Symbol],
@@ -136,7 +137,7 @@ def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequen
     instruction sequence instead of four scalar calls), scheduled by depth: each round of vector calls takes
     every argument that the arithmetic before it has made ready, so the calls of a round are independent and
     overlap. Between the rounds, lane loops do the arithmetic; values that cross a round live in the work
-    array ``t`` (``t[LANES*slot + k]``). Same equations as :func:`numba_function`, rounding aside (the vector
+    array ``t`` (``t[LANES*slot + k]``). Values of the parameters alone are computed once, before the loops. Same equations as :func:`numba_function`, rounding aside (the vector
     functions are within 4 ulp of the scalar ones). ``cache=False`` for code whose machine form depends on more
     than its text (the vector-math backend)."""
     lanes = LANES
@@ -176,6 +177,21 @@ def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequen
         steps.append((sym, lift(expr), None))
         defined.add(sym)
     outputs = [lift(e) for e in reduced]
+    # values of the parameters alone are the same in every lane: computed once, before the lane loops (the same
+    # arithmetic, so the same numbers; a transcendental call of one by its scalar math function)
+    hoisted: list[tuple[sp.Symbol, sp.Expr]] = []
+    static: set[sp.Symbol] = set()
+    dynamic = []
+    for sym, expr, call in steps:
+        if call is not None and call[1] in static:
+            hoisted.append((sym, _SCALAR_OF[call[0]](call[1])))
+            static.add(sym)
+        elif call is None and all(s.name.startswith("p_") or s in static for s in expr.free_symbols):
+            hoisted.append((sym, expr))
+            static.add(sym)
+        else:
+            dynamic.append((sym, expr, call))
+    steps = dynamic
     # depth: the number of vector-call rounds a value waits for
     depth: dict[sp.Symbol, int] = {}
     for sym, expr, call in steps:
@@ -193,11 +209,13 @@ def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequen
             stored |= {s for s in expr.free_symbols if s in depth and depth[s] != depth[sym]}
     stored |= {s for e in outputs for s in e.free_symbols if s in depth and depth[s] != rounds}
     slot = {sym: i for i, sym in enumerate(s for s, _, _ in steps if s in stored)}
-    read = {s.name for e in [*(x for _, x, _ in steps if x is not None), *outputs] for s in e.free_symbols}
+    read = {s.name for e in [*(x for _, x, _ in steps if x is not None), *(x for _, x in hoisted), *outputs]
+            for s in e.free_symbols}
     inputs = sorted((n for n in read if n.startswith("y_")), key=lambda n: int(n[2:]))
     params = sorted((n for n in read if n.startswith("p_")), key=lambda n: int(n[2:]))
     lines = [_decorator(cache=cache), f"def {name}({args}):"]
     lines += [f"    {n} = p[{n[2:]}]" for n in params]
+    lines += [f"    {sym} = {printer.doprint(expr)}" for sym, expr in hoisted]
 
     def lane_loop(body_steps, final: bool) -> list[str]:
         body: list[str] = []

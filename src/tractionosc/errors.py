@@ -56,5 +56,10 @@ class AnalysisError(TractionoscError):
     """An analysis could not be carried out (no equilibrium found, singular point...)."""
 
 
+class SolverError(TractionoscError):
+    """The integration failed; the message says where and why (raised by :mod:`tractionosc.simulate.solvers`;
+    defined here so that the command line can catch it without importing the engine)."""
+
+
 class LawDomainError(UserInputError):
     """A law's parameters violate its validity condition (e.g. V21 < V22 < sqrt(5) V21)."""

@@ -19,7 +19,9 @@ from typing import Any
 import numpy as np
 
 from ..laws.pacejka.formulas import coefficient_set
-from ..laws.pacejka.kernel import coefficient_vector
+from ..laws.pacejka.kernel import COEFFICIENT_ORDER, coefficient_vector
+from ..laws.pacejka.kernel6 import lane_coefficient_vector
+from ..laws.pacejka.steady_state import coefficient_set as ss_coefficient_set
 from ..laws.pacejka.tir import read_tir
 from ..data import tire_path
 from ..errors import UserInputError
@@ -82,39 +84,74 @@ class Tables:
 
 @dataclass(frozen=True)
 class TireData:
-    """What the twin takes from the ``.tir`` file: the coefficient vector scaled to the road μ,
-    whether the file asks for combined slip (USE_MODE), and the side its coefficients are for."""
+    """What the twin takes from the ``.tir`` file: the MF 5.2 kernel's coefficient vector (``coefficients``, of
+    :mod:`~tractionosc.laws.pacejka.formulas`) and the steady-state lane kernels' (``lanes``, of
+    :mod:`~tractionosc.laws.pacejka.steady_state`), both scaled to the road μ; whether the file asks for combined
+    slip (USE_MODE), the side its coefficients are for, its generation (FITTYP) and the inflation pressure."""
 
     coefficients: np.ndarray
     combined: bool
     side: str
     radius: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)  # BREFF, DREFF, FREFF, FNOMIN of [VERTICAL]
+    lanes: np.ndarray | None = None
+    fittyp: int = 21
+    pressure: float = 0.0  # Pa (MF 6.x; the MF 5.2 equations have no pressure)
+
+    @property
+    def mf6(self) -> bool:
+        return self.fittyp in (61, 62)
 
 
 def tire_data(bp: BusParameters, mu: float) -> TireData:
-    """The Magic Formula coefficients of the preset's .tir file, adapted to the tyre size and road friction
-    ``mu``."""
+    """The Magic Formula coefficients of the preset's .tir file, adapted to the tyre size and road friction ``mu``.
+
+    The road μ is the peak friction coefficient at the nominal load and, for an MF 6.x file, at its nominal
+    pressure NOMPRES: ``tire.inflation_pressure`` away from it moves the peak by the file's PPX3/PPX4 and PPY3/PPY4,
+    as the tyre's own grip changes with pressure."""
     tir = read_tir(tire_path(bp.tire.tir_file))
-    if tir.fittyp in (61, 62):
-        # the twin's compiled four-tyre kernel evaluates the MF 5.2 equations: an MF 6.x file's pressure, PKY4..7
-        # and MF 6 lateral shift would be silently dropped, so it is refused until the twin has the MF 6 kernel
-        raise UserInputError(f"the bus twin evaluates MF 5.2 / PAC2002 tyre files; {tir.version_label} files are "
-                             "read by `tractionosc tire` but not yet by the twin", source=tir.path,
-                             field="tire.tir_file", allowed="an MF 5.x / 5.2 / PAC2002 .tir file")
     flat = dict(tir.coefficients())
     flat["UNLOADED_RADIUS"] = bp.tire.unloaded_radius
-    c = coefficient_set(flat, mu_road=mu)
+    fittyp = int(tir.fittyp)
     combined = int(abs(tir.get("MODEL", "USE_MODE", 4.0))) % 10 >= 4
     side = str(tir.get("MODEL", "TYRESIDE", "LEFT")).strip("'\" ").upper()
     vertical = tuple(float(tir.get("VERTICAL", key, default)) for key, default in
                      (("BREFF", 0.0), ("DREFF", 0.0), ("FREFF", 0.0), ("FNOMIN", flat.get("FNOMIN", 0.0))))
-    return TireData(coefficient_vector(c), combined, side, vertical)
+    c6 = ss_coefficient_set(flat, fittyp)
+    mf6 = fittyp in (61, 62)
+    pressure = bp.tire.inflation_pressure
+    if mf6:
+        for key in ("LONGITUDINAL_STIFFNESS", "LATERAL_STIFFNESS"):
+            if not c6[key] > 0:  # the MF 6.x relaxation lengths are K/C
+                raise UserInputError(f"{key} = {c6[key]:g}: the twin's MF 6.x relaxation lengths divide by it",
+                                     source=tir.path, field=key, allowed="a positive carcass stiffness (N/m)")
+        pressure = c6["INFLPRES"] if pressure is None else pressure
+        lo, hi = float(flat.get("PRESMIN", 0.0)), float(flat.get("PRESMAX", float("inf")))
+        if not lo <= pressure <= hi:  # the file's fit holds inside its pressure range; `tire eval` clamps to it
+            raise UserInputError(f"tire.inflation_pressure = {pressure:g} Pa is outside the file's range",
+                                 source=tir.path, field="tire.inflation_pressure",
+                                 allowed=f"PRESMIN {lo:g} Pa <= p <= PRESMAX {hi:g} Pa")
+    elif pressure is not None:
+        raise UserInputError(f"tire.inflation_pressure = {pressure:g} Pa, but {tir.version_label} files have no "
+                             "pressure model: it would change nothing", field="tire.inflation_pressure",
+                             allowed="omitted, or an MF 6.1 / 6.2 .tir file")
+    else:
+        pressure = c6["INFLPRES"]  # the MF 5.2 lane kernels read it only as dp_i = 0
+    for lam, peak in (("LMUX", "PDX1"), ("LMUY", "PDY1")):
+        if c6[peak] * c6[lam] == 0:
+            raise UserInputError(f"the file's peak friction {peak}*{lam} is zero: the road's mu cannot scale it",
+                                 source=tir.path, field=peak, allowed="a tyre with grip (PDX1, PDY1 non-zero)")
+    legacy_set = coefficient_set(flat, mu_road=mu)
+    # the road's μ as MagicFormulaTire applies it (formulas.coefficient_set): LMUX, LMUY rescaled, the rest the file's
+    c6 = ss_coefficient_set({**flat, "LMUX": legacy_set["LMUX"], "LMUY": legacy_set["LMUY"]}, fittyp)
+    legacy = coefficient_vector(legacy_set) if not mf6 else np.zeros(len(COEFFICIENT_ORDER))
+    return TireData(legacy, combined, side, vertical, lane_coefficient_vector(c6, pressure), fittyp,
+                    float(pressure))
 
 
-def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers, mf_combined: bool,
-                     tire_side: str, tire_radius: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)) -> np.ndarray:
-    """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables, the scenario and
-    its chain of ``controllers`` (:func:`.controllers.chain`), whose parameter blocks and slots it holds."""
+def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers, tyre: TireData) -> np.ndarray:
+    """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables, the scenario, its
+    chain of ``controllers`` (:func:`.controllers.chain`), whose parameter blocks and slots it holds, and the
+    tyre (:func:`tire_data`; its MF 5.2 coefficients are ``tables.mf``)."""
     from .controllers import BuildContext, memories, parameter_blocks
 
     v, s, t, br, dr, nu = bp.vehicle, bp.suspension, bp.tire, bp.brake, bp.driver, bp.numerics
@@ -161,7 +198,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     p[P.R_ROLL] = t.rolling_radius
     p[P.F_RR] = t.rolling_resistance
     p[P.OMEGA_EPS] = nu.brake_holding_speed
-    p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if tire_side == "LEFT" else [1.0, 0.0, 1.0, 0.0]
+    p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if tyre.side == "LEFT" else [1.0, 0.0, 1.0, 0.0]
     p[P.SIGMA_MIN], p[P.KAPPA_LIM], p[P.TANALPHA_LIM] = (nu.relaxation_length_floor, nu.slip_windup_limit,
                                                          nu.slip_angle_windup_limit)
     p[P.C_LOWSPEED:P.C_LOWSPEED + 4] = t.low_speed_damping * per_tyre
@@ -181,8 +218,14 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     p[P.TAU_STEER] = dr.steer_time_constant  # the steering actuator's lag (the driver only commands)
     p[P.WHEELBASE] = v.wheelbase
     p[P.V_STOP], p[P.STOP_ON] = nu.standstill_speed, 1.0 if scenario.stop_at_standstill else 0.0
-    p[P.MF_COMBINED] = 1.0 if mf_combined else 0.0
+    p[P.MF_COMBINED] = 1.0 if tyre.combined else 0.0
     mech = bp.mechanisms
+    # the MF 5.2 kernel of formulas.py where it suffices (forces alone: the calibrated twin's path, unchanged);
+    # the steady-state lane kernels for an MF 6.x file or where the moments enter
+    p[P.LANES_ON] = 1.0 if (tyre.mf6 or mech.tyre_moments) else 0.0
+    p[P.LANES_MF6] = 1.0 if tyre.mf6 else 0.0
+    p[P.MOMENTS_ON] = 1.0 if mech.tyre_moments else 0.0
+    p[P.INFLATION] = tyre.pressure
     p[P.ENV_HALF] = 0.5 * mech.enveloping_spacing if mech.enveloping else 0.0
     p[P.TILT] = 1.0 if mech.tilted_contact else 0.0
     p[P.AS_ON] = 1.0 if mech.anti_squat else 0.0
@@ -193,10 +236,10 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     p[P.WINDUP_I], p[P.WINDUP_K], p[P.WINDUP_C] = (mech.rear_axle_pitch_inertia, mech.windup_stiffness,
                                                  mech.windup_damping)
     p[P.R0] = t.unloaded_radius
-    p[P.BREFF], p[P.DREFF], p[P.FREFF] = tire_radius[:3]
+    p[P.BREFF], p[P.DREFF], p[P.FREFF] = tyre.radius[:3]
     # the file's nominal deflection with the twin's own radial stiffness per tyre: ρ/ρ_Fz0 is then the spring's
     # share of the load over FNOMIN, as in the file's fit
-    p[P.RHO_FZ0] = tire_radius[3] / t.vertical_stiffness if tire_radius[3] > 0 else 0.0
+    p[P.RHO_FZ0] = tyre.radius[3] / t.vertical_stiffness if tyre.radius[3] > 0 else 0.0
     blocks = []
     offset = P.SIZE
     rd = tables.road
@@ -240,6 +283,9 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     blocks += [slots] + ctrl_blocks
     p[P.MF_OFF] = offset
     blocks.append(tables.mf)
+    offset += tables.mf.size
+    p[P.LANES_OFF] = offset
+    blocks.append(tyre.lanes if tyre.lanes is not None else np.zeros(0))
     return np.concatenate([p] + [np.asarray(b, float) for b in blocks])
 
 

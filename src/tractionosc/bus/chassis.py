@@ -6,7 +6,7 @@ masses that move longitudinally on the paper's compliance ``c``, Fig. 1 of Klimo
     m_b (v̇x − r vy)            = Σ F_hub,i − F_aero
     m_h,i (v̇x − r vy + ξ̈_i)    = F_xb,i − F_hub,i,        F_hub,i = c ξ_i + d ξ̇_i
     m v̇y + r (m vx + Σ m_h ξ̇_i) = Σ F_yb,i
-    I_z ṙ                      = Σ (x_i F_yb,i − y_i F_xb,i)
+    I_z ṙ                      = Σ (x_i F_yb,i − y_i F_xb,i) + Σ M_z,i
 
 so the kinetic energy ``½ m_b vx² + Σ ½ m_h (vx + ξ̇)² + ½ m vy² + ½ I_z r²`` changes exactly by
 the power of the tyre forces at the contact velocities minus drag and hub-damper losses (the
@@ -29,14 +29,15 @@ from .layout import P
 
 
 @nb.njit(cache=False, inline='always')
-def planar(p, vx, vy, r, fxb, fyb, fhub, hub_v):
-    """``(v̇x, v̇y, ṙ, a_x, a_y)`` from body-frame tyre forces and hub forces (arrays of 4)."""
+def planar(p, vx, vy, r, fxb, fyb, fhub, hub_v, mz=0.0):
+    """``(v̇x, v̇y, ṙ, a_x, a_y)`` from body-frame tyre forces and hub forces (arrays of 4) and the tyres' aligning
+    moments ``mz`` summed (about the vertical, the same axis in every wheel's frame)."""
     m = p[P.MASS]
     m_b = p[P.MASS_BODY]
     drag = p[P.RHO_CDA] * vx * abs(vx)
     sum_hub = 0.0
     sum_fy = 0.0
-    yaw_moment = 0.0
+    yaw_moment = mz
     hub_momentum = 0.0
     for w in range(4):
         sum_hub += fhub[w]

@@ -122,6 +122,9 @@ P = _enum("P", (
     #                                              offset, its first state, first output and memory index
     ("ECU_DT", 1), ("ECU_DELAY", 1),             # the control unit's tick (s) and computation delay (ticks)
     ("MF_OFF", 1), ("MF_COMBINED", 1),
+    # the tyre by the steady-state lane kernels (laws/pacejka/mf6_lanes.py: an MF 6.x file, or any file whose
+    # moments enter the plant), their generation (0: MF 5.2, 1: MF 6.x), the moments on, the inflation pressure
+    ("LANES_ON", 1), ("LANES_MF6", 1), ("MOMENTS_ON", 1), ("INFLATION", 1), ("LANES_OFF", 1),
     ("LAW_ON", 1), ("LAW_KIND", 1), ("LAW_OFF", 1), ("LAW_N", 1), ("LAW_X0", 1), ("LAW_DX", 1), ("LAW_PEAK", 1), ("LAW_FZREF", 1),
     ("SCALARS_END", 0),
 ))
@@ -166,6 +169,11 @@ OUTPUT_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("sliding_velocity", 4, "m/s", "V2sk = V2 - omega r_e, contact point velocity relative to the road"),
     ("tire_deflection", 4, "m", "radial tyre deflection, positive when compressed"),
     ("steer_angle", 1, "rad", "road-wheel steer angle (bicycle-equivalent)"),
+    ("mz", 4, "N*m", "aligning moment of the wheel position's tyres on the vehicle, about the vertical (ISO, "
+                      "positive to the left; 0 unless mechanisms.tyre_moments)"),
+    ("my", 4, "N*m", "rolling-resistance moment on the wheel's spin (negative while it rolls forwards)"),
+    ("steer_torque", 1, "N*m", "the front tyres' aligning moments summed: the steering's load about the "
+                               "vertical, kingpin offsets aside (0 unless mechanisms.tyre_moments)"),
 )
 O = _enum("O", tuple((n.upper(), k) for n, k, _, _ in OUTPUT_BLOCKS))
 O.MOTORS = O.SIZE  # type: ignore[attr-defined]  # first motor output

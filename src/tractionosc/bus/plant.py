@@ -1,6 +1,6 @@
 """The bus twin's plant ``f(t, x, u, p)``: the subsystems of this package assembled (SPEC §6).
 
-:func:`plant` fills the derivatives ``dy`` and the plant's outputs from the state ``y``, the parameters ``p``
+:func:`plant_into` fills the derivatives ``dy`` and the plant's outputs from the state ``y``, the parameters ``p``
 and the signal vector ``u`` (:data:`.layout.U`: steering command, friction brake commands per wheel, air-gap
 torque command per motor) that the controllers of :mod:`.controllers` write; :mod:`.compiled` composes them
 into the ``rhs``, ``jac`` and ``outputs`` the integration loop of :mod:`tractionosc.simulate.loop_template`
@@ -19,22 +19,19 @@ from __future__ import annotations
 import math
 
 import numba as nb
-import numpy as np
 
+from ..laws.pacejka.mf6_lanes import LANE_WORK as LANE_WORK6
 from ..laws.pacejka.mf_kernel import LANE_WORK
 from . import brakes, chassis, drive, layout, suspension, tire
 from .layout import MOTOR_COMMAND, M, O, P, S, U
 from .road_kernel import effective_road
 
 
+#: the four-point kernels' work array (either kind), then the lane kernels' inputs (20), outputs (16), moments (8),
+#: relaxation (3)
+_WORK = max(LANE_WORK, LANE_WORK6)
 #: Length of the work array :func:`plant_into` slices its per-wheel vectors from.
-SCRATCH = 112 + LANE_WORK
-
-
-@nb.njit(cache=False)
-def plant(t, y, u, p, dy, out):
-    """Derivatives ``dy`` and plant outputs ``out`` at ``(t, y)`` with the controllers' signals ``u``."""
-    plant_into(t, y, u, p, dy, out, np.empty(SCRATCH), 1.0)
+SCRATCH = 112 + _WORK + 47
 
 
 # Compiled without numba's reference counting (``_nrt=False``): every array here is a view of the caller's,
@@ -42,12 +39,15 @@ def plant(t, y, u, p, dy, out):
 # evaluation's time (perf, straight-accel-dry). Without it the function cannot allocate: the caller gives
 # ``scratch`` (:data:`SCRATCH` floats). See docs/decisions.md, "The hot path without reference counting".
 @nb.njit(cache=False, _nrt=False)
-def plant_into(t, y, u, p, dy, out, scratch, outputs):
-    """:func:`plant` with its work array ``scratch`` given by the caller (the integration loop's path); the
-    outputs ``out`` are written only when ``outputs`` is non-zero (the steps need the derivatives alone, and the
-    outputs' slip angles cost five ``atan2`` an evaluation). ``outputs`` is a float, not a bool: numba compiles
-    a separate specialisation for each literal ``True``/``False`` a caller passes, and the plant twice cost
-    5–8 s of cold start."""
+def plant_into(t, y, u, p, dy, out, scratch, outputs, tyres):
+    nb.literally(tyres)
+    """Derivatives ``dy`` and plant outputs ``out`` at ``(t, y)`` with the controllers' signals ``u``, its work
+    array ``scratch`` given by the caller; the outputs ``out`` are written only when ``outputs`` is non-zero (the
+    steps need the derivatives alone, and the outputs' slip angles cost five ``atan2`` an evaluation).
+    ``outputs`` is a float, not a bool: numba compiles a separate specialisation for each literal
+    ``True``/``False`` a caller passes, and the plant twice cost 5–8 s of cold start. ``tyres`` is the tyre
+    kernel's number (:data:`.tire.KERNELS`), a compile-time constant: each compiled module (:mod:`.compiled`)
+    passes its own, so the MF 5.2 twin compiles none of the MF 6 kernels."""
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]
@@ -76,9 +76,17 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
     slip_w = scratch[100:104]
     du_w = scratch[104:108]
     dv_w = scratch[108:112]
-    lane_work = scratch[112:112 + LANE_WORK]
+    lane_work = scratch[112:112 + _WORK]
+    l_in = scratch[112 + _WORK:132 + _WORK]  # the steady-state lane kernels' (tire.forces4_lanes; 16 used)
+    l_out = scratch[132 + _WORK:148 + _WORK]
+    moments = scratch[148 + _WORK:156 + _WORK]  # M_z, M_y per wheel
+    relax_out = scratch[156 + _WORK:159 + _WORK]
     mf_off = int(p[P.MF_OFF])
     coeffs = p[mf_off:]
+    lane_coeffs = p[int(p[P.LANES_OFF]):]
+    moments_on = p[P.MOMENTS_ON] > 0.5
+    mz_sum = 0.0  # the tyres' aligning moments on the body's yaw
+    steer_torque = 0.0
     work = 0.0
     diss = 0.0
     # the rear housing's wind-up (issue 24): the links' torque t_link on the housing's pitch relative to the body;
@@ -137,7 +145,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         c, s = tire.steer_rotation(delta_w)
         vxw, vyw = tire.contact_velocity(p, y, w, c, s)
         n_t = p[P.N_TIRES + w]
-        sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n_t)
+        sk, sa = tire.relaxation(p, fz[w] / n_t, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n_t, lane_coeffs, relax_out)
         u_c = y[S.TIRE_U + w]  # contact deflections
         v_c = y[S.TIRE_V + w]
         slip_v = y[S.OMEGA + w] * r_eff[w] - vxw
@@ -147,7 +155,8 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         cos_w[w], sin_w[w], vx_w[w], vy_w[w], slip_w[w], du_w[w], dv_w[w] = c, s, vxw, vyw, slip_v, du, dv
         lanes_in[w] = u_c / sk  # kappa
         lanes_in[4 + w] = v_c / sa  # tan α (forces4 takes the atan, four at a time)
-    tire.forces4(p, fz, lanes_in, lanes_out, lane_work, vx_w, mf_in, mf_out, coeffs)
+    tire.tyres(tyres, p, fz, lanes_in, lanes_out, moments, vx_w, l_in, l_out, lane_work, mf_in, mf_out, coeffs,
+               lane_coeffs)
     for w in range(4):
         c, s, vxw, vyw, slip_v, du, dv = cos_w[w], sin_w[w], vx_w[w], vy_w[w], slip_w[w], du_w[w], dv_w[w]
         omega = y[S.OMEGA + w]
@@ -194,7 +203,20 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
         if on_housing:
             housing -= t_brake
         r_l = r_arm[w]
-        t_roll = -p[P.F_RR] * fz[w] * r_l * brakes.sat(omega / p[P.OMEGA_EPS])
+        mz_w = 0.0
+        if moments_on:
+            # the file's M_y (negative rolling forwards) turned with the spin as the coefficient's is; M_z on the
+            # body (a steered wheel's through the steering, which holds it). Its power M_z r is booked as the road's
+            # work: the contact's spin slip is not a state, so its dissipation cannot be told from it, and M_z r
+            # changes sign where the trail does
+            t_roll = moments[4 + w] * brakes.sat(omega / p[P.OMEGA_EPS])
+            mz_w = moments[w]
+            mz_sum += mz_w
+            work += mz_w * r
+            if p[P.STEERED + w] > 0.5:
+                steer_torque += mz_w
+        else:
+            t_roll = -p[P.F_RR] * fz[w] * r_l * brakes.sat(omega / p[P.OMEGA_EPS])
         diss -= t_brake * omega_h + t_roll * omega
         dy[S.OMEGA + w] = (t_shaft + t_brake + t_roll - r_l * fx) / p[P.J_WHEEL + w]
         # F_x acts on the loaded radius, the slip is measured on the effective one: the power F_x ω (R_e − R_l) of
@@ -220,6 +242,8 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
             out[O.SLIP + w] = slip_v / max(abs(vxw), p[P.V_LOW])
             out[O.SLIP_ANGLE + w] = math.atan2(vyw, max(abs(vxw), p[P.V_LOW]))
             out[O.SLIDING_VELOCITY + w] = -slip_v
+            out[O.MZ + w] = mz_w
+            out[O.MY + w] = t_roll
 
     if i_wu > 0:
         # Ω̇_m computed above is the rotor's absolute acceleration; its state is the speed relative to the stator
@@ -231,7 +255,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
                 dy[layout.rotor(p, j)] -= windup_acc
 
     # ---- chassis ------------------------------------------------------------------------------
-    dvx, dvy, dr, ax, ay = chassis.planar(p, vx, vy, r, fxb, fyb, fhub, hub_v)
+    dvx, dvy, dr, ax, ay = chassis.planar(p, vx, vy, r, fxb, fyb, fhub, hub_v, mz_sum)
     drag = p[P.RHO_CDA] * vx * abs(vx)
     diss += drag * vx
     for w in range(4):
@@ -263,6 +287,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs):
     if outputs != 0.0:
         out[O.SIDESLIP] = math.atan2(vy, max(abs(vx), p[P.V_LOW]))
         out[O.STEER_ANGLE] = delta
+        out[O.STEER_TORQUE] = steer_torque
 
 
 @nb.njit(cache=False, _nrt=False)

@@ -162,6 +162,31 @@ def _reference_force(twin, w: int, fz: float, speed: float):
     return lambda kappa: n * np.asarray(mf.fx(np.asarray(kappa, float), 0.0, 0.0, fz / n), float)
 
 
+class _LaneWork:
+    """The arrays of one call of :func:`.tire.forces4_lanes`, for a rig's single wheel."""
+
+    def __init__(self) -> None:
+        from ..laws.pacejka.mf6_lanes import LANE_WORK
+
+        self.fz, self.lanes_in, self.lanes_out, self.moments = np.zeros(4), np.zeros(8), np.zeros(8), np.zeros(8)
+        self.vx, self.l_in, self.l_out, self.work = np.zeros(4), np.zeros(20), np.zeros(16), np.zeros(LANE_WORK)
+
+    def fx(self, p, w, kappa, load, speed, coefficients) -> float:
+        from . import tire
+
+        self.fz[:] = 0.0
+        self.fz[w] = load
+        self.lanes_in[:] = 0.0
+        self.lanes_in[w] = kappa
+        self.vx[:] = speed
+        from ..laws.pacejka import mf6_lanes
+
+        kernel, moments = tire.LANE_KERNELS[tire.kernel_name(p)]
+        tire.forces4_lanes(p, self.fz, self.lanes_in, self.lanes_out, self.moments, self.vx, self.l_in, self.l_out,
+                           self.work, coefficients, getattr(mf6_lanes, kernel), moments)
+        return float(self.lanes_out[w])
+
+
 def wheel_drum(twin, *, wheel: str | None = None, speed: float = 10.0, load: float = 50_000.0,
                torque: float | None = None, motor_torque: float | None = None, slip: float | None = None,
                duration: float = 5.0) -> RigResult:
@@ -187,10 +212,14 @@ def wheel_drum(twin, *, wheel: str | None = None, speed: float = 10.0, load: flo
     mf_in, mf_out = np.empty(4), np.empty(2)
     r = p[P.R_ROLL]
     n = p[P.N_TIRES + w]
-    sk, sa = tire.relaxation(p, load / n, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n)
+    lane_coeffs = p[int(p[P.LANES_OFF]):]
+    sk, sa = tire.relaxation(p, load / n, mf_in, mf_out, coeffs, p[P.HUB_K + w] / n, lane_coeffs, np.empty(3))
     settings = {"wheel": WHEELS[w], "speed_m_s": speed, "load_N": load, "duration_s": duration}
+    lanes = _LaneWork() if p[P.LANES_ON] > 0.5 else None
 
     def fx_of(u):
+        if lanes is not None:  # the steady-state lane kernels the plant calls (an MF 6.x file, or the moments on)
+            return lanes.fx(p, w, u / sk, load, speed, lane_coeffs)
         return tire.forces(p, w, u / sk, 0.0, load, mf_in, mf_out, coeffs, speed)[0]
 
     if slip is not None:
@@ -346,7 +375,7 @@ def cleat(twin, *, height: float = 0.02, wavelength: float = 1.0, grade: float =
     # the grade: every wheel on the ramp z = β s, the bus in its initial state: the plant's total longitudinal
     # force (the momentum rate of body and wheel centres, :mod:`.chassis`) with the tilt on and off
     from .layout import N_FIXED_SIGNALS, N_MOTOR_SIGNALS, O, reset_signals
-    from .plant import plant
+    plant = twin.compiled().plant
 
     y = twin.y0.copy()
     y[S.DIST] = s0 + 0.5 * n * dx  # well inside the table (a wheel reads s = DIST + its ROAD_AHEAD)
@@ -380,7 +409,7 @@ def links(twin, *, deflection: float = 0.015) -> RigResult:
     force, the tyre file's at that transient slip): the plant's body-heave and axle-heave accelerations with the
     links' mechanism on (each drive reaction) and off give the force pair; references in the module docstring."""
     from .layout import N_FIXED_SIGNALS, N_MOTOR_SIGNALS, O, reset_signals
-    from .plant import plant
+    plant = twin.compiled().plant
 
     deflection = _positive(deflection, "--deflection")
     p = twin.p
@@ -434,7 +463,7 @@ def windup(twin, *, torque: float = 10_000.0) -> RigResult:
 
     from . import drive
     from .layout import N_FIXED_SIGNALS, N_MOTOR_SIGNALS, MOTOR_COMMAND, reset_signals, signal
-    from .plant import plant
+    plant = twin.compiled().plant
 
     if not (math.isfinite(torque) and torque != 0 and abs(torque) <= 1.0e5):
         raise UserInputError(f"torque {torque}", field="--torque", allowed="a finite torque, 0 < |torque| <= 100 kN*m")

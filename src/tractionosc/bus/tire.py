@@ -26,7 +26,12 @@ from __future__ import annotations
 import math
 
 import numba as nb
+from numba.core import types
+from numba.core.errors import TypingError
+from numba.extending import overload
 
+from ..laws.pacejka import mf6_lanes
+from ..laws.pacejka.mf6_lanes import mf6_relax
 from ..laws.pacejka.mf_kernel import mf_combined, mf_combined4, mf_pure, mf_pure4, mf_relax, mf_stiffness  # noqa: F401
 from ..vecmath import atan4
 from .layout import P, S
@@ -52,16 +57,29 @@ def steer_rotation(delta):
 
 
 @nb.njit(cache=False, inline='always')
-def relaxation(p, fz, mf_in, mf_out, c, hub_k=0.0):
+def relaxation(p, fz, mf_in, mf_out, c, hub_k, cl, relax_out):
     """``(σκ, σα)`` of the contact at the load ``fz`` per tyre, floored at ``SIGMA_MIN``.
 
     The file's σκ is the whole longitudinal lag of the tyre, carcass and contact in series
     (Pacejka 2006, §7.2: σκ = K_xκ / C_x). The twin models the paper's compliance c explicitly
     between wheel centre and body (``hub_k``, per tyre), so the contact keeps only the rest,
-    ``σκ − K_xκ/c``: the series compliance of the vehicle equals the file's, not twice it."""
+    ``σκ − K_xκ/c``: the series compliance of the vehicle equals the file's, not twice it. MF 5.2 files give σ
+    by their PTX/PTY coefficients (``c``, :func:`mf_relax`), MF 6.x files as K/C of their carcass stiffnesses at
+    the inflation pressure (``cl``, :func:`mf6_relax`, into ``relax_out``): where the file's C_x is the twin's c,
+    the hub compliance holds the whole longitudinal lag and the contact keeps the floor."""
     smin = p[P.SIGMA_MIN]
     if fz <= 0.0:
         return smin, smin
+    if p[P.LANES_MF6] > 0.5:
+        mf_in[0] = fz
+        mf6_relax(mf_in, cl, relax_out)
+        sk = relax_out[0]
+        sa = relax_out[1]
+        if hub_k > 0.0:
+            sk -= relax_out[2] / hub_k
+        sk = sk if sk > smin else smin
+        sa = sa if sa > smin else smin
+        return sk, sa
     mf_in[0] = 0.0
     mf_in[1] = 0.0
     mf_in[2] = 0.0
@@ -191,6 +209,85 @@ def forces4(p, fz, lanes_in, lanes_out, work, vxw, mf_in, mf_out, c):
         else:
             lanes_out[w] = 0.0
             lanes_out[4 + w] = 0.0
+
+
+@nb.njit(cache=False, inline='always')
+def forces4_lanes(p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, cl, kernel, with_moments):
+    """:func:`forces4` by a steady-state lane ``kernel`` of :mod:`tractionosc.laws.pacejka.mf6_lanes` (an MF 6.x
+    file, or any file whose moments enter the plant): ``(F_x, F_y)`` of each position to ``lanes_out`` as there,
+    and, ``with_moments``, its ``(M_z, M_y)`` (all its tyres, ISO-W, the right side's mirrored) to ``moments[w]``,
+    ``moments[4 + w]``. Inputs as :func:`forces4` (κ, then tan α: the kernels take no tangent); the speed |v_x|
+    (the kernels run forwards; the sign of the slips carries the direction); the inflation pressure is in the
+    kernels' coefficients ``cl`` (``P.INFLATION`` the same). Camber is 0 (the twin's wheels stay upright) and turn slip off. A mirrored file gives
+    ``F_y(α) → −F_y(−α)`` and ``M_z(α) → −M_z(−α)``; F_x and M_y are even in the side. A wheel off the ground gets
+    0 (its lane the static load, to stay finite)."""
+    for w in range(4):
+        n = p[P.N_TIRES + w]
+        ta = lanes_in[4 + w]
+        l_in[w] = lanes_in[w]
+        l_in[4 + w] = -ta if p[P.MIRROR + w] > 0.5 else ta
+        l_in[8 + w] = fz[w] / n if fz[w] > 0.0 else p[P.FZ0 + w] / n
+        l_in[12 + w] = abs(vxw[w])
+    kernel(l_in, cl, l_out, work)
+    for w in range(4):
+        n = p[P.N_TIRES + w]
+        loaded = fz[w] > 0.0
+        sign = -1.0 if p[P.MIRROR + w] > 0.5 else 1.0
+        lanes_out[w] = n * l_out[w] if loaded else 0.0
+        lanes_out[4 + w] = n * sign * l_out[4 + w] if loaded else 0.0
+        if with_moments:
+            moments[w] = n * sign * l_out[8 + w] if loaded else 0.0
+            moments[4 + w] = n * l_out[12 + w] if loaded else 0.0
+
+
+# ---- the tyre kernels the plant is compiled with (one per module: :mod:`.compiled`, :func:`kernel_name`) ------
+# ``c`` the MF 5.2 coefficients (``P.MF_OFF``), ``cl`` the lane kernels' (``P.LANES_OFF``).
+#: the tyre kernels by number: the compiled module's constant ``TYRES`` picks one (:func:`tyres`)
+KERNELS = ("mf52", "mf52_moments_combined", "mf52_moments_pure", "mf6_combined", "mf6_pure", "mf6_moments_combined",
+           "mf6_moments_pure")
+#: each lane kernel's function of :mod:`tractionosc.laws.pacejka.mf6_lanes` and whether it gives the moments
+LANE_KERNELS = {"mf52_moments_combined": ("mf52_combined4", True), "mf52_moments_pure": ("mf52_pure4", True),
+                 "mf6_combined": ("mf6_forces_combined4", False), "mf6_pure": ("mf6_forces_pure4", False),
+                 "mf6_moments_combined": ("mf6_combined4", True), "mf6_moments_pure": ("mf6_pure4", True)}
+
+
+def tyres(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf_in, mf_out, c, cl):
+    """The tyre kernel number ``kind`` of :data:`KERNELS`. In compiled code ``kind`` is a compile-time constant and
+    the overload below types that kernel alone, so a module compiles one; this body is the uncompiled form
+    (``NUMBA_DISABLE_JIT=1``, the benchmark's baseline)."""
+    name = KERNELS[kind]
+    if name == "mf52":
+        forces4(p, fz, lanes_in, lanes_out, work, vxw, mf_in, mf_out, c)
+        return
+    kernel, with_moments = LANE_KERNELS[name]
+    forces4_lanes(p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, cl, getattr(mf6_lanes, kernel),
+                  with_moments)
+
+
+@overload(tyres, inline='always')
+def _tyres(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf_in, mf_out, c, cl):
+    if not isinstance(kind, types.IntegerLiteral):
+        raise TypingError("tire.tyres needs its kernel number as a compile-time constant")
+    name = KERNELS[kind.literal_value]
+    if name == "mf52":
+        def mf52(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf_in, mf_out, c, cl):
+            forces4(p, fz, lanes_in, lanes_out, work, vxw, mf_in, mf_out, c)
+        return mf52
+    kernel_fn, with_moments = getattr(mf6_lanes, LANE_KERNELS[name][0]), LANE_KERNELS[name][1]
+
+    def lanes(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf_in, mf_out, c, cl):
+        forces4_lanes(p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, cl, kernel_fn, with_moments)
+    return lanes
+
+
+def kernel_name(p) -> str:
+    """The tyre kernel a parameter vector asks for (of :data:`KERNELS`): ``mf52`` (the MF 5.2 forces of
+    :func:`forces4`), else a lane kernel: ``mf52_moments_combined``, ``mf6_pure``, ``mf6_moments_combined`` …"""
+    if p[P.LANES_ON] < 0.5:
+        return "mf52"
+    family = "mf6" if p[P.LANES_MF6] > 0.5 else "mf52"
+    moments = "_moments" if p[P.MOMENTS_ON] > 0.5 else ""
+    return f"{family}{moments}_{'combined' if p[P.MF_COMBINED] > 0.5 else 'pure'}"
 
 
 @nb.njit(cache=False, inline='always')

@@ -68,8 +68,9 @@ class BusTwin:
     def compiled(self):
         """The compiled plant composed with this twin's controllers (:func:`.compiled.compiled`)."""
         from .compiled import compiled
+        from .tire import kernel_name
 
-        return compiled(self.chain)
+        return compiled(self.chain, kernel_name(self.p))
 
     @classmethod
     def from_scenario(cls, scenario: str | Scenario, *, overrides: Mapping[str, Any] | None = None,
@@ -108,10 +109,16 @@ class BusTwin:
                                  coherence=bp.road.coherence, separation=separation, decay=bp.road.coherence_decay)
         path = path_polyline(sc.segments, extra_straight=length)
         tyre = tire_data(bp, bp.road.mu)
+        if (tyre.mf6 or bp.mechanisms.tyre_moments) and sc.tire_law is not None:
+            # the law's lateral force is the MF 5.2 kernel's pure F_y (tire_law.py); the lane kernels of an MF 6.x
+            # file or of the tyre's moments do not take a §2 law
+            raise UserInputError(f"scenario {sc.id} has a [tire_law], which replaces the MF 5.2 kernel's F_x; it "
+                                 f"does not combine with {'an MF 6.x file' if tyre.mf6 else 'mechanisms.tyre_moments'}",
+                                 source=sc.source, field="tire_law",
+                                 allowed="no [tire_law] with an MF 6.x file or mechanisms.tyre_moments = true")
         tables = Tables(road=road, path_xy=path, path_ds=PATH_DS, profile=sc.table, mf=tyre.coefficients, law=sc.tire_law,
                         brake_law=sc.brake_law)
-        p = parameter_vector(bp, tables, scenario=sc, controllers=controllers, mf_combined=tyre.combined,
-                             tire_side=tyre.side, tire_radius=tyre.radius)
+        p = parameter_vector(bp, tables, scenario=sc, controllers=controllers, tyre=tyre)
         from .controllers import BuildContext, memories
 
         parts = memories(list(controllers), BuildContext(bp, sc, lay, {}, PATH_DS))

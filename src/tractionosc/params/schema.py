@@ -93,7 +93,11 @@ class Tire(BaseModel):
     vertical_stiffness: float = quantity("stiffness", "radial stiffness per tyre", gt=0)
     vertical_damping: float = quantity("damping", "radial damping per tyre", ge=0)
     longitudinal_stiffness: float = quantity("stiffness", "paper's c: longitudinal compliance per tyre", gt=0)
-    rolling_resistance: float = quantity("dimensionless", "rolling resistance coefficient", ge=0, lt=0.05)
+    rolling_resistance: float = quantity("dimensionless", "rolling resistance coefficient (the twin's M_y = -f F_z "
+                                         "R_l; with mechanisms.tyre_moments the .tir file's M_y instead)", ge=0, lt=0.05)
+    inflation_pressure: float | None = quantity("pressure", "inflation pressure of an MF 6.1 / 6.2 .tir file's "
+                                                "pressure model (omitted: the file's INFLPRES)", default=None,
+                                                gt=0, le=2.0e6)
     low_speed_damping: float = quantity("damping", "carcass damping of the contact deflection below 2 m/s, per tyre",
                                         ge=0)
     front_wheel_inertia: float = quantity("inertia", "spin inertia of one front wheel with tyre", gt=0)
@@ -249,6 +253,10 @@ class Mechanisms(BaseModel):
     windup_damping: float = quantity("torsional_damping", "the bushings' damping of that pitch", default=4.0e3,
                                      ge=0, le=1.0e7)
 
+    tyre_moments: bool = Field(False, description="the .tir file's moments enter the plant: the aligning moment "
+                               "M_z on the body's yaw (and the steering torque output), the rolling-resistance "
+                               "moment M_y on the wheels' spin instead of tire.rolling_resistance")
+
     @model_validator(mode="after")
     def _windup_links(self) -> "Mechanisms":
         if self.axle_windup and not self.anti_squat:
@@ -264,7 +272,8 @@ class Mechanisms(BaseModel):
 #: (``tests/test_bus_regression.py`` pins its figures; ``--set`` each to measure what the mechanisms change).
 MECHANISMS_OFF: dict[str, object] = {
     "mechanisms.tilted_contact": False, "mechanisms.enveloping": False, "mechanisms.anti_squat": False,
-    "mechanisms.load_dependent_radius": False, "mechanisms.axle_windup": False, "road.coherence": "independent"}
+    "mechanisms.load_dependent_radius": False, "mechanisms.axle_windup": False, "mechanisms.tyre_moments": False,
+    "road.coherence": "independent"}
 
 
 class Sensors(BaseModel):

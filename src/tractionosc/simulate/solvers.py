@@ -20,17 +20,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import TractionoscError, UserInputError
+from ..errors import SolverError, UserInputError  # noqa: F401  (SolverError lives in errors; imported from here too)
 from ..io_utils import deferred_interrupts
 
 METHODS = {"dopri5": 0, "rk4": 1, "ros2": 2}
 SOLVERS = ("auto", "dopri5", "rk4", "ros2", "radau")
 ORDERS = {"dopri5": 5, "rk4": 4, "ros2": 2, "radau": 5}
 _NO_MEMORY = np.zeros(0)
-
-
-class SolverError(TractionoscError):
-    """The integration failed; the message says where and why."""
 
 
 @dataclass(frozen=True)

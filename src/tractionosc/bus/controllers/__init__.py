@@ -1,6 +1,6 @@
 """Controllers of the twin: parts with their own states, parameters and outputs, composed with the plant.
 
-The plant is ``f(t, x, u, p)`` (:func:`tractionosc.bus.plant.plant`); the signal vector ``u``
+The plant is ``f(t, x, u, p)`` (:func:`tractionosc.bus.plant.plant_into`); the signal vector ``u``
 (:data:`tractionosc.bus.layout.U`) is written by a chain of controllers, each a module of this package that
 defines
 

@@ -78,6 +78,12 @@ def _coefficient_names() -> tuple[str, ...]:
 COEFFICIENTS: tuple[str, ...] = _coefficient_names()
 
 
+def _carcass_keys() -> tuple[str, ...]:
+    from .vertical import CARCASS_KEYS
+
+    return CARCASS_KEYS
+
+
 def coefficient_vector(c: Mapping[str, float]) -> np.ndarray:
     """A tyre's coefficients (:func:`.steady_state.coefficient_set`) as the vector the kernels read."""
     return np.array([float(c[name]) for name in COEFFICIENTS])
@@ -180,6 +186,101 @@ def loaded_radius_62(Y, p, tol, RL, RHO, OK):
 
 SHIPPED = Path(__file__).with_name("mf6_kernel.py")
 
+# ---- the four-point kernels of vehicle models (:mod:`.mf6_lanes`) ----------------------------------
+#: inputs of one lane (one wheel): slip κ, tan α, load F_z > 0, forward speed |V_x| ≥ 0; the inflation pressure is
+#: the coefficient ``PRESSURE`` (one for the vehicle's run: whatever depends on it alone is computed once a call)
+LANE_INPUTS = ("kappa", "tan_alpha", "fz", "vx")
+LANE_OUTPUTS = ("fx", "fy", "mz", "my")
+#: the lane kernels' coefficient vector: :data:`COEFFICIENTS` (the same indices), then the carcass stiffnesses
+#: that the MF 6.x relaxation lengths need, then the inflation pressure of the run
+LANE_COEFFICIENTS: tuple[str, ...] = (COEFFICIENTS + tuple(k for k in _carcass_keys() if k not in COEFFICIENTS)
+                                      + ("PRESSURE",))
+LANES_SHIPPED = Path(__file__).with_name("mf6_lanes.py")
+
+
+def lane_variant_name(fittyp: float, combined: bool, moments: bool = True) -> str:
+    """``mf52_combined4``, ``mf6_forces_pure4`` …: the four-point kernel of a generation (FITTYP), slip mode and
+    outputs (all of :data:`LANE_OUTPUTS`, or the forces alone)."""
+    family = "mf52" if fittyp in (5.0, 6.0, 21.0) else "mf6"
+    return f"{family}_{'' if moments else 'forces_'}{'combined' if combined else 'pure'}4"
+
+
+#: the lane kernels shipped: (FITTYP, combined, moments); MF 5.2's forces alone are :mod:`.mf_kernel`'s
+LANE_VARIANTS = tuple((f, c, m) for f, m in ((6.0, True), (61.0, False), (61.0, True)) for c in (True, False))
+
+
+def _lane_symbols():
+    kappa, tan_alpha = sp.Symbol("kappa", real=True), sp.Symbol("tan_alpha", real=True)
+    fz, vx = sp.Symbol("fz", positive=True), sp.Symbol("vx", nonnegative=True)
+    p_syms = tuple(sp.Symbol(f"c_{n}", positive=True) if n == "PRESSURE" else sp.Symbol(f"c_{n}", real=True)
+                   for n in LANE_COEFFICIENTS)
+    return (kappa, tan_alpha, fz, vx), p_syms
+
+
+def lane_exprs(fittyp: float, combined: bool) -> list[sp.Expr]:
+    """:data:`LANE_OUTPUTS` of one wheel, as SymPy expressions of :data:`LANE_INPUTS` and the coefficients.
+
+    The modes a vehicle model runs: the file's slip mode, no turn slip, the limit checks' E ≤ 1 (the input
+    clamps and the low-speed model are the vehicle model's own business), camber 0, α = atan(tan α) (so the
+    model's tan α enters without a tangent), a forward speed ≥ 0 (the caller mirrors backward running)."""
+    (kappa, tan_alpha, fz, vx), p_syms = _lane_symbols()
+    p = p_syms[-1]
+    c = ss.Coefficients(dict(zip(LANE_COEFFICIENTS, p_syms)), FITTYP=fittyp)
+    modes = ss.Modes(combined=combined, turn_slip=False, limit_checks=True)
+    zero = sp.Integer(0)
+    i = ss.Inputs(c, modes, SYMPY, fz=fz, kappa=kappa, alpha=sp.atan(tan_alpha), gamma=zero, vx=vx, p=p, phi=zero,
+                  phit=zero, clip=sp.Integer(1))
+    out = ss.forces_and_moments(i, c, modes, SYMPY)
+    return [out[k] for k in LANE_OUTPUTS]
+
+
+def lane_relaxation_exprs() -> list[sp.Expr]:
+    """``(σ_κ, σ_α, K_xκ)`` of an MF 6.x tyre at load F_z and pressure p, zero slip and camber: σ = K/C with the
+    carcass stiffnesses C_x, C_y (:func:`.vertical.carcass_stiffness`; Besselink et al. 2010, (17)–(19))."""
+    from .vertical import carcass_stiffness
+
+    (kappa, tan_alpha, fz, vx), p_syms = _lane_symbols()
+    p = p_syms[-1]
+    c = ss.Coefficients(dict(zip(LANE_COEFFICIENTS, p_syms)), FITTYP=61.0)
+    modes = ss.Modes(combined=False, turn_slip=False, limit_checks=True)
+    zero = sp.Integer(0)
+    i = ss.Inputs(c, modes, SYMPY, fz=fz, kappa=zero, alpha=zero, gamma=zero, vx=sp.Integer(1), p=p, phi=zero,
+                  phit=zero, clip=sp.Integer(1))
+    _, _, kxk = ss.fx_pure(i, c, modes, SYMPY)
+    kya = ss.fy_pure(i, c, modes, SYMPY).kya
+    cx, cy = carcass_stiffness(c, fz, i.dpi)
+    return [sp.Abs(kxk / cx), sp.Abs(kya / cy), kxk]
+
+
+def lanes_source() -> str:
+    """Python source of the four-point kernels (:mod:`.mf6_lanes`): per generation and slip mode, and the MF 6.x
+    relaxation lengths ``mf6_relax(y, p, out)`` with ``y = (F_z,)``."""
+    from ...codegen import HEADER, lane_function, numba_function
+
+    (kappa, tan_alpha, fz, vx), p_syms = _lane_symbols()
+    header = HEADER.replace("SymPy definitions; do not edit",
+                            "the Magic Formula equations of laws/pacejka/steady_state.py; do not edit:\n"
+                            "# regenerate with `python -m tractionosc.laws.pacejka.kernel6`")
+    parts = [header.replace("import numba\n", "import numba\n\nfrom tractionosc.vecmath import atan4, cos4, exp4, "
+                                               "sin4  # noqa: F401\n", 1)]
+    work = 0
+    for fittyp, combined, moments in LANE_VARIANTS:
+        exprs = lane_exprs(fittyp, combined)
+        text, size = lane_function(lane_variant_name(fittyp, combined, moments), "y, p, out, t",
+                                   exprs if moments else exprs[:2], (kappa, tan_alpha, fz, vx), p_syms, cache=False)
+        parts.append(text)
+        work = max(work, size)
+    parts.append(numba_function("mf6_relax", "y, p, out", lane_relaxation_exprs(), "out", None, (fz,), p_syms,
+                                sp.Symbol("t_unused")))
+    parts.insert(1, f"#: work-array length of the four-point functions\nLANE_WORK = {work}\n\n\n")
+    return "".join(parts).rstrip() + "\n"
+
+
+def lane_coefficient_vector(c: Mapping[str, float], pressure: float) -> np.ndarray:
+    """A tyre's coefficients (:func:`.steady_state.coefficient_set`) and the inflation pressure (Pa) of the run as the
+    vector the lane kernels read."""
+    return np.array([float(c[name]) for name in LANE_COEFFICIENTS[:-1]] + [float(pressure)])
+
 
 def kernel() -> ModuleType:
     """The kernel module (:mod:`.mf6_kernel`, the shipped text of :func:`kernel_source`)."""
@@ -202,5 +303,7 @@ def points(fittyp: float, modes: ss.Modes, c: Mapping[str, float], columns: Mapp
 
 
 if __name__ == "__main__":
+    LANES_SHIPPED.write_text(lanes_source())
+    print(f"wrote {LANES_SHIPPED}")
     SHIPPED.write_text(kernel_source())
     print(f"wrote {SHIPPED}")

@@ -138,13 +138,26 @@ def contact_patch(c: Mapping[str, float], fz: Any, dpi: Any) -> tuple[Any, Any]:
     return R0 * (c["Q_RA2"] * x + c["Q_RA1"] * np.sqrt(x)), w * (c["Q_RB2"] * x + c["Q_RB1"] * np.cbrt(x))
 
 
+#: the coefficients of :func:`carcass_stiffness` (MF 6.x files carry them; 0 where a file leaves them out)
+CARCASS_KEYS = ("LONGITUDINAL_STIFFNESS", "LATERAL_STIFFNESS", "PCFX1", "PCFX2", "PCFX3", "PCFY1", "PCFY2", "PCFY3")
+
+
+def carcass_stiffness(c: Mapping[str, float], fz: Any, dpi: Any) -> tuple[Any, Any]:
+    """``(C_x, C_y)``: the carcass's longitudinal and lateral stiffness at load ``fz`` and pressure increment
+    ``dpi`` (paper (17), (18)); arithmetic only, so it serves arrays and SymPy symbols alike."""
+    fz0p = c["LFZO"] * c["FNOMIN"]
+    dfz = (fz - fz0p) / fz0p
+    cx = c.get("LONGITUDINAL_STIFFNESS", 0.0) * (1 + c["PCFX1"] * dfz + c["PCFX2"] * dfz ** 2) * (1 + c["PCFX3"] * dpi)
+    cy = c.get("LATERAL_STIFFNESS", 0.0) * (1 + c["PCFY1"] * dfz + c["PCFY2"] * dfz ** 2) * (1 + c["PCFY3"] * dpi)
+    return cx, cy
+
+
 def relaxation(c: Mapping[str, float], fz: Any, gamma: Any, dpi: Any, kxk: Any, kya: Any) -> tuple[Any, Any, Any, Any]:
     """``(C_x, C_y, σ_x, σ_y)``: carcass stiffnesses (paper (17), (18)) and relaxation lengths σ = K/C (paper (19));
     MF 5.2: σ_κ and σ_α of the PTX/PTY coefficients (MF-Tyre 5.2 manual)."""
     fz0p = c["LFZO"] * c["FNOMIN"]
     dfz = (fz - fz0p) / fz0p
-    cx = c.get("LONGITUDINAL_STIFFNESS", 0.0) * (1 + c["PCFX1"] * dfz + c["PCFX2"] * dfz ** 2) * (1 + c["PCFX3"] * dpi)
-    cy = c.get("LATERAL_STIFFNESS", 0.0) * (1 + c["PCFY1"] * dfz + c["PCFY2"] * dfz ** 2) * (1 + c["PCFY3"] * dpi)
+    cx, cy = carcass_stiffness(c, fz, dpi)
     R0 = c["UNLOADED_RADIUS"]
     if c["FITTYP"] in (6.0, 21.0):
         sx = (c["PTX1"] + c["PTX2"] * dfz) * np.exp(-c["PTX3"] * dfz) * c["LSGKP"] * R0 * fz / c["FNOMIN"]
