@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from tractionosc.report.browser import browser_missing, chromium_page, inspect_page
-from tractionosc.report.figures import _pyplot
+from tractionosc.report.figures import pyplot
 from tractionosc.report.html import render_html
 from tractionosc.report.interactive import plotly_spec, reduce_for_display
 
@@ -42,7 +42,7 @@ def signals(seed: int) -> tuple[np.ndarray, list[np.ndarray]]:
 
 
 def plotly_page(n: int, path: Path) -> Path:
-    plt = _pyplot()
+    plt = pyplot()
     specs, md = {}, ["# Plotly page", ""]
     for i in range(n):
         t, lines = signals(i)

@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 
 from tractionosc.report.browser import browser_missing, inspect_page
-from tractionosc.report.figures import _pyplot, save_figure
+from tractionosc.report.figures import pyplot, save_figure
 from tractionosc.report.html import render_html, slug
 from tractionosc.report.interactive import collecting, decode, encode, plotly_spec, reduce_for_display
 
-plt = _pyplot()
+plt = pyplot()
 needs_browser = pytest.mark.skipif(browser_missing() is not None, reason=f"no browser here: {browser_missing()}")
 
 

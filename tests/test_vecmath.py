@@ -26,7 +26,7 @@ from tractionosc.codegen import lane_function, load_generated, numba_function
 
 
 @nb.njit(cache=False)
-def _apply(which, x, out):
+def apply_case(which, x, out):
     for i in range(0, x.shape[0], 4):
         if which == 0:
             vecmath.atan4(x[i:i + 4], out[i:i + 4])
@@ -56,7 +56,7 @@ def test_four_lane_functions_are_within_4_ulp_of_libm(which, fn, lo, hi):
     x = np.concatenate([rng.uniform(lo, hi, 40_000), [0.0, -0.0, np.inf, -np.inf, np.nan, 1.0, -1.0, 0.5]])
     x = x[: len(x) // 4 * 4]
     out = np.empty_like(x)
-    _apply(which, x, out)
+    apply_case(which, x, out)
     want = np.array([fn(v) if not (which in (1, 2) and math.isinf(v)) else math.nan for v in x])
     assert _ulp_error(out, want) <= 4.0
 
@@ -64,7 +64,7 @@ def test_four_lane_functions_are_within_4_ulp_of_libm(which, fn, lo, hi):
 def test_exp_overflows_and_underflows_like_libm():
     x = np.array([710.0, 1000.0, -746.0, -1000.0])
     out = np.empty(4)
-    _apply(3, x, out)
+    apply_case(3, x, out)
     assert np.array_equal(out, np.array([math.inf, math.inf, 0.0, 0.0]))
 
 

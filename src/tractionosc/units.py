@@ -90,7 +90,8 @@ def split_quantity(text: str, *, field: str | None = None, source: str | None = 
 
 
 @lru_cache(maxsize=1)
-def _registry():
+def registry():
+    """The one pint unit registry of the package (built on first use)."""
     import pint  # imported lazily: pint costs ~0.25 s and most commands never parse a quantity
 
     ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
@@ -141,7 +142,7 @@ def _parse_quantity(text: str, kind: str, *, field: str | None, source: str | No
 def _converted(number: float, unit: str, target: str, text: str, what: str, *, field, source) -> float:
     import pint
 
-    ureg = _registry()
+    ureg = registry()
     try:
         factor = (1.0 * ureg.parse_units(logger_unit(unit))).to(target).magnitude
     except pint.errors.DimensionalityError:
@@ -222,7 +223,7 @@ def unit_factor(unit: str, kind: str, *, what: str, field: str | None = None, so
         raise UserInputError(f"{what} has no unit: cannot tell whether it is a {label}", source=source, field=field,
                              allowed=allowed)
     try:
-        factor = float((1.0 * _registry().parse_units(logger_unit(unit))).to(target).magnitude)
+        factor = float((1.0 * registry().parse_units(logger_unit(unit))).to(target).magnitude)
     except pint.errors.DimensionalityError:
         raise UserInputError(f"{what} is in {unit}, not a {label}", source=source, field=field,
                              allowed=allowed) from None

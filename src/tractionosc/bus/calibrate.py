@@ -397,6 +397,49 @@ def calibrate_targets(targets_file, free_items: Sequence[str] | None = None, *,
 
 #: The road profiles (``road.seed``) the fitted twin is run on to measure how much the spectral shapes scatter
 #: from one road to another: the part of the misfit no parameter can remove.
+def fit(recording=None, *, targets=None, scenario: str | None = None, free: Sequence[str] = (), channel_map=None,
+        dbc=None, overrides: Mapping[str, Any] | None = None, params_file: str | None = None,
+        t_end: float | None = None, band=None, max_evaluations: int = 0, explain: bool = False,
+        progress: Callable[[int, float], None] | None = None) -> Fit:
+    """One entry for both fits, with every check of what goes with what (``tractionosc calibrate`` is this):
+    a ``recording`` with its ``scenario`` and at least one ``free`` parameter (:func:`calibrate`), or ``targets``
+    (:func:`calibrate_targets`; each target names its own scenario, so the recording's settings are refused).
+    ``max_evaluations`` 0 takes the default budget (60 runs for a recording, 300 for targets); ``band`` None the
+    default :data:`BAND`. Errors name the command line's options."""
+    check_fit(recording, targets=targets, scenario=scenario, free=free, channel_map=channel_map, dbc=dbc,
+              t_end=t_end, band=band, max_evaluations=max_evaluations, explain=explain)
+    if targets is not None:
+        return calibrate_targets(targets, list(free), overrides=overrides, params_file=params_file,
+                                 max_evaluations=max_evaluations or 300, progress=progress)
+    return calibrate(recording, scenario, list(free), channel_map=channel_map, dbc=dbc, overrides=overrides,
+                     params_file=params_file, t_end=t_end, band=band or BAND, explain=explain,
+                     max_evaluations=max_evaluations or 60, progress=progress)
+
+
+def check_fit(recording=None, *, targets=None, scenario=None, free: Sequence[str] = (), channel_map=None, dbc=None,
+              t_end=None, band=None, max_evaluations: int = 0, explain: bool = False, **_: Any) -> None:
+    """:func:`fit`'s checks of its settings alone (before any file is read or run is made)."""
+    if (recording is None) == (targets is None):
+        raise UserInputError("give a RECORDING or --targets, not both" if recording is not None else "nothing to fit to",
+                             field="RECORDING", allowed="a recording file, or --targets NAME_OR_FILE")
+    if targets is not None:
+        for given, name in ((scenario, "--scenario"), (channel_map, "--map"), (dbc, "--dbc"), (t_end, "--t-end"),
+                            (band, "--band"), (explain or None, "--explain")):
+            if given is not None:
+                raise UserInputError("applies to a recording, not to --targets (each target names its scenario)",
+                                     field=name)
+    elif scenario is None or not free:
+        raise UserInputError("a recording needs --scenario and at least one --free",
+                             field="--scenario" if scenario is None else "--free")
+    if isinstance(max_evaluations, bool) or not isinstance(max_evaluations, int) or max_evaluations < 0 \
+            or max_evaluations == 1:
+        raise UserInputError(f"got {max_evaluations}", field="--max-evaluations", allowed="an integer >= 2")
+    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
+        raise UserInputError(f"must be a finite time > 0, got {t_end}", field="--t-end")
+    if band is not None and not (0 <= band[0] < band[1] and math.isfinite(band[1])):
+        raise UserInputError(f"need 0 <= LOW < HIGH (finite), got {band[0]} {band[1]}", field="--band")
+
+
 ROAD_SEEDS = (101, 102, 103, 104, 105, 106)
 
 

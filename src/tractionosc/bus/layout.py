@@ -36,7 +36,9 @@ AXLES = ("front", "rear")
 DOCS_OF = {"S": "state", "P": "parameter", "O": "output", "M": "motor-table column"}
 
 
-def _enum(name: str, blocks: tuple[tuple[str, int], ...]) -> type[IntEnum]:
+def named_indices(name: str, blocks: tuple[tuple[str, int], ...]) -> type[IntEnum]:
+    """An :class:`~enum.IntEnum` of ``(name, length)`` blocks laid end to end: each member the first index of its
+    block, ``SIZE`` the total (the controllers lay out their own states and parameters with it)."""
     members, index = {}, 0
     for key, count in blocks:
         members[key] = index
@@ -75,7 +77,7 @@ STATE_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("WORK", 1, "J", "work done on the vehicle by motors, road profile and ride coupling"),
     ("DISSIPATED", 1, "J", "energy dissipated (tyres, brakes, dampers, drag, rolling resistance)"),
 )
-S = _enum("S", tuple((n, k) for n, k, _, _ in STATE_BLOCKS))
+S = named_indices("S", tuple((n, k) for n, k, _, _ in STATE_BLOCKS))
 S.MOTORS = S.SIZE  # type: ignore[attr-defined]  # first motor state
 
 # per-motor states, in this order of blocks of n (one entry per motor)
@@ -92,7 +94,7 @@ WINDUP_STATE_BLOCKS: tuple[tuple[str, str, str], ...] = (
 )
 
 # Parameter vector: per-wheel blocks have 4 entries (FL FR RL RR), per-axle blocks 2 (front, rear).
-P = _enum("P", (
+P = named_indices("P", (
     ("G", 1), ("MASS", 1), ("MASS_BODY", 1), ("SPRUNG_MASS", 1), ("IZ", 1), ("IY", 1), ("IX", 1),
     ("H_SPRUNG", 1), ("RHO_CDA", 1),
     ("WX", 4), ("WY", 4),                       # wheel positions from the CG (planar), m
@@ -130,7 +132,7 @@ P = _enum("P", (
 ))
 
 # Columns of one row of the motor table (its own values: ratio, inertia, drive line, envelope, current loop)
-M = _enum("M", (
+M = named_indices("M", (
     ("WHEEL", 1), ("RATIO", 1), ("J_ROTOR", 1), ("C_SHAFT", 1), ("D_SHAFT", 1), ("ETA_GEAR", 1), ("P_EPS_GEAR", 1),
     ("T_PEAK", 1), ("P_PEAK", 1), ("W_MAX", 1), ("T_REGEN", 1), ("P_REGEN", 1), ("W_FADE", 1), ("TAU_I", 1),
     ("KT_MOTOR", 1),
@@ -144,7 +146,7 @@ DRIVER_MODES = {"profile": 0, "speed": 1}
 # The signal vector u that the controllers write, in chain order, and the plant reads: the driver's pedals and
 # steering command, the friction brake commands per wheel, then per motor the requests that shape the torque
 # command (traction and regeneration factors, an additive torque) and the command itself (blocks of n).
-U = _enum("U", (("PEDAL", 1), ("BRAKE_PEDAL", 1), ("STEER_CMD", 1), ("FRICTION", 4)))
+U = named_indices("U", (("PEDAL", 1), ("BRAKE_PEDAL", 1), ("STEER_CMD", 1), ("FRICTION", 4)))
 U.MOTORS = U.SIZE  # type: ignore[attr-defined]
 MOTOR_SIGNAL_BLOCKS: tuple[tuple[str, float, str], ...] = (
     ("traction_factor", 1.0, "fraction of the pedal's motoring torque let through (traction control, 1: all)"),
@@ -175,7 +177,7 @@ OUTPUT_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("steer_torque", 1, "N*m", "the front tyres' aligning moments summed: the steering's load about the "
                                "vertical, kingpin offsets aside (0 unless mechanisms.tyre_moments)"),
 )
-O = _enum("O", tuple((n.upper(), k) for n, k, _, _ in OUTPUT_BLOCKS))
+O = named_indices("O", tuple((n.upper(), k) for n, k, _, _ in OUTPUT_BLOCKS))
 O.MOTORS = O.SIZE  # type: ignore[attr-defined]  # first motor output
 
 # per-motor outputs, blocks of n after the fixed ones

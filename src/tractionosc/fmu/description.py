@@ -48,9 +48,9 @@ class Variable:
 
 def base_unit_exponents(unit: str) -> dict[str, float]:
     """SI base-unit exponents (and ``rad``) of a unit text such as ``N*m*s/rad`` (``factor`` if not 1)."""
-    from ..units import _registry
+    from ..units import registry
 
-    ureg = _registry()
+    ureg = registry()
     u = ureg.parse_units(unit)
     out: dict[str, float] = {}
     rad = sum(e for name, e in u._units.items() if name == "radian")
@@ -70,9 +70,9 @@ def derivative_unit(unit: str) -> str:
     """The unit of a state's time derivative, written as our unit texts are (``m/s`` → ``m/s**2``)."""
     if not unit:
         return "1/s"
-    from ..units import _registry
+    from ..units import registry
 
-    u = _registry().parse_units(unit) / _registry().parse_units("s")
+    u = registry().parse_units(unit) / registry().parse_units("s")
     return f"{u:~C}"
 
 

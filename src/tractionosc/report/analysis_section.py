@@ -12,7 +12,7 @@ from ..analysis.hopf import find_hopf
 from ..laws import make_law
 from ..models import belt_oscillator
 from ..simulate import RunSettings, simulate
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 
 STRIBECK = {"k": 3.0, "V21": 1.0, "V22": 2.0}
 
@@ -36,7 +36,7 @@ def conclusions_lines(rows) -> list[str]:
 
 def stability_chart(path: Path) -> tuple[Path, list[str]]:
     """max Re λ over belt speed with the Hopf points; cycle amplitude by continuation and by simulation."""
-    plt = _pyplot()
+    plt = pyplot()
     law = make_law("stribeck-poly", STRIBECK)
     model = belt_oscillator(law, mass=1.0, stiffness=1.0, damping=0.0, belt_speed=0.3)
     points, branch = find_hopf(model, "belt_speed", 0.3, 2.7, guess={"x": float(law(0.3))})

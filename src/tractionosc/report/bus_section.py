@@ -9,7 +9,7 @@ from pathlib import Path
 from ..bus.layout import WHEELS
 from ..bus.metrics import TORQUE_THRESHOLD
 from ..bus.paper import driven_columns, motor_of
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 from .signal_figures import plot_psds
 
 
@@ -19,7 +19,7 @@ def _number(x: float) -> str:
 
 def scenario_figure(sid: str, run, path: Path) -> Path:
     """Trajectory, speed, wheel speeds, wheel torques, oscillation metric and tyre deflection (Figs. 4–15)."""
-    plt = _pyplot()
+    plt = pyplot()
     ds, m = run.ds, run.metric
     t = ds["time"].values
     fig, axes = plt.subplots(2, 3, figsize=(14, 7))
@@ -63,7 +63,7 @@ def scenario_figure(sid: str, run, path: Path) -> Path:
 
 def fragments_figure(run, path: Path, t0: float = 8.0, span: float = 3.0) -> Path:
     """Motor torque, wheel speed and tyre deflection over a 3 s fragment (the paper's Fig. 16)."""
-    plt = _pyplot()
+    plt = pyplot()
     ds = run.ds
     t = ds["time"].values
     sel = (t >= t0) & (t <= t0 + span)

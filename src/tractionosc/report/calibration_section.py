@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 
 FREE = ("drive.shaft_stiffness", "tire.longitudinal_stiffness", "brake.front_max_torque")
 
@@ -19,7 +19,7 @@ def _num(x: float) -> str:
 
 def shapes_figure(target, before: dict, after: dict, path: Path) -> Path:
     """Each channel's spectral shape: recording, twin at the starting values, twin fitted."""
-    plt = _pyplot()
+    plt = pyplot()
     n = len(target.channels)
     fig, axes = plt.subplots(1, n, figsize=(3.6 * n, 3.4), sharey=True)
     for ax, name in zip(np.atleast_1d(axes), target.channels):

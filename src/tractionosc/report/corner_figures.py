@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 
 
 def plot_corner_map(maps, path, *, title=""):
     """One panel per map of :func:`tractionosc.analysis.corner.corner_map`: ζ (diverging colours, clipped at ±0.2)
     over slip (log) and speed, the ζ = 0 contour (the Hopf points' locus) and the adhesion peak's slip."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, len(maps), figsize=(5.2 * len(maps), 4.2), squeeze=False)
     for m, ax in zip(maps, axes[0]):
         z = np.clip(m["damping"], -0.2, 0.2)

@@ -11,7 +11,7 @@ from ..analysis.stickslip import simulated_period
 from ..laws import make_law
 from ..models import belt_oscillator, drive_model
 from ..simulate import RunSettings, simulate
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 
 PERIOD_CASES = [(1.0, 0.6, 1.0, 1.0, 0.05), (1.0, 0.6, 1.0, 1.0, 0.2), (1.0, 0.6, 1.0, 1.0, 1.0),
                 (2.0, 1.0, 0.5, 3.0, 0.5), (1.5, 1.4, 2.0, 1.0, 1.0)]
@@ -33,7 +33,7 @@ def period_table() -> list[str]:
 
 def coulomb_figure(path: Path) -> Path:
     """Phase portrait and time history of the Coulomb belt oscillator's stick-slip cycle."""
-    plt = _pyplot()
+    plt = pyplot()
     model = belt_oscillator(make_law("coulomb", {"static": 1.0, "kinetic": 0.6}), mass=1.0, stiffness=1.0,
                             damping=0.0, belt_speed=0.2)
     ds = simulate(model, {"x": 0.0, "v": 0.0}, RunSettings(t_end=40.0, sample_rate=200.0))
@@ -58,7 +58,7 @@ def stribeck_figure(path: Path) -> tuple[Path, list[str]]:
     """Phase portraits at several belt speeds and the settled amplitude against belt speed (a sweep)."""
     from ..simulate.sweep import SweepPlan, read_summary, run_sweep
 
-    plt = _pyplot()
+    plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.0))
     law = make_law("stribeck-poly", STRIBECK)
     for vb in (1.2, 1.5, 1.8):
@@ -95,7 +95,7 @@ def stribeck_figure(path: Path) -> tuple[Path, list[str]]:
 
 def traction_figure(path: Path) -> Path:
     """Two runs of the traction model: steady slip on the rising branch, and past the hump."""
-    plt = _pyplot()
+    plt = pyplot()
     law = make_law("stribeck-poly", {"k": 40000.0, "V21": 0.5, "V22": 0.9})
     fig, axes = plt.subplots(3, 1, figsize=(9, 6.5), sharex=True)
     for torque in (3000.0, 5500.0):

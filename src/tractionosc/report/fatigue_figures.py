@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 
 
 def plot_damage(results, path, *, title=""):
     """One row per (channel, result): the rainflow matrix (range × mean, counts, log colour) and the load
     duration distribution (revolutions per torque bin; seconds where the input has no rotation)."""
-    plt = _pyplot()
+    plt = pyplot()
     shown = {}
     for channel, res in results:  # one picture per channel: its counts are the same for every component
         shown.setdefault(channel, res)

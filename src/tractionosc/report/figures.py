@@ -14,7 +14,8 @@ _LABELS = {"v": "sliding velocity v [m/s]", "s": "slip s [-]", "kappa": "longitu
            "omega": "wheel speed ω [rad/s]"}
 
 
-def _pyplot():
+def pyplot():
+    """matplotlib's pyplot on the Agg backend (files, never a window): the one way the package draws."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -34,7 +35,7 @@ def save_figure(fig: Any, path: str | Path, dpi: int = 120) -> Path:
         with atomic_path(path) as tmp:
             fig.savefig(tmp, dpi=dpi, format=fmt, bbox_inches="tight")
     finally:
-        _pyplot().close(fig)
+        pyplot().close(fig)
     return Path(path)
 
 
@@ -47,7 +48,7 @@ def law_curve(law: Law, low: float, high: float, n: int = 801) -> tuple[np.ndarr
 def plot_law(law: Law, path: str | Path, low: float | None = None, high: float | None = None,
              title: str | None = None) -> Path:
     """Draw one law over [low, high] (default: the family's example range) and save it."""
-    plt = _pyplot()
+    plt = pyplot()
     lo, hi = law.example_range if low is None or high is None else (low, high)
     x, y = law_curve(law, lo, hi)
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
@@ -105,7 +106,7 @@ def hysteresis_loop(law: Law, amplitude: float, frequency: float, periods: float
 def plot_tire(tire: MagicFormulaTire, path: str | Path, loads: Sequence[float] | None = None) -> Path:
     """Forces and moments of a Magic Formula tyre at several loads: F_x–κ, F_y–α, M_z–α (aligning), M_x–α
     (overturning), M_y–κ (rolling resistance) and the pneumatic trail t–α; the other slip zero, ISO-W signs."""
-    plt = _pyplot()
+    plt = pyplot()
     fz0 = tire.nominal_load
     loads = list(loads) if loads else [0.5 * fz0, fz0, 1.5 * fz0]
     kappa = np.linspace(-1.0, 1.0, 801)

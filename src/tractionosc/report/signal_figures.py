@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 
 
 def plot_psds(curves, path, *, band=None, title="", normalise=False):
     """Overlaid PSDs of ``curves`` (label, PSD), the band shaded; normalised to each peak if asked."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.2))
     for name, p in curves:
         y = p.p / np.max(p.p) if normalise else p.p
@@ -26,7 +26,7 @@ def plot_psds(curves, path, *, band=None, title="", normalise=False):
 
 def plot_zones(t, x, zones, path, *, title="", ylabel=""):
     """A time history with its detector zones shaded and their confirmation times dashed."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(9, 3.4))
     ax.plot(t, x, lw=0.6)
     for z in zones:
@@ -42,7 +42,7 @@ def plot_zones(t, x, zones, path, *, title="", ylabel=""):
 def plot_zone_panels(panels, path, *, title=""):
     """One panel per ``(label, t, x, zones, truth)``: the signal, its zones (shaded, dashed where
     confirmed) and the true oscillation interval (a bar under the axis), when there is one."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(len(panels), 1, figsize=(9, 2.1 * len(panels)), squeeze=False)
     for ax, (label, t, x, zones, truth) in zip(axes[:, 0], panels):
         ax.plot(t, x, lw=0.4)

@@ -16,14 +16,14 @@ from ..signals.evaluation import car_recording_false_zones, evaluation_table, fo
 from ..signals.spectra import dominant_frequency, esd, welch
 from ..signals.timebase import inspect, resample
 from ..simulate import RunSettings, simulate
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 from .signal_figures import plot_zone_panels, plot_zones
 
 
 def simulated_spectra(path: Path) -> tuple[Path, list[str]]:
     """ESD of shaft torque, wheel speed and tyre (longitudinal) deflection of the traction model's
     transient: the paper's Fig. 17 form. The radial tyre deflection is in the bus section (it needs the twin)."""
-    plt = _pyplot()
+    plt = pyplot()
     law = make_law("stribeck-poly", {"k": 40000.0, "V21": 0.5, "V22": 0.9})
     model = drive_model(law, mode="traction", sprung_mass=4000.0, wheel_mass=400.0, stiffness=1.0e6, damping=2000.0,
                         wheel_inertia=30.0, rotor_inertia=70.0, shaft_stiffness=1.2e5, shaft_damping=50.0,
@@ -96,7 +96,7 @@ def worked_example(path: Path) -> tuple[Path, list[str]]:
     """The worked example on the shipped recordings: the car's time base and spectra, the truck's MDF decoded."""
     car = read_recording(recording_path("wheel_speeds.csv"))
     rep = inspect(car.channel("FL"))
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
     lines = [f"Car recording (comma2k19 RAV4, 60 s, four wheel speeds in m/s): {rep.samples} samples, median step "
              f"{rep.median_step * 1e3:.1f} ms, steps {rep.min_step * 1e3:.2f}–{rep.max_step * 1e3:.1f} ms, jitter "

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..bus.layout import WHEELS
 from ..bus.suppression import STRATEGY_SCENARIOS, format_optional
-from .figures import _pyplot, save_figure
+from .figures import pyplot, save_figure
 
 #: What the report compares: each strategy in the scenarios its targets name (``tractionosc suppress`` runs every
 #: strategy in every scenario).
@@ -23,7 +23,7 @@ def before_after_figure(strategy: str, sid: str, off, on, path: Path) -> Path:
     """Wheel torque of the driven wheels off and on, and their spectra (Welch, after the first second)."""
     from scipy.signal import welch
 
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(13, 4))
     driven = sorted(set(off.twin.layout.motor_wheels))
     for label, run, style in (("off", off, "-"), ("on", on, "-")):

@@ -112,7 +112,8 @@ def load_sweep(path: str | Path) -> SweepPlan:
     return plan
 
 
-def _apply(base: dict[str, Any], case: Mapping[str, Any], source: str, index: int) -> dict[str, Any]:
+def apply_case(base: dict[str, Any], case: Mapping[str, Any], source: str, index: int) -> dict[str, Any]:
+    """A copy of the run file ``base`` with case ``index``'s ``SECTION.KEY`` values put in (errors name ``source``)."""
     data = copy.deepcopy(base)
     for key, value in case.items():
         parts = key.split(".")
@@ -130,7 +131,7 @@ def _apply(base: dict[str, Any], case: Mapping[str, Any], source: str, index: in
 
 def case_config(plan: SweepPlan, index: int) -> SimulationConfig:
     """The run of case ``index``: the base run file with the case's values."""
-    data = _apply(plan.base, plan.cases[index], plan.source, index)
+    data = apply_case(plan.base, plan.cases[index], plan.source, index)
     try:
         return build_simulation(data, source=plan.base_path)
     except UserInputError as exc:

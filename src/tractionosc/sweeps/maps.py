@@ -155,9 +155,9 @@ def map_json(ds) -> dict[str, Any]:
 def plot_map(ds, path: str | Path) -> Path:
     """Simulated amplitude and linear drive-line damping side by side, each with the contour ζ = 0 and the
     unsafe cells (by the map's metric) marked."""
-    from ..report.figures import _pyplot, save_figure
+    from ..report.figures import pyplot, save_figure
 
-    plt = _pyplot()
+    plt = pyplot()
     x, y = ds["x"].values, ds["y"].values
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.6), sharey=True)
     first = (("damage_per_km", "worst damage per km of reducer and shaft [1/km]", "magma")

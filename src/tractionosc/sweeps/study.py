@@ -131,9 +131,9 @@ def run_file_study(path: str | Path, keys: list[str], cases: list[dict], *, sett
 
 def _run_file_config(study: Study, index: int):
     from ..simulate.config import build_simulation
-    from ..simulate.sweep import _apply
+    from ..simulate.sweep import apply_case
 
-    data = _apply(study.base, study.cases[index], study.target, index)
+    data = apply_case(study.base, study.cases[index], study.target, index)
     try:
         return build_simulation(data, source=study.target)
     except UserInputError as exc:

@@ -29,7 +29,7 @@ import numpy as np
 from scipy import signal as sps
 
 from ...params.schema import ActiveDamping
-from ..layout import TORQUE_OFFSET, M, S, _enum, motor_row, motor_wheel, n_motors, signal
+from ..layout import TORQUE_OFFSET, M, S, named_indices, motor_row, motor_wheel, n_motors, signal
 from . import ecu
 
 NAME = "active_damping"
@@ -41,7 +41,7 @@ STATES = (("ad_torque", "motor", "N*m", "active damping's torque correction at t
 OUTPUTS = (("active_damping_torque", "motor", "N*m", "active damping's torque correction at the rotor"),)
 
 SIGNALS = {"speed_difference": 0, "wheel_speed": 1}
-Q = _enum("ActiveDampingParameters", (("SIGNAL", 1), ("GAIN", 1), ("MAX", 1), ("SOS", 6), ("ZI", 2)))
+Q = named_indices("ActiveDampingParameters", (("SIGNAL", 1), ("GAIN", 1), ("MAX", 1), ("SOS", 6), ("ZI", 2)))
 # memory of one motor: the band-pass's two states, whether it has started, the FIFO of pending corrections
 W_FILTER, W_STARTED, W_PENDING, W_STRIDE = 0, 2, 3, 3 + ecu.MAX_DELAY
 

@@ -17,7 +17,7 @@ import numba as nb
 import numpy as np
 
 from ...params.schema import Driver
-from ..layout import DRIVER_MODES, PROFILE_COLS, P, S, U, _enum
+from ..layout import DRIVER_MODES, PROFILE_COLS, P, S, U, named_indices
 
 NAME = "driver"
 ROLE = "first"
@@ -27,7 +27,7 @@ STATES = (("speed_int", "", "m", "integral of the speed error of the driver's PI
 OUTPUTS = (("pedal", "", "1", "accelerator pedal 0-1"), ("brake_pedal", "", "1", "brake pedal 0-1"))
 
 #: Columns of the driver's parameter block
-Q = _enum("DriverParameters", (("MODE", 1), ("KP", 1), ("KI", 1), ("STEER_MAX", 1), ("LOOKAHEAD_MIN", 1),
+Q = named_indices("DriverParameters", (("MODE", 1), ("KP", 1), ("KI", 1), ("STEER_MAX", 1), ("LOOKAHEAD_MIN", 1),
                                 ("LOOKAHEAD_TIME", 1), ("STEER_ON", 1), ("PROFILE_OFF", 1), ("PROFILE_N", 1),
                                 ("PATH_OFF", 1), ("PATH_N", 1), ("PATH_DS", 1)))
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from .. import brakes, drive
 from ..layout import (BRAKE_MODES, MOTOR_COMMAND, REGEN_FACTOR, TORQUE_OFFSET, TRACTION_FACTOR, U, M,
-                      _enum, motor_row, motor_wheel, n_motors, rotor, signal)
+                      named_indices, motor_row, motor_wheel, n_motors, rotor, signal)
 
 NAME = "powertrain"
 ROLE = "last"
@@ -29,7 +29,7 @@ Settings = None
 STATES = ()
 OUTPUTS = ()
 
-Q = _enum("PowertrainParameters", (("BRAKE_MODE", 1),))
+Q = named_indices("PowertrainParameters", (("BRAKE_MODE", 1),))
 
 
 def parameter_block(settings, ctx) -> np.ndarray:

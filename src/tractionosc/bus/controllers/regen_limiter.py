@@ -25,7 +25,7 @@ import numpy as np
 
 from ...params.schema import RegenLimiter
 from ...signals import detect
-from ..layout import REGEN_FACTOR, P, _enum, n_motors, rotor, signal, torque
+from ..layout import REGEN_FACTOR, P, named_indices, n_motors, rotor, signal, torque
 from . import ecu
 
 NAME = "regen_limiter"
@@ -41,7 +41,7 @@ OUTPUTS = (("regen_limit_factor", "motor", "1", "fraction of the regenerative to
 #: The detector's relative confirmation level (× the floor's amplitude), as ``tractionosc detect``'s default.
 THRESHOLD = 6.0
 
-Q = _enum("RegenLimiterParameters", (("FLOOR", 1), ("DOWN", 1), ("UP", 1), ("BACKOFF", 1), ("N_PERIOD", 1),
+Q = named_indices("RegenLimiterParameters", (("FLOOR", 1), ("DOWN", 1), ("UP", 1), ("BACKOFF", 1), ("N_PERIOD", 1),
                                       ("N_BLOCKS", 1), ("SOS", 12), ("ZI", 4), ("PAR", 11),
                                       ("BIAS", 0)))
 # memory of one motor after its detector block: the factor, the ceiling, the previous zone flag, the FIFO

@@ -14,7 +14,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from ...params.fields import FROZEN, quantity
-from ..layout import TRACTION_FACTOR, S, _enum, n_motors, signal
+from ..layout import TRACTION_FACTOR, S, named_indices, n_motors, signal
 
 
 class SpeedLimiter(BaseModel):
@@ -31,7 +31,7 @@ Settings = SpeedLimiter
 STATES = ()
 OUTPUTS = (("governor_factor", "", "1", "fraction of the motoring torque the speed limiter lets through"),)
 
-Q = _enum("SpeedLimiterParameters", (("MAX_SPEED", 1), ("BAND", 1)))
+Q = named_indices("SpeedLimiterParameters", (("MAX_SPEED", 1), ("BAND", 1)))
 
 
 def parameter_block(settings: SpeedLimiter, ctx) -> np.ndarray:

@@ -33,7 +33,7 @@ import numba as nb
 import numpy as np
 
 from ...params.schema import TractionControl
-from ..layout import TRACTION_FACTOR, P, S, _enum, motor_wheel, n_motors, signal
+from ..layout import TRACTION_FACTOR, P, S, named_indices, motor_wheel, n_motors, signal
 from . import ecu
 
 NAME = "traction_control"
@@ -46,7 +46,7 @@ OUTPUTS = (("tcs_factor", "motor", "1", "fraction of the motoring torque the tra
            ("tcs_measured_slip", "motor", "1", "slip the control unit measures (rotor speed over the ratio against "
                                                "the vehicle-speed estimate)"))
 
-Q = _enum("TractionControlParameters", (("METHOD", 1), ("THRESHOLD", 1), ("GAIN", 1), ("TARGET", 1), ("KP", 1),
+Q = named_indices("TractionControlParameters", (("METHOD", 1), ("THRESHOLD", 1), ("GAIN", 1), ("TARGET", 1), ("KP", 1),
                                          ("KI", 1)))
 METHODS = {"pi": 0, "threshold": 1}
 # memory of one motor: the integral, then the FIFO of pending cuts

@@ -1,0 +1,148 @@
+"""Studies over many runs: sweeps and design maps."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+
+from ..errors import UserInputError
+from .common import app, JSON_HELP, print_json, key_values
+
+
+@app.command()
+def sweep(target: str = typer.Argument(..., help="A bus scenario (id or file), an oscillator run file, or a sweep "
+                                               "file (TOML: base run file, [grid] or [[cases]], [sweep])."),
+          grid: List[str] = typer.Option([], "--grid", help="KEY=LO:HI:N (N values, units allowed) or KEY=A,B,C; "
+                                                            "repeat for the cartesian product."),
+          cases: Optional[Path] = typer.Option(None, "--cases", help="Cases file: CSV (header of keys) or TOML "
+                                                                     "[[cases]]."),
+          set_: List[str] = typer.Option([], "--set", help="Bus scenarios: a parameter KEY=VALUE held in every case."),
+          params: Optional[Path] = typer.Option(None, "--params", help="Bus scenarios: parameter file laid over the "
+                                                                       "preset."),
+          t_end: Optional[float] = typer.Option(None, "--t-end", help="End time of every run [s]."),
+          at: float = typer.Option(0.0, "--at", help="Bus scenarios: time of the operating point of the drive-line "
+                                                     "modes [s]."),
+          closed_loop: bool = typer.Option(False, "--closed-loop", help="Bus scenarios: drive-line modes of the "
+                                                                        "closed loop (controllers in it)."),
+          out: Path = typer.Option(..., "--out", help="The store (a folder: one Parquet file per case); a sweep "
+                                                      "file also writes one table (.nc, .parquet)."),
+          resume: bool = typer.Option(False, "--resume", help="Continue the study in --out: compute only the "
+                                                              "missing cases."),
+          scheduler: str = typer.Option("processes", "--scheduler", help="processes (local, no extra), local "
+                                                                         "(a Dask LocalCluster) or tcp://HOST:PORT."),
+          workers: Optional[int] = typer.Option(None, "--workers", help="Processes or Dask workers (default: all "
+                                                                        "cores; a sweep file's own setting)."),
+          progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar."),
+          as_json: bool = typer.Option(False, "--json", help="Print the table as JSON: one row per case, ordered "
+                                                             "by case.")) -> None:
+    """Run a study — a scenario or run file over a grid or list of cases — in parallel, each case stored as it
+    finishes; --resume continues a killed sweep."""
+    import os
+
+    from ..io_utils import check_output
+    from ..sweeps.api import is_sweep_file, plan_study
+
+    if workers is not None and workers < 1:
+        raise UserInputError(f"must be >= 1, got {workers}", field="--workers")
+    if out.suffix.lower() in (".nc", ".parquet"):  # one summary table of a sweep file, as before stores existed
+        from ..simulate.sweep import load_sweep, read_summary, run_sweep
+
+        if not is_sweep_file(target) or grid or cases or resume or scheduler != "processes":
+            raise UserInputError("a .nc or .parquet table is written for a sweep file on local processes; give a "
+                                 "store folder for --grid, --cases, --resume or Dask", field="--out")
+        check_output(out, suffixes=(".nc", ".parquet"))
+        plan = load_sweep(target)
+        with _case_bar(progress and not as_json, len(plan.cases)) as bar:
+            path = run_sweep(plan, out, workers=workers, progress=lambda d, n: bar(d, 0, n, math.nan))
+        if as_json:
+            print_json(read_summary(path))
+        else:
+            typer.echo(f"{path}: {len(plan.cases)} cases")
+        return
+    from ..sweeps import run_study
+    from ..sweeps.executors import check_scheduler
+
+    check_scheduler(scheduler)
+    study = plan_study(target, grids=grid, cases_file=cases, sets=key_values(set_, "--set"), t_end=t_end, at=at,
+                       closed_loop=closed_loop, params_file=str(params) if params else None)
+    n = workers or os.cpu_count() or 1
+    with _case_bar(progress and not as_json, len(study.cases)) as bar:
+        rows = run_study(study, out, scheduler=scheduler, workers=n, resume=resume,
+                         progress=lambda p: bar(p.done, p.failed, p.total, p.seconds_left))
+    if as_json:
+        print_json(rows)
+    else:
+        failed = sum(r["status"] == "failed" for r in rows)
+        typer.echo(f"{out}: {len(rows)} cases ({failed} failed)")
+
+
+def _case_bar(show: bool, total: int):
+    """A context giving ``update(done, failed, total, seconds_left)``: a progress bar of cases, or nothing."""
+    import contextlib
+
+    if not show:
+        return contextlib.nullcontext(lambda *a: None)
+
+    @contextlib.contextmanager
+    def bar():
+        from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+        with Progress(TextColumn("{task.fields[text]}"), BarColumn(), TimeElapsedColumn(),
+                      TextColumn("{task.fields[left]}")) as p:
+            task = p.add_task("cases", total=total, text=f"0/{total} cases", left="")
+
+            def update(done, failed, n, seconds_left):
+                left = "" if math.isnan(seconds_left) else f"{seconds_left:,.0f} s left"
+                p.update(task, completed=done, total=n, text=f"{done}/{n} cases, {failed} failed", left=left)
+
+            yield update
+
+    return bar()
+
+
+@app.command("map")
+def map_cmd(scenario: str = typer.Argument(..., help="Bus scenario (id or scenario file)."),
+            x: str = typer.Option(..., "--x", help="Horizontal axis: KEY=LO:HI:N (units allowed)."),
+            y: str = typer.Option(..., "--y", help="Vertical axis: KEY=LO:HI:N."),
+            metric: str = typer.Option("band_amplitude", "--metric", help="What decides a safe cell: "
+                                                                          "band_amplitude, drive_damping, zones or damage "
+                                                                          "(reducer and shaft, per km)."),
+            set_: List[str] = typer.Option([], "--set", help="A parameter KEY=VALUE held in every cell."),
+            params: Optional[Path] = typer.Option(None, "--params", help="Parameter file laid over the preset."),
+            t_end: Optional[float] = typer.Option(None, "--t-end", help="End time of every run [s]."),
+            at: float = typer.Option(0.0, "--at", help="Time of the operating point of the linearisation [s]."),
+            closed_loop: bool = typer.Option(False, "--closed-loop", help="Drive-line modes of the closed loop."),
+            out: Path = typer.Option(..., "--out", help="The map (netCDF .nc)."),
+            plot: Optional[Path] = typer.Option(None, "--plot", help="Also draw the map (.png, .svg, .pdf)."),
+            scheduler: str = typer.Option("processes", "--scheduler", help="processes, local (Dask LocalCluster) "
+                                                                           "or tcp://HOST:PORT."),
+            workers: Optional[int] = typer.Option(None, "--workers", help="Processes or Dask workers (default: "
+                                                                          "all cores)."),
+            as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """A design map: SCENARIO over a grid of two parameters, each cell simulated and linearised; the safe region
+    marked, the linear boundary (zero drive-line damping) beside the simulated amplitude."""
+    import os
+
+    from ..io_utils import check_output
+    from ..simulate.results import write_netcdf
+    from ..sweeps.maps import design_map, map_json, plot_map
+
+    if workers is not None and workers < 1:
+        raise UserInputError(f"must be >= 1, got {workers}", field="--workers")
+    check_output(out, suffixes=(".nc",))
+    if plot is not None:
+        check_output(plot, suffixes=(".png", ".svg", ".pdf"), field="--plot")
+    ds = design_map(scenario, x, y, metric=metric, sets=key_values(set_, "--set"), t_end=t_end, at=at,
+                    closed_loop=closed_loop, params_file=str(params) if params else None, scheduler=scheduler,
+                    workers=workers or os.cpu_count() or 1)
+    write_netcdf(ds, out)
+    if plot is not None:
+        plot_map(ds, plot)
+    if as_json:
+        print_json(map_json(ds))
+    else:
+        safe = int(ds["safe"].values.sum())
+        typer.echo(f"{out}: {ds.sizes['y']} × {ds.sizes['x']} cells, {safe} safe by {metric}")
