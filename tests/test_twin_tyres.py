@@ -179,20 +179,25 @@ def test_the_mf52_lane_kernel_gives_the_mf52_kernel_s_forces():
 
 
 def test_the_aligning_moment_of_a_turn_loads_the_steering_and_the_balance_closes():
-    """In the dry turn with an MF 6.2 file and the moments on: the steering torque is the front wheels' M_z, and it
-    opposes the steer angle (the self-aligning torque: positive trail), while M_z enters the yaw and its power
-    M_z r the balance."""
-    twin = BusTwin.from_scenario("turn-accel-dry", overrides={"tire.tir_file": str(MF62),
-                                                              "mechanisms.tyre_moments": True}, t_end=8.0)
+    """In a turn on a dry road with an MF 6.2 file and the moments on: the steering torque is the front wheels' M_z,
+    and it opposes the steer angle (the self-aligning torque: positive trail), while M_z enters the yaw and its
+    power M_z r the balance. (`turn-regen-ice` at μ 0.8: the chain of controllers of `_coast`, one compiled module.)"""
+    twin = BusTwin.from_scenario("turn-regen-ice", overrides={"tire.tir_file": str(MF62), "road.mu": 0.8,
+                                                              "mechanisms.tyre_moments": True})
     t, y, *_ = twin.integrate()
     assert twin.power_balance(y)["power_balance_residual"] < 1e-4
     out = twin.outputs(t, y)
     mz = out[:, O.MZ:O.MZ + 4]
     steer_torque, delta = out[:, O.STEER_TORQUE], out[:, O.STEER_ANGLE]
     np.testing.assert_allclose(steer_torque, mz[:, 0] + mz[:, 1], rtol=1e-12, atol=1e-9)
+    brake = twin.dataset(t, y, np.zeros(4, dtype=np.int64), 0, 0.0)["brake_pedal"].values > 0
     turning = np.abs(delta) > 0.02
-    assert turning.sum() > 100
-    assert np.mean(np.sign(steer_torque[turning]) == -np.sign(delta[turning])) > 0.95
+    driving = turning & ~brake
+    assert driving.sum() > 100
+    # rolling into the turn the aligning torque opposes the steer angle everywhere; braking in it, the combined
+    # slip's F_x arm (s F_x of M_z) and the falling lateral force turn it round at times, as a tyre does
+    assert np.all(np.sign(steer_torque[driving]) == -np.sign(delta[driving]))
+    assert np.mean(np.sign(steer_torque[turning]) == -np.sign(delta[turning])) > 0.75
     assert np.median(np.abs(steer_torque[turning])) > 100.0  # N·m: a bus's front axle, not rounding
 
 

@@ -17,6 +17,7 @@ from typing import Mapping
 
 import numpy as np
 
+from .. import checks
 from ..models.base import SymbolicModel
 from ..simulate.solvers import run_segment
 from .hopf import AnalysisError, HopfPoint, SymbolicDerivatives, fold_value
@@ -149,6 +150,7 @@ def continue_cycles(model: SymbolicModel, hopf: HopfPoint, low: float, high: flo
                     parameters: Mapping[str, float] | None = None, max_points: int = 200,
                     first_offset: float | None = None, step: float | None = None) -> CycleBranch:
     """Continue the cycles born at ``hopf`` within [low, high] (amplitude and period against the parameter)."""
+    checks.count(max_points, "--max-points")
     param = hopf.param
     flow = Flow(model, param)
     deriv = SymbolicDerivatives(model, param)

@@ -357,6 +357,17 @@ MAX_STATES = 20
 MAX_RANGE = 1e12
 
 
+def check_continuation(model: SymbolicModel, param: str, low: float, high: float) -> None:
+    """Refuse, before any work, a parameter the system does not have, a range that is not ``LOW < HIGH``, and
+    what :func:`check_analysis_size` refuses."""
+    if param not in model.parameters:
+        raise UserInputError(f"unknown parameter {param!r}", field="--param", allowed=", ".join(model.parameters))
+    if not (isinstance(low, (int, float)) and isinstance(high, (int, float)) and math.isfinite(low)
+            and math.isfinite(high) and low < high):
+        raise UserInputError(f"need finite LOW < HIGH, got {low} {high}", field="--range")
+    check_analysis_size(model, low, high)
+
+
 def check_analysis_size(model: SymbolicModel, low: float, high: float) -> None:
     """Refuse, before any work, a system too large for the symbolic analysis or a range it cannot walk."""
     n = len(model.state_names)
@@ -372,7 +383,7 @@ def find_hopf(model: SymbolicModel, param: str, low: float, high: float, *,
               guess: Mapping[str, float] | np.ndarray | None = None, parameters: Mapping[str, float] | None = None,
               branch: Branch | None = None) -> tuple[list[HopfPoint], Branch]:
     """Hopf points on the equilibrium branch from ``low`` to ``high`` (see module docstring)."""
-    check_analysis_size(model, low, high)
+    check_continuation(model, param, low, high)
     deriv = SymbolicDerivatives(model, param)
     branch = branch or follow_equilibria(model, param, low, high, guess=guess, parameters=parameters, deriv=deriv)
     p = _pvec(model, parameters)

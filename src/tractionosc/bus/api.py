@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
+from .. import checks
 from ..errors import UserInputError
 from ..simulate.results import write_netcdf
 from .scenario import load_scenario, scenario_ids
@@ -49,6 +50,8 @@ def simulate_scenario(id_or_path: str | Path, out: str | Path, *, overrides: Map
     """Run a scenario and write the §9.1 netCDF file ``out``; nothing is written on failure."""
     from .twin import BusTwin
 
+    checks.positive_time(t_end)
+
     out = Path(out)
     if out.suffix.lower() not in (".nc", ".nc4", ".netcdf"):
         raise UserInputError(f"output must be a netCDF file (.nc), got {out.name!r}", field="--out")
@@ -78,6 +81,8 @@ def scenario_modes(id_or_path: str | Path, *, at: float = 0.0, overrides: Mappin
     from .modes import drive_line_modes, modes
     from .twin import BusTwin
 
+    if not (isinstance(at, (int, float)) and math.isfinite(at)):
+        raise UserInputError(f"--at must be a finite time, got {at}", field="--at")
     twin = BusTwin.from_scenario(id_or_path, overrides=overrides, params_file=params_file)
     loop = ("sampled-data" if twin.ecu_dt > 0 else "closed") if closed_loop else "open"
     found = modes(twin, at, closed_loop=closed_loop)
@@ -134,6 +139,7 @@ def suppress_scenarios(scenarios: list[str] | None = None, strategies: list[str]
     :func:`.suppression.suppress`."""
     from .suppression import STRATEGIES, check_strategies, suppress
 
+    checks.positive_time(t_end)
     chosen = check_strategies(strategies or list(STRATEGIES))
     ids = list(scenarios or scenario_ids())
     for sid in ids:

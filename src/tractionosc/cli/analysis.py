@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import List, Optional
 
 import typer
 
+from .. import checks
 from ..errors import UserInputError
 from .common import app, JSON_HELP, print_json
 
@@ -79,13 +79,6 @@ def _system_and_guess(file: Path):
     return model, guess_of(data, model, str(file))
 
 
-def _range_check(param: str, low: float, high: float, model) -> None:
-    if param not in model.parameters:
-        raise UserInputError(f"unknown parameter {param!r}", field="--param", allowed=", ".join(model.parameters))
-    if not (math.isfinite(low) and math.isfinite(high) and low < high):
-        raise UserInputError(f"need finite LOW < HIGH, got {low} {high}", field="--range")
-
-
 @app.command()
 def hopf(file: Path = typer.Argument(..., help="System file (TOML): [system], [parameters], [equations], [guess]."),
          param: str = typer.Option(..., "--param", help="Parameter to vary."),
@@ -95,7 +88,6 @@ def hopf(file: Path = typer.Argument(..., help="System file (TOML): [system], [p
     from ..analysis.hopf import find_hopf
 
     model, guess = _system_and_guess(file)
-    _range_check(param, *range_, model)
     points, _ = find_hopf(model, param, range_[0], range_[1], guess=guess)
     rows = [h.to_dict() for h in points]
     if as_json:
@@ -118,10 +110,11 @@ def cycles(file: Path = typer.Argument(..., help="System file (TOML), as for hop
     from ..analysis.cycles import continue_cycles
     from ..analysis.hopf import find_hopf
 
+    from ..analysis.hopf import check_continuation
+
     model, guess = _system_and_guess(file)
-    _range_check(param, *range_, model)
-    if max_points < 1:
-        raise UserInputError(f"must be >= 1, got {max_points}", field="--max-points")
+    check_continuation(model, param, *range_)
+    checks.count(max_points, "--max-points")  # before the Hopf points are found: continue_cycles checks it too
     points, _ = find_hopf(model, param, range_[0], range_[1], guess=guess)
     out = []
     for h in points:

@@ -2,13 +2,11 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import List, Optional
 
 import typer
 
-from ..errors import UserInputError
 from .common import app, JSON_HELP, PARAMS_HELP, print_json, key_values
 
 
@@ -29,8 +27,6 @@ def modes(scenario: str = typer.Argument(..., help="Bus scenario id or scenario 
     modes at N points along the run."""
     from ..bus.api import scenario_damping_along, scenario_modes
 
-    if not math.isfinite(at):
-        raise UserInputError(f"--at must be a finite time, got {at}", field="--at")
     if along is not None:
         rows = scenario_damping_along(scenario, points=along, overrides=key_values(set_, "--set"),
                                       params_file=params, closed_loop=closed_loop)
@@ -109,8 +105,6 @@ def suppress(scenarios: Optional[List[str]] = typer.Argument(None, help="Bus sce
     from ..bus.api import suppress_scenarios
     from ..bus.suppression import STRATEGIES, table
 
-    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
-        raise UserInputError(f"must be a finite time > 0, got {t_end}", field="--t-end")
     kwargs = dict(overrides=key_values(set_, "--set"), params_file=params, t_end=t_end, linearise=linearise)
     if progress and not as_json:
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn

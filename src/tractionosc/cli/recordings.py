@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import List, Optional
 
@@ -15,13 +14,6 @@ from .common import app, JSON_HELP, print_json, figure_out
 CHANNEL_HELP = "Channel to use (repeatable; default: all). With --map, the mapped roles, e.g. wheel_speed.RL."
 DBC_HELP = "DBC file decoding raw CAN frames (MDF4 bus logs, BLF, ASC)."
 MAP_HELP = "Channel map (TOML): which channel is which quantity, unit and scale."
-
-
-def checked_band(band: Optional[tuple[float, float]]):
-    """``--band LOW HIGH`` as given, or a clear error; None stays None (the command's default)."""
-    if band is not None and not (0 <= band[0] < band[1] and math.isfinite(band[1])):
-        raise UserInputError(f"need 0 <= LOW < HIGH (finite), got {band[0]} {band[1]}", field="--band")
-    return band
 
 
 def print_notes(notes: list[str]) -> None:
@@ -68,10 +60,8 @@ def psd(file: Path = typer.Argument(..., help=RECORDING_HELP),
     """Welch PSD per channel with window, overlap, Δf, averages and the dominant frequency ± uncertainty."""
     from ..signals.api import psd_file
 
-    if not (df > 0 and math.isfinite(df)):
-        raise UserInputError(f"must be a finite number > 0, got {df}", field="--df")
     plot = figure_out(plot, "--plot")
-    result = psd_file(file, channels=channel, dbc=dbc, channel_map=channel_map, band=checked_band(band), df=df, fs=fs,
+    result = psd_file(file, channels=channel, dbc=dbc, channel_map=channel_map, band=band, df=df, fs=fs,
                       method=resample_method, nans=nans, max_gap=max_gap, time_column=time_column, disorder=disorder,
                       duplicates=duplicates)
     if spectra_out(result, plot, band, as_json, title=file.name):
@@ -110,10 +100,8 @@ def detect(file: Path = typer.Argument(..., help=RECORDING_HELP),
 
     if threshold is None and min_amplitude is None:
         threshold = 6.0
-    if threshold is not None and not (math.isfinite(threshold) and threshold > 1):
-        raise UserInputError(f"must be a finite number > 1, got {threshold}", field="--threshold")
     low = 2.5 if threshold is None else min(2.5, 0.5 * threshold)
-    settings = DetectorSettings(band=checked_band(band), threshold=threshold, low=low)
+    settings = DetectorSettings(band=band, threshold=threshold, low=low)
     result = detect_file(file, channels=channel, dbc=dbc, channel_map=channel_map, settings=settings,
                          min_amplitude=min_amplitude, fs=fs, nans=nans, max_gap=max_gap, time_column=time_column,
                          disorder=disorder, duplicates=duplicates)
@@ -205,8 +193,6 @@ def compare(recording: Path = typer.Argument(..., help=RECORDING_HELP),
     """Overlay spectra of a recording and a simulation; peak-frequency difference and spectral similarity."""
     from ..signals.api import compare_files
 
-    if not (df > 0 and math.isfinite(df)):
-        raise UserInputError(f"must be a finite number > 0, got {df}", field="--df")
     plot = figure_out(plot, "--plot")
     pairs = []
     for item in pair:
@@ -218,7 +204,7 @@ def compare(recording: Path = typer.Argument(..., help=RECORDING_HELP),
         from ..signals.channelmap import load_map
 
         pairs = [(e.name, f"{e.role}.{e.wheel}" if e.wheel else e.role) for e in load_map(channel_map)]
-    result = compare_files(recording, simulation, pairs=pairs, dbc=dbc, channel_map=channel_map, band=checked_band(band),
+    result = compare_files(recording, simulation, pairs=pairs, dbc=dbc, channel_map=channel_map, band=band,
                            df=df, nans=nans, max_gap=max_gap, disorder=disorder, duplicates=duplicates)
     if spectra_out(result, plot, band, as_json, title="recording against simulation", normalise=True):
         return

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import List, Optional
 
@@ -59,8 +58,6 @@ def simulate(config: str = typer.Argument(..., help="A bus scenario (id from `tr
     from ..simulate.api import simulate_file
 
     check_output(out, suffixes=NETCDF_SUFFIXES)
-    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
-        raise UserInputError(f"must be a finite time > 0, got {t_end}", field="--t-end")
     if is_scenario(config):
         overrides = key_values(set_, "--set")
         if progress and not as_json:

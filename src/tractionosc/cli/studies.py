@@ -8,6 +8,7 @@ from typing import List, Optional
 
 import typer
 
+from .. import checks
 from ..errors import UserInputError
 from .common import app, JSON_HELP, print_json, key_values
 
@@ -45,8 +46,7 @@ def sweep(target: str = typer.Argument(..., help="A bus scenario (id or file), a
     from ..io_utils import check_output
     from ..sweeps.api import is_sweep_file, plan_study
 
-    if workers is not None and workers < 1:
-        raise UserInputError(f"must be >= 1, got {workers}", field="--workers")
+    checks.count(workers, "--workers")  # 0 is no default: refused before it becomes one below
     if out.suffix.lower() in (".nc", ".parquet"):  # one summary table of a sweep file, as before stores existed
         from ..simulate.sweep import load_sweep, read_summary, run_sweep
 
@@ -130,8 +130,7 @@ def map_cmd(scenario: str = typer.Argument(..., help="Bus scenario (id or scenar
     from ..simulate.results import write_netcdf
     from ..sweeps.maps import design_map, map_json, plot_map
 
-    if workers is not None and workers < 1:
-        raise UserInputError(f"must be >= 1, got {workers}", field="--workers")
+    checks.count(workers, "--workers")  # 0 is no default: refused before it becomes one below
     check_output(out, suffixes=(".nc",))
     if plot is not None:
         check_output(plot, suffixes=(".png", ".svg", ".pdf"), field="--plot")

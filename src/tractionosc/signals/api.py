@@ -11,6 +11,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from .. import checks
 from ..errors import UserInputError
 from ..units import to_unit
 from .channelmap import apply_map, load_map
@@ -63,6 +64,8 @@ def uniform(rec: Recording, name: str, *, fs=None, method="linear", nans="error"
 def psd_file(path, *, channels=(), dbc=None, channel_map=None, band=None, df=0.25, fs=None, method="linear",
              nans="error", max_gap=None, time_column=None, disorder="error", duplicates="error") -> FileResult:
     """Welch PSD and dominant frequency per channel of a recording (rows and the spectra to plot)."""
+    checks.above(df, 0.0, "--df")
+    checks.band(band)
     rec = load(path, channels=channels, dbc=dbc, channel_map=channel_map, time_column=time_column)
     result = FileResult([], notes=notes_of(rec))
     for name in rec.names:
@@ -89,6 +92,9 @@ def detect_file(path, *, channels=(), dbc=None, channel_map=None, settings=Detec
     is found, e.g. a forced response that never rises from its own level). ``min_amplitude`` is a number in
     each channel's unit or a quantity string (``"200 N*m"``) converted to it; it replaces
     ``settings.min_amplitude``."""
+    if settings.threshold is not None:
+        checks.above(settings.threshold, 1.0, "--threshold")
+    checks.band(settings.band)
     rec = load(path, channels=channels, dbc=dbc, channel_map=channel_map, time_column=time_column)
     result = FileResult([], notes=notes_of(rec))
     for name in rec.names:
@@ -114,6 +120,8 @@ def compare_files(recording, simulation, *, pairs: Sequence[tuple[str, str]], db
     """Recording channel against simulation variable, pair by pair. The simulation is read as a
     recording too (a netCDF run, per-wheel variables as ``name.WHEEL``), each side resampled onto
     its own uniform grid."""
+    checks.above(df, 0.0, "--df")
+    checks.band(band)
     if not pairs:
         raise UserInputError("name at least one pair RECORDING_CHANNEL=SIMULATION_VARIABLE", field="--pair")
     rec = load(recording, channels=[a for a, _ in pairs], dbc=dbc, channel_map=channel_map, time_column=time_column)

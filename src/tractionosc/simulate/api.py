@@ -6,6 +6,7 @@ import dataclasses
 from pathlib import Path
 from typing import Any
 
+from .. import checks
 from ..errors import UserInputError
 from .config import load_simulation
 from .engine import simulate
@@ -14,6 +15,7 @@ from .results import write_netcdf
 
 def simulate_file(config: str | Path, out: str | Path, *, t_end: float | None = None) -> dict[str, Any]:
     """Run ``config`` and write ``out`` (netCDF); return a summary. Nothing is written on failure."""
+    checks.positive_time(t_end)
     cfg = load_simulation(config, t_end=t_end)
     settings = cfg.settings
     if t_end is not None:

@@ -202,6 +202,9 @@ def _init_worker(plan: SweepPlan, out: Path | None) -> None:
 def run_sweep(plan: SweepPlan, out: str | Path, *, workers: int | None = None,
               progress: Callable[[int, int], None] | None = None) -> Path:
     """Run every case and write the summary table to ``out`` (runs beside it if ``save_runs``)."""
+    from .. import checks
+
+    checks.count(workers, "--workers")
     out = Path(out)
     if out.suffix.lower() not in (".nc", ".parquet"):
         raise UserInputError(f"summary must end in .nc or .parquet, got {out.name!r}", field="--out")

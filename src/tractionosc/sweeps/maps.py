@@ -77,6 +77,9 @@ def design_map(target: str, x: str, y: str, *, metric: str = "band_amplitude", s
                t_end: float | None = None, at: float = 0.0, closed_loop: bool = False, params_file: str | None = None,
                scheduler: str = "processes", workers: int = 2):
     """The map of ``target`` over ``x`` × ``y`` (``KEY=LO:HI:N`` each) as an ``xarray.Dataset`` (dims y, x)."""
+    from .. import checks
+
+    checks.count(workers, "--workers")
     import xarray as xr
 
     from ..bus.layout import WHEELS

@@ -29,6 +29,9 @@ def run_study(study: Study, store: str | Path, *, scheduler: str = "processes", 
 
     Time left is the mean time per case computed in this run times the cases left (cases resumed from the
     store do not count)."""
+    from .. import checks
+
+    checks.count(workers, "--workers")
     check_scheduler(scheduler)
     if scheduler.startswith("tcp://"):
         probe_scheduler(scheduler)  # before the store exists: a failed connection leaves nothing behind

@@ -11,6 +11,13 @@ it); a test checks the shipped text is what :func:`kernel_source` prints now, an
 ``<variant>(y, p, out)`` writes :data:`OUTPUTS` for one point; ``points_<variant>(Y, p, OUT)`` loops over
 the columns of ``Y`` (len(INPUTS) × n) into ``OUT`` (len(OUTPUTS) × n), on every core: one row per
 quantity, so that filling the inputs and reading the outputs are contiguous copies.
+
+The same equations are printed a second way for vehicle models (:func:`lanes_source` → shipped
+:mod:`.mf6_lanes`): four points at a time (:func:`tractionosc.codegen.lane_function`), inputs
+:data:`LANE_INPUTS`, outputs :data:`LANE_OUTPUTS` (or the forces alone), coefficients
+:data:`LANE_COEFFICIENTS` with the run's inflation pressure last, in the modes a vehicle model runs (the file's
+slip mode, E ≤ 1, camber 0, no turn slip); and the MF 6.x relaxation lengths ``mf6_relax``. The bus twin calls
+them (:mod:`tractionosc.bus.tire`).
 """
 
 from __future__ import annotations
