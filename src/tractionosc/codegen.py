@@ -137,8 +137,9 @@ def lane_function(name: str, args: str, exprs: Sequence[sp.Expr], y_syms: Sequen
     instruction sequence instead of four scalar calls), scheduled by depth: each round of vector calls takes
     every argument that the arithmetic before it has made ready, so the calls of a round are independent and
     overlap. Between the rounds, lane loops do the arithmetic; values that cross a round live in the work
-    array ``t`` (``t[LANES*slot + k]``). Values of the parameters alone are computed once, before the loops. Same equations as :func:`numba_function`, rounding aside (the vector
-    functions are within 4 ulp of the scalar ones). ``cache=False`` for code whose machine form depends on more
+    array ``t`` (``t[LANES*slot + k]``). Values of the parameters alone are computed once, before the loops.
+    Same equations as :func:`numba_function`, rounding aside (the vector functions are within 4 ulp of the scalar
+    ones). ``cache=False`` for code whose machine form depends on more
     than its text (the vector-math backend)."""
     lanes = LANES
     printer = _printer()

@@ -142,7 +142,7 @@ def tire_data(bp: BusParameters, mu: float) -> TireData:
                                  source=tir.path, field=peak, allowed="a tyre with grip (PDX1, PDY1 non-zero)")
     legacy_set = coefficient_set(flat, mu_road=mu)
     # the road's μ as MagicFormulaTire applies it (formulas.coefficient_set): LMUX, LMUY rescaled, the rest the file's
-    c6 = ss_coefficient_set({**flat, "LMUX": legacy_set["LMUX"], "LMUY": legacy_set["LMUY"]}, fittyp)
+    c6["LMUX"], c6["LMUY"] = legacy_set["LMUX"], legacy_set["LMUY"]
     legacy = coefficient_vector(legacy_set) if not mf6 else np.zeros(len(COEFFICIENT_ORDER))
     return TireData(legacy, combined, side, vertical, lane_coefficient_vector(c6, pressure), fittyp,
                     float(pressure))

@@ -36,6 +36,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from .. import checks
 from ..errors import UserInputError
 
 #: Default band of the drive's modes (Hz): the metric band of the preset, 3.0–14.8 Hz, widened a little.
@@ -395,8 +396,6 @@ def calibrate_targets(targets_file, free_items: Sequence[str] | None = None, *,
     return fit
 
 
-#: The road profiles (``road.seed``) the fitted twin is run on to measure how much the spectral shapes scatter
-#: from one road to another: the part of the misfit no parameter can remove.
 def fit(recording=None, *, targets=None, scenario: str | None = None, free: Sequence[str] = (), channel_map=None,
         dbc=None, overrides: Mapping[str, Any] | None = None, params_file: str | None = None,
         t_end: float | None = None, band=None, max_evaluations: int = 0, explain: bool = False,
@@ -434,12 +433,12 @@ def check_fit(recording=None, *, targets=None, scenario=None, free: Sequence[str
     if isinstance(max_evaluations, bool) or not isinstance(max_evaluations, int) or max_evaluations < 0 \
             or max_evaluations == 1:
         raise UserInputError(f"got {max_evaluations}", field="--max-evaluations", allowed="an integer >= 2")
-    if t_end is not None and not (math.isfinite(t_end) and t_end > 0):
-        raise UserInputError(f"must be a finite time > 0, got {t_end}", field="--t-end")
-    if band is not None and not (0 <= band[0] < band[1] and math.isfinite(band[1])):
-        raise UserInputError(f"need 0 <= LOW < HIGH (finite), got {band[0]} {band[1]}", field="--band")
+    checks.positive_time(t_end)
+    checks.band(band)
 
 
+#: The road profiles (``road.seed``) the fitted twin is run on to measure how much the spectral shapes scatter
+#: from one road to another: the part of the misfit no parameter can remove.
 ROAD_SEEDS = (101, 102, 103, 104, 105, 106)
 
 

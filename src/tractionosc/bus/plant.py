@@ -27,11 +27,11 @@ from .layout import MOTOR_COMMAND, M, O, P, S, U
 from .road_kernel import effective_road
 
 
-#: the four-point kernels' work array (either kind), then the lane kernels' inputs (20), outputs (16), moments (8),
+#: the four-point kernels' work array (either kind), then the lane kernels' inputs (16), outputs (16), moments (8),
 #: relaxation (3)
 _WORK = max(LANE_WORK, LANE_WORK6)
 #: Length of the work array :func:`plant_into` slices its per-wheel vectors from.
-SCRATCH = 112 + _WORK + 47
+SCRATCH = 112 + _WORK + 43
 
 
 # Compiled without numba's reference counting (``_nrt=False``): every array here is a view of the caller's,
@@ -40,7 +40,6 @@ SCRATCH = 112 + _WORK + 47
 # ``scratch`` (:data:`SCRATCH` floats). See docs/decisions.md, "The hot path without reference counting".
 @nb.njit(cache=False, _nrt=False)
 def plant_into(t, y, u, p, dy, out, scratch, outputs, tyres):
-    nb.literally(tyres)
     """Derivatives ``dy`` and plant outputs ``out`` at ``(t, y)`` with the controllers' signals ``u``, its work
     array ``scratch`` given by the caller; the outputs ``out`` are written only when ``outputs`` is non-zero (the
     steps need the derivatives alone, and the outputs' slip angles cost five ``atan2`` an evaluation).
@@ -48,6 +47,7 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs, tyres):
     ``True``/``False`` a caller passes, and the plant twice cost 5–8 s of cold start. ``tyres`` is the tyre
     kernel's number (:data:`.tire.KERNELS`), a compile-time constant: each compiled module (:mod:`.compiled`)
     passes its own, so the MF 5.2 twin compiles none of the MF 6 kernels."""
+    nb.literally(tyres)
     vx = y[S.VX]
     vy = y[S.VY]
     r = y[S.YAW_RATE]
@@ -77,10 +77,10 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs, tyres):
     du_w = scratch[104:108]
     dv_w = scratch[108:112]
     lane_work = scratch[112:112 + _WORK]
-    l_in = scratch[112 + _WORK:132 + _WORK]  # the steady-state lane kernels' (tire.forces4_lanes; 16 used)
-    l_out = scratch[132 + _WORK:148 + _WORK]
-    moments = scratch[148 + _WORK:156 + _WORK]  # M_z, M_y per wheel
-    relax_out = scratch[156 + _WORK:159 + _WORK]
+    l_in = scratch[112 + _WORK:128 + _WORK]  # the steady-state lane kernels' (tire.forces4_lanes)
+    l_out = scratch[128 + _WORK:144 + _WORK]
+    moments = scratch[144 + _WORK:152 + _WORK]  # M_z, M_y per wheel
+    relax_out = scratch[152 + _WORK:155 + _WORK]
     mf_off = int(p[P.MF_OFF])
     coeffs = p[mf_off:]
     lane_coeffs = p[int(p[P.LANES_OFF]):]

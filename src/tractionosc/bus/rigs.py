@@ -169,7 +169,7 @@ class _LaneWork:
         from ..laws.pacejka.mf6_lanes import LANE_WORK
 
         self.fz, self.lanes_in, self.lanes_out, self.moments = np.zeros(4), np.zeros(8), np.zeros(8), np.zeros(8)
-        self.vx, self.l_in, self.l_out, self.work = np.zeros(4), np.zeros(20), np.zeros(16), np.zeros(LANE_WORK)
+        self.vx, self.l_in, self.l_out, self.work = np.zeros(4), np.zeros(16), np.zeros(16), np.zeros(LANE_WORK)
 
     def fx(self, p, w, kappa, load, speed, coefficients) -> float:
         from . import tire
@@ -179,11 +179,8 @@ class _LaneWork:
         self.lanes_in[:] = 0.0
         self.lanes_in[w] = kappa
         self.vx[:] = speed
-        from ..laws.pacejka import mf6_lanes
-
-        kernel, moments = tire.LANE_KERNELS[tire.kernel_name(p)]
         tire.forces4_lanes(p, self.fz, self.lanes_in, self.lanes_out, self.moments, self.vx, self.l_in, self.l_out,
-                           self.work, coefficients, getattr(mf6_lanes, kernel), moments)
+                           self.work, coefficients, *tire.lane_kernel(tire.kernel_name(p)))
         return float(self.lanes_out[w])
 
 

@@ -218,9 +218,10 @@ def forces4_lanes(p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, c
     and, ``with_moments``, its ``(M_z, M_y)`` (all its tyres, ISO-W, the right side's mirrored) to ``moments[w]``,
     ``moments[4 + w]``. Inputs as :func:`forces4` (κ, then tan α: the kernels take no tangent); the speed |v_x|
     (the kernels run forwards; the sign of the slips carries the direction); the inflation pressure is in the
-    kernels' coefficients ``cl`` (``P.INFLATION`` the same). Camber is 0 (the twin's wheels stay upright) and turn slip off. A mirrored file gives
-    ``F_y(α) → −F_y(−α)`` and ``M_z(α) → −M_z(−α)``; F_x and M_y are even in the side. A wheel off the ground gets
-    0 (its lane the static load, to stay finite)."""
+    kernels' coefficients ``cl`` (``P.INFLATION`` the same). Camber is 0 (the twin's wheels stay upright) and turn
+    slip off. A mirrored file gives ``F_y(α) → −F_y(−α)`` and ``M_z(α) → −M_z(−α)``; F_x and M_y are even in the
+    side. A wheel off the ground gets 0 (its lane the static load, to stay finite). ``l_in`` holds 16 floats,
+    ``l_out`` 16."""
     for w in range(4):
         n = p[P.N_TIRES + w]
         ta = lanes_in[4 + w]
@@ -251,6 +252,12 @@ LANE_KERNELS = {"mf52_moments_combined": ("mf52_combined4", True), "mf52_moments
                  "mf6_moments_combined": ("mf6_combined4", True), "mf6_moments_pure": ("mf6_pure4", True)}
 
 
+def lane_kernel(name: str):
+    """``(function, with_moments)`` of the lane kernel ``name`` of :data:`LANE_KERNELS`."""
+    function, with_moments = LANE_KERNELS[name]
+    return getattr(mf6_lanes, function), with_moments
+
+
 def tyres(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf_in, mf_out, c, cl):
     """The tyre kernel number ``kind`` of :data:`KERNELS`. In compiled code ``kind`` is a compile-time constant and
     the overload below types that kernel alone, so a module compiles one; this body is the uncompiled form
@@ -259,9 +266,7 @@ def tyres(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf_
     if name == "mf52":
         forces4(p, fz, lanes_in, lanes_out, work, vxw, mf_in, mf_out, c)
         return
-    kernel, with_moments = LANE_KERNELS[name]
-    forces4_lanes(p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, cl, getattr(mf6_lanes, kernel),
-                  with_moments)
+    forces4_lanes(p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, cl, *lane_kernel(name))
 
 
 @overload(tyres, inline='always')
@@ -273,7 +278,7 @@ def _tyres(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf
         def mf52(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf_in, mf_out, c, cl):
             forces4(p, fz, lanes_in, lanes_out, work, vxw, mf_in, mf_out, c)
         return mf52
-    kernel_fn, with_moments = getattr(mf6_lanes, LANE_KERNELS[name][0]), LANE_KERNELS[name][1]
+    kernel_fn, with_moments = lane_kernel(name)
 
     def lanes(kind, p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, mf_in, mf_out, c, cl):
         forces4_lanes(p, fz, lanes_in, lanes_out, moments, vxw, l_in, l_out, work, cl, kernel_fn, with_moments)
