@@ -26,7 +26,9 @@ Targets (issue 10, item 7): ≥ 500× faster than real time after warm-up on one
 ``straight-accel-dry``, cold start < 30 s; (issue 5) ≥ 50× faster than the uncompiled baseline; (issue 26) the
 same ≥ 500× with an MF 6.2 file. The last lines print the ratios.
 
-Run: ``python benchmarks/bus.py [--repeat N] [--baseline-seconds S]``
+Run: ``python benchmarks/bus.py [--repeat N] [--baseline-seconds S] [--quick]``; ``--quick`` (the README's tour):
+one timed run per scenario, the cold start, the baseline and the ratios, without the mechanisms-off line and the
+tyre-file table (each compiles another twin: about two minutes more on an empty cache).
 """
 
 from __future__ import annotations
@@ -188,7 +190,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--baseline-seconds", type=float, default=1.0)
+    ap.add_argument("--quick", action="store_true",
+                    help="one timed run each; no mechanisms-off line, no tyre-file table (they compile more twins)")
     args = ap.parse_args()
+    if args.quick:
+        args.repeat = 1
 
     print("cold start (fresh interpreter, empty caches) ...", flush=True)
     with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as numba_cache:
@@ -216,18 +222,27 @@ def main() -> None:
         target = 500 if sid == "straight-accel-dry" else 100
         print(f"  {sid}: {1.0 / per_s:.0f}x faster than real time (target >= {target}), "
               f"{base_per_s / per_s:.0f}x faster than the uncompiled baseline (target >= 50)")
-    off_per_s, _, _, off_stats, _ = warm("straight-accel-dry", args.repeat, MECHANISMS_OFF)
-    default_per_s = rows[0][1]
+    print(f"  cold start {cold['wall']:.1f} s (target < 30 s)")
+    if not args.quick:
+        mechanisms_and_tyres(args.repeat, rows[0][1])
+    floors_line()
+
+
+def mechanisms_and_tyres(repeat: int, default_per_s: float) -> None:
+    """The preset without issue 24's mechanisms, and the tyre-file table (issue 26)."""
+    off_per_s, _, _, off_stats, _ = warm("straight-accel-dry", repeat, MECHANISMS_OFF)
     print(f"  straight-accel-dry with issue 24's mechanisms off: {1.0 / off_per_s:.0f}x faster than real time "
           f"({off_stats[0]} RHS evaluations; the preset with them on runs at {off_per_s / default_per_s:.2f} of "
           f"that speed)")
-    print(f"  cold start {cold['wall']:.1f} s (target < 30 s)")
-    rounds = tyre_files(args.repeat)
+    rounds = tyre_files(repeat)
     base = rounds["PAC2002"]
     print("  straight-accel-dry by tyre file (interleaved rounds, medians; issue 26's target: >= 500x with MF 6.2):")
     for label, (per_s, nfev) in rounds.items():
         print(f"    {label}: {1.0 / per_s:.0f}x faster than real time, {per_s / base[0]:.2f}x the PAC2002 run's time "
               f"({nfev} RHS evaluations)")
+
+
+def floors_line() -> None:
     from tractionosc.vecmath import BACKEND
 
     f = floors("straight-accel-dry")

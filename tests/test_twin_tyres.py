@@ -134,7 +134,7 @@ def test_a_wheel_of_the_twin_has_the_file_s_force_at_its_pressure():
 # ---- the twin with the moments ---------------------------------------------------------------------------------
 def _coast(**params):
     """``straight-accel-dry`` on a flat road, its first 3 s, with parameters ``params`` (its chain of controllers,
-    so the compiled modules are the ones benchmarks/bus.py compiles too)."""
+    so the compiled modules are those of the full benchmarks/bus.py tyre table too)."""
     sc = dataclasses.replace(load_scenario("straight-accel-dry"), road_profile="flat", t_end=3.0)
     return BusTwin.from_scenario(sc, overrides=params)
 
