@@ -13,30 +13,11 @@ from tractionosc.laws.stribeck import BrakeTorque
 from tractionosc.models import belt_oscillator, drive_model, locked_wheel
 from tractionosc.models.base import T, EventSpec
 from tractionosc.simulate import RunSettings, SolverError, run, simulate
-from tractionosc.simulate.solvers import run_segment
 
 from .reference import problems
 
 
-def _fixed_step_error(model, method, h, t_end=2.0):
-    comp = model.compile("smooth")
-    p = model.parameter_vector()
-    y0 = np.array([1.0, 0.0])
-    out_t = np.empty(1)
-    out_y = np.empty((1, 2))
-    seg = run_segment(comp, method, 0.0, t_end, y0, p, rtol=1e-6, atol=1e-9, max_step=math.inf, fixed_step=h,
-                      out_t=out_t, out_y=out_y, sample_dt=1e9, k0=0)
-    w = math.sqrt(4.0)
-    return abs(seg.y[0] - math.cos(w * seg.t)) + abs(seg.y[1] + w * math.sin(w * seg.t))
-
-
-@pytest.mark.parametrize("method, order", [("dopri5", 5), ("rk4", 4), ("ros2", 2)])
-def test_observed_convergence_order(method, order):
-    model = problems.harmonic()
-    hs = [0.02, 0.01, 0.005] if method != "ros2" else [0.004, 0.002, 0.001]
-    errors = [_fixed_step_error(model, method, h) for h in hs]
-    observed = [math.log2(e1 / e2) for e1, e2 in zip(errors, errors[1:])]
-    assert all(abs(o - order) < 0.25 for o in observed), (errors, observed)
+# the convergence order of every compiled method: tests/test_integrators.py
 
 
 def test_radau_cross_check_tolerance_proportional():

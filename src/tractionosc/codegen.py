@@ -4,8 +4,8 @@ Used by the models (:class:`~tractionosc.models.base.SymbolicModel`), the Magic 
 bus twin alike; nothing here knows any of them.
 
 The SymPy right-hand side is the only definition of a model. From it this module prints Python
-source of ``rhs``, ``jac``, ``outputs`` and ``events`` followed by the integration loop of
-:mod:`tractionosc.simulate.loop_template` (common subexpressions eliminated, ``math`` functions), with states read as ``y[i]`` and
+source of ``rhs``, ``jac``, ``outputs`` and ``events`` (common subexpressions eliminated, ``math`` functions),
+to which the model appends the integration loop of :mod:`tractionosc.integrators`, with states read as ``y[i]`` and
 parameters as ``p[j]`` — user names never enter the generated code — and compiles it with
 ``numba.njit(cache=True)``. The source is written to a per-user cache folder under a name derived
 from its hash, so numba's on-disk cache makes the second run of the same model start instantly.
@@ -267,7 +267,6 @@ def generate_source(rhs: Sequence[sp.Expr], jacobian: sp.Matrix, outputs: Sequen
     parts.append(numba_function("outputs", "t, y, p, out", outputs, "out", None, y_syms, p_syms, t_sym))
     parts.append(numba_function("events", "t, y, p, g", events, "g", None, y_syms, p_syms, t_sym))
     parts.append(LOOP_HOOKS)
-    parts.append(loop_template())
     return "".join(parts)
 
 
@@ -289,19 +288,6 @@ def rhs_work(t, y, p, dy, ws):
 
 
 '''
-
-
-def loop_template() -> str:
-    """The integration loop's source, compiled inside each generated module (see simulate.kernels).
-
-    A hash of ``kernels.py`` (whose helpers the loop calls) is stamped into the text: numba's cache
-    of a generated module does not notice changes in the modules it imports, so a changed kernel
-    must give the generated module a new name."""
-    from importlib import resources
-
-    package = resources.files("tractionosc.simulate")
-    kernels = hashlib.sha256(package.joinpath("kernels.py").read_bytes()).hexdigest()[:16]
-    return f"# kernels.py {kernels}\n" + package.joinpath("loop_template.py").read_text(encoding="utf-8")
 
 
 def load_generated(source: str, stem: str) -> ModuleType:

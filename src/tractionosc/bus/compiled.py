@@ -15,7 +15,7 @@ imports :func:`.plant.plant` and each controller's ``control``, and defines
   or 0.0: numba would compile a separate plant for each literal ``True``/``False``, +5–8 s of cold start);
   ``rhs_work(t, y, p, dy, ws)`` (the loop's: derivatives only) and ``rhs_out(t, y, p, dy, out)``;
 * ``rhs``, ``jac`` (central differences) and ``events``, the functions the loop of
-  :mod:`tractionosc.simulate.loop_template` calls, appended to the text, and ``outputs_one``,
+  :mod:`tractionosc.integrators.loop` calls, appended to the text, and ``outputs_one``,
   ``outputs_all``, ``energy_all``;
 * ``open_loop_jacobian(t, y, p, n, J)`` — ∂f/∂x of the plant's first ``n`` states with ``u`` held at its
   value at ``(t, y)``: the open loop of the modal table (``modes`` without ``--closed-loop``).
@@ -83,12 +83,13 @@ def compiled(chain: tuple[str, ...] = ("driver", "powertrain"), tyres: str = "mf
     """``integrate``, ``rhs``, ``jac``, ``open_loop_jac``, ``signals``, ``events``, ``outputs`` (one sample),
     ``outputs_all``, ``energy_all``, ``plant`` and the event tables of the plant composed with ``chain``, with the
     tyre kernel ``tyres``."""
-    from ..codegen import load_generated, loop_template
+    from ..codegen import load_generated
+    from ..integrators.assembly import loop_source
     from . import plant, tire
 
     if tyres not in tire.KERNELS:
         raise ValueError(f"no tyre kernel {tyres!r}")
-    module = load_generated(composition_source(tuple(chain), tyres) + loop_template(), "bus")
+    module = load_generated(composition_source(tuple(chain), tyres) + loop_source(), "bus")
     return SimpleNamespace(integrate=module.integrate, rhs=module.rhs, ecu=module.ecu, jac=module.jacobian, events=plant.events,
                            plant=module.plant,
                            open_loop_jac=module.open_loop_jacobian, signals=module.signals_one,

@@ -3,7 +3,7 @@
 :func:`plant_into` fills the derivatives ``dy`` and the plant's outputs from the state ``y``, the parameters ``p``
 and the signal vector ``u`` (:data:`.layout.U`: steering command, friction brake commands per wheel, air-gap
 torque command per motor) that the controllers of :mod:`.controllers` write; :mod:`.compiled` composes them
-into the ``rhs``, ``jac`` and ``outputs`` the integration loop of :mod:`tractionosc.simulate.loop_template`
+into the ``rhs``, ``jac`` and ``outputs`` the integration loop of :mod:`tractionosc.integrators.loop`
 calls. :func:`events` and :func:`energy` are the plant's. States, parameters and outputs are addressed through
 :mod:`.layout`. Two states accumulate energy: ``WORK`` (motor shaft power, work of the road
 profile on the tyres, and the power of the ride model's inertial coupling terms) and

@@ -19,7 +19,8 @@ from ..errors import UserInputError
 from ..params import load_parameters
 from ..params.loader import ParameterSet
 from ..simulate.results import SCHEMA_VERSION
-from ..simulate.solvers import SolverError, failure_message, run_segment
+from ..integrators import INDEX, method
+from ..simulate.solvers import SolverError, failure_message, fixed_step, run_segment
 from . import road as road_mod
 from .build import Tables, initial_state, parameter_vector, tire_data
 from .layout import WHEELS, Layout, P, S
@@ -129,9 +130,18 @@ class BusTwin:
     # ---- running ---------------------------------------------------------------------------
     def integrate(self, *, t_end: float | None = None, y0: np.ndarray | None = None, rtol: float | None = None,
                   max_step: float | None = None, sample_rate: float | None = None,
-                  progress: Callable[[float], None] | None = None, memory: np.ndarray | None = None):
+                  progress: Callable[[float], None] | None = None, memory: np.ndarray | None = None,
+                  solver: str = "dopri5", step: float = 0.0):
         """Run the compiled twin; returns ``(t, y, stats, status, wall_seconds)`` (samples at the rate). The control
-        unit starts from ``memory`` (default: its state at t = 0); where it ends is left in ``last_memory``."""
+        unit starts from ``memory`` (default: its state at t = 0); where it ends is left in ``last_memory``.
+        ``solver``: a compiled method of :data:`tractionosc.integrators.METHODS` (``ros2`` on the twin's
+        finite-difference Jacobian); ``step``: the fixed step of a method without an error estimate (``rk4``)."""
+        if solver not in INDEX:
+            raise UserInputError(f"the twin has no solver {solver!r}", field="solver", allowed=", ".join(INDEX))
+        fixed = fixed_step(solver, step)
+        if not method(solver).adaptive and not fixed > 0.0:
+            raise UserInputError(f"{solver} has no error estimate: it needs a fixed step", field="step",
+                                 allowed="> 0 s")
         cm = self.compiled()
         t_end = self.scenario.t_end if t_end is None else t_end
         rate = sample_rate or self.scenario.sample_rate
@@ -152,8 +162,8 @@ class BusTwin:
         chunk = max(1.0, t_end / 50.0)  # progress granularity; the loop itself is compiled
         while t < t_end - 1e-12:
             t_next = min(t_end, t + chunk)
-            seg = run_segment(cm, "dopri5", t, t_next, y, self.p, rtol=rtol, atol=rtol * 1e-2, max_step=max_step,
-                              fixed_step=0.0, out_t=out_t, out_y=out_y, sample_dt=dt, k0=k, max_events=8,
+            seg = run_segment(cm, solver, t, t_next, y, self.p, rtol=rtol, atol=rtol * 1e-2, max_step=max_step,
+                              fixed_step=fixed, out_t=out_t, out_y=out_y, sample_dt=dt, k0=k, max_events=8,
                               max_steps=int(STEP_BUDGET * (t_next - t)) + 1000, ecu_memory=w, ecu_dt=ecu_dt)
             stats += seg.stats
             k0 = k
@@ -167,7 +177,7 @@ class BusTwin:
                     field="--set" if self._suspects() else None,
                     allowed="masses, stiffnesses and dampings within a bus's ranges")
             if status < 0:
-                raise SolverError(failure_message(status, t, y, self.layout.state_names(), "dopri5") + self._suspects())
+                raise SolverError(failure_message(status, t, y, self.layout.state_names(), solver) + self._suspects())
             if progress is not None:
                 progress(t)
             if status == 1:

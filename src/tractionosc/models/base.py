@@ -28,6 +28,7 @@ import sympy as sp
 
 from ..errors import UserInputError
 from ..codegen import generate_source, load_generated
+from ..integrators.assembly import loop_source
 
 T = sp.Symbol("t", real=True)
 
@@ -221,7 +222,7 @@ class SymbolicModel:
                      for o in self.outputs]
         events = self._events(variant)
         source = generate_source(list(field_), jac, out_exprs, [e.expr for e in events], self.state_symbols(),
-                                 self._all_parameter_symbols(variant), T)
+                                 self._all_parameter_symbols(variant), T) + loop_source()
         module = load_generated(source, self.name.replace("-", "_"))
         compiled = CompiledModel(
             name=self.name, variant=variant, state_names=self.state_names,

@@ -21,8 +21,9 @@ import numpy as np
 import sympy as sp
 
 from ..errors import UserInputError
+from ..integrators import METHODS
 from ..models.base import T, SymbolicModel
-from .solvers import SolverError, check_solver, failure_message, run_segment
+from .solvers import SolverError, check_solver, failure_message, fixed_step, run_segment
 
 STICK_SLIP_MODES = ("exact", "regularised")
 
@@ -75,12 +76,12 @@ class RunRecord:
 
 
 def choose_solver(model: SymbolicModel, settings: RunSettings) -> str:
-    """The solver for ``auto``: Rosenbrock for models whose law says they are stiff (LuGre) and for regularised stiction, Dormand–Prince
-    otherwise."""
+    """The solver for ``auto``: the table's stiff method (Rosenbrock) for models whose law says they are stiff
+    (LuGre) and for regularised stiction, Dormand–Prince otherwise."""
     if settings.solver != "auto":
         return settings.solver
     stiff = model.stiff or (model.has_stiction and settings.stick_slip == "regularised")
-    return "ros2" if stiff else "dopri5"
+    return next(m.name for m in METHODS if m.stiff) if stiff else "dopri5"
 
 
 def simulate(model: SymbolicModel, initial: Mapping[str, float] | np.ndarray, settings: RunSettings,
@@ -120,7 +121,7 @@ def run(model: SymbolicModel, y0: np.ndarray, p: np.ndarray, settings: RunSettin
     out_t = np.empty(n_samples)
     out_y = np.empty((n_samples, len(model.state_names)))
     step = settings.step if settings.step is not None else dt / 4.0
-    fixed = step if method == "rk4" else 0.0
+    fixed = fixed_step(method, step)
     record = RunRecord(solver=method)
     exact = model.has_stiction and settings.stick_slip == "exact"
     kwargs = dict(rtol=settings.rtol, atol=settings.atol, max_step=settings.max_step, fixed_step=fixed,

@@ -1,14 +1,9 @@
 """The solvers the engine offers, by name, and one call that runs a compiled model segment.
 
-========  =====  ===========================================  ==================================
-name      order  kind                                         use
-========  =====  ===========================================  ==================================
-dopri5    5(4)   explicit, adaptive, dense output (Hairer)    default for non-stiff models
-rk4       4      explicit, fixed step ``step``                reference, real-time-like loops
-ros2      2(1)   linearly implicit (Rosenbrock-W), L-stable   stiff: LuGre, small-ε regularisation
-radau     5      SciPy ``Radau`` with the compiled RHS and     cross-check of ``ros2``
-                 Jacobian (Python loop)
-========  =====  ===========================================  ==================================
+The compiled methods are the rows of :data:`tractionosc.integrators.METHODS` (``dopri5`` the default for
+non-stiff models, ``rk4`` at a fixed ``step`` as a reference and for real-time-like loops, ``ros2`` for stiff
+ones: LuGre, small-ε regularisation); ``radau`` is SciPy's ``Radau`` with the compiled RHS and Jacobian (a Python
+loop), the cross-check of ``ros2``.
 
 ``auto`` picks ``ros2`` for stiff models (a LuGre state, or a regularised stiction law) and
 ``dopri5`` otherwise. The choice among candidates is measured in ``docs/decisions.md``.
@@ -21,11 +16,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import SolverError, UserInputError  # noqa: F401  (SolverError lives in errors; imported from here too)
+from ..integrators import INDEX, method
 from ..io_utils import deferred_interrupts
 
-METHODS = {"dopri5": 0, "rk4": 1, "ros2": 2}
-SOLVERS = ("auto", "dopri5", "rk4", "ros2", "radau")
-ORDERS = {"dopri5": 5, "rk4": 4, "ros2": 2, "radau": 5}
+
+
+def solver_names() -> tuple[str, ...]:
+    """``auto``, the compiled methods of the table, and SciPy's ``radau``."""
+    return ("auto", *INDEX, "radau")
+
+
+SOLVERS = solver_names()
+
+
+def fixed_step(name: str, step: float) -> float:
+    """The fixed step to run the method ``name`` with: ``step`` for a compiled method without an error estimate
+    (RK4), else 0 (step-size control)."""
+    return step if name in INDEX and not method(name).adaptive else 0.0
 _NO_MEMORY = np.zeros(0)
 
 
@@ -62,7 +69,7 @@ def run_segment(compiled, method: str, t0: float, t_end: float, y0: np.ndarray, 
     # keep each call short (the engine and the twin integrate in spans) so that they still act at once.
     with deferred_interrupts():
         status, t, y, k, n_ev, stats = compiled.integrate(
-            METHODS[method], t0, t_end, y0.astype(float), p, rtol, atol,
+            INDEX[method], t0, t_end, y0.astype(float), p, rtol, atol,
             0.0, max_step, fixed_step, compiled.event_direction, compiled.event_terminal, out_t, out_y,
             0.0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps,
             _NO_MEMORY if ecu_memory is None else ecu_memory, float(ecu_dt))
@@ -122,8 +129,9 @@ def _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, s
 
 def check_solver(name: str, source: str | None = None) -> str:
     """``name`` if it is a solver, else a clear error."""
-    if name not in SOLVERS:
-        raise UserInputError(f"unknown solver {name!r}", source=source, field="run.solver", allowed=", ".join(SOLVERS))
+    if name not in solver_names():
+        raise UserInputError(f"unknown solver {name!r}", source=source, field="run.solver",
+                             allowed=", ".join(solver_names()))
     return name
 
 

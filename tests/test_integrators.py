@@ -1,0 +1,197 @@
+"""Every integration method of the table over every model kind — a symbolic model and the bus twin — as diffrax's
+``all_ode_solvers`` runs each solver over its tests; and the recipe for adding a method, followed on a throwaway
+one (docs/extending.md)."""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.util
+import math
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+from .reference import problems
+from tractionosc.bus.scenario import load_scenario
+from tractionosc.bus.twin import BusTwin
+from tractionosc.errors import UserInputError
+from tractionosc.integrators import INDEX, METHODS, assembly, methods
+from tractionosc.models.base import EventSpec
+from tractionosc.simulate import RunSettings, simulate
+from tractionosc.simulate.solvers import run_segment
+
+NAMES = [m.name for m in METHODS]
+
+
+def _fixed_steps(model, name, h, t_end=2.0):
+    """The harmonic oscillator x'' = −4x from x = 1 at the fixed step ``h``: (error at t_end, the run's stats)."""
+    comp = model.compile("smooth")
+    out_t, out_y = np.empty(1), np.empty((1, 2))
+    seg = run_segment(comp, name, 0.0, t_end, np.array([1.0, 0.0]), model.parameter_vector(), rtol=1e-6,
+                      atol=1e-9, max_step=math.inf, fixed_step=h, out_t=out_t, out_y=out_y, sample_dt=1e9, k0=0)
+    error = abs(seg.y[0] - math.cos(2.0 * seg.t)) + abs(seg.y[1] + 2.0 * math.sin(2.0 * seg.t))
+    return error, seg.stats
+
+
+def _observed_order(model, name, order):
+    hs = [0.004, 0.002, 0.001] if order <= 2 else [0.02, 0.01, 0.005]
+    errors = [_fixed_steps(model, name, h)[0] for h in hs]
+    return [math.log2(e1 / e2) for e1, e2 in zip(errors, errors[1:])]
+
+
+def test_the_table_names_each_methods_functions():
+    text = assembly.loop_source()
+    for i, m in enumerate(METHODS):
+        assert INDEX[m.name] == i
+        for fn in assembly.FUNCTIONS:
+            assert callable(getattr(m.module, f"{m.name}_{fn}")), (m.name, fn)
+            assert f"return {m.name}_{fn}(" in text
+        assert m.stage_rows >= 1 and m.stages >= 1 and m.order >= 1
+    assert [m.name for m in METHODS if m.stiff] == ["ros2"]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_symbolic_model_converges_at_the_tables_order(name):
+    m = methods.method(name)
+    observed = _observed_order(problems.harmonic(), name, m.order)
+    assert all(abs(o - m.order) < 0.25 for o in observed), observed
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_evaluations_per_step_are_the_tables(name):
+    """At a fixed step there is no starting-step estimate and no rejection: n_f = 1 + evaluations × steps."""
+    m = methods.method(name)
+    _, stats = _fixed_steps(problems.harmonic(), name, 0.01)
+    nfev, accepted, rejected, njac = (int(v) for v in stats)
+    assert accepted == 200 and rejected == 0
+    assert nfev == 1 + m.evaluations * accepted
+    assert njac == (accepted if m.stiff else 0)
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_symbolic_model_dense_output_and_events(name):
+    """Samples on the dense output, a non-terminal event and a terminal one, located on it, for every method."""
+    model = problems.harmonic()
+    model.events = (EventSpec("x_down", model.symbols["x"], -1, False),
+                    EventSpec("v_stop", model.symbols["v"] - 1.0, +1, True))
+    settings = RunSettings(t_end=3.0, sample_rate=100, rtol=1e-10, atol=1e-12, solver=name, step=1e-3)
+    ds = simulate(model, {"x": 1.0}, settings)
+    # x = cos 2t falls through zero at π/4; v = −2 sin 2t rises through +1 at 7π/12 (terminal)
+    assert list(ds.attrs["event_times"]) == pytest.approx([math.pi / 4, 7 * math.pi / 12], abs=1e-9)
+    assert ds.attrs["terminated_by"] == "v_stop"
+    tol = {"dopri5": 1e-9, "rk4": 1e-10, "ros2": 1e-6}[name]
+    assert np.max(np.abs(ds.x.values - np.cos(2 * ds.time.values))) < tol
+
+
+def test_every_method_is_in_the_engine_and_refused_when_unknown():
+    for name in NAMES:
+        assert RunSettings(t_end=1.0, solver=name).solver == name
+    with pytest.raises(UserInputError, match="run.solver"):
+        RunSettings(t_end=1.0, solver="euler")
+
+
+# ---- the bus twin -------------------------------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def flat_twin():
+    """``straight-accel-dry`` on a flat road, its first second: the drive line, the tyres' relaxation, the
+    suspension and the control unit's 1 kHz clock (lazy and eager ticks) in one run."""
+    sc = dataclasses.replace(load_scenario("straight-accel-dry"), road_profile="flat", t_end=1.0)
+    return BusTwin.from_scenario(sc)
+
+
+@pytest.fixture(scope="module")
+def twin_reference(flat_twin):
+    t, y, *_ = flat_twin.integrate(rtol=1e-10)
+    return t, y
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", NAMES)
+def test_bus_twin_runs_every_method_to_the_same_trajectory(name, flat_twin, twin_reference):
+    m = methods.method(name)
+    t_ref, y_ref = twin_reference
+    # a fixed step for a method without an error estimate; a tolerance that a low order meets in ~10^4 steps
+    kwargs = {"step": 2e-4} if not m.adaptive else {"rtol": 1e-7 if m.order >= 4 else 1e-5}
+    t, y, stats, status, _ = flat_twin.integrate(solver=name, **kwargs)
+    assert status == 0 and np.array_equal(t, t_ref)
+    scale = np.maximum(np.abs(y_ref).max(axis=0), 1.0)
+    assert np.max(np.abs(y - y_ref) / scale) < 1e-4, name
+    balance = flat_twin.power_balance(y)
+    assert balance["power_balance_residual"] < 1e-4, (name, balance)
+    assert (int(stats[3]) > 0) == m.stiff  # the twin's finite-difference Jacobian, only where the method needs it
+
+
+def test_bus_twin_refuses_an_unknown_method_and_rk4_without_a_step(flat_twin):
+    with pytest.raises(UserInputError, match="no solver 'euler'"):
+        flat_twin.integrate(solver="euler")
+    with pytest.raises(UserInputError, match="fixed step"):
+        flat_twin.integrate(solver="rk4")
+
+
+# ---- the recipe: a method is its module and one row of the table --------------------------------------------------
+HEUN = '''
+"""Heun's method (explicit trapezoidal rule), order 2, with the embedded Euler step as its error estimate."""
+import numba as nb
+
+from tractionosc.integrators.kernels import hermite_coefficients
+
+
+@nb.njit(cache=True, _nrt=False)
+def heun_begin(h, y, f0, K, J, W):
+    return True
+
+
+@nb.njit(cache=True, _nrt=False)
+def heun_stage(s, h, y, f0, K, ytmp):
+    for i in range(y.shape[0]):
+        ytmp[i] = y[i] + h * f0[i]
+    return 1.0, 0
+
+
+@nb.njit(cache=True, _nrt=False)
+def heun_absorb(s, h, K, W):
+    return True
+
+
+@nb.njit(cache=True, _nrt=False)
+def heun_solution(h, y, f0, K, y1):
+    for i in range(y.shape[0]):
+        y1[i] = y[i] + 0.5 * h * (f0[i] + K[0, i])
+
+
+@nb.njit(cache=True, _nrt=False)
+def heun_error(h, f0, K, f1, err):
+    for i in range(f0.shape[0]):
+        err[i] = 0.5 * h * (K[0, i] - f0[i])
+
+
+@nb.njit(cache=True, _nrt=False)
+def heun_dense(h, y, y1, f0, f1, K, R):
+    hermite_coefficients(h, y, y1, f0, f1, R)
+'''
+
+
+def test_recipe_a_new_method_is_one_module_and_one_table_row(tmp_path, monkeypatch):
+    path = tmp_path / "heun_method.py"
+    path.write_text(textwrap.dedent(HEUN))
+    spec = importlib.util.spec_from_file_location("heun_method", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    monkeypatch.setitem(sys.modules, "heun_method", module)  # the generated module imports it by name
+    row = methods.Method("heun", module, order=2, stages=1, stage_rows=1, stiff=False, adaptive=True,
+                         pi_beta=0.0, summary="explicit trapezoidal rule 2(1)")
+    monkeypatch.setattr(methods, "METHODS", methods.METHODS + (row,))
+    monkeypatch.setitem(methods.INDEX, "heun", len(methods.METHODS) - 1)
+    assembly.loop_source.cache_clear()
+    try:
+        observed = _observed_order(problems.harmonic(), "heun", 2)
+        assert all(abs(o - 2) < 0.25 for o in observed), observed
+        ds = simulate(problems.harmonic(), {"x": 1.0}, RunSettings(t_end=2.0, sample_rate=20, rtol=1e-8,
+                                                                    atol=1e-10, solver="heun"))
+        assert ds.attrs["solver"] == "heun"
+        assert np.max(np.abs(ds.x.values - np.cos(2 * ds.time.values))) < 1e-5
+    finally:
+        monkeypatch.undo()
+        assembly.loop_source.cache_clear()
