@@ -1,15 +1,18 @@
 """The integration loop: one method's steps (:mod:`.methods`), their step-size control (:mod:`.step_control`),
 event location (:mod:`.event_location`) and the control unit's clock (:mod:`.clock`), sampled on the dense output.
 
-``integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h, ev_dir, ev_term, out_t, out_y,
-sample_t0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps, w, ecu_dt)``, ``method`` the index of a row of
-:data:`.methods.METHODS`:
+``integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit)``, ``method`` the index of a row of
+:data:`.methods.METHODS`, and four tuples:
 
-* samples: ``y(sample_t0 + k·sample_dt)`` is written into ``out_t[k], out_y[k]`` for every sample in
-  ``[t0, t_end]`` from index ``k0`` on, from the method's dense output;
-* ``fixed_h > 0`` switches step-size control off (a method without an error estimate needs it; the
+* ``control = (rtol, atol, h_init, h_max, fixed_h, max_steps)``: ``h_init`` 0 for Hairer's starting step;
+  ``fixed_h > 0`` switches step-size control off (a method without an error estimate needs it; the
   convergence-order tests use it);
-* ``ecu_dt > 0``: the model's sampled-data controller ``ecu`` runs on that clock with its memory ``w``;
+* ``samples = (out_t, out_y, sample_t0, sample_dt, k0)``: ``y(sample_t0 + k·sample_dt)`` is written into
+  ``out_t[k], out_y[k]`` for every sample in ``[t0, t_end]`` from index ``k0`` on, from the method's dense output;
+* ``event_tables = (ev_dir, ev_term, ev_t, ev_i, ev_y)``: each event's direction and whether it is terminal, and
+  the arrays the events found are recorded in (:mod:`.event_location`);
+* ``unit = (w, ecu_dt)``: with ``ecu_dt > 0`` the model's sampled-data controller ``ecu`` runs on that clock with
+  its memory ``w`` (changed in place);
 * returns ``(status, t, y, k, n_events, stats)``: status 0 reached ``t_end``, 1 terminal event, −1 step-size
   underflow (or a singular iteration matrix), −2 too many steps, −3 non-finite state; stats = (n_f, n_accepted,
   n_rejected, n_jac).
@@ -33,9 +36,12 @@ from tractionosc.integrators.step_control import next_step, rejected_step, start
 
 
 @nb.njit(cache=True)
-def integrate(method, t0, t_end, y0, p, rtol, atol, h_init, h_max, fixed_h,
-              ev_dir, ev_term, out_t, out_y, sample_t0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps, w, ecu_dt):
+def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
     """The loop; see the module docstring."""
+    rtol, atol, h_init, h_max, fixed_h, max_steps = control
+    out_t, out_y, sample_t0, sample_dt, k0 = samples
+    ev_dir, ev_term, ev_t, ev_i, ev_y = event_tables
+    w, ecu_dt = unit
     n = y0.shape[0]
     n_ev = ev_dir.shape[0]
     y = y0.copy()

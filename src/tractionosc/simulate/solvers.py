@@ -69,10 +69,11 @@ def run_segment(compiled, method: str, t0: float, t_end: float, y0: np.ndarray, 
     # keep each call short (the engine and the twin integrate in spans) so that they still act at once.
     with deferred_interrupts():
         status, t, y, k, n_ev, stats = compiled.integrate(
-            INDEX[method], t0, t_end, y0.astype(float), p, rtol, atol,
-            0.0, max_step, fixed_step, compiled.event_direction, compiled.event_terminal, out_t, out_y,
-            0.0, sample_dt, k0, ev_t, ev_i, ev_y, max_steps,
-            _NO_MEMORY if ecu_memory is None else ecu_memory, float(ecu_dt))
+            INDEX[method], t0, t_end, y0.astype(float), p,
+            (float(rtol), float(atol), 0.0, float(max_step), float(fixed_step), int(max_steps)),
+            (out_t, out_y, 0.0, float(sample_dt), int(k0)),
+            (compiled.event_direction, compiled.event_terminal, ev_t, ev_i, ev_y),
+            (_NO_MEMORY if ecu_memory is None else ecu_memory, float(ecu_dt)))
     n_ev = min(n_ev, max_events)
     return SegmentResult(status, t, y, k, ev_t[:n_ev].copy(), ev_i[:n_ev].copy(), ev_y[:n_ev].copy(), stats)
 
