@@ -1,14 +1,10 @@
 """Every integration method of the table over every model kind — a symbolic model and the bus twin — as diffrax's
-``all_ode_solvers`` runs each solver over its tests; and the recipe for adding a method, followed on a throwaway
-one (docs/extending.md)."""
+``all_ode_solvers`` runs each solver over its tests."""
 
 from __future__ import annotations
 
 import dataclasses
-import importlib.util
 import math
-import sys
-import textwrap
 
 import numpy as np
 import pytest
@@ -41,15 +37,13 @@ def _observed_order(model, name, order):
     return [math.log2(e1 / e2) for e1, e2 in zip(errors, errors[1:])]
 
 
-def test_the_table_names_each_methods_functions():
+def test_the_loop_reads_the_tables_columns():
+    """Row i is the loop's branch ``method == i``: the convergence test below finds a row whose order is not its
+    branch's."""
     text = assembly.loop_source()
-    for i, m in enumerate(METHODS):
-        assert INDEX[m.name] == i
-        for fn in assembly.FUNCTIONS:
-            assert callable(getattr(m.module, f"{m.name}_{fn}")), (m.name, fn)
-            assert f"return {m.name}_{fn}(" in text
-        assert m.stage_rows >= 1 and m.stages >= 1 and m.order >= 1
-    assert [m.name for m in METHODS if m.stiff] == ["ros2"]
+    assert tuple(NAMES) == ("dopri5", "rk4", "ros2") and list(INDEX.values()) == list(range(len(METHODS)))
+    assert "ORDER = np.array([5.0, 4.0, 2.0])" in text and "PI_BETA = np.array([0.04, 0.0, 0.0])" in text
+    assert [m.name for m in METHODS if m.stiff] == ["ros2"] and [m.name for m in METHODS if not m.adaptive] == ["rk4"]
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -128,70 +122,3 @@ def test_bus_twin_refuses_an_unknown_method_and_rk4_without_a_step(flat_twin):
         flat_twin.integrate(solver="euler")
     with pytest.raises(UserInputError, match="fixed step"):
         flat_twin.integrate(solver="rk4")
-
-
-# ---- the recipe: a method is its module and one row of the table --------------------------------------------------
-HEUN = '''
-"""Heun's method (explicit trapezoidal rule), order 2, with the embedded Euler step as its error estimate."""
-import numba as nb
-
-from tractionosc.integrators.kernels import hermite_coefficients
-
-
-@nb.njit(cache=True, _nrt=False)
-def heun_begin(h, y, f0, K, J, W):
-    return True
-
-
-@nb.njit(cache=True, _nrt=False)
-def heun_stage(s, h, y, f0, K, ytmp):
-    for i in range(y.shape[0]):
-        ytmp[i] = y[i] + h * f0[i]
-    return 1.0, 0
-
-
-@nb.njit(cache=True, _nrt=False)
-def heun_absorb(s, h, K, W):
-    return True
-
-
-@nb.njit(cache=True, _nrt=False)
-def heun_solution(h, y, f0, K, y1):
-    for i in range(y.shape[0]):
-        y1[i] = y[i] + 0.5 * h * (f0[i] + K[0, i])
-
-
-@nb.njit(cache=True, _nrt=False)
-def heun_error(h, f0, K, f1, err):
-    for i in range(f0.shape[0]):
-        err[i] = 0.5 * h * (K[0, i] - f0[i])
-
-
-@nb.njit(cache=True, _nrt=False)
-def heun_dense(h, y, y1, f0, f1, K, R):
-    hermite_coefficients(h, y, y1, f0, f1, R)
-'''
-
-
-def test_recipe_a_new_method_is_one_module_and_one_table_row(tmp_path, monkeypatch):
-    path = tmp_path / "heun_method.py"
-    path.write_text(textwrap.dedent(HEUN))
-    spec = importlib.util.spec_from_file_location("heun_method", path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    monkeypatch.setitem(sys.modules, "heun_method", module)  # the generated module imports it by name
-    row = methods.Method("heun", module, order=2, stages=1, stage_rows=1, stiff=False, adaptive=True,
-                         pi_beta=0.0, summary="explicit trapezoidal rule 2(1)")
-    monkeypatch.setattr(methods, "METHODS", methods.METHODS + (row,))
-    monkeypatch.setitem(methods.INDEX, "heun", len(methods.METHODS) - 1)
-    assembly.loop_source.cache_clear()
-    try:
-        observed = _observed_order(problems.harmonic(), "heun", 2)
-        assert all(abs(o - 2) < 0.25 for o in observed), observed
-        ds = simulate(problems.harmonic(), {"x": 1.0}, RunSettings(t_end=2.0, sample_rate=20, rtol=1e-8,
-                                                                    atol=1e-10, solver="heun"))
-        assert ds.attrs["solver"] == "heun"
-        assert np.max(np.abs(ds.x.values - np.cos(2 * ds.time.values))) < 1e-5
-    finally:
-        monkeypatch.undo()
-        assembly.loop_source.cache_clear()

@@ -1,29 +1,42 @@
-"""The integration loop: one method's steps (:mod:`.methods`), their step-size control (:mod:`.step_control`),
-event location (:mod:`.event_location`) and the control unit's clock (:mod:`.clock`), sampled on the dense output.
+"""The integration loop, compiled inside each generated model module (:mod:`.assembly` writes its text).
 
 ``integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit)``, ``method`` the index of a row of
-:data:`.methods.METHODS`, and four tuples:
+:data:`.methods.METHODS` (its order and PI coefficient are the columns ``ORDER`` and ``PI_BETA`` that
+:mod:`.assembly` writes from the table), and four tuples:
 
 * ``control = (rtol, atol, h_init, h_max, fixed_h, max_steps)``: ``h_init`` 0 for Hairer's starting step;
   ``fixed_h > 0`` switches step-size control off (a method without an error estimate needs it; the
   convergence-order tests use it);
 * ``samples = (out_t, out_y, sample_t0, sample_dt, k0)``: ``y(sample_t0 + k·sample_dt)`` is written into
-  ``out_t[k], out_y[k]`` for every sample in ``[t0, t_end]`` from index ``k0`` on, from the method's dense output;
-* ``event_tables = (ev_dir, ev_term, ev_t, ev_i, ev_y)``: each event's direction and whether it is terminal, and
-  the arrays the events found are recorded in (:mod:`.event_location`);
-* ``unit = (w, ecu_dt)``: with ``ecu_dt > 0`` the model's sampled-data controller ``ecu`` runs on that clock with
-  its memory ``w`` (changed in place);
+  ``out_t[k], out_y[k]`` for every sample in ``[t0, t_end]`` from index ``k0`` on, from the dense output;
+* ``event_tables = (ev_dir, ev_term, ev_t, ev_i, ev_y)``: each event's direction (+1 rising, −1 falling, 0
+  both) and whether it is terminal, and the arrays the events found are recorded in;
+* ``unit = (w, ecu_dt)``: with ``ecu_dt > 0`` the model's sampled-data controller runs on that clock with its
+  memory ``w`` (changed in place);
 * returns ``(status, t, y, k, n_events, stats)``: status 0 reached ``t_end``, 1 terminal event, −1 step-size
-  underflow (or a singular iteration matrix), −2 too many steps, −3 non-finite state; stats = (n_f, n_accepted,
-  n_rejected, n_jac).
+  underflow (or a singular iteration matrix), −2 too many steps, −3 non-finite state; stats = (n_f,
+  n_accepted, n_rejected, n_jac).
 
-``rhs``, ``rhs_work``, ``work_size``, ``jac``, ``events``, ``ecu`` and ``outputs`` are the model's; ``begin``,
-``stage``, ``absorb``, ``solution``, ``error``, ``dense`` and the columns ``ORDER``, ``PI_BETA``, ``STAGES``,
-``STIFF``, ``STAGE_ROWS`` the dispatch :mod:`.assembly` writes from the table of methods: this text is compiled inside each generated model module, so the whole loop is compiled against that
-model and cached on disk by numba (functions taking other compiled functions as arguments cannot be cached).
-The steps call ``rhs_work(t, y, p, dy, ws)`` on one work array of ``work_size(p)`` floats allocated per run, so
-an evaluation allocates nothing (a symbolic model's ``rhs_work`` is its ``rhs``; the bus twin's holds its outputs,
-signals and scratch there).
+``rhs``, ``rhs_work``, ``work_size``, ``jac``, ``events``, ``ecu`` and ``outputs`` are the generated model
+functions of the module this text is appended to: numba resolves a compiled function's globals in its own
+module, and a function that takes compiled functions as arguments is not cached on disk. The steps call
+``rhs_work(t, y, p, dy, ws)`` on one work array of ``work_size(p)`` floats allocated per run, so an evaluation
+allocates nothing (a symbolic model's ``rhs_work`` is its ``rhs``; the bus twin's holds its outputs, signals and
+scratch there). The methods' steps are branches of this one function, not functions of their own: a call per
+stage costs more than the stage does on a small model (``docs/decisions.md``, "Solvers as parts").
+
+Sampled-data control (``ecu_dt > 0``): ``ecu(t_k, y, p, w)`` is called at every tick ``t_k = k·ecu_dt`` of the
+control unit's clock (counted from t = 0, so the clock runs on across calls that continue a run), exactly once,
+with the state at ``t_k``; it may change the states the controller holds between ticks (their rates are zero) and
+its memory ``w``. No step straddles a change of command — a zero-order hold integrated exactly:
+
+* *eager* (after a tick that changed a held state): steps end on the next tick, which is applied before the step
+  that starts there, and the first-same-as-last derivative is recomputed (the right-hand side jumps);
+* *lazy* (after a tick that changed nothing: an idle traction control): steps are as long as the error allows;
+  the ticks inside an accepted step are run on its dense output; the first one that changes a held state
+  discards the step (the memory restored) and the step is taken again up to that tick, which then acts as in
+  the eager mode. A unit that acts at every tick costs one step per tick; one that waits costs next to nothing.
+  (A terminal event inside a step ends the run there; the unit's memory is then that of the step's last tick.)
 """
 # ruff: noqa: F821
 import math
@@ -31,13 +44,85 @@ import math
 import numba as nb
 import numpy as np
 
-from tractionosc.integrators.kernels import DENSE_ROWS, rms_norm, write_samples
-from tractionosc.integrators.step_control import next_step, rejected_step, starting_step, trial_step
+from tractionosc.integrators.kernels import (A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65,
+                                          A71, A73, A74, A75, A76, C2, C3, C4, C5, D1, D3, D4, D5, D6, D7, E1,
+                                          E3, E4, E5, E6, E7, FAC_MAX, FAC_MIN, GAMMA_ROS2, SAFETY, interpolate,
+                                          lu_solve_inplace, rms_norm, write_samples)
+
+
+@nb.njit(cache=True)
+def initial_step(t0, y0, f0, p, rtol, atol, order, h_max, direction_span):
+    n = y0.shape[0]
+    d0 = 0.0
+    d1 = 0.0
+    for i in range(n):
+        sc = atol + rtol * abs(y0[i])
+        d0 += (y0[i] / sc) ** 2
+        d1 += (f0[i] / sc) ** 2
+    d0 = math.sqrt(d0 / n)
+    d1 = math.sqrt(d1 / n)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, h_max, direction_span)
+    y1 = y0 + h0 * f0
+    f1 = np.empty(n)
+    rhs(t0 + h0, y1, p, f1)
+    d2 = 0.0
+    for i in range(n):
+        sc = atol + rtol * abs(y0[i])
+        d2 += ((f1[i] - f0[i]) / sc) ** 2
+    d2 = math.sqrt(d2 / n) / h0
+    if not max(d1, d2) > 1e-15:  # also when a norm is NaN: the loop then stops on the non-finite state
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1.0))
+    return min(100.0 * h0, h1, h_max, direction_span)
+
+
+@nb.njit(cache=True, _nrt=False)
+def events_in_step(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir, ytmp, gtmp):
+    """Earliest event root in (t, t + h]: returns (index or -1, t_event); ``ytmp``, ``gtmp``: work arrays."""
+    n_ev = g_old.shape[0]
+    best = -1
+    best_t = t + h
+    for i in range(n_ev):
+        a = g_old[i]
+        b = g_new[i]
+        rising = a < 0.0 and b >= 0.0
+        falling = a > 0.0 and b <= 0.0
+        if not ((rising and ev_dir[i] >= 0) or (falling and ev_dir[i] <= 0)):
+            continue
+        lo, hi = t, t + h
+        glo, ghi = a, b
+        side = 0
+        tol = 1e-13 * max(1.0, abs(t))
+        for _ in range(200):
+            if hi - lo <= tol:
+                break
+            tm = (lo * ghi - hi * glo) / (ghi - glo)  # regula falsi
+            if not (lo < tm < hi):
+                tm = 0.5 * (lo + hi)
+            interpolate(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, tm, ytmp)
+            events(tm, ytmp, p, gtmp)
+            gm = gtmp[i]
+            if (gm < 0.0) == (glo < 0.0) and gm != 0.0:
+                lo, glo = tm, gm
+                if side == -1:
+                    ghi *= 0.5  # Illinois modification
+                side = -1
+            else:
+                hi, ghi = tm, gm
+                if side == 1:
+                    glo *= 0.5
+                side = 1
+        if hi < best_t or best < 0:
+            best = i
+            best_t = hi
+    return best, best_t
 
 
 @nb.njit(cache=True)
 def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
-    """The loop; see the module docstring."""
+    """The loop; ``method`` 0 = DP5(4), 1 = RK4 (fixed step), 2 = ROS2. See the module docstring."""
     rtol, atol, h_init, h_max, fixed_h, max_steps = control
     out_t, out_y, sample_t0, sample_dt, k0 = samples
     ev_dir, ev_term, ev_t, ev_i, ev_y = event_tables
@@ -57,25 +142,29 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
     nreject = 0
     njac = 0
     order = ORDER[method]
-    beta = PI_BETA[method]
     span = t_end - t0
-    f1 = np.empty(n)
-    ytmp = np.empty(n)
     if fixed_h > 0.0:
         h = fixed_h
     elif h_init > 0.0:
         h = min(h_init, h_max, span)
     else:
-        h0, d1 = trial_step(y, f0, rtol, atol, h_max, span)
-        for i in range(n):
-            ytmp[i] = y[i] + h0 * f0[i]
-        rhs(t + h0, ytmp, p, f1)
+        h = initial_step(t, y, f0, p, rtol, atol, order, h_max, span)
         nfev += 1
-        h = starting_step(y, f0, f1, h0, d1, rtol, atol, order, h_max, span)
-    K = np.empty((STAGE_ROWS, n))
-    R = np.empty((DENSE_ROWS, n))
+    k1 = f0.copy()
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    k6 = np.empty(n)
+    k7 = np.empty(n)
+    ytmp = np.empty(n)
     y1 = np.empty(n)
     err = np.empty(n)
+    r1 = np.empty(n)
+    r2 = np.empty(n)
+    r3 = np.empty(n)
+    r4 = np.empty(n)
+    r5 = np.empty(n)
     J = np.empty((n, n))
     W = np.empty((n, n))
     g_old = np.empty(n_ev)
@@ -96,25 +185,36 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
     last_rejected = False
     status = 0
     steps = 0
-    tick_k, next_tick = first_tick(t0, ecu_dt)
+    kind = 0 if method == 0 else 1
+    tick = 0.0
+    next_tick = math.inf
     eager = True
     stop_at = math.inf
     w_saved = w.copy()
     held = np.empty(n)
+    if ecu_dt > 0.0:
+        tick = math.ceil(t0 / ecu_dt - 1e-9)
+        next_tick = tick * ecu_dt
     while t < t_end:
         if steps >= max_steps:
             status = -2
             break
         steps += 1
         if t >= next_tick - 1e-12 * max(1.0, abs(t)):
-            eager = tick(next_tick, y, p, w, held)
+            for i in range(n):
+                held[i] = y[i]
+            ecu(next_tick, y, p, w)
+            eager = False
+            for i in range(n):
+                if y[i] != held[i]:
+                    eager = True
             if eager:
-                rhs_work(t, y, p, f0, ws)
+                rhs_work(t, y, p, k1, ws)
                 nfev += 1
                 if n_ev > 0:
                     events(t, y, p, g_old)
-            tick_k += 1.0
-            next_tick = tick_k * ecu_dt
+            tick += 1.0
+            next_tick = tick * ecu_dt
             stop_at = math.inf
         if fixed_h > 0.0:
             h = fixed_h  # a step cut short by a tick or a rerun leaves the fixed step where it was
@@ -130,24 +230,68 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
             status = -1
             break
         # ---- one trial step -------------------------------------------------------------
-        if STIFF[method]:
+        if method == 0:
+            for i in range(n):
+                ytmp[i] = y[i] + h * A21 * k1[i]
+            rhs_work(t + C2 * h, ytmp, p, k2, ws)
+            for i in range(n):
+                ytmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
+            rhs_work(t + C3 * h, ytmp, p, k3, ws)
+            for i in range(n):
+                ytmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
+            rhs_work(t + C4 * h, ytmp, p, k4, ws)
+            for i in range(n):
+                ytmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
+            rhs_work(t + C5 * h, ytmp, p, k5, ws)
+            for i in range(n):
+                ytmp[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
+            rhs_work(t + h, ytmp, p, k6, ws)
+            for i in range(n):
+                y1[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
+            rhs_work(t + h, y1, p, k7, ws)
+            nfev += 6
+            for i in range(n):
+                err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
+        elif method == 1:
+            for i in range(n):
+                ytmp[i] = y[i] + 0.5 * h * k1[i]
+            rhs_work(t + 0.5 * h, ytmp, p, k2, ws)
+            for i in range(n):
+                ytmp[i] = y[i] + 0.5 * h * k2[i]
+            rhs_work(t + 0.5 * h, ytmp, p, k3, ws)
+            for i in range(n):
+                ytmp[i] = y[i] + h * k3[i]
+            rhs_work(t + h, ytmp, p, k4, ws)
+            for i in range(n):
+                y1[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                err[i] = 0.0
+            rhs_work(t + h, y1, p, k7, ws)
+            nfev += 4
+        else:
             jac(t, y, p, J)
             njac += 1
-        solved = begin(method, h, y, f0, K, J, W)
-        for s in range(STAGES[method]):
-            if not solved:
-                break
-            c, row = stage(method, s, h, y, f0, K, ytmp)
-            rhs_work(t + c * h, ytmp, p, K[row], ws)
+            for a in range(n):
+                for b in range(n):
+                    W[a, b] = -GAMMA_ROS2 * h * J[a, b]
+                W[a, a] += 1.0
+            for i in range(n):
+                k2[i] = k1[i]
+            ok = lu_solve_inplace(W.copy(), k2)  # K1 = W^-1 f(y)
+            for i in range(n):
+                ytmp[i] = y[i] + h * k2[i]
+            rhs_work(t + h, ytmp, p, k3, ws)
+            for i in range(n):
+                k3[i] = k3[i] - 2.0 * k2[i]
+            ok2 = lu_solve_inplace(W.copy(), k3)  # K2 = W^-1 (f(y + h K1) - 2 K1)
             nfev += 1
-            solved = absorb(method, s, h, K, W)
-        if not solved:
-            status = -1  # a singular iteration matrix
-            break
-        solution(method, h, y, f0, K, y1)
-        rhs_work(t + h, y1, p, f1, ws)
-        nfev += 1
-        error(method, h, f0, K, f1, err)
+            if not (ok and ok2):
+                status = -1
+                break
+            for i in range(n):
+                y1[i] = y[i] + 1.5 * h * k2[i] + 0.5 * h * k3[i]
+                err[i] = 0.5 * h * (k2[i] + k3[i])
+            rhs_work(t + h, y1, p, k7, ws)
+            nfev += 1
         finite = True
         for i in range(n):
             if not math.isfinite(y1[i]):
@@ -161,45 +305,100 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
             enorm = rms_norm(err, y, y1, rtol, atol) if finite else 1e10
         if enorm > 1.0:
             nreject += 1
-            h = rejected_step(h, enorm, order)
+            fac = max(FAC_MIN, SAFETY * enorm ** (-1.0 / order))
+            h = h * fac
             last_rejected = True
             continue
-        # ---- accepted: dense output, the unit's ticks inside the step, events, samples --------
+        # ---- accepted: dense output coefficients, events, samples -----------------------
         naccept += 1
-        dense(method, h, y, y1, f0, f1, K, R)
+        if method == 0:
+            for i in range(n):
+                r1[i] = y[i]
+                r2[i] = y1[i] - y[i]
+                r3[i] = h * k1[i] - r2[i]
+                r4[i] = r2[i] - h * k7[i] - r3[i]
+                r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
         t_new = t + h
         if not eager and next_tick < t_new - 1e-12 * max(1.0, abs(t_new)):
-            changed, reached = lazy_ticks(t, h, R, p, w, w_saved, tick_k, ecu_dt, ytmp, held)
-            if changed:  # the step is taken again up to that tick
-                stop_at = reached * ecu_dt
+            # lazy ticks inside the step, on its dense output; the first that changes a held state discards it
+            first_tick = tick
+            for i in range(w.shape[0]):
+                w_saved[i] = w[i]
+            changed = False
+            while next_tick < t_new - 1e-12 * max(1.0, abs(t_new)):
+                interpolate(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, next_tick, ytmp)
+                for i in range(n):
+                    held[i] = ytmp[i]
+                ecu(next_tick, ytmp, p, w)
+                for i in range(n):
+                    if ytmp[i] != held[i]:
+                        changed = True
+                if changed:
+                    break
+                tick += 1.0
+                next_tick = tick * ecu_dt
+            if changed:
+                for i in range(w.shape[0]):
+                    w[i] = w_saved[i]
+                stop_at = next_tick
+                tick = first_tick
+                next_tick = tick * ecu_dt
                 naccept -= 1
                 h = stop_at - t
                 continue
-            tick_k = reached
-            next_tick = tick_k * ecu_dt
+        stop = False
         if n_ev > 0:
             events(t_new, y1, p, g_new)
-            terminal, te, n_events = events_in_step(t, h, R, p, g_old, g_new, ev_dir, ev_term, y_ev, g_ev, ytmp,
-                                                    ev_t, ev_i, ev_y, n_events)
-            if terminal:
-                k = write_samples(t, h, R, te, sample_t0, sample_dt, k, out_t, out_y)
-                t = te
-                for i in range(n):
-                    y[i] = ytmp[i]
-                status = 1
-                break
-        k = write_samples(t, h, R, t_new, sample_t0, sample_dt, k, out_t, out_y)
+            idx, te = events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir, y_ev, g_ev)
+            while idx >= 0:
+                interpolate(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, te, ytmp)
+                if n_events < ev_t.shape[0]:
+                    ev_t[n_events] = te
+                    ev_i[n_events] = idx
+                    for i in range(n):
+                        ev_y[n_events, i] = ytmp[i]
+                n_events += 1
+                if ev_term[idx]:
+                    k = write_samples(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, te, sample_t0, sample_dt,
+                                       k, out_t, out_y)
+                    t = te
+                    for i in range(n):
+                        y[i] = ytmp[i]
+                    stop = True
+                    break
+                # non-terminal: mark it consumed and look for a later root of another event in this step
+                g_old[idx] = g_new[idx]
+                idx2, te2 = events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old,
+                                            g_new, ev_dir, y_ev, g_ev)
+                if idx2 >= 0 and te2 >= te:
+                    idx, te = idx2, te2
+                else:
+                    idx = -1
+        if stop:
+            status = 1
+            break
+        k = write_samples(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, t_new, sample_t0, sample_dt, k,
+                           out_t, out_y)
         t = t_new
         for i in range(n):
             y[i] = y1[i]
-            f0[i] = f1[i]
+            k1[i] = k7[i]
         for i in range(n_ev):
             g_old[i] = g_new[i]
         if not finite:
             status = -3
             break
+        # ---- next step size (PI control, Hairer II.4) ------------------------------------
         if fixed_h <= 0.0:
-            h = next_step(h, enorm, err_old, order, beta, last_rejected, h_max)
+            e = max(enorm, 1e-10)
+            if PI_BETA[method] > 0.0:
+                fac = SAFETY * e ** (-(1.0 / order - 0.75 * PI_BETA[method])) * err_old ** PI_BETA[method]
+            else:
+                fac = SAFETY * e ** (-1.0 / order)
+            fac = min(FAC_MAX, max(FAC_MIN, fac))
+            if last_rejected:
+                fac = min(fac, 1.0)
+            h = min(h * fac, h_max)
             err_old = max(enorm, 1e-4)
             last_rejected = False
     stats = np.array([nfev, naccept, nreject, njac], dtype=np.int64)

@@ -4,7 +4,7 @@ The unit (preset ``[ecu]``) reads its sensors once per tick of its clock (``samp
 a traction inverter's speed loop runs at 1–10 kHz, a vehicle ECU's slip control at 100 Hz–1 kHz) and writes
 each command ``delay_samples`` ticks later (default one: the command computed from the measurements of tick k
 is applied at tick k + 1, the computation and bus transfer of a real unit), held constant in between
-(zero-order hold; the integration loop ends its steps on the ticks, :mod:`tractionosc.integrators.clock`).
+(zero-order hold; the integration loop ends its steps on the ticks, :mod:`tractionosc.integrators.loop`).
 
 Sensors, all without noise (the twin's road gives the disturbance) and read at the tick:
 
