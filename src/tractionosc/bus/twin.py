@@ -16,10 +16,10 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from ..errors import UserInputError
+from ..integrators import INDEX, method
 from ..params import load_parameters
 from ..params.loader import ParameterSet
 from ..simulate.results import SCHEMA_VERSION
-from ..integrators import INDEX, method
 from ..simulate.solvers import SolverError, failure_message, fixed_step, run_segment
 from . import road as road_mod
 from .build import Tables, initial_state, parameter_vector, tire_data

@@ -14,6 +14,7 @@ from pathlib import Path
 from ..codegen import source_stamp
 from . import loop, methods
 
+
 def _columns() -> str:
     """The table's columns the loop reads, row i for its branch ``method == i``."""
     rows = methods.METHODS

@@ -19,6 +19,7 @@ from ..errors import SolverError, UserInputError  # noqa: F401  (SolverError liv
 from ..integrators import INDEX, method
 from ..io_utils import deferred_interrupts
 
+_NO_MEMORY = np.zeros(0)
 
 
 def solver_names() -> tuple[str, ...]:
@@ -33,7 +34,6 @@ def fixed_step(name: str, step: float) -> float:
     """The fixed step to run the method ``name`` with: ``step`` for a compiled method without an error estimate
     (RK4), else 0 (step-size control)."""
     return step if name in INDEX and not method(name).adaptive else 0.0
-_NO_MEMORY = np.zeros(0)
 
 
 @dataclass(frozen=True)
