@@ -1,8 +1,8 @@
 """The integration loop's coefficients and the helpers that call no model code (:mod:`.loop` is the loop).
 
 Dense output: ``y(t0 + k·sample_dt)`` from Hairer's 4th-order continuous extension for DP5, from the cubic
-Hermite interpolant of the step's ends for RK4 and ROS2 (``kind`` 0 and 1). Events are located on it by the
-Illinois method to ``|Δt| <= 1e-13·max(1, |t|)``.
+Hermite interpolant of the step's ends for RK4 and ROS2 (``kind`` 0 and 1); the loop locates events on it
+(Illinois method, ``|Δt| <= 1e-13·max(1, |t|)``).
 
 Sources: Hairer, Nørsett & Wanner, *Solving ODEs I* (2nd ed.), §II.4–II.6 (DOPRI5 tableau, error
 estimate, PI step control with β = 0.04, dense output); Verwer, Spee, Blom & Hundsdorfer, SIAM J.

@@ -22,12 +22,8 @@ from ..io_utils import deferred_interrupts
 _NO_MEMORY = np.zeros(0)
 
 
-def solver_names() -> tuple[str, ...]:
-    """``auto``, the compiled methods of the table, and SciPy's ``radau``."""
-    return ("auto", *INDEX, "radau")
-
-
-SOLVERS = solver_names()
+#: ``auto``, the compiled methods of the table, and SciPy's ``radau``
+SOLVERS = ("auto", *INDEX, "radau")
 
 
 def fixed_step(name: str, step: float) -> float:
@@ -130,9 +126,8 @@ def _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, s
 
 def check_solver(name: str, source: str | None = None) -> str:
     """``name`` if it is a solver, else a clear error."""
-    if name not in solver_names():
-        raise UserInputError(f"unknown solver {name!r}", source=source, field="run.solver",
-                             allowed=", ".join(solver_names()))
+    if name not in SOLVERS:
+        raise UserInputError(f"unknown solver {name!r}", source=source, field="run.solver", allowed=", ".join(SOLVERS))
     return name
 
 
