@@ -136,6 +136,25 @@ def test_a_scenario_chooses_and_sets_its_controllers(tmp_path):
     assert BusTwin.from_scenario(off).chain == ("driver", "powertrain")
 
 
+def test_every_chain_runs_on_the_one_compiled_module_its_table_names():
+    """The controller table's kind column names each row's controller, in the chain's order, and every chain —
+    any combination, any order — shares the one compiled module of its tyre kernel."""
+    from tractionosc.bus.controllers import kinds
+    from tractionosc.bus.layout import controller_kind
+    from tractionosc.bus.compiled import composition_source
+
+    a = _twin("tcs-slip", {"speed_limiter": {}, "active_damping": {}})
+    b = _twin("tcs-slip", {"active_damping": {}, "speed_limiter": {}})
+    plain = _twin("straight-accel-dry", {"traction_control": False})
+    assert a.chain == ("driver", "speed_limiter", "active_damping", "traction_control", "powertrain")
+    assert b.chain == ("driver", "active_damping", "speed_limiter", "traction_control", "powertrain")
+    for twin in (a, b, plain):
+        assert tuple(kinds()[controller_kind(twin.p, k)] for k in range(len(twin.chain))) == twin.chain
+    assert a.compiled() is b.compiled() is plain.compiled()
+    assert composition_source().count("def signals_into") == 1
+    assert all(f"# {name}" in composition_source() for name in kinds())
+
+
 @pytest.mark.parametrize("table, needle", [
     ('nope = true', "controllers.nope"),
     ('traction_control = 3', "controllers.traction_control"),

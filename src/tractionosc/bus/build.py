@@ -152,7 +152,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     """The compiled twin's parameter vector (layout ``P``) from validated parameters, tables, the scenario, its
     chain of ``controllers`` (:func:`.controllers.chain`), whose parameter blocks and slots it holds, and the
     tyre (:func:`tire_data`; its MF 5.2 coefficients are ``tables.mf``)."""
-    from .controllers import BuildContext, memories, parameter_blocks
+    from .controllers import BuildContext, kinds, memories, parameter_blocks
 
     v, s, t, br, dr, nu = bp.vehicle, bp.suspension, bp.tire, bp.brake, bp.driver, bp.numerics
     geo = geometry(bp)
@@ -266,8 +266,8 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
         p[P.LAW_FZREF] = law.reference_load if law.reference_load else p[P.FZ0 + lay.motor_wheels[0]]
         blocks.append(law.as_vector())
         offset += 2 * law.force.size
-    # the controllers: a table of (parameter block offset, first state, first output, first memory) rows, then
-    # their blocks
+    # the controllers: a table of (parameter block offset, first state, first output, first memory, kind) rows,
+    # then their blocks; the kind tells the one compiled chain which controller each row is
     ctx = BuildContext(bp, scenario, lay, placed, tables.path_ds)
     ctrl_blocks = parameter_blocks(list(controllers), ctx)
     memory_sizes = [m.size for m in memories(list(controllers), ctx)]
@@ -277,7 +277,8 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     offset += slots.size
     first_memory = 0
     for k, (block, (first_state, first_output)) in enumerate(zip(ctrl_blocks, lay.controller_offsets)):
-        slots[CONTROLLER_COLS * k:CONTROLLER_COLS * (k + 1)] = offset, first_state, first_output, first_memory
+        slots[CONTROLLER_COLS * k:CONTROLLER_COLS * (k + 1)] = (offset, first_state, first_output, first_memory,
+                                                                 kinds().index(controllers[k].name))
         offset += block.size
         first_memory += memory_sizes[k]
     blocks += [slots] + ctrl_blocks

@@ -121,7 +121,7 @@ P = named_indices("P", (
     ("AS_ON", 1), ("AS_BODY", 1), ("AS_AHEAD", 1), ("AS_HEIGHT", 1),  # rear links: anti-squat, drive reaction
     ("WINDUP_STATE", 1), ("WINDUP_I", 1), ("WINDUP_K", 1), ("WINDUP_C", 1),  # rear housing's wind-up (0: no state)
     ("N_CONTROLLERS", 1), ("CTRL_OFF", 1),       # the controller table: per controller, its parameter block's
-    #                                              offset, its first state, first output and memory index
+    #                                              offset, its first state, first output and memory index, its kind
     ("ECU_DT", 1), ("ECU_DELAY", 1),             # the control unit's tick (s) and computation delay (ticks)
     ("MF_OFF", 1), ("MF_COMBINED", 1),
     # the tyre by the steady-state lane kernels (laws/pacejka/mf6_lanes.py: an MF 6.x file, or any file whose
@@ -275,8 +275,9 @@ def reset_signals(p, u):
             u[N_FIXED_SIGNALS + b * n + j] = MOTOR_SIGNAL_DEFAULTS[b]
 
 
-#: Columns of a row of the controller table.
-CONTROLLER_COLS = 4
+#: Columns of a row of the controller table: parameter block offset, first state, first output, first memory
+#: index, kind (the controller's index in :func:`tractionosc.bus.controllers.kinds`).
+CONTROLLER_COLS = 5
 
 
 @nb.njit(cache=False, inline='always')
@@ -290,6 +291,18 @@ def controller_slots(p, k):
 def memory_slot(p, k):
     """First index of the ``k``-th controller's part of the control unit's memory ``w`` (sampled controllers)."""
     return int(p[int(p[P.CTRL_OFF]) + CONTROLLER_COLS * k + 3])
+
+
+@nb.njit(cache=False, inline='always')
+def n_controllers(p):
+    """Length of the chain of controllers."""
+    return int(p[P.N_CONTROLLERS])
+
+
+@nb.njit(cache=False, inline='always')
+def controller_kind(p, k):
+    """Which controller the ``k``-th of the chain is: its index in :func:`tractionosc.bus.controllers.kinds`."""
+    return int(p[int(p[P.CTRL_OFF]) + CONTROLLER_COLS * k + 4])
 
 
 # ---- the layout of one vehicle -------------------------------------------------------------------------------

@@ -71,7 +71,7 @@ class BusTwin:
         from .compiled import compiled
         from .tire import kernel_name
 
-        return compiled(self.chain, kernel_name(self.p))
+        return compiled(kernel_name(self.p))
 
     @classmethod
     def from_scenario(cls, scenario: str | Scenario, *, overrides: Mapping[str, Any] | None = None,

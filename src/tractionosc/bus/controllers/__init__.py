@@ -55,6 +55,13 @@ def registry() -> dict[str, ModuleType]:
     return found
 
 
+def kinds() -> tuple[str, ...]:
+    """Every controller's name, in the order that numbers them: the kind column of the controller table
+    (:data:`tractionosc.bus.layout.CONTROLLER_COLS`) holds a controller's index here, by which the one compiled
+    chain of :mod:`tractionosc.bus.compiled` dispatches."""
+    return tuple(sorted(registry()))
+
+
 def optional_names() -> list[str]:
     """Names a scenario's ``[controllers]`` table may give."""
     return sorted(n for n, m in registry().items() if m.ROLE == "optional")
