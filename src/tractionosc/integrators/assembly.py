@@ -5,9 +5,16 @@ as arguments is not cached on disk; so the loop (:mod:`.loop`), which calls the 
 ``jac``, ``events`` and ``ecu``, is compiled inside each generated model module: :func:`loop_source` is its text
 headed by the columns of the table of methods it reads (:data:`.methods.METHODS`). The helpers that call no
 model code (:mod:`.kernels`) are imported by that text, compiled once and cached.
+
+The loop is written once, ``integrate(method, ...)``; the text holds one compiled copy per row of the table,
+``integrate_<name>``, with ``method`` a constant, so numba prunes the other methods' branches before typing
+and a model compiles only the methods it runs, each on its first call (a DP5 run does not compile the Jacobian
+nor the Rosenbrock step: 3 s less per generated module, docs/decisions.md "One compiled chain");
+``integrate(method, ...)`` in the text is a plain function that calls the copy of row ``method``.
 """
 from __future__ import annotations
 
+import ast
 from functools import lru_cache
 from pathlib import Path
 
@@ -29,4 +36,31 @@ def loop_source() -> str:
     it: numba's cache of a generated module does not notice changes in the modules it calls, so a changed
     helper must give the generated module a new name."""
     header = f"# the integration loop, {source_stamp(loop.__name__)}\nimport numpy as np\n"
-    return header + _columns() + Path(loop.__file__).read_text(encoding="utf-8")
+    return header + _columns() + _per_method(Path(loop.__file__).read_text(encoding="utf-8"))
+
+
+def _per_method(text: str) -> str:
+    """``text`` with its compiled ``integrate(method, ...)`` replaced by one compiled copy per method, the
+    method fixed in each, and a plain ``integrate`` that calls the copy of its ``method``."""
+    tree = ast.parse(text)
+    fn = next(node for node in tree.body if isinstance(node, ast.FunctionDef) and node.name == "integrate")
+    lines = text.splitlines(keepends=True)
+    first = fn.decorator_list[0].lineno - 1 if fn.decorator_list else fn.lineno - 1
+    body_start = fn.body[1].lineno - 1 if isinstance(fn.body[0], ast.Expr) else fn.body[0].lineno - 1
+    header = "".join(lines[first:fn.lineno - 1])
+    body = "".join(lines[body_start:fn.end_lineno])
+    params = [a.arg for a in fn.args.args]
+    if params[0] != "method":
+        raise RuntimeError("the loop's integrate must take the method first")
+    rest = ", ".join(params[1:])
+    copies = []
+    for i, row in enumerate(methods.METHODS):
+        copies.append(f"{header}def integrate_{row.name}({rest}):\n"
+                      f'    """The loop of the method {row.name} (row {i} of the table)."""\n'
+                      f"    method = {i}\n{body}")
+    names = ", ".join(f"integrate_{row.name}" for row in methods.METHODS)
+    dispatch = (f"\n\nINTEGRATORS = ({names},)\n\n\n"
+                f"def integrate({', '.join(params)}):\n"
+                f'    """The loop of the method ``method`` (a row of the table), compiled on its first call."""\n'
+                f"    return INTEGRATORS[method]({rest})\n")
+    return "".join(lines[:first]) + "\n\n".join(copies) + dispatch + "".join(lines[fn.end_lineno:])
