@@ -17,6 +17,7 @@ values (issue 12).
 from __future__ import annotations
 
 import importlib
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,6 +26,7 @@ from typing import Callable
 import numpy as np
 
 from .data import shipped_tires, tire_path
+from .errors import UserInputError
 from .io_utils import write_text_atomic
 from .laws import LAWS, MagicFormulaTire, make_law
 from .report.figures import law_curve, plot_law, plot_tire
@@ -38,6 +40,11 @@ SECTIONS = (("engine_section", "simulation engine"), ("analysis_section", "auto-
             ("suppression_section", "suppression strategies"), ("fatigue_section", "drive-line fatigue"),
             ("maps_section", "design maps"),
             ("calibration_section", "calibration"))
+#: The sections run in a second process while this one draws the laws and tyres and runs the engine's, the
+#: analysis' and the recordings' sections, then the calibration (whose twin it loads from the compile cache the
+#: second process wrote): the bus's sections are the half of the cold run that compiles the twin (measured cold:
+#: laws to recordings 117 s, bus to maps 135 s, calibration 10 s; docs/decisions.md "One compiled chain").
+SECOND_PROCESS = ("bus_section", "selfexcitation_section", "suppression_section")
 
 
 @dataclass
@@ -55,37 +62,90 @@ def law_checks(law) -> list[str]:
     return law.self_check()
 
 
-def run_reproduce(outdir: str | Path = "report", progress: Progress | None = None) -> ReproduceResult:
+def run_reproduce(outdir: str | Path = "report", progress: Progress | None = None, *,
+                  processes: int | None = None) -> ReproduceResult:
     """Write the report into ``outdir`` (``summary.md``, ``index.html``, ``figures/``); ``progress(label, done,
-    total)`` is called as work proceeds."""
+    total)`` is called as work proceeds (one call at a time, from this thread or from the thread that reads the
+    second process). With ``processes`` 2 (the default where there are two cores or more) the sections of
+    :data:`SECOND_PROCESS` run in a second, spawned process (:class:`tractionosc.processes.SecondProcess`: a
+    script that calls this must guard its own work with ``if __name__ == "__main__":``, as for any
+    ``multiprocessing`` spawn); 1 runs everything here. The report is the same either way."""
     from .report.interactive import collecting
 
+    processes = check_processes(processes)
     with collecting() as specs:
-        return _reproduce(outdir, progress, specs)
+        return _reproduce(outdir, progress, specs, processes)
 
 
-def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, dict]) -> ReproduceResult:
-    from .report.html import write_html
+def check_processes(processes: int | None) -> int:
+    """The main job's number of processes: 1 or 2; None is 2 where there are two cores or more."""
+    import os
+
+    if processes is None:
+        return 2 if (os.cpu_count() or 1) >= 2 else 1
+    if isinstance(processes, bool) or processes not in (1, 2):
+        raise UserInputError(f"got {processes!r}", field="--processes", allowed="1 or 2")
+    return int(processes)
+
+
+def run_section(name: str, figdir: Path) -> tuple[list[str], list[Path], dict[str, dict]]:
+    """One section of :data:`SECTIONS` (in the second process): its lines, its figures and their interactive
+    specifications; its progress is sent as the labels the caller ticks (:func:`tractionosc.processes.send`):
+    ``bus <id>`` per scenario of the bus section, the section's label at its end."""
+    from .processes import send
+    from .report.interactive import collecting
+
+    label = dict(SECTIONS)[name]
+    with collecting() as specs:
+        if label is None:
+            lines, figures = _section(name)(figdir, progress=lambda sid: send(f"bus {sid}"))
+        else:
+            lines, figures = _section(name)(figdir)
+            send(label)
+    return lines, figures, specs
+
+
+def _section(name: str) -> Callable:
+    return getattr(importlib.import_module(f".report.{name}", __package__), name)
+
+
+def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, dict],
+               processes: int) -> ReproduceResult:
+    from contextlib import nullcontext
+
+    from .bus.scenario import scenario_ids
+    from .io_utils import check_output_folder
+    from .processes import SecondProcess
 
     start = time.perf_counter()
-    from .io_utils import check_output_folder
-
     outdir = check_output_folder(outdir)
     figdir = outdir / "figures"
     figdir.mkdir(parents=True, exist_ok=True)
     result = ReproduceResult(outdir=outdir)
-    families = sorted(LAWS)
-    tires = shipped_tires()
-    from .bus.scenario import scenario_ids
-
-    total = len(families) + len(tires) + sum(label is not None for _, label in SECTIONS) + 1 + len(scenario_ids())
+    total = len(LAWS) + len(shipped_tires()) + sum(label is not None for _, label in SECTIONS) + 1 + len(scenario_ids())
     done = 0
+    ticking = threading.Lock()  # the second process's progress arrives on a thread of its own
 
     def tick(label: str) -> None:
         nonlocal done
-        done += 1
-        if progress:
-            progress(label, done, total)
+        with ticking:
+            done += 1
+            if progress:
+                progress(label, done, total)
+
+    remote = [name for name, _ in SECTIONS if name in SECOND_PROCESS] if processes > 1 else []
+    with (SecondProcess([(__name__, "run_section", (name, figdir)) for name in remote],
+                        on_message=tick) if remote else nullcontext()) as second:
+        return _write(outdir, figdir, result, specs, second, remote, tick, start)
+
+
+def _write(outdir: Path, figdir: Path, result: ReproduceResult, specs: dict[str, dict], second, remote: list[str],
+           tick: Callable[[str], None], start: float) -> ReproduceResult:
+    """The report: this process's part computed, the second process's (``remote`` sections) collected."""
+    from .report.html import write_html
+
+    families = sorted(LAWS)
+    tires = shipped_tires()
 
     lines = ["# tractionosc report", "",
              "Generated by `tractionosc reproduce`. Source paper: A. V. Klimov et al., *Research into the "
@@ -126,16 +186,25 @@ def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, d
         tick(f"tyre {name}")
     lines += [""] + [f"![{Path(p).stem}](figures/{Path(p).name})" for p in result.figures if "tire-" in p.name]
     lines.append("")
-    for name, label in SECTIONS:
-        section = getattr(importlib.import_module(f".report.{name}", __package__), name)
+    done_here = {}
+    for name, label in SECTIONS:  # this process's sections first, so that it never waits while it could work
+        if name in remote:
+            continue
         if label is None:  # the bus section ticks once per scenario
-            section_lines, section_figures = section(figdir, progress=lambda sid: tick(f"bus {sid}"))
+            section_lines, section_figures = _section(name)(figdir, progress=lambda sid: tick(f"bus {sid}"))
         else:
-            section_lines, section_figures = section(figdir)
-        lines += section_lines
-        result.figures += section_figures
+            section_lines, section_figures = _section(name)(figdir)
+        done_here[name] = (section_lines, section_figures)
         if label is not None:
             tick(label)
+    for name, label in SECTIONS:  # then the report in its order
+        if name in remote:
+            section_lines, section_figures, section_specs = second.result(remote.index(name))
+            specs.update(section_specs)
+        else:
+            section_lines, section_figures = done_here[name]
+        lines += section_lines
+        result.figures += section_figures
     result.seconds = time.perf_counter() - start
     lines += ["", f"Report written in {result.seconds:.1f} s.", ""]
     text = "\n".join(lines)

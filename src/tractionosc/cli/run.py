@@ -14,14 +14,18 @@ from .common import app, JSON_HELP, PARAMS_HELP, print_json, key_values
 @app.command()
 def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of the report."),
               progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar."),
+              processes: Optional[int] = typer.Option(None, "--processes", help="1: every section in this process; "
+                                                      "2: the bus's sections in a second one (the default where "
+                                                      "there are two cores or more). The report is the same."),
               as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """Run the main job on the shipped defaults and write summary.md, index.html (interactive, self-contained) and
     the figures into the report folder."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
     from ..io_utils import check_output_folder
-    from ..reproduce import run_reproduce
+    from ..reproduce import check_processes, run_reproduce
 
+    check_processes(processes)
     check_output_folder(out)
     if progress and not as_json:
         with Progress(TextColumn("{task.description:<40}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
@@ -31,9 +35,9 @@ def reproduce(out: Path = typer.Option(Path("report"), "--out", help="Folder of 
             def report(label: str, done: int, total: int) -> None:
                 bar.update(task, description=label, completed=done, total=total)
 
-            result = run_reproduce(out, progress=report)
+            result = run_reproduce(out, progress=report, processes=processes)
     else:
-        result = run_reproduce(out)
+        result = run_reproduce(out, processes=processes)
     if as_json:
         print_json({"outdir": str(result.outdir), "summary": str(result.summary), "html": str(result.html),
                      "figures": [str(p) for p in result.figures], "seconds": result.seconds})
