@@ -324,7 +324,9 @@ def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers
     else:
         from .tire import radii as tire_radii
 
-        radii = np.array([tire_radii(p, w, p[P.FZ0 + w] / p[P.KT + w])[0] for w in range(4)])
+        # the Python function of the compiled helper: four calls do not pay the 0.4 s its compilation costs
+        # in every process (it is inlined in the plant, so not cached on its own)
+        radii = np.array([tire_radii.py_func(p, w, p[P.FZ0 + w] / p[P.KT + w])[0] for w in range(4)])
     omega = speed / radii
     y[S.OMEGA:S.OMEGA + 4] = omega
     for j, spec in enumerate(bp.motor_specs()):
