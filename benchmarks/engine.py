@@ -32,7 +32,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from tractionosc.laws import make_law  # noqa: E402
 from tractionosc.models import belt_oscillator, drive_model  # noqa: E402
 from tractionosc.simulate import RunSettings, run  # noqa: E402
-from tractionosc.simulate.sweep import SweepPlan, run_sweep  # noqa: E402
+from tractionosc.sweeps import run_sweep  # noqa: E402
+from tractionosc.sweeps.sweep_file import SweepPlan  # noqa: E402
 
 RTOL, ATOL = 1e-8, 1e-10
 

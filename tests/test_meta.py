@@ -53,6 +53,7 @@ JSON_RUNS = {
     ("modes",): ["modes", "straight-accel-dry"],
     ("nature",): ["nature", "straight-accel-dry"],
     ("sweep",): ["sweep", f"{EX}/sweep-belt-speed.toml", "--no-progress", "--out", "{tmp}/s.nc"],
+    ("table",): ["table", "{tmp}/store", "--out", "{tmp}/t.nc"],
     ("analyze",): ["analyze"],
     ("hopf",): ["hopf", f"{EX}/brusselator.toml", "--param", "B", "--range", "1", "3"],
     ("cycles",): ["cycles", f"{EX}/van-der-pol.toml", "--param", "mu", "--range", "-0.5", "0.5", "--max-points", "10"],
@@ -77,6 +78,10 @@ JSON_RUNS = {
     ("damage",): ["damage", f"{EX}/road-test-straight-accel.csv", "--channel", "T_RL", "--duty",
                   f"{EX}/duty-road-test.toml"],
 }
+
+
+#: Commands that make what a verb of JSON_RUNS reads.
+SETUP = {("table",): ["sweep", f"{EX}/sweep-belt-speed.toml", "--no-progress", "--out", "{tmp}/store"]}
 
 
 def _no_nan(text: str):
@@ -108,6 +113,8 @@ def test_every_verb_has_help_and_refuses_an_unknown_option(cli, path):
 @pytest.mark.parametrize("path", [p for p in sorted(JSON_RUNS) if p != ("reproduce",)],
                          ids=[" ".join(p) for p in sorted(JSON_RUNS) if p != ("reproduce",)])
 def test_every_json_verb_prints_valid_json(cli, path, tmp_path):
+    if path in SETUP:  # what the verb reads, made first
+        assert cli(*[a.replace("{tmp}", str(tmp_path)) for a in SETUP[path]]).code == 0
     args = [a.replace("{tmp}", str(tmp_path)) for a in JSON_RUNS[path]]
     result = cli(*args, "--json")
     assert result.code == 0, result.err

@@ -4,7 +4,8 @@ import pytest
 import xarray as xr
 
 from tractionosc.errors import UserInputError
-from tractionosc.simulate.sweep import load_sweep, read_summary, run_sweep
+from tractionosc.sweeps import read_summary, run_sweep
+from tractionosc.sweeps.sweep_file import load_sweep
 
 from .conftest import assert_one_line_error
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import math
 import os
 import signal
 import subprocess
@@ -266,6 +267,56 @@ def test_a_sweep_file_still_writes_one_table(cli, tmp_path):
     rows = json.loads(store.out)
     assert [r["model.belt_speed"] for r in rows] == [0.6, 0.9, 1.2, 1.5, 1.8, 2.1, 2.4]
     assert all(r["status"] == "ok" and r["v_ptp"] > 0 for r in rows)
+
+
+def test_a_table_is_the_export_of_the_store_of_the_same_study(cli, tmp_path):
+    """One engine: a run file's study into a store then exported (`tractionosc table`), and the same study
+    written straight to a table, give the same table; a bus study writes a table too, on any scheduler."""
+    from tractionosc.sweeps import read_summary
+
+    run_file, store, args = _belt_store(cli, tmp_path)
+    assert cli(*args).code == 0
+    exported = cli("table", store, "--out", tmp_path / "exported.nc", "--json")
+    assert exported.code == 0, exported.err
+    assert json.loads(exported.out)["cases"] == 3
+    straight = cli(*[tmp_path / "straight.parquet" if a == store else a for a in args])
+    assert straight.code == 0, straight.err
+    a, b = read_summary(tmp_path / "exported.nc"), read_summary(tmp_path / "straight.parquet")
+    assert without_timing(a) == without_timing(b)
+    assert [r["model.belt_speed"] for r in a] == [0.6, 0.9, 1.2] and all(r["status"] == "ok" for r in a)
+    bus = cli("sweep", "straight-accel-dry", "--grid", "road.mu=0.8,-0.5", "--t-end", "1", "--out",
+              tmp_path / "bus.nc", "--no-progress", "--workers", "1", "--json")
+    assert bus.code == 0, bus.err
+    rows = read_summary(tmp_path / "bus.nc")
+    assert [r["status"] for r in rows] == ["ok", "failed"] and rows[0]["band_amplitude_RL"] > 0
+    assert math.isnan(rows[1]["band_amplitude_RL"]) and "road.mu" in rows[1]["error"]
+    import xarray as xr
+
+    with xr.open_dataset(tmp_path / "bus.nc") as ds:
+        assert ds.attrs["kind"] == "bus" and ds.attrs["study"] == "straight-accel-dry"
+
+
+def test_a_table_cannot_be_resumed_and_a_store_must_exist_to_export(cli, tmp_path):
+    _, store, args = _belt_store(cli, tmp_path)
+    result = cli(*[tmp_path / "t.nc" if a == store else a for a in args], "--resume")
+    assert_one_line_error(result)
+    assert "--resume" in result.err and not (tmp_path / "t.nc").exists()
+    missing = cli("table", tmp_path / "nowhere", "--out", tmp_path / "t.nc")
+    assert_one_line_error(missing)
+    assert "not a sweep store" in missing.err and not (tmp_path / "t.nc").exists()
+
+
+def test_a_failing_case_of_a_sweep_file_is_a_row_of_its_table(tmp_path):
+    """As in a store: the sweep goes on, the case's row says why."""
+    from tractionosc.sweeps import read_summary, run_sweep
+    from tractionosc.sweeps.sweep_file import load_sweep
+
+    (tmp_path / "belt.toml").write_text((EX / "belt-stribeck.toml").read_text())
+    (tmp_path / "sweep.toml").write_text('base = "belt.toml"\n[[cases]]\n"model.belt_speed" = 1.2\n'
+                                         '[[cases]]\n"model.belt_speed" = 1.5\n"run.max_steps" = 3\n')
+    rows = read_summary(run_sweep(load_sweep(tmp_path / "sweep.toml"), tmp_path / "s.nc", workers=1))
+    assert [r["status"] for r in rows] == ["ok", "failed"]
+    assert rows[0]["v_ptp"] > 0 and math.isnan(rows[1]["v_ptp"]) and rows[1]["error"]
 
 
 # ---- design maps ------------------------------------------------------------------------------------------

@@ -28,8 +28,9 @@ def sweep(target: str = typer.Argument(..., help="A bus scenario (id or file), a
                                                      "modes [s]."),
           closed_loop: bool = typer.Option(False, "--closed-loop", help="Bus scenarios: drive-line modes of the "
                                                                         "closed loop (controllers in it)."),
-          out: Path = typer.Option(..., "--out", help="The store (a folder: one Parquet file per case); a sweep "
-                                                      "file also writes one table (.nc, .parquet)."),
+          out: Path = typer.Option(..., "--out", help="The store (a folder: one Parquet file per case, kept as "
+                                                      "each finishes), or one table written at the end (.nc, "
+                                                      ".parquet; `tractionosc table` exports a store)."),
           resume: bool = typer.Option(False, "--resume", help="Continue the study in --out: compute only the "
                                                               "missing cases."),
           scheduler: str = typer.Option("processes", "--scheduler", help="processes (local, no extra), local "
@@ -44,39 +45,58 @@ def sweep(target: str = typer.Argument(..., help="A bus scenario (id or file), a
     import os
 
     from ..io_utils import check_output
+    from ..sweeps import read_summary
     from ..sweeps.api import is_sweep_file, plan_study
 
     checks.count(workers, "--workers")  # 0 is no default: refused before it becomes one below
-    if out.suffix.lower() in (".nc", ".parquet"):  # one summary table of a sweep file, as before stores existed
-        from ..simulate.sweep import load_sweep, read_summary, run_sweep
-
-        if not is_sweep_file(target) or grid or cases or resume or scheduler != "processes":
-            raise UserInputError("a .nc or .parquet table is written for a sweep file on local processes; give a "
-                                 "store folder for --grid, --cases, --resume or Dask", field="--out")
+    table = out.suffix.lower() in (".nc", ".parquet")
+    if table:
+        if resume:
+            raise UserInputError("a table is written once every case has run; --resume continues a store folder",
+                                 field="--resume", allowed="--out FOLDER (a store) with --resume")
         check_output(out, suffixes=(".nc", ".parquet"))
-        plan = load_sweep(target)
-        with _case_bar(progress and not as_json, len(plan.cases)) as bar:
-            path = run_sweep(plan, out, workers=workers, progress=lambda d, n: bar(d, 0, n, math.nan))
-        if as_json:
-            print_json(read_summary(path))
-        else:
-            typer.echo(f"{path}: {len(plan.cases)} cases")
-        return
-    from ..sweeps import run_study
-    from ..sweeps.executors import check_scheduler
+    if is_sweep_file(target) and table and not (grid or cases or set_ or params):
+        from ..sweeps import run_sweep
+        from ..sweeps.sweep_file import load_sweep
 
-    check_scheduler(scheduler)
-    study = plan_study(target, grids=grid, cases_file=cases, sets=key_values(set_, "--set"), t_end=t_end, at=at,
-                       closed_loop=closed_loop, params_file=str(params) if params else None)
-    n = workers or os.cpu_count() or 1
-    with _case_bar(progress and not as_json, len(study.cases)) as bar:
-        rows = run_study(study, out, scheduler=scheduler, workers=n, resume=resume,
-                         progress=lambda p: bar(p.done, p.failed, p.total, p.seconds_left))
+        plan = load_sweep(target)  # its own workers and save_runs
+        with _case_bar(progress and not as_json, len(plan.cases)) as bar:
+            run_sweep(plan, out, workers=workers, progress=lambda d, n: bar(d, 0, n, math.nan))
+        rows = read_summary(out)
+    else:
+        from ..sweeps import run_study, run_to_table
+        from ..sweeps.executors import check_scheduler
+
+        check_scheduler(scheduler)
+        study = plan_study(target, grids=grid, cases_file=cases, sets=key_values(set_, "--set"), t_end=t_end,
+                           at=at, closed_loop=closed_loop, params_file=str(params) if params else None)
+        n = workers or os.cpu_count() or 1
+        with _case_bar(progress and not as_json, len(study.cases)) as bar:
+            update = lambda p: bar(p.done, p.failed, p.total, p.seconds_left)  # noqa: E731
+            rows = (run_to_table(study, out, scheduler=scheduler, workers=n, progress=update) if table else
+                    run_study(study, out, scheduler=scheduler, workers=n, resume=resume, progress=update))
     if as_json:
         print_json(rows)
     else:
         failed = sum(r["status"] == "failed" for r in rows)
         typer.echo(f"{out}: {len(rows)} cases ({failed} failed)")
+
+
+@app.command("table")
+def table_cmd(store: Path = typer.Argument(..., help="A sweep store (the folder `sweep --out FOLDER` wrote)."),
+              out: Path = typer.Option(..., "--out", help="The table: netCDF (.nc) or Parquet (.parquet)."),
+              as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
+    """Export a sweep store's finished cases as one table file (one row per case, the study's keys first)."""
+    from ..io_utils import check_output
+    from ..sweeps import export_table, read_summary
+
+    check_output(out, suffixes=(".nc", ".parquet"))
+    path = export_table(store, out)
+    rows = read_summary(path)
+    if as_json:
+        print_json({"table": str(path), "cases": len(rows)})
+    else:
+        typer.echo(f"{path}: {len(rows)} cases")
 
 
 def _case_bar(show: bool, total: int):

@@ -56,7 +56,8 @@ def coulomb_figure(path: Path) -> Path:
 
 def stribeck_figure(path: Path) -> tuple[Path, list[str]]:
     """Phase portraits at several belt speeds and the settled amplitude against belt speed (a sweep)."""
-    from ..simulate.sweep import SweepPlan, read_summary, run_sweep
+    from ..sweeps import read_summary, run_sweep
+    from ..sweeps.sweep_file import SweepPlan
 
     plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.0))

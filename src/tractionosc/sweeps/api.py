@@ -26,15 +26,13 @@ def plan_study(target: str, *, grids: list[str] = (), cases_file: str | Path | N
     """The study of ``target`` (a scenario, a run file or a sweep file) over the ``--grid`` product or the
     ``--cases`` file's list (exactly one of them, except for a sweep file, which holds its own cases)."""
     from ..bus.api import is_scenario
-    from ..simulate.sweep import load_sweep
+    from .sweep_file import load_sweep, sweep_file_study
 
     if is_sweep_file(target):
         if grids or cases_file or sets or params_file:
             raise UserInputError("a sweep file holds its own cases and base; --grid, --cases, --set and --params "
                                  "apply to a scenario or run file", field="--grid")
-        plan = load_sweep(target)
-        keys = list(dict.fromkeys(k for c in plan.cases for k in c))
-        return run_file_study(plan.base_path, keys, plan.cases, settle=plan.settle, t_end=t_end)
+        return sweep_file_study(load_sweep(target), t_end=t_end)
     if bool(grids) == (cases_file is not None):
         raise UserInputError("give the cases: --grid KEY=LO:HI:N (repeatable) or --cases FILE, not both",
                              field="--grid")

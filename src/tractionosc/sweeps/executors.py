@@ -27,7 +27,8 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any, Iterable, Iterator
 
 from ..errors import UserInputError
-from .study import Study, evaluate_case
+from ..processes import end_with_parent
+from .study import Study, evaluate_case, warm_up
 
 SCHEDULERS = ("processes", "local", "tcp://HOST:PORT")
 MAX_ATTEMPTS = 4  # submissions of one case to Dask after its inputs were lost with a worker
@@ -104,32 +105,14 @@ def run_cases(study: Study, indices: Iterable[int], *, scheduler: str = "process
         yield from _dask(study, todo, scheduler, workers)
 
 
-def end_with_parent() -> None:
-    """A worker's initializer: on Linux, have the kernel kill the worker when the process that started it dies
-    (``prctl(PR_SET_PDEATHSIG, SIGKILL)``), so that a SIGKILL of the sweep leaves no worker computing on; elsewhere
-    nothing (the pool's own shutdown ends them)."""
-    import ctypes
-    import os
-    import signal
-    import sys
-
-    if not sys.platform.startswith("linux"):
-        return
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG = 1
-    except (OSError, AttributeError):
-        return
-    if os.getppid() == 1:  # the parent died before the call: end now
-        os._exit(1)
-
-
 def _processes(study: Study, todo: list[int], workers: int) -> Iterator[tuple[int, dict[str, Any]]]:
     if workers <= 1 or len(todo) == 1:
         for i in todo:
             yield i, evaluate_case(study, i)
         return
     ctx = mp.get_context("fork") if "fork" in mp.get_all_start_methods() else mp.get_context()
+    if ctx.get_start_method() == "fork":
+        warm_up(study)
     with ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx, initializer=end_with_parent) as pool:
         pending = {pool.submit(evaluate_case, study, i): i for i in todo}
         while pending:

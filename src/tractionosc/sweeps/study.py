@@ -3,7 +3,7 @@
 Targets: a bus scenario (a shipped id or a scenario file; cases vary any ``--set`` key of the twin, the
 suppression strategies' gains included) or an oscillator run file (belt, traction, braking, … cases vary
 ``model.*``, ``friction.*``, ``brake.*``, ``initial.*``, ``run.*``; the sweep files of
-:mod:`tractionosc.simulate.sweep` are read as such a study).
+:mod:`.sweep_file` are read as such a study).
 
 A bus case reports, per driven wheel ``W``: ``band_amplitude_W`` (the largest 1 s band RMS of the wheel torque
 after the first second, N·m, in the band of the metric of :mod:`tractionosc.bus.metrics`) and ``zones_W`` (its
@@ -52,6 +52,9 @@ class Study:
     base: dict | None = None
     #: content hashes of everything the rows depend on beyond the manifest's settings (:func:`study_inputs`)
     inputs: dict = field(default_factory=dict)
+    #: a run-file study: where every case's run is also written (``case-NNNN.nc``), or None; not part of the
+    #: manifest (a side output, not what the rows depend on)
+    runs_dir: str | None = None
 
     def manifest(self) -> dict[str, Any]:
         """What identifies the study in its store (``--resume`` continues only the same study)."""
@@ -60,7 +63,8 @@ class Study:
                 "params_file": self.params_file, "settle": self.settle, "inputs": self.inputs}
 
 
-def _sha(data: bytes | str) -> str:
+def content_hash(data: bytes | str) -> str:
+    """SHA-256 of ``data`` (text as UTF-8), hexadecimal."""
     import hashlib
 
     return hashlib.sha256(data.encode("utf-8") if isinstance(data, str) else data).hexdigest()
@@ -80,13 +84,13 @@ def study_inputs(kind: str, target: str, params_file: str | None = None) -> dict
 
         scenario = load_scenario(target)
         params = load_parameters(scenario.preset, scenario.overrides, layer=params_file)
-        out["scenario file"] = _sha(scenario.text)
-        out["parameters"] = _sha(params.to_toml())
-        out["tyre file"] = _sha(tire_path(params.values.tire.tir_file).read_bytes())
+        out["scenario file"] = content_hash(scenario.text)
+        out["parameters"] = content_hash(params.to_toml())
+        out["tyre file"] = content_hash(tire_path(params.values.tire.tir_file).read_bytes())
     else:
         from ..io_utils import read_input
 
-        out["run file"] = _sha(read_input(target, "toml"))
+        out["run file"] = content_hash(read_input(target, "toml"))
     return out
 
 
@@ -131,7 +135,7 @@ def run_file_study(path: str | Path, keys: list[str], cases: list[dict], *, sett
 
 def _run_file_config(study: Study, index: int):
     from ..simulate.config import build_simulation
-    from ..simulate.sweep import apply_case
+    from .sweep_file import apply_case
 
     data = apply_case(study.base, study.cases[index], study.target, index)
     try:
@@ -201,7 +205,24 @@ def _bus_row(study: Study, case: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def _run_file_row(study: Study, index: int) -> dict[str, Any]:
-    from ..simulate.sweep import settled_statistics
+    from ..simulate.statistics import settled_statistics
 
     cfg = _run_file_config(study, index)
-    return settled_statistics(cfg, study.settle)
+    runs = Path(study.runs_dir) if study.runs_dir else None
+    return settled_statistics(cfg, study.settle, runs, f"case-{index:04d}", f"{study.target} case {index}")
+
+
+def warm_up(study: Study) -> None:
+    """Compile here what every case of ``study`` runs, before workers are forked from this process (they then
+    inherit it instead of each compiling it): a run-file study's model, its stuck and slipping variants for an
+    exact stick-slip run. A bus study's twin is compiled by its first case (nothing here)."""
+    if study.kind != "run-file" or not study.cases:
+        return
+    from ..simulate.statistics import shared_model
+
+    cfg = _run_file_config(study, 0)
+    model = shared_model(cfg)
+    model.compile("smooth")
+    if model.has_stiction and cfg.settings.stick_slip == "exact":
+        model.compile("slip")
+        model.compile("stuck")
