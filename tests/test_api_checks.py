@@ -80,3 +80,51 @@ def test_the_continuation_checks_its_parameter_and_range():
         find_hopf(model, "no_such_parameter", 1.0, 3.0)
     with pytest.raises(UserInputError, match="--range"):
         find_hopf(model, "B", 3.0, 1.0)
+
+
+
+def _stribeck():
+    from tractionosc.laws import LAWS, make_law
+
+    return make_law("stribeck-poly", LAWS["stribeck-poly"].example)
+
+
+def _city_bus(**kw):
+    from tractionosc.laws import MagicFormulaTire
+
+    return MagicFormulaTire("CityBus_Pac02Tire.tir", **kw)
+
+
+def _law_class(name):
+    from tractionosc.laws.base import law_class
+
+    return law_class(name, field="FAMILY")
+
+
+def _plot_law(tmp, *range_):
+    from tractionosc.report.figures import plot_law
+
+    return plot_law(_stribeck(), tmp / "l.png", *range_)
+
+
+def _plot_tire(tmp, loads):
+    from tractionosc.report.figures import plot_tire
+
+    return plot_tire(_city_bus(), tmp / "t.png", loads)
+
+
+@pytest.mark.parametrize("call, field, needle", [
+    (lambda tmp: _law_class("nope"), "FAMILY", "stribeck-poly"),
+    (lambda tmp: _plot_law(tmp, 2.0, 1.0), "--range", "below"),
+    (lambda tmp: _plot_law(tmp, 0.0, math.inf), "--range", "finite"),
+    (lambda tmp: _plot_law(tmp, 0.0), "--range", "both"),
+    (lambda tmp: _city_bus(mu_road=3.5), "--mu-road", "(0, 3]"),
+    (lambda tmp: _city_bus(mu_road=0.0), "--mu-road", "(0, 3]"),
+    (lambda tmp: _plot_tire(tmp, [30000.0, -1.0]), "--load", "> 0"),
+])
+def test_the_law_and_tyre_drawings_check_what_the_cli_once_did(tmp_path, call, field, needle):
+    """`laws plot FAMILY --range`, `tire ... --mu-road` and `tire plot --load`: the checks of the API, no file."""
+    with pytest.raises(UserInputError) as info:
+        call(tmp_path)
+    assert info.value.field == field and needle in info.value.one_line()
+    assert list(tmp_path.iterdir()) == []

@@ -64,14 +64,12 @@ def laws_plot(family: str = typer.Argument(..., help="Law family (see `tractiono
               range_: Optional[tuple[float, float]] = typer.Option(None, "--range", help="Variable range LOW HIGH."),
               out: Optional[Path] = typer.Option(None, "--out", help="PNG file (default law-FAMILY.png).")) -> None:
     """Draw a law's curve as a PNG figure."""
-    from ..laws import LAWS, make_law
+    from ..laws import make_law
+    from ..laws.base import law_class
     from ..report.figures import plot_law
 
-    if family not in LAWS:
-        raise UserInputError(f"unknown law {family!r}", field="FAMILY", allowed=", ".join(sorted(LAWS)))
+    cls = law_class(family, field="FAMILY")
     out = figure_out(out or Path(f"law-{family}.png"), "--out")
-    if range_ is not None and not all(math.isfinite(v) for v in range_):
-        raise UserInputError(f"must be finite, got {range_[0]} {range_[1]}", field="--range")
     given = key_values(param, "--param")
     nested: dict[str, Any] = {}
     for key, value in given.items():
@@ -79,11 +77,9 @@ def laws_plot(family: str = typer.Argument(..., help="Law family (see `tractiono
             nested.setdefault("parameters", {})[key.split(".", 1)[1]] = value
         else:
             nested[key] = value
-    own_form = any(key in nested for key in LAWS[family].example_replaced_by)
-    values = nested if own_form else {**LAWS[family].example, **nested}
+    own_form = any(key in nested for key in cls.example_replaced_by)
+    values = nested if own_form else {**cls.example, **nested}
     law = make_law(family, values, prefix="--param")
-    if range_ is not None and not range_[0] < range_[1]:
-        raise UserInputError(f"LOW must be below HIGH, got {range_[0]} {range_[1]}", field="--range")
     low, high = range_ if range_ else (None, None)
     path = plot_law(law, out, low, high)
     typer.echo(str(path))
@@ -97,9 +93,6 @@ MU_HELP = ("Road peak friction coefficient at the nominal load: LMUX and LMUY ar
 def _tire(file: str, mu_road: Optional[float]):
     from ..data import tire_path
     from ..laws import MagicFormulaTire
-
-    if mu_road is not None and not (math.isfinite(mu_road) and 0 < mu_road <= 3):
-        raise UserInputError(f"must be a finite friction coefficient in (0, 3], got {mu_road}", field="--mu-road")
 
     return MagicFormulaTire(tire_path(file), mu_road=mu_road)
 
@@ -205,8 +198,6 @@ def tire_plot(file: str = typer.Argument(..., help="A .tir file (or the name of 
     """Draw Fx–κ and Fy–α curves at several loads."""
     from ..report.figures import plot_tire
 
-    if any(not (math.isfinite(l) and l > 0) for l in load):
-        raise UserInputError("loads must be finite and > 0", field="--load")
     out = figure_out(out or Path(f"tire-{Path(file).stem}.png"), "--out")
     tire = _tire(file, mu_road)
     path = plot_tire(tire, out, load or None)

@@ -202,12 +202,17 @@ def compile_expression(expr: sp.Expr, args: tuple[sp.Symbol, ...]) -> Callable[.
 def make_law(family: str, mapping: Mapping[str, Any] | None = None, *, source: str | None = None,
              prefix: str = "friction", **kwargs: Any) -> Law:
     """Build a registered law by family name from a mapping (file section) or keywords."""
+    cls = law_class(family, source=source, field=f"{prefix}.law")
+    data = dict(mapping or {})
+    data.update(kwargs)
+    return cls.from_mapping(data, source=source, prefix=prefix)
+
+
+def law_class(family: str, *, source: str | None = None, field: str = "law") -> type:
+    """The registered law class of ``family``; an unknown name is one error naming ``field`` and the families."""
     from . import ensure_registered
 
     ensure_registered()
     if family not in LAWS:
-        raise UserInputError(f"unknown law {family!r}", source=source, field=f"{prefix}.law",
-                             allowed=", ".join(sorted(LAWS)))
-    data = dict(mapping or {})
-    data.update(kwargs)
-    return LAWS[family].from_mapping(data, source=source, prefix=prefix)
+        raise UserInputError(f"unknown law {family!r}", source=source, field=field, allowed=", ".join(sorted(LAWS)))
+    return LAWS[family]

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
 
+from ..errors import UserInputError
 from ..io_utils import atomic_path
 from ..laws import Law, MagicFormulaTire
 
@@ -47,7 +49,14 @@ def law_curve(law: Law, low: float, high: float, n: int = 801) -> tuple[np.ndarr
 
 def plot_law(law: Law, path: str | Path, low: float | None = None, high: float | None = None,
              title: str | None = None) -> Path:
-    """Draw one law over [low, high] (default: the family's example range) and save it."""
+    """Draw one law over [low, high] (default: the family's example range; both finite, low below high) and
+    save it."""
+    if (low is None) != (high is None):
+        raise UserInputError("give both ends of the range or neither", field="--range")
+    if low is not None and not (math.isfinite(low) and math.isfinite(high)):
+        raise UserInputError(f"must be finite, got {low} {high}", field="--range")
+    if low is not None and not low < high:
+        raise UserInputError(f"LOW must be below HIGH, got {low} {high}", field="--range")
     plt = pyplot()
     lo, hi = law.example_range if low is None or high is None else (low, high)
     x, y = law_curve(law, lo, hi)
@@ -106,6 +115,9 @@ def hysteresis_loop(law: Law, amplitude: float, frequency: float, periods: float
 def plot_tire(tire: MagicFormulaTire, path: str | Path, loads: Sequence[float] | None = None) -> Path:
     """Forces and moments of a Magic Formula tyre at several loads: F_x–κ, F_y–α, M_z–α (aligning), M_x–α
     (overturning), M_y–κ (rolling resistance) and the pneumatic trail t–α; the other slip zero, ISO-W signs."""
+    if loads and any(not (math.isfinite(fz) and fz > 0) for fz in loads):
+        raise UserInputError(f"loads must be finite and > 0, got {', '.join(f'{fz:g}' for fz in loads)}",
+                             field="--load")
     plt = pyplot()
     fz0 = tire.nominal_load
     loads = list(loads) if loads else [0.5 * fz0, fz0, 1.5 * fz0]

@@ -32,13 +32,18 @@ SYMBOLS = {n: sp.Symbol(n, real=True) for n in ("kappa", "alpha", "gamma")}
 SYMBOLS["fz"] = sp.Symbol("fz", positive=True)
 
 
+#: The largest road friction coefficient a tyre is rescaled to (racing slicks on a warm, dry track reach ~1.8).
+MU_ROAD_MAX = 3.0
+
+
 class MagicFormulaTire:
     """A tyre of a ``.tir`` file with optional road friction ``mu_road`` (see :func:`coefficient_set`)."""
 
     def __init__(self, tir: TirFile | str | Path, *, mu_road: float | None = None, mirror: bool = False) -> None:
         self.tir = tir if isinstance(tir, TirFile) else read_tir(tire_path(tir))
-        if mu_road is not None and not (np.isfinite(mu_road) and mu_road > 0):
-            raise UserInputError(f"road friction must be > 0, got {mu_road}", field="mu_road", allowed="mu_road > 0")
+        if mu_road is not None and not (np.isfinite(mu_road) and 0 < mu_road <= MU_ROAD_MAX):
+            raise UserInputError(f"got {mu_road}", field="--mu-road",
+                                 allowed=f"a finite friction coefficient in (0, {MU_ROAD_MAX:g}]")
         self.mu_road = mu_road
         self.mirror = mirror
         self.c = mf.coefficient_set(self.tir.coefficients(), mu_road=mu_road)
