@@ -1,0 +1,105 @@
+"""Issue 29, item 6: each recipe of docs/extending.md followed on a throwaway example, so that a recipe that goes
+stale fails here. The examples are registered for the test only (monkeypatch puts every table back).
+
+Recipes followed elsewhere: a law — ``tests/test_law_contacts.py`` registers the page's ``UserCoulomb`` and the
+conformance test runs over every registered law; a controller — ``tests/test_bus_controllers.py`` refuses an
+optional controller without its conformance line; an integration method — ``tests/test_integrators.py`` runs
+every row of the table.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from .conftest import assert_one_line_error
+
+DOC = (Path(__file__).resolve().parents[1] / "docs" / "extending.md").read_text(encoding="utf-8")
+
+
+def _files_touched(section: str) -> int:
+    """The number the page's section gives as "Files touched: **N**"."""
+    part = DOC.split(f"## {section}", 1)[1].split("\n## ", 1)[0]
+    return int(re.search(r"Files touched: \*\*(\d+)\*\*", part).group(1))
+
+
+# ---- a reader: one class, one decorator -------------------------------------------------------------------
+def test_a_reader_is_one_class_and_its_files_reach_every_verb_that_reads(monkeypatch, tmp_path, cli):
+    from tractionosc.signals import readers
+    from tractionosc.signals.readers import Reader, read_recording
+    from tractionosc.signals.recording import Channel, Recording
+
+    monkeypatch.setattr(readers, "READERS", dict(readers.READERS))
+
+    @readers.register_reader
+    class SemicolonReader(Reader):
+        """A logger's export: ``time;name[unit];...`` with a decimal comma."""
+
+        suffixes = (".sclog",)
+
+        def read(self, path: Path, wanted, options) -> Recording:
+            lines = path.read_text(encoding="utf-8").splitlines()
+            names = lines[0].split(";")
+            rows = np.array([[float(v.replace(",", ".")) for v in line.split(";")] for line in lines[1:]])
+            channels = {}
+            for k, head in enumerate(names[1:], start=1):
+                name, unit = head.rstrip("]").split("[") if "[" in head else (head, "")
+                channels[name] = Channel(name, rows[:, 0], rows[:, k], unit, str(path))
+            return Recording(str(path), "semicolon log", channels)
+
+    t = np.arange(0.0, 4.0, 0.005)
+    torque = 2000.0 + 300.0 * np.sin(2 * np.pi * 6.5 * t)
+    log = tmp_path / "drive.sclog"
+    log.write_text("time;T_RL[N*m]\n" + "\n".join(f"{a:.3f};{b:.4f}".replace(".", ",") for a, b in zip(t, torque)),
+                   encoding="utf-8")
+    rec = read_recording(log, channels=["T_RL"])
+    assert rec.format == "semicolon log" and rec.channel("T_RL").values.mean() == pytest.approx(2000.0, rel=1e-6)
+    result = cli("psd", log, "--channel", "T_RL", "--band", "3", "15", "--json")
+    assert result.code == 0, result.err
+    (spectrum,) = json.loads(result.out)
+    assert spectrum["unit"] == "N*m" and abs(spectrum["peak_hz"] - 6.5) < spectrum["df"], spectrum
+    assert _files_touched("6. Adding a recording format") == 1
+
+
+# ---- a command-line verb: one function in its group's module ------------------------------------------------
+def test_a_verb_is_one_function_and_gets_help_refusals_and_json(monkeypatch, cli):
+    from tractionosc import checks
+    from tractionosc.cli import common
+
+    monkeypatch.setattr(common.app, "registered_commands", list(common.app.registered_commands))
+
+    @common.app.command("recipe-period")
+    def recipe_period(stiffness: float = common.typer.Option(..., "--stiffness", help="N/m"),
+                      mass: float = common.typer.Option(1.0, "--mass", help="kg"),
+                      as_json: bool = common.typer.Option(False, "--json", help=common.JSON_HELP)) -> None:
+        """The natural period of a mass on a spring (a throwaway verb: docs/extending.md §4)."""
+        checks.above(stiffness, 0.0, "--stiffness")
+        period = 2 * np.pi * np.sqrt(mass / stiffness)
+        if as_json:
+            common.print_json({"period_s": period})
+        else:
+            common.typer.echo(f"{period:.6g} s")
+
+    ok = cli("recipe-period", "--stiffness", "4", "--json")
+    assert ok.code == 0 and json.loads(ok.out) == {"period_s": pytest.approx(np.pi)}
+    assert cli("recipe-period", "--help").code == 0
+    assert_one_line_error(cli("recipe-period", "--stiffness", "-1"))  # the API's check, the option named
+    assert_one_line_error(cli("recipe-period", "--frobnicate"))
+    assert _files_touched("4. Adding a command-line verb") == 1
+
+
+# ---- a suppression strategy: one row of the table ----------------------------------------------------------
+def test_a_suppression_strategy_is_one_row_and_is_measured_like_the_others(monkeypatch):
+    """A passive strategy: twice the drive shafts' damping (a damper in the drive line)."""
+    from tractionosc.bus import suppression
+
+    monkeypatch.setitem(suppression.STRATEGIES, "shaft_damper", ({}, {"drive.shaft_damping": "600 N*m*s/rad"}))
+    rows, off, on = suppression.comparison("straight-accel-dry", "shaft_damper", t_end=3.0, linearise=False)
+    assert {r["wheel"] for r in rows} == {"RL", "RR"} and all(r["strategy"] == "shaft_damper" for r in rows)
+    assert on.twin.params.values.drive.shaft_damping == 600.0 != off.twin.params.values.drive.shaft_damping
+    assert all(r["band_amplitude_off"] > 0 and r["band_amplitude_on"] > 0 for r in rows)
+    assert _files_touched("7. Adding a suppression strategy") == 1
