@@ -266,10 +266,8 @@ case("scenario-unknown", "usage", ["simulate", "no-such-scenario", "--out", "{tm
 case("preset-unknown", "usage", ["params", "show", "no-such-preset"])
 case("law-unknown", "usage", ["laws", "plot", "no-such-law", "--out", "{tmp}/p.png"])
 case("tire-unknown", "usage", ["tire", "show", "no-such.tir"])
-case("sweep-failing-case-save-runs", "size", ["sweep", "{tmp}/sw.toml", "--no-progress", "--out", "{tmp}/swout.nc"],
-     {"sw.toml": 'base = "belt.toml"\n[grid]\n"model.belt_speed" = [0.9, 1.5]\n"run.max_steps" = [5, 50000000]\n'
-                 "[sweep]\nsave_runs = true\nworkers = 1\n", "belt.toml": "@copy:{ex}/belt-stribeck.toml"},
-     needle="raise run.max_steps")
+# a sweep's failing case is no bad input since issue 29 (one sweep engine): it is a row of the table with its
+# error (tests/test_sweeps.py::test_a_failing_case_of_a_sweep_file_is_a_row_of_its_table)
 case("out-suffix-tiff-refused", "output path", ["laws", "plot", "coulomb", "--out", "{tmp}/p.tiff"],
      needle="suffix")
 

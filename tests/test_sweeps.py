@@ -306,17 +306,20 @@ def test_a_table_cannot_be_resumed_and_a_store_must_exist_to_export(cli, tmp_pat
     assert "not a sweep store" in missing.err and not (tmp_path / "t.nc").exists()
 
 
-def test_a_failing_case_of_a_sweep_file_is_a_row_of_its_table(tmp_path):
-    """As in a store: the sweep goes on, the case's row says why."""
-    from tractionosc.sweeps import read_summary, run_sweep
-    from tractionosc.sweeps.sweep_file import load_sweep
+def test_a_failing_case_of_a_sweep_file_is_a_row_of_its_table(cli, tmp_path):
+    """As in a store: the sweep goes on, the case's row says why, the other runs are saved (``save_runs``)."""
+    from tractionosc.sweeps import read_summary
 
     (tmp_path / "belt.toml").write_text((EX / "belt-stribeck.toml").read_text())
     (tmp_path / "sweep.toml").write_text('base = "belt.toml"\n[[cases]]\n"model.belt_speed" = 1.2\n'
-                                         '[[cases]]\n"model.belt_speed" = 1.5\n"run.max_steps" = 3\n')
-    rows = read_summary(run_sweep(load_sweep(tmp_path / "sweep.toml"), tmp_path / "s.nc", workers=1))
+                                         '[[cases]]\n"model.belt_speed" = 1.5\n"run.max_steps" = 3\n'
+                                         "[sweep]\nsave_runs = true\nworkers = 1\n")
+    result = cli("sweep", tmp_path / "sweep.toml", "--out", tmp_path / "s.nc", "--no-progress")
+    assert result.code == 0 and "2 cases (1 failed)" in result.out, result.err
+    rows = read_summary(tmp_path / "s.nc")
     assert [r["status"] for r in rows] == ["ok", "failed"]
-    assert rows[0]["v_ptp"] > 0 and math.isnan(rows[1]["v_ptp"]) and rows[1]["error"]
+    assert rows[0]["v_ptp"] > 0 and math.isnan(rows[1]["v_ptp"]) and "raise run.max_steps" in rows[1]["error"]
+    assert sorted(p.name for p in (tmp_path / "s").iterdir()) == ["case-0000.nc"]
 
 
 # ---- design maps ------------------------------------------------------------------------------------------
