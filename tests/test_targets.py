@@ -79,13 +79,13 @@ def test_bad_targets_files_name_the_file_and_the_field(tmp_path, edit, needle):
 
 def test_features_are_the_numbers_of_the_papers_verdicts():
     """The target quantities and bus/paper.py's §6.2 checks measure the same thing (two implementations)."""
-    from tractionosc.bus import paper
+    from tractionosc.bus import paper, runs
 
-    run = paper.run_one("straight-accel-dry", preset="ebus-18t")
+    run = runs.run_one("straight-accel-dry", preset="ebus-18t")
     claim = paper.straight_accel_dry(run)
     tg = FeatureTarget("x", "straight-accel-dry", "peak_frequency", "motor_torque.RL", 6, 7, 0.5, after=2.0)
     assert feature(run, tg) == pytest.approx(claim.numbers["f_torque"], abs=0.26)  # within one PSD bin
-    dry = paper.run_one("turn-accel-dry", preset="ebus-18t")
+    dry = runs.run_one("turn-accel-dry", preset="ebus-18t")
     rms = FeatureTarget("y", "turn-accel-dry", "band_rms_max", "wheel_torque.RL", 400, 625, factor=2,
                         during="turn")
     assert feature(dry, rms) == pytest.approx(paper.turn_accel_dry(dry).numbers["rms_RL"])
@@ -99,11 +99,11 @@ def test_calibrate_targets_recovers_a_frequency_made_by_the_twin(tmp_path):
     inertia does not move."""
     from tractionosc.params.schema import MECHANISMS_OFF
 
-    from tractionosc.bus import paper
+    from tractionosc.bus import runs
     from tractionosc.bus.calibrate import calibrate_targets
 
     probe = FeatureTarget("p", "straight-accel-dry", "peak_frequency", "motor_torque.RL", 0, 1, 0.5, after=2.0)
-    f0 = feature(paper.run_one("straight-accel-dry", dict(MECHANISMS_OFF, **{"drive.rotor_inertia": 0.12})), probe)
+    f0 = feature(runs.run_one("straight-accel-dry", dict(MECHANISMS_OFF, **{"drive.rotor_inertia": 0.12})), probe)
     assert 5.45 < f0 < 5.6
     path = tmp_path / "t.toml"
     path.write_text(TARGET.replace('"constant-pedal"', '"straight-accel-dry"')
@@ -115,7 +115,7 @@ def test_calibrate_targets_recovers_a_frequency_made_by_the_twin(tmp_path):
     assert p["initial"] == pytest.approx(0.15) and fit.cost_initial > 0.5
     assert fit.cost_final == 0.0 and fit.targets[0]["residual_final"] == 0.0
     assert p["value"] == pytest.approx(0.12, abs=0.01)  # 0.01 kg·m² moves the peak by ~0.05 Hz here
-    check = feature(paper.run_one("straight-accel-dry", dict(MECHANISMS_OFF, **{"drive.rotor_inertia": p["value"]})),
+    check = feature(runs.run_one("straight-accel-dry", dict(MECHANISMS_OFF, **{"drive.rotor_inertia": p["value"]})),
                     probe)
     assert abs(check - f0) <= 0.05 + 1e-9
 
@@ -138,12 +138,12 @@ def test_calibrated_preset_is_its_prior_with_the_fitted_values_only():
 
 
 def test_the_calibrated_bus_meets_the_papers_targets_better_than_its_prior():
-    from tractionosc.bus import paper
+    from tractionosc.bus import runs
 
     tg = load_targets("klimov-2023")
     cost = {}
     for preset in ("ebus-18t", "ebus-18t-calibrated"):
-        rows = evaluate(tg, {sid: paper.run_one(sid, preset=preset) for sid in tg.scenarios()})
+        rows = evaluate(tg, {sid: runs.run_one(sid, preset=preset) for sid in tg.scenarios()})
         cost[preset] = 0.5 * sum(r["residual"] ** 2 for r in rows)
         residual = {r["id"]: r["residual"] for r in rows}
         if preset == "ebus-18t-calibrated":

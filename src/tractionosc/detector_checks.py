@@ -104,9 +104,9 @@ class _Span:
 def bus_metric_against_detector(scenario: str = "turn-regen-ice", overrides=None,
                                 workdir: str | Path | None = None, run=None) -> list[ZonePair]:
     """Metric zones and detector zones of one run of ``scenario`` (see the module docstring); ``run``
-    (a :class:`tractionosc.bus.paper.Run`) reuses a run already made."""
+    (a :class:`tractionosc.bus.runs.Run`) reuses a run already made."""
     from .bus.metrics import TORQUE_THRESHOLD
-    from .bus.paper import run_one
+    from .bus.runs import run_one
     from .signals.api import detect_file
     from .simulate import write_netcdf
 

@@ -13,34 +13,15 @@ from typing import Callable
 import numpy as np
 
 from ..signals.spectra import coherence, dominant_frequency, welch
-from .metrics import SPEED_THRESHOLD, OscillationMetric, drive_band, oscillation_metric
+from .metrics import SPEED_THRESHOLD
 from .layout import WHEELS
 from .modes import modes
+from .runs import Run, driven_columns, motor_of, run_one
 from .scenario import scenario_ids
-from .twin import BusTwin
 
 #: The paper's inner and outer rear wheels of its left turns (columns of the per-wheel arrays)
 RL, RR = WHEELS.index("RL"), WHEELS.index("RR")
 REAR = [RL, RR]
-
-
-def motor_of(ds, wheel: str) -> int:
-    """Column of the first motor that drives ``wheel`` in a run's per-motor arrays."""
-    return list(ds["motor_wheel"].values).index(wheel)
-
-
-def driven_columns(ds) -> list[int]:
-    """Wheel columns of the wheels that carry a motor in the run ``ds``."""
-    driven = set(ds["motor_wheel"].values)
-    return [i for i, w in enumerate(WHEELS) if w in driven]
-
-
-@dataclass
-class Run:
-    twin: BusTwin
-    ds: object
-    metric: OscillationMetric
-    modal: list
 
 
 @dataclass(frozen=True)
@@ -51,15 +32,6 @@ class Claim:
     metric: str
     verdict: str
     numbers: dict = field(default_factory=dict)
-
-
-def run_one(sid: str, overrides=None, *, params_file=None, preset=None) -> Run:
-    """Run one scenario with its modal table (closed loop: the bus as driven) and oscillation metric (band from
-    the modes at t = 0); ``preset`` replaces the scenario's preset, ``params_file`` is laid over it."""
-    twin = BusTwin.from_scenario(sid, overrides=overrides, params_file=params_file, preset=preset)
-    modal = modes(twin, 0.0, closed_loop=True)
-    ds = twin.run()
-    return Run(twin, ds, oscillation_metric(ds, drive_band(modal, twin.p)), modal)
 
 
 def run_all(ids=None, progress: Callable[[str], None] | None = None, overrides=None, *,

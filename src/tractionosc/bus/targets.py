@@ -245,7 +245,7 @@ def series(ds, channel: str) -> np.ndarray:
 
 
 def feature(run, target: FeatureTarget) -> float:
-    """The value of ``target``'s quantity on ``run`` (a :class:`tractionosc.bus.paper.Run`)."""
+    """The value of ``target``'s quantity on ``run`` (a :class:`tractionosc.bus.runs.Run`)."""
     from ..signals.spectra import dominant_frequency
     from .layout import WHEELS
     from .paper import in_turn
@@ -284,7 +284,7 @@ def evaluate(targets: Targets, runs: Mapping[str, Any]) -> list[dict[str, Any]]:
 def scenario_features(args) -> list[float]:
     """One scenario's run and the values of the targets on it (a process-pool task: arguments in one tuple)."""
     sid, targets, overrides, params_file, preset = args
-    from .paper import run_one
+    from .runs import run_one
 
     run = run_one(sid, overrides, params_file=params_file, preset=preset)
     return [feature(run, tg) for tg in targets]

@@ -79,9 +79,9 @@ def verdict(signal_nature: str, damping: float | None, ratio: float, periods: fl
 
 def zone_natures(sid, run, *, overrides=None, preset: str | None = None, params_file=None, smooth=None) -> list[dict]:
     """Rows ``{wheel, start_s, end_s, frequency_hz, nature, nature_evidence}`` for the zones of ``run`` (a
-    :class:`.paper.Run` of scenario ``sid`` — an id or a file — with ``overrides``, ``preset`` and
+    :class:`.runs.Run` of scenario ``sid`` — an id or a file — with ``overrides``, ``preset`` and
     ``params_file``); ``smooth`` is the same run on a flat road, made here when not given."""
-    from .paper import run_one
+    from .runs import run_one
 
     if not run.metric.zones:
         return []

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..bus.layout import WHEELS
 from ..bus.metrics import TORQUE_THRESHOLD
-from ..bus.paper import driven_columns, motor_of
+from ..bus.runs import driven_columns, motor_of
 from .figures import pyplot, save_figure
 from .signal_figures import plot_psds
 

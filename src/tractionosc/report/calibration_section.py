@@ -80,7 +80,7 @@ def paper_calibration_lines(targets: str = "klimov-2023", prior: str = "ebus-18t
                             calibrated: str = "ebus-18t-calibrated") -> list[str]:
     """The paper's bus calibrated to the paper: each target on the prior and on the calibrated preset, and the
     values the calibration changed."""
-    from ..bus.paper import run_one
+    from ..bus.runs import run_one
     from ..bus.targets import load_targets, evaluate
     from ..params import load_parameters
 

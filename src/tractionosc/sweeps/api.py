@@ -7,7 +7,7 @@ from typing import Any, Mapping
 
 from ..errors import UserInputError
 from .cases import file_cases, grid_cases
-from .study import Study, bus_study, run_file_study
+from .study import Study, bus_study, run_file_study, sweep_file_study
 
 
 def is_sweep_file(path: str | Path) -> bool:
@@ -26,7 +26,7 @@ def plan_study(target: str, *, grids: list[str] = (), cases_file: str | Path | N
     """The study of ``target`` (a scenario, a run file or a sweep file) over the ``--grid`` product or the
     ``--cases`` file's list (exactly one of them, except for a sweep file, which holds its own cases)."""
     from ..bus.api import is_scenario
-    from .sweep_file import load_sweep, sweep_file_study
+    from .sweep_file import load_sweep
 
     if is_sweep_file(target):
         if grids or cases_file or sets or params_file:

@@ -65,7 +65,7 @@ def run_sweep(plan, out: str | Path, *, workers: int | None = None,
     (every run also written beside it, ``OUT/case-NNNN.nc``, if the plan says ``save_runs``);
     ``progress(done, total)``."""
     from .. import checks
-    from .sweep_file import sweep_file_study
+    from .study import sweep_file_study
     from .table import check_table_path
 
     checks.count(workers, "--workers")

@@ -133,6 +133,27 @@ def run_file_study(path: str | Path, keys: list[str], cases: list[dict], *, sett
     return study
 
 
+def sweep_file_study(plan, t_end: float | None = None) -> Study:
+    """The study of a sweep file's plan (:func:`.sweep_file.load_sweep`): its base run, its cases, its settling
+    fraction; ``t_end`` replaces the base run's end. A file's plan is hashed by its base file's text, as
+    :func:`run_file_study` does, a plan built in memory by the base's canonical JSON."""
+    import json
+
+    keys = tuple(dict.fromkeys(k for c in plan.cases for k in c))
+    base = plan.base if t_end is None else dict(plan.base, run={**plan.base.get("run", {}), "t_end": t_end})
+    if Path(plan.base_path).is_file():
+        target = str(Path(plan.base_path).resolve())
+        inputs = study_inputs("run-file", target)
+    else:
+        from .. import __version__
+
+        target = plan.base_path
+        inputs = {"tractionosc version": __version__,
+                  "run": content_hash(json.dumps(plan.base, sort_keys=True, default=str))}
+    return Study("run-file", target, keys, tuple(dict(c) for c in plan.cases), {}, t_end, 0.0, False, None,
+                 float(plan.settle), base, inputs=inputs)
+
+
 def _run_file_config(study: Study, index: int):
     from ..simulate.config import build_simulation
     from .sweep_file import apply_case
@@ -169,7 +190,7 @@ def _bus_row(study: Study, case: Mapping[str, Any]) -> dict[str, Any]:
     from ..bus.layout import WHEELS
     from ..bus.metrics import drive_band, oscillation_metric
     from ..bus.modes import drive_line_modes, modes
-    from ..bus.paper import driven_columns
+    from ..bus.runs import driven_columns
     from ..bus.twin import BusTwin
     from ..fatigue.api import RUN_COMPONENTS, run_damage
 

@@ -13,7 +13,7 @@ A sweep file::
     settle = 0.5                         # fraction of the run ignored by the summary statistics
 
 Every case is the base file with the given keys replaced, validated like a run file (errors name
-the sweep file, the case and the key). A sweep is a study like any other (:func:`sweep_file_study`): its cases
+the sweep file, the case and the key). A sweep is a study like any other (:func:`.study.sweep_file_study`): its cases
 run on the study's executors into a store, and its summary table — one row per case with the varied values
 and, per state, the mean, peak-to-peak and min/max over the settled part, plus solver statistics
 (:func:`tractionosc.simulate.statistics.settled_statistics`) — is an export of that store as netCDF or Parquet
@@ -133,27 +133,3 @@ def case_config(plan: SweepPlan, index: int) -> SimulationConfig:
 
 def _label(case: Mapping[str, Any]) -> str:
     return ", ".join(f"{k} = {v}" for k, v in case.items())
-
-
-def sweep_file_study(plan: SweepPlan, t_end: float | None = None):
-    """The study of a sweep plan (its base run, its cases, its settling fraction; ``t_end`` replaces the base
-    run's end): a file's plan is hashed by its base file's text, as :func:`.study.run_file_study` does, a plan
-    built in memory by the base's canonical JSON."""
-    import json
-
-    from .study import Study, study_inputs
-
-    keys = tuple(dict.fromkeys(k for c in plan.cases for k in c))
-    base = plan.base if t_end is None else dict(plan.base, run={**plan.base.get("run", {}), "t_end": t_end})
-    if Path(plan.base_path).is_file():
-        target = str(Path(plan.base_path).resolve())
-        inputs = study_inputs("run-file", target)
-    else:
-        from .. import __version__
-        from .study import content_hash
-
-        target = plan.base_path
-        inputs = {"tractionosc version": __version__,
-                  "run": content_hash(json.dumps(plan.base, sort_keys=True, default=str))}
-    return Study("run-file", target, keys, tuple(dict(c) for c in plan.cases), {}, t_end, 0.0, False, None,
-                 float(plan.settle), base, inputs=inputs)

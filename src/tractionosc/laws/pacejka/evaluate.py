@@ -115,7 +115,9 @@ def evaluate(c: Mapping[str, float], modes: ss.Modes, *, fz: Any, kappa: Any = 0
     out["effective_radius"] = vt.effective_radius(c, free["fz"], dpi, omega)
     out["omega"] = omega
     if c["FITTYP"] == 62.0:
-        rl, rho, _ = vt.loaded_radius_62(c, free["fz"], i.gamma, out["fx"], out["fy"], dpi, omega)
+        from .kernel6 import loaded_radius_62
+
+        rl, rho, _ = loaded_radius_62(c, free["fz"], i.gamma, out["fx"], out["fy"], dpi, omega)
         fz_cz = i.fz
     else:
         rl, rho = vt.loaded_radius_61(c, i.fz_low, out["fx"], out["fy"], dpi, omega)

@@ -32,6 +32,7 @@ import sympy as sp
 
 from ...symbolic.namespaces import NUMPY, SYMPY
 from . import steady_state as ss
+from . import vertical as vt
 
 INPUTS = ("kappa", "alpha", "gamma", "fz", "p", "vx", "phi", "phit", "fz_low", "reduction", "fz_mx", "fz_my",
           "clip")
@@ -67,7 +68,6 @@ class _Recorder(ss.Coefficients):
 
 
 def _coefficient_names() -> tuple[str, ...]:
-    from .vertical import fz_62
 
     names: set[str] = set()
     with np.errstate(all="ignore"):
@@ -77,7 +77,7 @@ def _coefficient_names() -> tuple[str, ...]:
             ss.forces_and_moments(i, c, modes, NUMPY)
             names |= c.read
         c = _Recorder(62.0)
-        fz_62(c, *(np.array([0.3]) for _ in VERTICAL_INPUTS))
+        vt.fz_62(c, *(np.array([0.3]) for _ in VERTICAL_INPUTS))
         names |= c.read
     return tuple(sorted(names))
 
@@ -86,9 +86,8 @@ COEFFICIENTS: tuple[str, ...] = _coefficient_names()
 
 
 def _carcass_keys() -> tuple[str, ...]:
-    from .vertical import CARCASS_KEYS
 
-    return CARCASS_KEYS
+    return vt.CARCASS_KEYS
 
 
 def coefficient_vector(c: Mapping[str, float]) -> np.ndarray:
@@ -118,12 +117,11 @@ def variant_source(fittyp: float, modes: ss.Modes) -> str:
 def vertical_source() -> str:
     """Source of the MF 6.2 vertical force ``mf62_fz`` and the loaded-radius root loop over points."""
     from ...codegen import numba_function
-    from .vertical import fz_62
 
     _, p_syms = _symbols()
     v_syms = tuple(sp.Symbol(n, real=True) for n in VERTICAL_INPUTS)
     c = ss.Coefficients(dict(zip(COEFFICIENTS, p_syms)), FITTYP=62.0)
-    return (numba_function("mf62_fz", "y, p, out", list(fz_62(c, *v_syms, xp=SYMPY)), "out", None, v_syms, p_syms,
+    return (numba_function("mf62_fz", "y, p, out", list(vt.fz_62(c, *v_syms, xp=SYMPY)), "out", None, v_syms, p_syms,
                            sp.Symbol("t_unused"))
             + _ROOT.replace("@DECORATOR", _POINTS_DECORATOR))
 
@@ -244,7 +242,6 @@ def lane_exprs(fittyp: float, combined: bool) -> list[sp.Expr]:
 def lane_relaxation_exprs() -> list[sp.Expr]:
     """``(σ_κ, σ_α, K_xκ)`` of an MF 6.x tyre at load F_z and pressure p, zero slip and camber: σ = K/C with the
     carcass stiffnesses C_x, C_y (:func:`.vertical.carcass_stiffness`; Besselink et al. 2010, (17)–(19))."""
-    from .vertical import carcass_stiffness
 
     (kappa, tan_alpha, fz, vx), p_syms = _lane_symbols()
     p = p_syms[-1]
@@ -255,7 +252,7 @@ def lane_relaxation_exprs() -> list[sp.Expr]:
                   phit=zero, clip=sp.Integer(1))
     _, _, kxk = ss.fx_pure(i, c, modes, SYMPY)
     kya = ss.fy_pure(i, c, modes, SYMPY).kya
-    cx, cy = carcass_stiffness(c, fz, i.dpi)
+    cx, cy = vt.carcass_stiffness(c, fz, i.dpi)
     return [sp.Abs(kxk / cx), sp.Abs(kya / cy), kxk]
 
 
@@ -314,3 +311,26 @@ if __name__ == "__main__":
     print(f"wrote {LANES_SHIPPED}")
     SHIPPED.write_text(kernel_source())
     print(f"wrote {SHIPPED}")
+
+
+def loaded_radius_62(c: Mapping[str, float], fz: Any, gamma: Any, fx: Any, fy: Any, dpi: Any, omega: Any,
+                     *, tol: float = 1e-9) -> tuple[Any, Any, Any]:
+    """``(R_l, ρ_z, converged)``: the root of F_z,62(R_l) = F_z to ``tol`` metres.
+
+    Illinois regula falsi (the bracket always holds the root) with a bisection step where the secant would
+    leave the bracket, point by point in the compiled kernel (:func:`kernel`). The bracket is first the
+    MF 6.1 deflection ± 25 % (which the camber and asymmetry terms move little), else
+    [R_Ω − R0/2, R_Ω]. A point no bracket holds (a load the deflection cannot carry) is reported
+    unconverged and given the nearer end.
+    """
+    shape = np.broadcast(fz, gamma, fx, fy, dpi, omega).shape
+    fz, gamma, fx, fy, dpi, omega = (np.ascontiguousarray(np.broadcast_to(np.asarray(v, float), shape).ravel())
+                                     for v in (fz, gamma, fx, fy, dpi, omega))
+    r_om = vt.free_radius(c, omega)
+    _, rho61 = vt.loaded_radius_61(c, fz, fx, fy, dpi, omega)
+    width = np.maximum(0.25 * rho61, 1e-4)
+    lo, hi = r_om - rho61 - width, np.minimum(r_om - rho61 + width, r_om)
+    Y = np.stack([fz, gamma, fx, fy, dpi, omega, lo, hi, r_om - 0.5 * c["UNLOADED_RADIUS"], r_om])
+    rl, rho, ok = np.empty(fz.size), np.empty(fz.size), np.empty(fz.size)
+    kernel().loaded_radius_62(Y, coefficient_vector(c), tol, rl, rho, ok)
+    return rl.reshape(shape), rho.reshape(shape), ok.reshape(shape) > 0

@@ -91,31 +91,6 @@ def fz_62(c: Mapping[str, float], rl: Any, gamma: Any, fx: Any, fy: Any, dpi: An
     return fcorr * (q_fz1 * rho / R0 + c["Q_FZ2"] * (rho / R0) ** 2) * fz0, rho
 
 
-def loaded_radius_62(c: Mapping[str, float], fz: Any, gamma: Any, fx: Any, fy: Any, dpi: Any, omega: Any,
-                     *, tol: float = 1e-9) -> tuple[Any, Any, Any]:
-    """``(R_l, ρ_z, converged)``: the root of F_z,62(R_l) = F_z to ``tol`` metres.
-
-    Illinois regula falsi (the bracket always holds the root) with a bisection step where the secant would
-    leave the bracket, point by point in the compiled kernel (:mod:`.kernel6`). The bracket is first the
-    MF 6.1 deflection ± 25 % (which the camber and asymmetry terms move little), else
-    [R_Ω − R0/2, R_Ω]. A point no bracket holds (a load the deflection cannot carry) is reported
-    unconverged and given the nearer end.
-    """
-    from .kernel6 import coefficient_vector, kernel
-
-    shape = np.broadcast(fz, gamma, fx, fy, dpi, omega).shape
-    fz, gamma, fx, fy, dpi, omega = (np.ascontiguousarray(np.broadcast_to(np.asarray(v, float), shape).ravel())
-                                     for v in (fz, gamma, fx, fy, dpi, omega))
-    r_om = free_radius(c, omega)
-    _, rho61 = loaded_radius_61(c, fz, fx, fy, dpi, omega)
-    width = np.maximum(0.25 * rho61, 1e-4)
-    lo, hi = r_om - rho61 - width, np.minimum(r_om - rho61 + width, r_om)
-    Y = np.stack([fz, gamma, fx, fy, dpi, omega, lo, hi, r_om - 0.5 * c["UNLOADED_RADIUS"], r_om])
-    rl, rho, ok = np.empty(fz.size), np.empty(fz.size), np.empty(fz.size)
-    kernel().loaded_radius_62(Y, coefficient_vector(c), tol, rl, rho, ok)
-    return rl.reshape(shape), rho.reshape(shape), ok.reshape(shape) > 0
-
-
 def contact_patch(c: Mapping[str, float], fz: Any, dpi: Any) -> tuple[Any, Any]:
     """Half length ``a`` and half width ``b`` of the contact patch (paper (9), (10); MF 5.2 manual for FITTYP 6/21).
 
