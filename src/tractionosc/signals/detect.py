@@ -151,7 +151,7 @@ _FIELDS = 7  # start, end, confirmed (sample indices), frequency (cycles per sam
 
 
 @nb.njit(cache=True)
-def _kernel(x, sos, zi, st, z, ring, fring, bias, par, zones, max_zones):
+def detector_kernel(x, sos, zi, st, z, ring, fring, bias, par, zones, max_zones):
     """Process samples ``x``; ``st``, ``z``, ``ring``, ``fring`` persist between calls.
 
     Returns the number of zones closed in ``x`` (those beyond ``max_zones`` are counted, not written).
@@ -442,7 +442,7 @@ class StreamingDetector:
     def process(self, x) -> list[Zone]:
         """Feed samples (uniformly spaced, continuing the previous call); returns zones closed in them."""
         x = np.ascontiguousarray(x, dtype=float)
-        n = _kernel(x, self.sos, self.zi, self.state, self.z, self.ring, self.floor_ring, self.bias, self.params,
+        n = detector_kernel(x, self.sos, self.zi, self.state, self.z, self.ring, self.floor_ring, self.bias, self.params,
                     self._buffer, self.max_zones)
         self.t = self.t_start + self.state[_K] / self.fs
         new = [self._zone(self._buffer[j]) for j in range(min(n, self.max_zones))]

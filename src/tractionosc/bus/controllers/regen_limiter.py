@@ -140,7 +140,7 @@ def sample(t, y, p, c, x, w, m):
         xi = b + 4 + n_period + n_blocks
         w[xi] = ecu.rotor_speed_at_wheel(p, y, j)
         zones = w[xi + 1:xi + 1 + detect._FIELDS].reshape(1, detect._FIELDS)
-        detect._kernel(w[xi:xi + 1], sos, zi, st, z, ring, fring, bias, par, zones, 1)
+        detect.detector_kernel(w[xi:xi + 1], sos, zi, st, z, ring, fring, bias, par, zones, 1)
         in_zone = st[detect._MODE] == 2.0
         k = a + size
         factor = w[k + C_FACTOR]

@@ -84,7 +84,7 @@ def _sign1(x: Any, xp: Any) -> Any:
     return sp.Piecewise((1.0, x >= 0), (-1.0, True))
 
 
-def _select(cond: Any, a: Any, b: Any, xp: Any) -> Any:
+def select(cond: Any, a: Any, b: Any, xp: Any) -> Any:
     """``a`` where ``cond`` holds, else ``b`` (NumPy ``where``, SymPy ``Piecewise``)."""
     if xp.name == "numpy":
         return np.where(cond, a, b)
@@ -239,7 +239,7 @@ def fy_pure(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, gamma_z
     By = kya / (Cy * Dy + EPS * _sign1(Dy, xp))                                                      # (4.E26)
     fy0 = Dy * xp.sin(_mf(By, Cy, Ey, ay, xp)) + svy                                                 # (4.E19)
     if modes.alpha_star:
-        fy0 = _select(i.vx < 0, -fy0, fy0, xp)
+        fy0 = select(i.vx < 0, -fy0, fy0, xp)
     return Lateral(fy0, muy, kya, shy, svy, By, Cy, zeta2)
 
 
@@ -298,7 +298,7 @@ def my(i: Inputs, c: Mapping[str, float], fx: Any, xp: Any) -> Any:
     else:
         m = (-R0 * fz0 * c["LMY"] * (base + (c["QSY5"] + c["QSY6"] * fz / fz0) * i.gamma ** 2)
              * ((fz / fz0) ** c["QSY7"] * (i.p / c["NOMPRES"]) ** c["QSY8"]))
-    return _select(vx < 0, -m, m, xp)
+    return select(vx < 0, -m, m, xp)
 
 
 def my_fade(m: np.ndarray, c: Mapping[str, float], vx: np.ndarray, kappa: np.ndarray) -> np.ndarray:
@@ -357,7 +357,7 @@ def mz(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, lat: Lateral
         zeta6 = _zeta(c["QBRP1"] * R0 * phi, xp)                                                # (4.102)
         eps_g = c["PECP1"] * (1 + c["PECP2"] * dfz)                                             # (4.90)
         mzp_inf = c["QCRP1"] * xp.abs(lat.muy) * R0 * fzm * xp.sqrt(fzm / i.fz0p) * c["LMP"]    # (4.95)
-        mzp_inf = _select(mzp_inf < 0, 1e-6, mzp_inf, xp)  # > 0 (TNO)
+        mzp_inf = select(mzp_inf < 0, 1e-6, mzp_inf, xp)  # > 0 (TNO)
         cdrp = c["QDRP1"]                                                                       # (4.96)
         ddrp = mzp_inf / xp.sin(0.5 * xp.pi * cdrp)                                             # (4.94)
         kzgr0 = kz_gamma_r0(fzm, dfz, g, c, xp)                                                 # (4.99)
@@ -374,7 +374,7 @@ def mz(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any, *, lat: Lateral
             with np.errstate(divide="ignore", invalid="ignore"):
                 ratio = np.where(np.abs(phit) * R0 < 1e-12, limit, mzp90 / np.abs(drp))
         else:
-            ratio = _select(xp.abs(phit) * R0 < 1e-12, limit, mzp90 / xp.abs(drp), xp)
+            ratio = select(xp.abs(phit) * R0 < 1e-12, limit, mzp90 / xp.abs(drp), xp)
         zeta7 = (2 / xp.pi) * xp.acos(xp.minimum(xp.maximum(ratio, -1.0), 1.0))
         zeta8 = 1 + drp
     # peak trail (A60) and the trail's shape (A58), (4.E41), (4.E44)
@@ -424,7 +424,7 @@ def forces_and_moments(i: Inputs, c: Mapping[str, float], modes: Modes, xp: Any)
         fy = g_yk * lat.fy0 + svyk                                                 # (4.E58)
     else:
         fx, fy, svyk = fx0, lat.fy0, 0.0
-    fx = _select(i.vx < 0, -fx, fx, xp)  # backward running: the pure Fx0 changes sign (TNO)
+    fx = select(i.vx < 0, -fx, fx, xp)  # backward running: the pure Fx0 changes sign (TNO)
     al = mz(i, c, modes, xp, lat=lat, fx=fx, fy=fy, kxk=kxk, svyk=svyk)
     return {"fx": fx, "fy": fy, "mx": mx(i, c, fy, xp), "my": my(i, c, fx, xp), "mz": al.mz, "trail": al.trail, "residual_moment": al.mzr,
             "mu_x": mux, "mu_y": lat.muy, "kxk": kxk, "kya": lat.kya}

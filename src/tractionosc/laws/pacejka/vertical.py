@@ -82,7 +82,7 @@ def fz_62(c: Mapping[str, float], rl: Any, gamma: Any, fx: Any, fy: Any, dpi: An
     rho_fr = xp.maximum(r_om - rl, 0.0)
     rtw = (1.075 - 0.5 * c["ASPECT_RATIO"]) * c["WIDTH"]  # reference tread width
     k0 = c["Q_CAM1"] * r_om + c["Q_CAM2"] * r_om ** 2
-    ratio = ss._select(k0 == 0, 0.0, (c["Q_CAM1"] * rl + c["Q_CAM2"] * rl ** 2) / (k0 + ss._select(k0 == 0, 1.0, 0.0, xp)), xp)
+    ratio = ss.select(k0 == 0, 0.0, (c["Q_CAM1"] * rl + c["Q_CAM2"] * rl ** 2) / (k0 + ss.select(k0 == 0, 1.0, 0.0, xp)), xp)
     rho_g = ratio ** 2 * (rtw / 8) * xp.abs(xp.tan(gamma)) - c["Q_CAM3"] * rho_fr * xp.abs(gamma)
     rho = xp.maximum(rho_fr + rho_g, 1e-12)
     fcorr = (1 + c["Q_V2"] * (R0 / c["LONGVL"]) * xp.abs(omega) - (c["Q_FCX"] * fx / fz0) ** 2
