@@ -148,7 +148,8 @@ def map_cmd(scenario: str = typer.Argument(..., help="Bus scenario (id or scenar
 
     from ..io_utils import check_output
     from ..simulate.results import write_netcdf
-    from ..sweeps.maps import design_map, map_json, plot_map
+    from ..report.map_figures import plot_map
+    from ..sweeps.maps import design_map, map_json
 
     checks.count(workers, "--workers")  # 0 is no default: refused before it becomes one below
     check_output(out, suffixes=(".nc",))

@@ -17,7 +17,8 @@ AT = 8.0  # s: the operating point inside the oscillation zone of the inner whee
 
 def maps_section(figdir: Path) -> tuple[list[str], list[Path]]:
     """Four maps of the paper's dry-turn scenario, their figures and a table of what each says."""
-    from ..sweeps.maps import design_map, plot_map
+    from ..sweeps.maps import design_map
+    from .map_figures import plot_map
 
     workers = min(2, os.cpu_count() or 1)
     lines = ["## Design maps (SPEC §8, issue 13)", "",
