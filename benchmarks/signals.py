@@ -21,7 +21,7 @@ import time
 import numpy as np
 from scipy import signal
 
-from tractionosc.detector_checks import belt_onset
+from tractionosc.studies.detector_checks import belt_onset
 from tractionosc.signals.detect import StreamingDetector, band_filter
 from tractionosc.signals.evaluation import car_recording_false_zones, evaluation_table, format_table
 

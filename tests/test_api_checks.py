@@ -54,7 +54,8 @@ def test_the_recording_functions_check_their_settings():
 
 
 def test_the_run_functions_check_their_settings(tmp_path):
-    from tractionosc.bus.api import scenario_modes, simulate_scenario, suppress_scenarios
+    from tractionosc.bus.api import scenario_modes, simulate_scenario
+    from tractionosc.studies.api import suppress_scenarios
     from tractionosc.simulate.api import simulate_file
     from tractionosc.sweeps.maps import design_map
 

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tractionosc.bus import paper
+from tractionosc.studies import paper
 from tractionosc.params.schema import MECHANISMS_OFF
 from tractionosc.bus.scenario import load_scenario
 

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tractionosc.bus.calibrate import FreeParameter, identifiability
+from tractionosc.studies.calibrate import FreeParameter, identifiability
 from tractionosc.errors import UserInputError
 
 from .conftest import assert_one_line_error
@@ -141,7 +141,7 @@ def test_the_shipped_road_test_is_what_its_script_writes(tmp_path):
 
 
 def test_no_free_parameter_is_an_error():
-    from tractionosc.bus.calibrate import parse_free
+    from tractionosc.studies.calibrate import parse_free
     from tractionosc.params import load_parameters
 
     with pytest.raises(UserInputError, match="no parameter to fit"):
@@ -151,7 +151,7 @@ def test_no_free_parameter_is_an_error():
 def test_the_written_parameter_file_cannot_be_injected_by_a_file_name(tmp_path):
     """A recording or targets file whose name holds a newline and a table header (issue 30): the written file
     is read back with the name as one string and no table the fit did not write."""
-    from tractionosc.bus.calibrate import Fit, fitted_toml
+    from tractionosc.studies.calibrate import Fit, fitted_toml
     from tractionosc.params import load_parameters
     from tractionosc.toml_input import parse_toml
 

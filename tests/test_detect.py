@@ -298,7 +298,7 @@ def test_belt_run_as_a_recording(cli, belt_run):
 
 
 def test_belt_onset_found_near_the_switch():
-    from tractionosc.detector_checks import belt_onset
+    from tractionosc.studies.detector_checks import belt_onset
 
     _, _, zones, t0, period = belt_onset()
     assert len(zones) == 1 and 0 <= zones[0].start - t0 <= 2 * period
@@ -307,7 +307,7 @@ def test_belt_onset_found_near_the_switch():
 
 @pytest.fixture(scope="module")
 def bus_run(tmp_path_factory):
-    from tractionosc.bus.runs import run_one
+    from tractionosc.studies.runs import run_one
     from tractionosc.simulate import write_netcdf
 
     run = run_one("turn-regen-ice")
@@ -338,7 +338,7 @@ def test_bus_metric_and_detector_agree_on_the_same_run(scenario):
     """The metric's zones (1-s RMS > 300 N·m) and detect --min-amplitude √2·300 N·m in the metric's band:
     the same wheels, each zone found by the other, the same end; the detector starts where the
     oscillation leaves the noise (50 N·m here), so no later than the metric's level is reached."""
-    from tractionosc.detector_checks import bus_metric_against_detector, joined
+    from tractionosc.studies.detector_checks import bus_metric_against_detector, joined
 
     # tcs-slip with the paper-era traction control, whose 1 Hz limit cycle makes the zone this test is about
     # (the PI slip controller of issue 11 leaves a 1-s burst the metric's 1-s window barely holds)

@@ -160,7 +160,7 @@ def test_bad_input_is_one_clear_error():
 
 
 def test_the_twin_verdict_follows_its_evidence():
-    from tractionosc.bus.zone_nature import verdict
+    from tractionosc.studies.zone_nature import verdict
 
     assert verdict("forced", -0.01, 0.0) == "self-excited"  # an undamped mode at the zone
     assert verdict("self-excited", 0.15, 0.8, periods=40) == "self-excited"  # a limit cycle that needs no road

@@ -95,7 +95,7 @@ def test_a_verb_is_one_function_and_gets_help_refusals_and_json(monkeypatch, cli
 # ---- a suppression strategy: one row of the table ----------------------------------------------------------
 def test_a_suppression_strategy_is_one_row_and_is_measured_like_the_others(monkeypatch):
     """A passive strategy: twice the drive shafts' damping (a damper in the drive line)."""
-    from tractionosc.bus import suppression
+    from tractionosc.studies import suppression
 
     monkeypatch.setitem(suppression.STRATEGIES, "shaft_damper", ({}, {"drive.shaft_damping": "600 N*m*s/rad"}))
     rows, off, on = suppression.comparison("straight-accel-dry", "shaft_damper", t_end=3.0, linearise=False)

@@ -155,7 +155,7 @@ def test_the_slip_controller_holds_slip_without_a_limit_cycle_in_tcs_slip():
     """Issue 11 target: after 2 s the 0.3–15 Hz wheel torque amplitude below 500 N·m on both rear wheels (the
     threshold map: 4.9 / 5.3 kN·m), mean slip within ±0.05 of the target while the controller regulates, final
     speed not below the threshold map's 52.4 km/h."""
-    from tractionosc.bus.suppression import compare
+    from tractionosc.studies.suppression import compare
 
     rows = compare("tcs-slip", "traction_control", overrides=MECHANISMS_OFF, linearise=False)
     assert {r["wheel"] for r in rows} == {"RL", "RR"}
@@ -177,7 +177,7 @@ def test_active_damping_reduces_every_oscillating_wheel_at_a_bounded_cost():
     """Measured, not the issue's 85 % (docs/validation-suppression.md says why): on every driven wheel that
     oscillates (≥ 300 N·m off) in the five target scenarios the 3–15 Hz amplitude falls by at least 35 %, no
     wheel oscillates more, and the final speed is at most 2 % lower."""
-    from tractionosc.bus.suppression import TARGET_SCENARIOS, compare
+    from tractionosc.studies.suppression import TARGET_SCENARIOS, compare
 
     for sid in TARGET_SCENARIOS:
         rows = compare(sid, "active_damping", linearise=False)
@@ -195,7 +195,7 @@ def test_the_regeneration_limiter_leaves_no_regenerative_torque_zone_and_keeps_t
     """On the twin the suppression figures were measured on (MECHANISMS_OFF). With the mechanisms on the zones are
     still gone but the stop is 6 % longer (turn-regen-ice 129.8 against 122.2 m, accel-complex-brake 8.89 against
     8.39 m): issue 25's to judge."""
-    from tractionosc.bus.suppression import compare
+    from tractionosc.studies.suppression import compare
 
     rows = compare(sid, "regen_limiter", overrides=MECHANISMS_OFF, linearise=False)
     for r in rows:

@@ -8,7 +8,7 @@ import math
 
 import pytest
 
-from tractionosc.bus.targets import FeatureTarget, evaluate, feature, load_targets, shipped_targets
+from tractionosc.studies.targets import FeatureTarget, evaluate, feature, load_targets, shipped_targets
 from tractionosc.errors import UserInputError
 from tractionosc.params import load_parameters
 
@@ -78,8 +78,8 @@ def test_bad_targets_files_name_the_file_and_the_field(tmp_path, edit, needle):
 
 
 def test_features_are_the_numbers_of_the_papers_verdicts():
-    """The target quantities and bus/paper.py's §6.2 checks measure the same thing (two implementations)."""
-    from tractionosc.bus import paper, runs
+    """The target quantities and studies/paper.py's §6.2 checks measure the same thing (two implementations)."""
+    from tractionosc.studies import paper, runs
 
     run = runs.run_one("straight-accel-dry", preset="ebus-18t")
     claim = paper.straight_accel_dry(run)
@@ -99,8 +99,8 @@ def test_calibrate_targets_recovers_a_frequency_made_by_the_twin(tmp_path):
     inertia does not move."""
     from tractionosc.params.schema import MECHANISMS_OFF
 
-    from tractionosc.bus import runs
-    from tractionosc.bus.calibrate import calibrate_targets
+    from tractionosc.studies import runs
+    from tractionosc.studies.calibrate import calibrate_targets
 
     probe = FeatureTarget("p", "straight-accel-dry", "peak_frequency", "motor_torque.RL", 0, 1, 0.5, after=2.0)
     f0 = feature(runs.run_one("straight-accel-dry", dict(MECHANISMS_OFF, **{"drive.rotor_inertia": 0.12})), probe)
@@ -129,7 +129,7 @@ def test_calibrated_preset_is_its_prior_with_the_fitted_values_only():
     assert changed == CALIBRATED_KEYS
     tg = load_targets("klimov-2023")
     ranges = {key: (lo, hi) for key, lo, hi, _ in tg.free}
-    from tractionosc.bus.calibrate import parse_free
+    from tractionosc.studies.calibrate import parse_free
 
     for free in parse_free([f"{k}={lo}:{hi}" for k, (lo, hi) in ranges.items() if k in changed], prior):
         assert free.low <= b[free.key]["value"] <= free.high, free.key
@@ -138,7 +138,7 @@ def test_calibrated_preset_is_its_prior_with_the_fitted_values_only():
 
 
 def test_the_calibrated_bus_meets_the_papers_targets_better_than_its_prior():
-    from tractionosc.bus import runs
+    from tractionosc.studies import runs
 
     tg = load_targets("klimov-2023")
     cost = {}

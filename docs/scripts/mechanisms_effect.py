@@ -10,8 +10,8 @@ import sys
 import numpy as np
 from scipy.signal import welch
 
-from tractionosc.bus.metrics import band_pass
-from tractionosc.bus.suppression import band_amplitude
+from tractionosc.studies.metrics import band_pass
+from tractionosc.studies.suppression import band_amplitude
 from tractionosc.bus.twin import BusTwin
 from tractionosc.params.schema import MECHANISMS_OFF
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from tractionosc.bus import paper
+from tractionosc.studies import paper
 from tractionosc.params.schema import MECHANISMS_OFF
 
 OUT = Path(__file__).with_name("bus_regression.json")

@@ -5,8 +5,8 @@ Data flow: :mod:`.build` turns the parameter preset (with its ``[axles]`` and ``
 (:mod:`.chassis`, :mod:`.suspension`, :mod:`.tire`, :mod:`.drive`, :mod:`.brakes`, :mod:`.road`) into the
 plant ``f(t, x, u, p)``; the controllers of :mod:`.controllers` (driver, optional ones such as the traction
 control, the powertrain) write ``u``; :mod:`.compiled` composes them in one place and appends the engine's
-integration loop; :class:`.twin.BusTwin` runs it and returns the dataset; :mod:`.modes`, :mod:`.metrics` and
-:mod:`.paper` analyse runs.
+integration loop; :class:`.twin.BusTwin` runs it and returns the dataset; :mod:`.modes` linearises it. The studies that run
+it — the paper's claims, suppression, calibration — are :mod:`tractionosc.studies`.
 """
 
 from .modes import modes as modal_table

@@ -104,17 +104,6 @@ def scenario_damping_along(id_or_path: str | Path, *, points: int = 16, override
     return damping_along(twin, [t_end * (k + 0.5) / points for k in range(points)], closed_loop=closed_loop)
 
 
-def scenario_zone_natures(id_or_path: str | Path, *, overrides: Mapping[str, Any] | None = None,
-                          params_file: str | Path | None = None) -> list[dict]:
-    """The §6.2 zones of a scenario's run, each with its nature and the evidence (:mod:`.zone_nature`: the
-    signal's verdict, the closed-loop damping at the zone, the same run on a flat road)."""
-    from .runs import run_one
-    from .zone_nature import zone_natures
-
-    run = run_one(id_or_path, overrides, params_file=params_file)
-    return zone_natures(id_or_path, run, overrides=overrides, params_file=params_file)
-
-
 def run_rig(rig: str, *, scenario: str = "straight-accel-dry", overrides: Mapping[str, Any] | None = None,
             params_file: str | Path | None = None, **settings: Any) -> dict:
     """Run a subsystem rig (:mod:`.rigs`: ``wheel-drum``, ``quarter-car``, ``drive-line``, ``cleat``, ``links``,
@@ -129,22 +118,3 @@ def run_rig(rig: str, *, scenario: str = "straight-accel-dry", overrides: Mappin
         raise UserInputError(f"no rig {rig!r}", allowed=", ".join(functions))
     twin = BusTwin.from_scenario(scenario, overrides=overrides, params_file=params_file)
     return functions[rig](twin, **{k: v for k, v in settings.items() if v is not None}).as_dict()
-
-
-def suppress_scenarios(scenarios: list[str] | None = None, strategies: list[str] | None = None, *,
-                       overrides: Mapping[str, Any] | None = None, params_file: str | Path | None = None,
-                       t_end: float | None = None, linearise: bool = True,
-                       progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
-    """Each scenario (default: every shipped one) with each strategy (default: all) off and on: the rows of
-    :func:`.suppression.suppress`."""
-    from .suppression import STRATEGIES, check_strategies, suppress
-
-    checks.positive_time(t_end)
-    chosen = check_strategies(strategies or list(STRATEGIES))
-    ids = list(scenarios or scenario_ids())
-    for sid in ids:
-        if not is_scenario(sid):
-            raise UserInputError(f"no scenario named {sid!r}", field="SCENARIO",
-                                 allowed="a scenario TOML file or one of " + ", ".join(scenario_ids()))
-    return suppress(ids, chosen, overrides=overrides, params_file=str(params_file) if params_file else None,
-                    t_end=t_end, linearise=linearise, progress=progress)

@@ -68,7 +68,7 @@ def nature(scenario: str = typer.Argument(..., help="Bus scenario id or scenario
     """Say of every oscillation zone of a bus run whether it is self-excited, forced or transient, with the
     evidence: the wheel torque's envelope (what a recording would say), the closed-loop drive-line damping at
     the zone, and the same run on a flat road."""
-    from ..bus.api import scenario_zone_natures
+    from ..studies.api import scenario_zone_natures
 
     rows = scenario_zone_natures(scenario, overrides=key_values(set_, "--set"), params_file=params)
     if as_json:
@@ -102,8 +102,8 @@ def suppress(scenarios: Optional[List[str]] = typer.Argument(None, help="Bus sce
     """Run each scenario with each suppression strategy off and on; print, per driven wheel, the 3-15 Hz band
     amplitude of the wheel torque off/on and its reduction, the oscillation zones, and the costs (final speed,
     time to 30 km/h, stopping distance, energy, peak torque and torque rate)."""
-    from ..bus.api import suppress_scenarios
-    from ..bus.suppression import STRATEGIES, table
+    from ..studies.api import suppress_scenarios
+    from ..studies.suppression import STRATEGIES, table
 
     kwargs = dict(overrides=key_values(set_, "--set"), params_file=params, t_end=t_end, linearise=linearise)
     if progress and not as_json:

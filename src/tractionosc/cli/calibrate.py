@@ -41,8 +41,8 @@ def calibrate(recording: Optional[Path] = typer.Argument(None, help=RECORDING_HE
     """Fit uncertain parameters of the bus twin so that its run of the scenario reproduces the recording's spectral
     shapes in the drive's band (or, with --targets, the features a report states); report standard errors,
     correlations and which parameters the data cannot determine."""
-    from ..bus.calibrate import check_fit, fitted_toml
-    from ..bus.calibrate import fit as run_fit
+    from ..studies.calibrate import check_fit, fitted_toml
+    from ..studies.calibrate import fit as run_fit
     from ..io_utils import check_output, write_text_atomic
 
     settings = dict(targets=targets, scenario=scenario, free=free, channel_map=channel_map, dbc=dbc, t_end=t_end,

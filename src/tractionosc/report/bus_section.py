@@ -7,8 +7,8 @@ import math
 from pathlib import Path
 
 from ..bus.layout import WHEELS
-from ..bus.metrics import TORQUE_THRESHOLD
-from ..bus.runs import driven_columns, motor_of
+from ..studies.metrics import TORQUE_THRESHOLD
+from ..studies.runs import driven_columns, motor_of
 from .figures import pyplot, save_figure
 from .signal_figures import plot_psds
 
@@ -95,8 +95,8 @@ CALIBRATED = "ebus-18t-calibrated"
 def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
     """The bus part of the report: every scenario with its figures, the detector against the metric, the §6.2
     table."""
-    from ..bus.paper import claims, run_all, seed_study, welch_curves
-    from ..detector_checks import bus_metric_against_detector
+    from ..studies.paper import claims, run_all, seed_study, welch_curves
+    from ..studies.detector_checks import bus_metric_against_detector
 
     runs = run_all(progress=progress)
     figures: list[Path] = []

@@ -38,7 +38,7 @@ def shapes_figure(target, before: dict, after: dict, path: Path) -> Path:
 def calibration_section(figdir: Path) -> tuple[list[str], list[Path]]:
     """The calibration part of the report."""
     from ..bus import road_test
-    from ..bus.calibrate import calibrate, target_from_recording, twin_shapes
+    from ..studies.calibrate import calibrate, target_from_recording, twin_shapes
     from ..bus.twin import BusTwin
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -80,8 +80,8 @@ def paper_calibration_lines(targets: str = "klimov-2023", prior: str = "ebus-18t
                             calibrated: str = "ebus-18t-calibrated") -> list[str]:
     """The paper's bus calibrated to the paper: each target on the prior and on the calibrated preset, and the
     values the calibration changed."""
-    from ..bus.runs import run_one
-    from ..bus.targets import load_targets, evaluate
+    from ..studies.runs import run_one
+    from ..studies.targets import load_targets, evaluate
     from ..params import load_parameters
 
     tg = load_targets(targets)

@@ -10,7 +10,7 @@ from ..data import recording_path
 from ..laws import make_law
 from ..models import drive_model
 from ..signals import read_recording
-from ..detector_checks import belt_onset
+from ..studies.detector_checks import belt_onset
 from ..signals.detect import detect
 from ..signals.evaluation import car_recording_false_zones, evaluation_table, format_table, realistic_cases
 from ..signals.spectra import dominant_frequency, esd, welch

@@ -9,7 +9,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..bus.layout import WHEELS
-from ..bus.suppression import STRATEGY_SCENARIOS, format_optional
+from ..studies.suppression import STRATEGY_SCENARIOS, format_optional
 from .figures import pyplot, save_figure
 
 #: What the report compares: each strategy in the scenarios its targets name (``tractionosc suppress`` runs every
@@ -108,7 +108,7 @@ def robustness_table(rows: list[dict[str, Any]]) -> list[str]:
 
 def suppression_section(figdir: Path, progress: Callable[[str], None] | None = None) -> tuple[list[str], list[Path]]:
     """The suppression part of the report."""
-    from ..bus.suppression import comparison, robustness
+    from ..studies.suppression import comparison, robustness
 
     figures: list[Path] = []
     rows: list[dict[str, Any]] = []

@@ -16,11 +16,11 @@ scenario, a quantity of one channel of the twin's run, the range the report give
     tolerance = "0.5 Hz"               # or: factor = 2 (a logarithmic tolerance, for amplitudes)
     source = "Klimov 2023, Figs. 17a and 21"
 
-Quantities (the same numbers :mod:`tractionosc.bus.paper` computes for its §6.2 verdicts):
+Quantities (the same numbers :mod:`tractionosc.studies.paper` computes for its §6.2 verdicts):
 
 * ``peak_frequency`` — the dominant frequency (Hz) of the channel's Welch PSD (Δf 0.25 Hz) in ``band``;
 * ``band_rms_max`` / ``band_p2p_max`` — the largest 1 s band RMS / peak-to-peak of ``wheel_torque`` or
-  ``wheel_speed`` in the oscillation metric's band (:mod:`tractionosc.bus.metrics`); ``during = "turn"``
+  ``wheel_speed`` in the oscillation metric's band (:mod:`tractionosc.studies.metrics`); ``during = "turn"``
   keeps the samples with the road wheels steered beyond 0.05 rad (as the paper's turn claims do).
 
 Residual of a target: 0 inside its range; outside, the distance to the nearer end over ``tolerance`` (or
@@ -135,7 +135,7 @@ def load_targets(name_or_path: str | Path) -> Targets:
     from ..params.loader import read_toml
     from ..toml_input import parse_toml
     from ..units import to_si
-    from .scenario import load_scenario
+    from ..bus.scenario import load_scenario
 
     text = str(name_or_path)
     if text in shipped_targets() and not path_exists(text):
@@ -245,9 +245,9 @@ def series(ds, channel: str) -> np.ndarray:
 
 
 def feature(run, target: FeatureTarget) -> float:
-    """The value of ``target``'s quantity on ``run`` (a :class:`tractionosc.bus.runs.Run`)."""
+    """The value of ``target``'s quantity on ``run`` (a :class:`tractionosc.studies.runs.Run`)."""
     from ..signals.spectra import dominant_frequency
-    from .layout import WHEELS
+    from ..bus.layout import WHEELS
     from .paper import in_turn
 
     ds = run.ds

@@ -22,7 +22,7 @@ import numpy as np
 from scipy.ndimage import maximum_filter1d, minimum_filter1d, uniform_filter1d
 from scipy.signal import butter, sosfiltfilt
 
-from .layout import WHEELS
+from ..bus.layout import WHEELS
 
 TORQUE_THRESHOLD = 300.0  # N·m
 SPEED_THRESHOLD = 0.1  # rad/s
@@ -32,7 +32,7 @@ DRIVE_STATES = ("rotor", "twist")
 def free_drive_line_frequency(p) -> float:
     """``f_free`` (Hz) of a drive line with its wheel free of the road (see module docstring): the highest of the
     layout's motors (each on its own wheel's inertia)."""
-    from .layout import M, P, motor_row, motor_wheel, n_motors
+    from ..bus.layout import M, P, motor_row, motor_wheel, n_motors
 
     freqs = []
     for j in range(n_motors(p)):

@@ -1,5 +1,5 @@
 """Calibrate the twin to a road test (issue 12): fit its uncertain parameters to a recording's spectra, or
-(:func:`calibrate_targets`) to the features a report states (:mod:`tractionosc.bus.targets`).
+(:func:`calibrate_targets`) to the features a report states (:mod:`tractionosc.studies.targets`).
 
 The road under a test drive is never the twin's road, so the fit does not compare histories sample by sample.
 It compares, channel by channel (the channel map's roles ``wheel_torque.W``, ``wheel_speed.W``,
@@ -261,8 +261,8 @@ def calibrate(recording, scenario: str, free_items: Sequence[str], *, channel_ma
     from scipy.optimize import least_squares
 
     from ..params import load_parameters
-    from .scenario import load_scenario
-    from .twin import BusTwin
+    from ..bus.scenario import load_scenario
+    from ..bus.twin import BusTwin
 
     sc = load_scenario(scenario)
     params = load_parameters(sc.preset, {**sc.overrides, **dict(overrides or {})}, layer=params_file)
@@ -309,7 +309,7 @@ def calibrate_targets(targets_file, free_items: Sequence[str] | None = None, *,
                       preset: str | None = None, max_evaluations: int = 120, workers: int = 2,
                       progress: Callable[[int, float], None] | None = None) -> Fit:
     """Fit ``free_items`` (default: the targets file's ``[free]`` table) so that the twin's runs meet a targets
-    file's reported features (:mod:`tractionosc.bus.targets`).
+    file's reported features (:mod:`tractionosc.studies.targets`).
 
     Features such as a PSD's dominant frequency jump from one peak to another as parameters move, so a
     gradient method started from the prior stalls on a plateau. The search is SciPy's DIRECT (``direct``,
@@ -322,7 +322,7 @@ def calibrate_targets(targets_file, free_items: Sequence[str] | None = None, *,
     from scipy.optimize import direct
 
     from ..params import load_parameters
-    from .scenario import load_scenario
+    from ..bus.scenario import load_scenario
     from .targets import load_targets, scenario_features
 
     tg = load_targets(targets_file)
@@ -445,7 +445,7 @@ ROAD_SEEDS = (101, 102, 103, 104, 105, 106)
 def road_scatter(sc, free: list[FreeParameter], values: np.ndarray, target: Target, overrides, t_end,
                  params_file=None) -> np.ndarray:
     """The fitted twin's residuals on :data:`ROAD_SEEDS`, their mean removed (rows: seeds)."""
-    from .twin import BusTwin
+    from ..bus.twin import BusTwin
 
     rows = []
     for seed in ROAD_SEEDS:

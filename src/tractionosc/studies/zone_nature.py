@@ -30,10 +30,10 @@ import math
 import numpy as np
 
 from ..signals.nature import classify
-from .layout import WHEELS
+from ..bus.layout import WHEELS
 from .metrics import band_pass
-from .modes import drive_damping, modes
-from .scenario import load_scenario
+from ..bus.modes import drive_damping, modes
+from ..bus.scenario import load_scenario
 
 #: Share of the zone's amplitude that must remain on a smooth road for the oscillation to count as its own.
 SURVIVES = 0.5

@@ -39,7 +39,7 @@ from typing import Any, Callable, Iterable, Mapping
 import numpy as np
 
 from ..errors import UserInputError
-from .layout import WHEELS
+from ..bus.layout import WHEELS
 
 #: strategy → (overrides that switch it off, overrides that switch it on)
 STRATEGIES: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
@@ -149,7 +149,7 @@ class Run:
 
 
 def _run(sid: str, overrides: Mapping[str, Any], params_file: str | None, t_end: float | None) -> Run:
-    from .twin import BusTwin
+    from ..bus.twin import BusTwin
 
     twin = BusTwin.from_scenario(sid, overrides=dict(overrides), params_file=params_file, t_end=t_end)
     return Run(twin, twin.run())
@@ -178,7 +178,7 @@ def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None =
                linearise: bool = True) -> tuple[list[dict[str, Any]], Run, Run]:
     """:func:`compare`'s rows and its two runs ``(rows, off, on)`` (the report draws them)."""
     from .metrics import drive_band, oscillation_metric
-    from .modes import modes
+    from ..bus.modes import modes
 
     check_strategies([strategy])
     off_set, on_set = STRATEGIES[strategy]
@@ -239,7 +239,7 @@ def linearised(off: Run, on: Run, strategy: str) -> dict[str, Any]:
     """The smallest drive-line damping ratio of the linearised closed loop off and on (each at its own state at
     :func:`linearisation_time` of the two runs; the sampled-data loop where the unit runs), and the gain margin of
     the strategy's controller on (:func:`.modes.gain_margin`; None for a controller without gains)."""
-    from .modes import drive_damping, gain_margin, modes
+    from ..bus.modes import drive_damping, gain_margin, modes
 
     at = linearisation_time(off.ds, on.ds)
     out: dict[str, Any] = {"linearised_at": at}
@@ -328,7 +328,7 @@ def variation_overrides(name: str, sid: str) -> dict[str, Any]:
     """The ``--set`` overrides of variation ``name`` for scenario ``sid`` (factors on the scenario's own values;
     a mass changes both axle loads in proportion, the bus's weight distribution kept)."""
     from ..params import load_parameters
-    from .scenario import load_scenario
+    from ..bus.scenario import load_scenario
 
     if name not in VARIATIONS:
         raise UserInputError(f"unknown variation {name!r}", field="variation", allowed=", ".join(VARIATIONS))

@@ -7,7 +7,7 @@ a recording.
 * :func:`belt_onset`: the Stribeck belt oscillator held at a stable belt speed, then switched at t₀
   into the falling branch, where its cycle grows (measurement noise added);
 * :func:`bus_metric_against_detector`: a bus twin run of a §6.1 scenario, its oscillation metric's
-  zones (1-s band RMS of the wheel torque above 300 N·m, :mod:`tractionosc.bus.metrics`) beside the
+  zones (1-s band RMS of the wheel torque above 300 N·m, :mod:`tractionosc.studies.metrics`) beside the
   zones of ``detect --min-amplitude`` on the same run file, with the metric's band and its level as
   an amplitude (√2 × 300 N·m) and no relative level — the same question asked two ways.
 """
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .signals.detect import DetectorSettings, Zone, detect
+from ..signals.detect import DetectorSettings, Zone, detect
 
 
 def belt_onset(t0=30.0, t_end=150.0, fs=50.0, noise=0.005, seed=0,
@@ -30,9 +30,9 @@ def belt_onset(t0=30.0, t_end=150.0, fs=50.0, noise=0.005, seed=0,
 
     Returns ``(t, v, zones after t₀, t₀, period)``.
     """
-    from .laws import make_law
-    from .models import belt_oscillator
-    from .simulate import RunSettings, simulate
+    from ..laws import make_law
+    from ..models import belt_oscillator
+    from ..simulate import RunSettings, simulate
 
     law = make_law("stribeck-poly", {"k": 3.0, "V21": 1.0, "V22": 2.0})
     model = belt_oscillator(law, mass=1.0, stiffness=1.0, damping=0.0, belt_speed=0.9)
@@ -104,11 +104,11 @@ class _Span:
 def bus_metric_against_detector(scenario: str = "turn-regen-ice", overrides=None,
                                 workdir: str | Path | None = None, run=None) -> list[ZonePair]:
     """Metric zones and detector zones of one run of ``scenario`` (see the module docstring); ``run``
-    (a :class:`tractionosc.bus.runs.Run`) reuses a run already made."""
-    from .bus.metrics import TORQUE_THRESHOLD
-    from .bus.runs import run_one
-    from .signals.api import detect_file
-    from .simulate import write_netcdf
+    (a :class:`tractionosc.studies.runs.Run`) reuses a run already made."""
+    from .metrics import TORQUE_THRESHOLD
+    from .runs import run_one
+    from ..signals.api import detect_file
+    from ..simulate import write_netcdf
 
     run = run if run is not None else run_one(scenario, overrides)
     band = tuple(float(b) for b in run.metric.band)

@@ -14,10 +14,10 @@ import numpy as np
 
 from ..signals.spectra import coherence, dominant_frequency, welch
 from .metrics import SPEED_THRESHOLD
-from .layout import WHEELS
-from .modes import modes
+from ..bus.layout import WHEELS
+from ..bus.modes import modes
 from .runs import Run, driven_columns, motor_of, run_one
-from .scenario import scenario_ids
+from ..bus.scenario import scenario_ids
 
 #: The paper's inner and outer rear wheels of its left turns (columns of the per-wheel arrays)
 RL, RR = WHEELS.index("RL"), WHEELS.index("RR")
@@ -58,7 +58,7 @@ def seed_study(seeds=range(1, 9), ids=None, *, natures: bool = True, preset: str
     road is noisy), so a statement is judged by what survives other roads."""
     import dataclasses
 
-    from .scenario import load_scenario
+    from ..bus.scenario import load_scenario
     from .zone_nature import zone_natures
 
     rows = []

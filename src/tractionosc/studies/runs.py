@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .layout import WHEELS
+from ..bus.layout import WHEELS
 from .metrics import OscillationMetric, drive_band, oscillation_metric
-from .modes import modes
-from .twin import BusTwin
+from ..bus.modes import modes
+from ..bus.twin import BusTwin
 
 
 def motor_of(ds, wheel: str) -> int:
