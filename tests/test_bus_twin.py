@@ -335,3 +335,23 @@ def test_a_bus_that_rolls_over_is_refused_saying_so():
     twin = BusTwin.from_scenario("turn-accel-dry", overrides={"vehicle.cg_height": 1.4375})
     with pytest.raises(UserInputError, match="rolls over"):
         twin.run()
+
+
+def test_the_uncompiled_twin_gives_the_compiled_right_hand_side():
+    """With NUMBA_DISABLE_JIT=1 (benchmarks/bus.py's uncompiled baseline, a debugger's view) the twin builds and its
+    right-hand side is the compiled one's."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    code = ("import json, numpy as np\nfrom tractionosc.bus.twin import BusTwin\n"
+            "twin = BusTwin.from_scenario('tcs-slip')\ndy = np.empty(twin.y0.size)\n"
+            "twin.compiled().rhs(0.5, twin.y0, twin.p, dy)\nprint(json.dumps(dy.tolist()))\n")
+    out = subprocess.run([sys.executable, "-c", code], env={**os.environ, "NUMBA_DISABLE_JIT": "1"},
+                         capture_output=True, text=True, timeout=600)
+    assert out.returncode == 0, out.stderr[-2000:]
+    twin = BusTwin.from_scenario("tcs-slip")
+    dy = np.empty(twin.y0.size)
+    twin.compiled().rhs(0.5, twin.y0, twin.p, dy)
+    np.testing.assert_allclose(json.loads(out.stdout.strip().splitlines()[-1]), dy, rtol=1e-9, atol=1e-9)

@@ -325,8 +325,10 @@ def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers
         from .tire import radii as tire_radii
 
         # the Python function of the compiled helper: four calls do not pay the 0.4 s its compilation costs
-        # in every process (it is inlined in the plant, so not cached on its own)
-        radii = np.array([tire_radii.py_func(p, w, p[P.FZ0 + w] / p[P.KT + w])[0] for w in range(4)])
+        # in every process (it is inlined in the plant, so not cached on its own); the function itself where
+        # NUMBA_DISABLE_JIT leaves it uncompiled
+        radii_of = getattr(tire_radii, "py_func", tire_radii)
+        radii = np.array([radii_of(p, w, p[P.FZ0 + w] / p[P.KT + w])[0] for w in range(4)])
     omega = speed / radii
     y[S.OMEGA:S.OMEGA + 4] = omega
     for j, spec in enumerate(bp.motor_specs()):
