@@ -41,9 +41,10 @@ SECTIONS = (("engine_section", "simulation engine"), ("analysis_section", "auto-
             ("maps_section", "design maps"),
             ("calibration_section", "calibration"))
 #: The sections run in a second process while this one draws the laws and tyres and runs the engine's, the
-#: analysis' and the recordings' sections, then the calibration (whose twin it loads from the compile cache the
-#: second process wrote): the bus's sections are the half of the cold run that compiles the twin (measured cold:
-#: laws to recordings 117 s, bus to maps 135 s, calibration 10 s; docs/decisions.md "One compiled chain").
+#: analysis', the recordings', the fatigue's, the maps' and the calibration's sections (the last three load the
+#: twin from the compile cache the second process wrote). Measured from empty caches: this process done at
+#: 114 s, the second at 124 s (with the fatigue and the maps there too, this one waited 31 s at the end;
+#: docs/decisions.md "One compiled chain").
 SECOND_PROCESS = ("bus_section", "selfexcitation_section", "suppression_section")
 
 
