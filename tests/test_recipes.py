@@ -51,13 +51,16 @@ def test_a_reader_is_one_class_and_its_files_reach_every_verb_that_reads(monkeyp
                 channels[name] = Channel(name, rows[:, 0], rows[:, k], unit, str(path))
             return Recording(str(path), "semicolon log", channels)
 
-    t = np.arange(0.0, 4.0, 0.005)
-    torque = 2000.0 + 300.0 * np.sin(2 * np.pi * 6.5 * t)
+    rng = np.random.default_rng(3)  # a logger's: jittered stamps, noise, a kN·m mean, oscillating from the start
+    t = np.arange(0.0, 4.0, 0.005) + rng.uniform(-4e-4, 4e-4, 800)
+    torque = 2000.0 + 300.0 * np.sin(2 * np.pi * 6.5 * t + 1.0) + rng.normal(0.0, 40.0, t.size)
     log = tmp_path / "drive.sclog"
     log.write_text("time;T_RL[N*m]\n" + "\n".join(f"{a:.3f};{b:.4f}".replace(".", ",") for a, b in zip(t, torque)),
                    encoding="utf-8")
     rec = read_recording(log, channels=["T_RL"])
-    assert rec.format == "semicolon log" and rec.channel("T_RL").values.mean() == pytest.approx(2000.0, rel=1e-6)
+    assert rec.format == "semicolon log"
+    np.testing.assert_allclose(rec.channel("T_RL").values, torque, atol=1e-4)  # the four decimals written
+    np.testing.assert_allclose(rec.channel("T_RL").time, t, atol=1e-3)
     result = cli("psd", log, "--channel", "T_RL", "--band", "3", "15", "--json")
     assert result.code == 0, result.err
     (spectrum,) = json.loads(result.out)

@@ -61,7 +61,7 @@ def sweep(target: str = typer.Argument(..., help="A bus scenario (id or file), a
 
         plan = load_sweep(target)  # its own workers and save_runs
         with _case_bar(progress and not as_json, len(plan.cases)) as bar:
-            run_sweep(plan, out, workers=workers, progress=lambda d, n: bar(d, 0, n, math.nan))
+            run_sweep(plan, out, workers=workers, scheduler=scheduler, progress=lambda d, n: bar(d, 0, n, math.nan))
         rows = read_summary(out)
     else:
         from ..sweeps import run_study, run_to_table

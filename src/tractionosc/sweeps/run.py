@@ -47,23 +47,22 @@ def run_to_table(study: Study, out: str | Path, *, scheduler: str = "processes",
     have run; return the rows. The cases run as into a store, on the same executors; only the table is kept (a
     sweep killed before its end leaves nothing: a store folder is what keeps finished cases), and no Parquet
     library is needed for a netCDF table."""
-    from .table import check_table_path, write_table
+    from .table import check_table_path, study_attrs, write_table
 
     check_table_path(out)
     _check(workers, scheduler)
     rows: list[dict[str, Any]] = []
     _drive(study, list(range(len(study.cases))), scheduler, workers, progress, 0, 0, rows.append)
     rows.sort(key=lambda r: r["case"])
-    header = {"study": study.target, "kind": study.kind, "settle_fraction": study.settle}
-    write_table(rows, study.keys, out, {**header, **dict(attrs or {})})
+    write_table(rows, study.keys, out, {**study_attrs(study.manifest()), **dict(attrs or {})})
     return complete_rows(rows)
 
 
-def run_sweep(plan, out: str | Path, *, workers: int | None = None,
+def run_sweep(plan, out: str | Path, *, workers: int | None = None, scheduler: str = "processes",
               progress: Callable[[int, int], None] | None = None) -> Path:
-    """A sweep file's plan (:func:`.sweep_file.load_sweep`) run as its study, its table written to ``out``
-    (every run also written beside it, ``OUT/case-NNNN.nc``, if the plan says ``save_runs``);
-    ``progress(done, total)``."""
+    """A sweep file's plan (:func:`.sweep_file.load_sweep`) run as its study on ``scheduler``, its table written
+    to ``out`` (every run also written beside it, ``OUT/case-NNNN.nc``, if the plan says ``save_runs``: on this
+    machine's workers); ``progress(done, total)``."""
     from .. import checks
     from .study import sweep_file_study
     from .table import check_table_path
@@ -77,7 +76,8 @@ def run_sweep(plan, out: str | Path, *, workers: int | None = None,
     study = dataclasses.replace(sweep_file_study(plan), runs_dir=str(runs_dir) if runs_dir else None)
     n = max(1, min(workers or plan.workers, len(plan.cases)))
     try:
-        run_to_table(study, out, workers=n, progress=(lambda p: progress(p.done, p.total)) if progress else None,
+        update = (lambda p: progress(p.done, p.total)) if progress else None
+        run_to_table(study, out, scheduler=scheduler, workers=n, progress=update,
                      attrs={"sweep": plan.source, "base": plan.base_path})
     except BaseException:
         # a failed sweep leaves no trace of its own but whole runs (each written atomically)

@@ -71,9 +71,13 @@ def export_table(store: str | Path, out: str | Path, attrs: Mapping[str, Any] | 
     out = check_table_path(out)
     rows = read_table(store)  # first: it says "not a sweep store" of a folder without one
     manifest = read_manifest(Path(store))
-    header = {"study": str(manifest.get("target", "")), "kind": str(manifest.get("kind", "")),
-              "settle_fraction": float(manifest.get("settle", 0.5))}
-    return write_table(rows, manifest["keys"], out, {**header, **dict(attrs or {})})
+    return write_table(rows, manifest["keys"], out, {**study_attrs(manifest), **dict(attrs or {})})
+
+
+def study_attrs(manifest: Mapping[str, Any]) -> dict[str, Any]:
+    """A table's attributes from the study's manifest (:meth:`.study.Study.manifest`): what was studied."""
+    return {"study": str(manifest.get("target", "")), "kind": str(manifest.get("kind", "")),
+            "settle_fraction": float(manifest.get("settle", 0.5))}
 
 
 def read_summary(path: str | Path) -> list[dict[str, Any]]:
