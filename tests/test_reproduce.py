@@ -56,8 +56,13 @@ def test_reproduce_writes_report(reproduced):
 
 def test_worked_example_without_the_io_extra(tmp_path, monkeypatch):
     """A plain install (no asammdf/cantools) still gets its report: the MDF example says what is missing."""
-    from tractionosc.report import signals_section
+    from tractionosc.report.signals_section import worked_example
+    from tractionosc.studies import signal_demos
 
-    monkeypatch.setattr(signals_section, "io_extra_available", lambda: False)
-    path, lines = signals_section.worked_example(tmp_path / "car.png")
+    monkeypatch.setattr(signal_demos, "io_extra_available", lambda: False)
+    assert signal_demos.truck_channels() is None
+    timebase, car = signal_demos.car_channels()
+    demos = signal_demos.SignalDemos(spectra=[], onset=None, evaluation=[], panels=[], car_false_zones={},
+                                     car_timebase=timebase, car=car, truck=None)
+    path, lines = worked_example(demos, tmp_path / "car.png")
     assert path.exists() and any("needs the io extra" in line for line in lines)

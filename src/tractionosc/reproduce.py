@@ -32,14 +32,18 @@ from .laws import LAWS, MagicFormulaTire, make_law
 from .report.figures import law_curve, plot_law, plot_tire
 
 Progress = Callable[[str, int, int], None]
-#: The report's sections after the laws and tyres, in order: module of ``tractionosc.report`` (its function has
-#: the same name) and the progress label (None: the section reports its own progress).
-SECTIONS = (("engine_section", "simulation engine"), ("analysis_section", "auto-oscillation analysis"),
-            ("signals_section", "recordings and detection"), ("bus_section", None),
-            ("selfexcitation_section", "does the bus self-excite"),
-            ("suppression_section", "suppression strategies"), ("fatigue_section", "drive-line fatigue"),
-            ("maps_section", "design maps"),
-            ("calibration_section", "calibration"))
+#: The report's sections after the laws and tyres, in order: the module of ``tractionosc.report`` that renders it
+#: (its function has the same name), the study of ``tractionosc.studies`` that computes what it renders
+#: (``module.function``) and the progress label (None: the study reports its progress, one scenario at a time).
+SECTIONS = (("engine_section", "engine_demos.engine_demos", "simulation engine"),
+            ("analysis_section", "belt_stability.belt_stability", "auto-oscillation analysis"),
+            ("signals_section", "signal_demos.signal_demos", "recordings and detection"),
+            ("bus_section", "bus_study.bus_study", None),
+            ("selfexcitation_section", "selfexcitation.selfexcitation", "does the bus self-excite"),
+            ("suppression_section", "suppression_study.suppression_study", "suppression strategies"),
+            ("fatigue_section", "drive_line_damage.drive_line_damage", "drive-line fatigue"),
+            ("maps_section", "design_maps.design_maps", "design maps"),
+            ("calibration_section", "calibration_study.calibration_study", "calibration"))
 #: The sections run in a second process while this one draws the laws and tyres and runs the engine's, the
 #: analysis', the recordings', the fatigue's, the maps' and the calibration's sections (the last three load the
 #: twin from the compile cache the second process wrote). Measured from empty caches: this process done at
@@ -96,18 +100,27 @@ def run_section(name: str, figdir: Path) -> tuple[list[str], list[Path], dict[st
     from .processes import send
     from .report.interactive import collecting
 
-    label = dict(SECTIONS)[name]
+    label = _labels()[name]
     with collecting() as specs:
-        if label is None:
-            lines, figures = _section(name)(figdir, progress=lambda sid: send(f"bus {sid}"))
-        else:
-            lines, figures = _section(name)(figdir)
+        lines, figures = section(name, figdir, (lambda sid: send(f"bus {sid}")) if label is None else None)
+        if label is not None:
             send(label)
     return lines, figures, specs
 
 
-def _section(name: str) -> Callable:
-    return getattr(importlib.import_module(f".report.{name}", __package__), name)
+def section(name: str, figdir: Path, progress: Callable[[str], None] | None = None) -> tuple[list[str], list[Path]]:
+    """One section of :data:`SECTIONS`: its study run (``progress(scenario)`` for the one that reports it), then
+    rendered into ``figdir``; its lines and figures."""
+    study = {render: run for render, run, _ in SECTIONS}[name]
+    module, function = study.rsplit(".", 1)
+    compute = getattr(importlib.import_module(f".studies.{module}", __package__), function)
+    result = compute(progress=progress) if progress is not None else compute()
+    render = getattr(importlib.import_module(f".report.{name}", __package__), name)
+    return render(result, figdir)
+
+
+def _labels() -> dict[str, str | None]:
+    return {render: label for render, _, label in SECTIONS}
 
 
 def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, dict],
@@ -123,7 +136,7 @@ def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, d
     figdir = outdir / "figures"
     figdir.mkdir(parents=True, exist_ok=True)
     result = ReproduceResult(outdir=outdir)
-    total = len(LAWS) + len(shipped_tires()) + sum(label is not None for _, label in SECTIONS) + 1 + len(scenario_ids())
+    total = len(LAWS) + len(shipped_tires()) + sum(label is not None for *_, label in SECTIONS) + 1 + len(scenario_ids())
     done = 0
     ticking = threading.Lock()  # the second process's progress arrives on a thread of its own
 
@@ -134,7 +147,7 @@ def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, d
             if progress:
                 progress(label, done, total)
 
-    remote = [name for name, _ in SECTIONS if name in SECOND_PROCESS] if processes > 1 else []
+    remote = [name for name, *_ in SECTIONS if name in SECOND_PROCESS] if processes > 1 else []
     with (SecondProcess([(__name__, "run_section", (name, figdir)) for name in remote],
                         on_message=tick) if remote else nullcontext()) as second:
         return _write(outdir, figdir, result, specs, second, remote, tick, start)
@@ -188,17 +201,14 @@ def _write(outdir: Path, figdir: Path, result: ReproduceResult, specs: dict[str,
     lines += [""] + [f"![{Path(p).stem}](figures/{Path(p).name})" for p in result.figures if "tire-" in p.name]
     lines.append("")
     done_here = {}
-    for name, label in SECTIONS:  # this process's sections first, so that it never waits while it could work
+    for name, _, label in SECTIONS:  # this process's sections first, so that it never waits while it could work
         if name in remote:
             continue
-        if label is None:  # the bus section ticks once per scenario
-            section_lines, section_figures = _section(name)(figdir, progress=lambda sid: tick(f"bus {sid}"))
-        else:
-            section_lines, section_figures = _section(name)(figdir)
-        done_here[name] = (section_lines, section_figures)
+        # the bus section ticks once per scenario
+        done_here[name] = section(name, figdir, (lambda sid: tick(f"bus {sid}")) if label is None else None)
         if label is not None:
             tick(label)
-    for name, label in SECTIONS:  # then the report in its order
+    for name, *_ in SECTIONS:  # then the report in its order
         if name in remote:
             section_lines, section_figures, section_specs = second.result(remote.index(name))
             specs.update(section_specs)

@@ -1,4 +1,5 @@
-"""Report section of the bus twin: every §6.1 scenario with its figures and the §6.2 table."""
+"""Report section of the bus twin: every §6.1 scenario with its figures and the §6.2 table, drawn from
+:func:`tractionosc.studies.bus_study.bus_study`."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import math
 from pathlib import Path
 
 from ..bus.layout import WHEELS
+from ..studies.bus_study import SPECTRA_SCENARIO, BusStudy
 from ..studies.metrics import TORQUE_THRESHOLD
 from ..studies.runs import driven_columns, motor_of
 from .figures import pyplot, save_figure
@@ -88,17 +90,11 @@ def _time(a: float) -> str:
     return "—" if math.isnan(a) else f"{a:.2f}"
 
 
-#: The default preset calibrated to the paper's reported measurements, shown beside it in the §6.2 table.
-CALIBRATED = "ebus-18t-calibrated"
-
-
-def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
+def bus_section(study: BusStudy, figdir: Path) -> tuple[list[str], list[Path]]:
     """The bus part of the report: every scenario with its figures, the detector against the metric, the §6.2
     table."""
-    from ..studies.paper import claims, run_all, seed_study, welch_curves
-    from ..studies.detector_checks import bus_metric_against_detector
-
-    runs = run_all(progress=progress)
+    runs = study.runs
+    calibrated_preset = study.calibrated
     figures: list[Path] = []
     lines = ["## The electric bus digital twin (SPEC §6)", "",
              f"Every §6.1 scenario simulated on the compiled twin ({next(iter(runs.values())).twin.layout.n_plant_states} "
@@ -121,19 +117,19 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
               "(start), when it is sustained at that amplitude (confirmed) and when it falls back.", "",
               "| scenario | wheel | metric zone [s] | detector zone [s] | confirmed at [s] | overlap |",
               "|---|---|---|---|---|---|"]
-    for sid, run in runs.items():
-        for pair in bus_metric_against_detector(sid, run=run):
+    for sid, pairs in study.detector.items():
+        for pair in pairs:
             lines.append(f"| `{sid}` | {pair.wheel} | {_span(pair.metric_start, pair.metric_end)} | "
                          f"{_span(pair.detector_start, pair.detector_end)} | {_time(pair.detector_confirmed_at)} | "
                          f"{pair.overlap:.2f} |")
     lines += ["", "### What the paper says and what the twin shows (SPEC §6.2)", "",
-              f"Both presets: `ebus-18t` (the default, every estimate as first made) and `{CALIBRATED}`, the same "
+              f"Both presets: `ebus-18t` (the default, every estimate as first made) and `{calibrated_preset}`, the same "
               "bus calibrated to the paper's reported measurements (`tractionosc calibrate --targets klimov-2023`; the "
               "calibration section gives the values and each target's residual).", "",
-              f"| scenario | paper says | `ebus-18t` shows | verdict | `{CALIBRATED}` shows | verdict |",
+              f"| scenario | paper says | `ebus-18t` shows | verdict | `{calibrated_preset}` shows | verdict |",
               "|---|---|---|---|---|---|"]
-    calibrated = {(c.scenario, c.paper): c for c in claims(run_all(preset=CALIBRATED))}
-    for c in claims(runs):
+    calibrated = {(c.scenario, c.paper): c for c in study.calibrated_claims}
+    for c in study.claims:
         k = calibrated.get((c.scenario, c.paper))
         after = f"{k.twin}; {k.metric} | **{k.verdict}**" if k else "— | —"
         lines.append(f"| `{c.scenario}` | {c.paper} | {c.twin}; {c.metric} | **{c.verdict}** | {after} |")
@@ -142,7 +138,7 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
               "of every road (`tractionosc nature`: the wheel torque's envelope, the closed-loop drive-line damping at "
               "the zone, the same run on a flat road):", "",
               "| scenario | verdicts | measures | peak frequencies | zones' nature |", "|---|---|---|---|---|"]
-    for row in seed_study():
+    for row in study.seed_rows:
         verdicts = ", ".join(f"{n} {v}" for v, n in row["verdicts"].items() if n)
         measures = "; ".join(f"{k} " + " / ".join(_number(x) for x in v) for k, v in row.items()
                              if isinstance(v, tuple) and not k.startswith(("uncertainty_", "f_")))
@@ -153,10 +149,10 @@ def bus_section(figdir: Path, progress=None) -> tuple[list[str], list[Path]]:
         nature = ", ".join(f"{n} {v}" for v, n in row.get("natures", {}).items() if n) or "no zone"
         lines.append(f"| `{row['scenario']}` | {verdicts} | {measures or '—'} | {peaks} | {nature} |")
     lines.append("")
-    if "straight-accel-dry" in runs:
-        run = runs["straight-accel-dry"]
+    if study.spectra is not None:
+        run = runs[SPECTRA_SCENARIO]
         figures.append(fragments_figure(run, figdir / "bus-straight-accel-dry-fragments.png"))
-        figures.append(plot_psds(welch_curves(run), figdir / "bus-straight-accel-dry-psd.png", band=run.metric.band,
+        figures.append(plot_psds(study.spectra, figdir / "bus-straight-accel-dry-psd.png", band=run.metric.band,
                                  title="straight-accel-dry: PSDs of motor torque, wheel speed, tyre deflection "
                                        "(the paper's Fig. 17)", normalise=True))
         table = [m for m in run.modal if m.frequency_hz > 0]

@@ -3,14 +3,12 @@ spectra before and after, the parameter table with uncertainties, the sensitivit
 
 from __future__ import annotations
 
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
+from ..studies.calibration_study import Calibrations, PaperCalibration
 from .figures import pyplot, save_figure
-
-FREE = ("drive.shaft_stiffness", "tire.longitudinal_stiffness", "brake.front_max_torque")
 
 
 def _num(x: float) -> str:
@@ -35,24 +33,11 @@ def shapes_figure(target, before: dict, after: dict, path: Path) -> Path:
     return save_figure(fig, path)
 
 
-def calibration_section(figdir: Path) -> tuple[list[str], list[Path]]:
+def calibration_section(result: Calibrations, figdir: Path) -> tuple[list[str], list[Path]]:
     """The calibration part of the report."""
-    from ..bus import road_test
-    from ..studies.calibrate import calibrate, target_from_recording, twin_shapes
-    from ..bus.twin import BusTwin
-
-    with tempfile.TemporaryDirectory() as tmp:
-        recording = road_test.write(Path(tmp) / "road-test.csv")
-        channel_map = road_test.write_map(Path(tmp) / "map.toml")
-        fit = calibrate(recording, road_test.SCENARIO, FREE, channel_map=channel_map, t_end=road_test.T_END,
-                        explain=True)
-        target = target_from_recording(recording, channel_map=channel_map)
-    values = {p["key"]: p["value"] for p in fit.parameters if p["identifiable"]}
-    before = twin_shapes(BusTwin.from_scenario(road_test.SCENARIO, t_end=road_test.T_END).run(), target)
-    after = twin_shapes(BusTwin.from_scenario(road_test.SCENARIO, overrides=values, t_end=road_test.T_END).run(),
-                        target)
-    figure = shapes_figure(target, before, after, figdir / "calibration-road-test.png")
-    hidden = road_test.HIDDEN
+    road, paper = result.road_test, result.paper
+    fit, hidden = road.fit, road.hidden
+    figure = shapes_figure(road.target, road.before, road.after, figdir / "calibration-road-test.png")
     lines = ["## Calibrating the twin to a road test (issue 12)", "",
              f"`tractionosc calibrate` on a road test made by the twin itself with hidden values, on another road "
              f"(seed {hidden['road.seed']}), logged at ~200 Hz with jittered stamps, noise, torque offsets, rpm and "
@@ -73,23 +58,15 @@ def calibration_section(figdir: Path) -> tuple[list[str], list[Path]]:
         lines.append(f"| `{row['parameter']}` | {row['channel']} | {row['peak_shift_hz']:+.3f} | "
                      f"{100 * row['rms_change']:+.1f} % |")
     lines += ["", f"![calibration](figures/{figure.name})", ""]
-    return lines + paper_calibration_lines(), [figure]
+    return lines + paper_calibration_lines(paper), [figure]
 
 
-def paper_calibration_lines(targets: str = "klimov-2023", prior: str = "ebus-18t",
-                            calibrated: str = "ebus-18t-calibrated") -> list[str]:
+def paper_calibration_lines(paper: PaperCalibration) -> list[str]:
     """The paper's bus calibrated to the paper: each target on the prior and on the calibrated preset, and the
     values the calibration changed."""
-    from ..studies.runs import run_one
-    from ..studies.targets import load_targets, evaluate
-    from ..params import load_parameters
-
-    tg = load_targets(targets)
-    rows = {name: evaluate(tg, {sid: run_one(sid, preset=name) for sid in tg.scenarios()})
-            for name in (prior, calibrated)}
-    cost = {name: 0.5 * sum(r["residual"] ** 2 for r in rs) for name, rs in rows.items()}
+    targets, prior, calibrated, rows, cost = paper.targets, paper.prior, paper.calibrated, paper.rows, paper.cost
     lines = [f"### The paper's bus calibrated to the paper (`{calibrated}`, laid over `{prior}`)", "",
-             f"Targets `{targets}`: {tg.source}. Each is a quantity of the twin's run, the range the paper gives "
+             f"Targets `{targets}`: {paper.source}. Each is a quantity of the twin's run, the range the paper gives "
              "and a tolerance (residual: distance from the range in tolerances, saturated at 3). Cost "
              f"½Σr² {cost[prior]:.2f} on `{prior}`, {cost[calibrated]:.2f} on `{calibrated}`.", "",
              f"| target | scenario | quantity | paper's range | `{prior}` | residual | `{calibrated}` | residual |",
@@ -98,11 +75,8 @@ def paper_calibration_lines(targets: str = "klimov-2023", prior: str = "ebus-18t
         lines.append(f"| {a['id']} | `{a['scenario']}` | {a['quantity']} of {a['channel']} | {_num(a['low'])}–"
                      f"{_num(a['high'])} {a['unit']} | {_num(a['value'])} | {a['residual']:+.2f} | {_num(b['value'])} | "
                      f"{b['residual']:+.2f} |")
-    before = {r["key"]: r for r in load_parameters(prior).rows()}
-    changed = [r for r in load_parameters(calibrated).rows()
-               if r["key"] in before and r["value"] != before[r["key"]]["value"] and isinstance(r["value"], float)]
+    before, changed, free = paper.before, paper.changed, paper.free
     lines += ["", f"| parameter | `{prior}` | `{calibrated}` | range and why |", "|---|---|---|---|"]
-    free = {key: (lo, hi, why) for key, lo, hi, why in tg.free}
     for r in changed:
         lo, hi, why = free.get(r["key"], ("", "", ""))
         lines.append(f"| `{r['key']}` [{r['unit']}] | {_num(before[r['key']]['value'])} | {_num(r['value'])} | "

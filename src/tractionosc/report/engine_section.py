@@ -1,42 +1,30 @@
-"""The simulation-engine part of the report: stick-slip periods, belt oscillator runs, traction run."""
+"""The simulation-engine part of the report: stick-slip periods, belt oscillator runs, traction run — drawn from
+:func:`tractionosc.studies.engine_demos.engine_demos`."""
 
 from __future__ import annotations
 
-import tempfile
 from pathlib import Path
 
-import numpy as np
-
-from ..analysis.stickslip import simulated_period
-from ..laws import make_law
-from ..models import belt_oscillator, drive_model
-from ..simulate import RunSettings, simulate
+from ..studies.engine_demos import COULOMB, STRIBECK, EngineDemos
 from .figures import pyplot, save_figure
 
-PERIOD_CASES = [(1.0, 0.6, 1.0, 1.0, 0.05), (1.0, 0.6, 1.0, 1.0, 0.2), (1.0, 0.6, 1.0, 1.0, 1.0),
-                (2.0, 1.0, 0.5, 3.0, 0.5), (1.5, 1.4, 2.0, 1.0, 1.0)]
-STRIBECK = {"k": 3.0, "V21": 1.0, "V22": 2.0}
 
-
-def period_table() -> list[str]:
+def period_table(demos: EngineDemos) -> list[str]:
     """Simulated stick-slip periods of the belt oscillator against the exact formula and the paper's, as
     Markdown rows."""
     lines = ["| R1 [N] | R2 [N] | m [kg] | c [N/m] | v_b [m/s] | simulated τ [s] | exact τ [s] | paper τ [s] | "
              "sim. vs exact | paper vs exact | T_ст [s] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
-    for case in PERIOD_CASES:
-        r = simulated_period(*case)
+    for r in demos.periods:
         lines.append(f"| {r.static:g} | {r.kinetic:g} | {r.mass:g} | {r.stiffness:g} | {r.belt_speed:g} | "
                      f"{r.simulated:.9f} | {r.exact:.9f} | {r.paper:.6f} | {r.relative_error:.1e} | "
                      f"{100 * r.paper_error:.1f} % | {r.conservative:.4f} |")
     return lines
 
 
-def coulomb_figure(path: Path) -> Path:
+def coulomb_figure(demos: EngineDemos, path: Path) -> Path:
     """Phase portrait and time history of the Coulomb belt oscillator's stick-slip cycle."""
     plt = pyplot()
-    model = belt_oscillator(make_law("coulomb", {"static": 1.0, "kinetic": 0.6}), mass=1.0, stiffness=1.0,
-                            damping=0.0, belt_speed=0.2)
-    ds = simulate(model, {"x": 0.0, "v": 0.0}, RunSettings(t_end=40.0, sample_rate=200.0))
+    ds = demos.coulomb
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 3.8))
     t = ds.time.values
     a1.plot(t, ds.x.values, label="x [m]")
@@ -44,7 +32,8 @@ def coulomb_figure(path: Path) -> Path:
     a1.fill_between(t, -0.6, 1.3, where=ds.stuck.values.astype(bool), color="0.85", label="stuck")
     a1.set_xlabel("t [s]")
     a1.legend(fontsize=7)
-    a1.set_title("Coulomb belt oscillator, exact stick-slip (R1 = 1, R2 = 0.6, v_b = 0.2)", fontsize=9)
+    a1.set_title(f"Coulomb belt oscillator, exact stick-slip (R1 = {COULOMB['static']:g}, R2 = {COULOMB['kinetic']:g}, "
+                 f"v_b = {COULOMB['belt_speed']:g})", fontsize=9)
     a2.plot(ds.x.values, ds.v.values, lw=0.8)
     a2.set_xlabel("x [m]")
     a2.set_ylabel("v [m/s]")
@@ -54,32 +43,17 @@ def coulomb_figure(path: Path) -> Path:
     return save_figure(fig, path)
 
 
-def stribeck_figure(path: Path) -> tuple[Path, list[str]]:
+def stribeck_figure(demos: EngineDemos, path: Path) -> tuple[Path, list[str]]:
     """Phase portraits at several belt speeds and the settled amplitude against belt speed (a sweep)."""
-    from ..sweeps import read_summary, run_sweep
-    from ..sweeps.sweep_file import SweepPlan
-
     plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.0))
-    law = make_law("stribeck-poly", STRIBECK)
-    for vb in (1.2, 1.5, 1.8):
-        model = belt_oscillator(law, mass=1.0, stiffness=1.0, damping=0.0, belt_speed=vb)
-        x_eq = float(law(vb))
-        ds = simulate(model, {"x": x_eq + 0.05, "v": 0.0}, RunSettings(t_end=150.0, sample_rate=50.0))
+    for vb, ds in demos.portraits:
         a1.plot(ds.x.values, ds.v.values, lw=0.7, label=f"v_b = {vb} m/s")
     a1.set_xlabel("x [m]")
     a1.set_ylabel("v [m/s]")
     a1.set_title("Stribeck belt oscillator: growth onto limit cycles", fontsize=9)
     a1.legend(fontsize=7)
-    speeds = [round(v, 3) for v in np.linspace(0.7, 2.4, 18)]
-    base = {"model": {"type": "belt-oscillator", "mass": 1.0, "stiffness": 1.0, "damping": 0.0, "belt_speed": 1.0},
-            "friction": {"law": "stribeck-poly", **STRIBECK}, "initial": {"v": 0.05},
-            "run": {"t_end": 300.0, "sample_rate": 20.0}}
-    cases = [{"model.belt_speed": v, "initial.x": float(law(v))} for v in speeds]
-    plan = SweepPlan("report", base, "report", cases, workers=2, save_runs=False, settle=0.6)
-    out = Path(tempfile.mkdtemp()) / "sweep.nc"
-    rows = read_summary(run_sweep(plan, out))
-    amp = [r["v_ptp"] / 2 for r in rows]
+    speeds, amp = demos.sweep_speeds, demos.sweep_amplitudes
     a2.plot(speeds, amp, "o-")
     a2.axvspan(STRIBECK["V21"], STRIBECK["V22"], color="orange", alpha=0.15, label="F' < 0 (V21 < v_b < V22)")
     a2.set_xlabel("belt speed v_b [m/s]")
@@ -94,17 +68,11 @@ def stribeck_figure(path: Path) -> tuple[Path, list[str]]:
     return save_figure(fig, path), table
 
 
-def traction_figure(path: Path) -> Path:
+def traction_figure(demos: EngineDemos, path: Path) -> Path:
     """Two runs of the traction model: steady slip on the rising branch, and past the hump."""
     plt = pyplot()
-    law = make_law("stribeck-poly", {"k": 40000.0, "V21": 0.5, "V22": 0.9})
     fig, axes = plt.subplots(3, 1, figsize=(9, 6.5), sharex=True)
-    for torque in (3000.0, 5500.0):
-        model = drive_model(law, mode="traction", sprung_mass=4000.0, wheel_mass=400.0, stiffness=1.0e6,
-                            damping=2000.0, wheel_inertia=30.0, rotor_inertia=70.0, shaft_stiffness=1.2e5,
-                            shaft_damping=50.0, radius=0.47, motor_torque=torque)
-        ds = simulate(model, {"V1": 5.0, "V2": 5.0, "omega_k": 5.6 / 0.47, "omega_m": 5.6 / 0.47},
-                      RunSettings(t_end=5.0, sample_rate=1000.0))
+    for torque, ds in demos.traction:
         t = ds.time.values
         label = f"M_t = {torque / 1e3:g} kN·m"
         axes[0].plot(t, -ds.sliding_velocity.values, label=label)
@@ -123,17 +91,17 @@ def traction_figure(path: Path) -> Path:
     return save_figure(fig, path)
 
 
-def engine_section(figdir: Path) -> tuple[list[str], list[Path]]:
+def engine_section(demos: EngineDemos, figdir: Path) -> tuple[list[str], list[Path]]:
     """The engine part of the report: periods, figures and the solver comparison."""
-    figs = [coulomb_figure(figdir / "engine-coulomb-belt.png")]
-    stribeck, amp_table = stribeck_figure(figdir / "engine-stribeck-belt.png")
+    figs = [coulomb_figure(demos, figdir / "engine-coulomb-belt.png")]
+    stribeck, amp_table = stribeck_figure(demos, figdir / "engine-stribeck-belt.png")
     figs.append(stribeck)
-    figs.append(traction_figure(figdir / "engine-traction.png"))
+    figs.append(traction_figure(demos, figdir / "engine-traction.png"))
     lines = ["## Simulation engine (SPEC §3, §5)", "",
              "### Stick-slip period of the Coulomb belt oscillator (erratum 7)", "",
              "Simulated with the exact stick-slip switch (events located on the dense output, rtol 1e-10); "
              "exact τ = [π + 2·atan(v/(ωa))]/ω + 2a/v; the paper's τ = π/ω + 2(R1 − R2)/(c v) is its v → 0 limit.",
-             "", *period_table(), "",
+             "", *period_table(demos), "",
              f"![Coulomb belt](figures/{figs[0].name})", "",
              "### Stribeck belt oscillator (eq. 8, corrected eq. 9)", "",
              "Steady sliding is unstable where the friction curve falls (V21 < v_b < V22): the motion grows "

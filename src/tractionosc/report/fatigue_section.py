@@ -1,43 +1,22 @@
 """Report section of the drive line's fatigue (issue 28): what the paper's oscillating scenarios cost the
 reducer, the shaft and the motor bearing, against the same manoeuvre on a smooth road, and the life each
-suppression strategy gains (read from the suppression section's rows, which carry it)."""
+suppression strategy gains (read from the suppression section's rows, which carry it); drawn from
+:func:`tractionosc.studies.drive_line_damage.drive_line_damage`."""
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
-#: The paper's oscillating manoeuvres whose damage the report gives (each also run on a flat road).
-SCENARIOS = ("turn-accel-dry", "turn-regen-ice", "straight-accel-dry")
-
-
-def scenario_damage(sid: str, *, flat: bool = False):
-    """``(rows, results)`` of ``tractionosc damage`` on a run of ``sid`` (on a flat road if ``flat``)."""
-    from ..bus.scenario import load_scenario
-    from ..bus.twin import BusTwin
-    from ..fatigue.api import result_row, run_results
-
-    sc = load_scenario(sid)
-    if flat:
-        sc = dataclasses.replace(sc, road_profile="flat")
-    twin = BusTwin.from_scenario(sc)
-    ds = twin.run()
-    rows, results = [], []
-    for wheel, _, res in run_results(ds, dict(twin.params.values.fatigue)):
-        if res is not None:
-            rows.append(result_row(f"wheel_torque.{wheel}", "N*m", res, with_cycles=False))
-            results.append((f"{sid} {wheel}", res))
-    return rows, results
+from ..studies.drive_line_damage import ScenarioDamage
+from .fatigue_figures import plot_damage
 
 
 def _g(x) -> str:
     return "—" if x is None else f"{x:.3g}"
 
 
-def fatigue_section(figdir: Path) -> tuple[list[str], list[Path]]:
+def fatigue_section(damage: list[ScenarioDamage], figdir: Path) -> tuple[list[str], list[Path]]:
     """The fatigue part of the report: a table per scenario and component, rough against flat, and figures."""
-    from .fatigue_figures import plot_damage
-
     lines = ["## What the oscillation costs the drive line (issue 28)", "",
              "Miner's damage per km of each driven wheel's components from the run's wheel torque (`tractionosc "
              "damage RUN.nc` prints the same rows): the reducer's output stage by its load duration distribution "
@@ -49,15 +28,14 @@ def fatigue_section(figdir: Path) -> tuple[list[str], list[Path]]:
              "| scenario | wheel | component | damage per km, class C road | flat road | ratio | DEL range class C / "
              "flat [N·m] |", "|---|---|---|---|---|---|---|"]
     figures = []
-    for sid in SCENARIOS:
-        rough, results = scenario_damage(sid)
-        flat, _ = scenario_damage(sid, flat=True)
-        for r, f in zip(rough, flat):
+    for case in damage:
+        sid = case.scenario
+        for r, f in zip(case.rough, case.flat):
             ratio = (r["damage_per_km"] / f["damage_per_km"]) if r["damage_per_km"] and f["damage_per_km"] else None
             lines.append(f"| `{sid}` | {r['channel'].split('.')[1]} | {r['component']} | {_g(r['damage_per_km'])} | "
                          f"{_g(f['damage_per_km'])} | {_g(ratio)} | {r['equivalent_range']:,.0f} / "
                          f"{f['equivalent_range']:,.0f} |")
-        figures.append(plot_damage(results, figdir / f"damage-{sid}.png", title=f"{sid}, class C road"))
+        figures.append(plot_damage(case.results, figdir / f"damage-{sid}.png", title=f"{sid}, class C road"))
     lines += ["", "The life each suppression strategy gains (damage per km off ÷ on, reducer and shaft) is the "
               "last column of the suppression table above; `tractionosc suppress --json` gives "
               "`damage_per_km_COMPONENT_off/on` and `life_factor_COMPONENT` per driven wheel.", ""]

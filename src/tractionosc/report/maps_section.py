@@ -1,26 +1,19 @@
-"""Report section of the design maps (issue 13): where the paper's bus is safe, with and without active damping."""
+"""Report section of the design maps (issue 13): where the paper's bus is safe, with and without active damping;
+drawn from :func:`tractionosc.studies.design_maps.design_maps`."""
 
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
 import numpy as np
 
-#: The maps of the report: (name, x grid, y grid); each is drawn with active damping off and on.
-MAPS = (("cm-mu", "drive.shaft_stiffness=0.8e5:2e5:3", "road.mu=0.4:0.9:3"),
-        ("rear-load-mu", "vehicle.rear_axle_load=9 t:13 t:3", "road.mu=0.4:0.9:3"))
-SCENARIO = "turn-accel-dry"
-AT = 8.0  # s: the operating point inside the oscillation zone of the inner wheel
+from ..studies.design_maps import AT, SCENARIO, DesignMap
+from .map_figures import plot_map
 
 
-def maps_section(figdir: Path) -> tuple[list[str], list[Path]]:
+def maps_section(maps: list[DesignMap], figdir: Path) -> tuple[list[str], list[Path]]:
     """Four maps of the paper's dry-turn scenario, their figures and a table of what each says."""
-    from ..sweeps.maps import design_map
-    from .map_figures import plot_map
-
-    workers = min(2, os.cpu_count() or 1)
     lines = ["## Design maps (SPEC §8, issue 13)", "",
              f"`{SCENARIO}` over a 3 × 3 grid of the drive line's stiffness c_m or the rear axle load (mass follows the "
              "load) against road friction, each cell simulated (largest band RMS of the driven wheels' torque) and "
@@ -32,21 +25,19 @@ def maps_section(figdir: Path) -> tuple[list[str], list[Path]]:
              "|---|---|---|---|---|---|---|"]
     figures = []
     totals = {"cells": 0, "unstable": 0, "unsafe": 0, "unsafe_stable": 0}
-    for name, x, y in MAPS:
-        for damping in (False, True):
-            sets = {"active_damping.enabled": True} if damping else {}
-            ds = design_map(SCENARIO, x, y, sets=sets, at=AT, closed_loop=True, workers=workers)
-            path = plot_map(ds, figdir / f"map-{name}-{'ad' if damping else 'plain'}.png")
-            figures.append(path)
-            amp, zeta = ds["band_amplitude"].values, ds["drive_damping"].values
-            unsafe = ds["safe"].values == 0
-            totals["cells"] += amp.size
-            totals["unstable"] += int(np.sum(zeta < 0))
-            totals["unsafe"] += int(unsafe.sum())
-            totals["unsafe_stable"] += int(np.sum(unsafe & (zeta > 0)))
-            lines.append(f"| {ds.attrs['x_key']} × {ds.attrs['y_key']} | {'on' if damping else 'off'} | "
-                         f"{int(ds['safe'].values.sum())} of {ds['safe'].size} | {_span(amp, '.0f')} | "
-                         f"{_span(zeta, '.3f')} | {int(np.sum(zeta < 0))} | ![{path.stem}](figures/{path.name}) |")
+    for m in maps:
+        ds, damping = m.map, m.active_damping
+        path = plot_map(ds, figdir / f"map-{m.name}-{'ad' if damping else 'plain'}.png")
+        figures.append(path)
+        amp, zeta = ds["band_amplitude"].values, ds["drive_damping"].values
+        unsafe = ds["safe"].values == 0
+        totals["cells"] += amp.size
+        totals["unstable"] += int(np.sum(zeta < 0))
+        totals["unsafe"] += int(unsafe.sum())
+        totals["unsafe_stable"] += int(np.sum(unsafe & (zeta > 0)))
+        lines.append(f"| {ds.attrs['x_key']} × {ds.attrs['y_key']} | {'on' if damping else 'off'} | "
+                     f"{int(ds['safe'].values.sum())} of {ds['safe'].size} | {_span(amp, '.0f')} | "
+                     f"{_span(zeta, '.3f')} | {int(np.sum(zeta < 0))} | ![{path.stem}](figures/{path.name}) |")
     lines += ["", _reading(totals), ""]
     return lines, figures
 

@@ -1,42 +1,29 @@
 """Report section of the suppression strategies (issue 11): before/after time histories and spectra, the
-comparison table of ``tractionosc suppress`` and the robustness table."""
+comparison table of ``tractionosc suppress`` and the robustness table, drawn from
+:func:`tractionosc.studies.suppression_study.suppression_study`."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
-import numpy as np
-
-from ..bus.layout import WHEELS
-from ..studies.suppression import STRATEGY_SCENARIOS, format_optional
+from ..studies.suppression import format_optional
+from ..studies.suppression_study import BeforeAfter, SuppressionStudy
 from .figures import pyplot, save_figure
 
-#: What the report compares: each strategy in the scenarios its targets name (``tractionosc suppress`` runs every
-#: strategy in every scenario).
-CASES = (("active_damping", "turn-accel-dry"), ("active_damping", "turn-accel-ice"), ("active_damping", "turn-regen-ice"),
-         ("active_damping", "max-accel-slip"), ("active_damping", "tcs-slip"), ("traction_control", "tcs-slip"),
-         ("regen_limiter", "turn-regen-ice"), ("regen_limiter", "accel-complex-brake"))
+#: A case is drawn where a driven wheel's 3–15 Hz amplitude without the strategy reaches this [N·m].
+DRAWN_AMPLITUDE = 300.0
 
 
-def before_after_figure(strategy: str, sid: str, off, on, path: Path) -> Path:
+def before_after_figure(case: BeforeAfter, path: Path) -> Path:
     """Wheel torque of the driven wheels off and on, and their spectra (Welch, after the first second)."""
-    from scipy.signal import welch
-
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(13, 4))
-    driven = sorted(set(off.twin.layout.motor_wheels))
-    for label, run, style in (("off", off, "-"), ("on", on, "-")):
-        ds = run.ds
-        t = ds["time"].values
-        fs = 1.0 / float(np.median(np.diff(t)))
-        for w in driven:
-            x = ds["wheel_torque"].values[:, w]
-            alpha = 0.55 if label == "off" else 0.95
-            axes[0].plot(t, x, lw=0.6, alpha=alpha, label=f"{WHEELS[w]} {label}")
-            keep = t >= t[0] + 1.0
-            f, pxx = welch(x[keep] - x[keep].mean(), fs=fs, nperseg=min(1024, int(keep.sum())))
-            axes[1].semilogy(f, pxx, lw=0.8, alpha=alpha, label=f"{WHEELS[w]} {label}")
+    for label, run in (("off", case.off), ("on", case.on)):
+        alpha = 0.55 if label == "off" else 0.95
+        for k, wheel in enumerate(case.wheels):
+            axes[0].plot(run.time, run.torque[:, k], lw=0.6, alpha=alpha, label=f"{wheel} {label}")
+            axes[1].semilogy(run.f, run.psd[k], lw=0.8, alpha=alpha, label=f"{wheel} {label}")
     axes[0].set_xlabel("t [s]")
     axes[0].set_ylabel("wheel torque [N·m]")
     axes[1].set_xlim(0, 30)
@@ -46,7 +33,7 @@ def before_after_figure(strategy: str, sid: str, off, on, path: Path) -> Path:
     for a in axes:
         a.grid(alpha=0.3)
         a.legend(fontsize=7, ncol=2)
-    fig.suptitle(f"{sid}: {strategy} off and on (band 3–15 Hz shaded)", fontsize=10)
+    fig.suptitle(f"{case.scenario}: {case.strategy} off and on (band 3–15 Hz shaded)", fontsize=10)
     fig.tight_layout()
     return save_figure(fig, path)
 
@@ -106,22 +93,13 @@ def robustness_table(rows: list[dict[str, Any]]) -> list[str]:
     return out
 
 
-def suppression_section(figdir: Path, progress: Callable[[str], None] | None = None) -> tuple[list[str], list[Path]]:
+def suppression_section(study: SuppressionStudy, figdir: Path) -> tuple[list[str], list[Path]]:
     """The suppression part of the report."""
-    from ..studies.suppression import comparison, robustness
-
-    figures: list[Path] = []
-    rows: list[dict[str, Any]] = []
-    for strategy, sid in CASES:
-        found, off, on = comparison(sid, strategy)
-        rows += found
-        if any(r["band_amplitude_off"] >= 300.0 for r in found):
-            figures.append(before_after_figure(strategy, sid, off, on, figdir / f"suppress-{strategy}-{sid}.png"))
-        if progress:
-            progress(f"{strategy} {sid}")
-    robust = []
-    for strategy in STRATEGY_SCENARIOS:
-        robust += robustness(strategy, progress=(lambda v, s: progress(f"robustness {v} {s}")) if progress else None)
+    rows, robust = study.rows, study.robustness
+    figures = [before_after_figure(case, figdir / f"suppress-{case.strategy}-{case.scenario}.png")
+               for case in study.before_after
+               if any(r["band_amplitude_off"] >= DRAWN_AMPLITUDE for r in rows
+                      if (r["strategy"], r["scenario"]) == (case.strategy, case.scenario))]
     lines = ["## Suppressing the oscillations (SPEC §8, issue 11)", "",
              "Three strategies, each a controller on the control unit (1 kHz, one tick of computation delay, "
              "commands held between ticks), each off by default: **active damping** (a torque correction from the "
