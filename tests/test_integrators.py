@@ -38,12 +38,33 @@ def _observed_order(model, name, order):
 
 
 def test_the_loop_reads_the_tables_columns():
-    """Row i is the loop's branch ``method == i``: the convergence test below finds a row whose order is not its
-    branch's."""
+    """Row i is the loop's copy ``integrate_<name>`` with the row's step in it: the convergence test below finds a
+    row whose order is not its step's."""
     text = assembly.loop_source()
     assert tuple(NAMES) == ("dopri5", "rk4", "ros2") and list(INDEX.values()) == list(range(len(METHODS)))
     assert "ORDER = np.array([5.0, 4.0, 2.0])" in text and "PI_BETA = np.array([0.04, 0.0, 0.0])" in text
     assert [m.name for m in METHODS if m.stiff] == ["ros2"] and [m.name for m in METHODS if not m.adaptive] == ["rk4"]
+
+
+def test_the_shipped_tableaux_meet_their_rows_order_conditions():
+    """Butcher's order conditions against known orders: Dormand–Prince 5 with its embedded 4, classical RK4 4;
+    Heun's (explicit trapezoid) 2 and Kutta's 3 as references that are not methods of the table. A tableau whose
+    rows do not sum to its nodes is refused."""
+    from fractions import Fraction as F
+
+    from tractionosc.integrators.steps import dopri5, rk4
+    from tractionosc.integrators.tableau import ExplicitTableau
+
+    dp = dopri5.TABLEAU
+    assert (dp.order(), dp.order(dp.embedded_weights()), dp.fsal, dp.stages) == (5, 4, True, 5)
+    assert (rk4.TABLEAU.order(), rk4.TABLEAU.fsal, rk4.TABLEAU.stages) == (4, False, 3)
+    assert (dopri5.METHOD.order, rk4.METHOD.order) == (5, 4)
+    heun = ExplicitTableau(c=(F(0), F(1)), a=((F(0), F(0)), (F(1), F(0))), b=(F(1, 2), F(1, 2)))
+    kutta = ExplicitTableau(c=(F(0), F(1, 2), F(1)), a=((0, 0, 0), (F(1, 2), 0, 0), (-1, 2, 0)),
+                            b=(F(1, 6), F(2, 3), F(1, 6)))
+    assert (heun.order(), kutta.order()) == (2, 3)
+    with pytest.raises(ValueError, match="sum to c"):
+        ExplicitTableau(c=(0, F(1, 2)), a=((0, 0), (F(1, 3), 0)), b=(0, 1))
 
 
 @pytest.mark.parametrize("name", NAMES)

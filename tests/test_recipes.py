@@ -106,3 +106,65 @@ def test_a_suppression_strategy_is_one_row_and_is_measured_like_the_others(monke
     assert on.twin.params.values.drive.shaft_damping == 600.0 != off.twin.params.values.drive.shaft_damping
     assert all(r["band_amplitude_off"] > 0 and r["band_amplitude_on"] > 0 for r in rows)
     assert _files_touched("7. Adding a suppression strategy") == 1
+
+
+# ---- an integration method: one file and its row ---------------------------------------------------------------
+@pytest.fixture
+def method_from_the_page(monkeypatch, tmp_path):
+    """The page's Bogacki–Shampine file, imported from a temporary directory and added to the table (and the
+    loop's text generated again with its copy); the table and the text are put back afterwards."""
+    import importlib.util
+
+    from tractionosc.integrators import assembly, methods
+
+    part = DOC.split("## 5. Adding an integration method", 1)[1].split("\n## ", 1)[0]
+    code = re.search(r"```python\n(.*?)```", part, re.S).group(1)
+    path = tmp_path / "bs3.py"
+    path.write_text("\n".join(line[3:] for line in code.splitlines()), encoding="utf-8")  # the list's indent
+    spec = importlib.util.spec_from_file_location("bs3_from_the_page", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    monkeypatch.setattr(methods, "METHODS", (*methods.METHODS, module.METHOD))
+    monkeypatch.setitem(methods.INDEX, module.METHOD.name, len(methods.METHODS) - 1)
+    assembly.loop_source.cache_clear()
+    yield module
+    monkeypatch.undo()
+    assembly.loop_source.cache_clear()
+
+
+def test_an_integration_method_is_one_file_and_one_row(method_from_the_page):
+    """Bogacki–Shampine 3(2) from the page: its tableau is of order 3 (2 embedded); at a fixed step it converges
+    at order 3 with three evaluations a step; adaptive, it samples the harmonic oscillator on its dense output and
+    locates an event there, through the engine's own settings."""
+    import math
+
+    from tractionosc.models.base import EventSpec
+    from tractionosc.simulate import RunSettings, simulate
+    from tractionosc.simulate.solvers import run_segment
+
+    from .reference import problems
+
+    m = method_from_the_page.METHOD
+    tab = method_from_the_page.TABLEAU
+    assert (tab.order(), tab.order(tab.embedded_weights()), tab.fsal, m.evaluations) == (3, 2, True, 3)
+    model = problems.harmonic()
+    comp = model.compile("smooth")
+
+    def error_and_stats(h):
+        seg = run_segment(comp, "bs3", 0.0, 2.0, np.array([1.0, 0.0]), model.parameter_vector(), rtol=1e-6,
+                          atol=1e-9, max_step=math.inf, fixed_step=h, out_t=np.empty(1), out_y=np.empty((1, 2)),
+                          sample_dt=1e9, k0=0)
+        return abs(seg.y[0] - math.cos(2.0 * seg.t)) + abs(seg.y[1] + 2.0 * math.sin(2.0 * seg.t)), seg.stats
+
+    errors = [error_and_stats(h)[0] for h in (0.02, 0.01, 0.005)]
+    observed = [math.log2(e1 / e2) for e1, e2 in zip(errors, errors[1:])]
+    assert all(abs(o - 3.0) < 0.25 for o in observed), observed
+    nfev, accepted, rejected, njac = (int(v) for v in error_and_stats(0.01)[1])
+    assert (accepted, rejected, njac, nfev) == (200, 0, 0, 1 + 3 * 200)
+
+    model = problems.harmonic()  # a new one: the events are part of what is compiled
+    model.events = (EventSpec("x_down", model.symbols["x"], -1, False),)
+    ds = simulate(model, {"x": 1.0}, RunSettings(t_end=2.0, sample_rate=100, rtol=1e-9, atol=1e-12, solver="bs3"))
+    assert list(ds.attrs["event_times"]) == pytest.approx([math.pi / 4], abs=1e-8)
+    assert np.max(np.abs(ds.x.values - np.cos(2 * ds.time.values))) < 1e-7
+    assert _files_touched("5. Adding an integration method") == 2

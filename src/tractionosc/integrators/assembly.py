@@ -6,11 +6,13 @@ as arguments is not cached on disk; so the loop (:mod:`.loop`), which calls the 
 headed by the columns of the table of methods it reads (:data:`.methods.METHODS`). The helpers that call no
 model code (:mod:`.kernels`) are imported by that text, compiled once and cached.
 
-The loop is written once, ``integrate(method, ...)``; the text holds one compiled copy per row of the table,
-``integrate_<name>``, with ``method`` a constant, so numba prunes the other methods' branches before typing
-and a model compiles only the methods it runs, each on its first call (a DP5 run does not compile the Jacobian
-nor the Rosenbrock step: 3 s less per generated module, docs/decisions.md "One compiled chain");
-``integrate(method, ...)`` in the text is a plain function that calls the copy of row ``method``.
+The loop is written once, ``integrate(method, ...)``, with three placeholders (:data:`MARKERS`) where a method's
+setup, trial step and dense-output coefficients go; the text holds one compiled copy per row of the table,
+``integrate_<name>``, ``method`` a constant and the row's step text (:mod:`.tableau`: generated from its
+tableau, or written by hand) in place of the placeholders, so a model compiles only the methods it runs, each
+on its first call (a DP5 run does not compile the Jacobian nor the Rosenbrock step: 3 s less per generated
+module, docs/decisions.md "One compiled chain"); ``integrate(method, ...)`` in the text is a plain function
+that calls the copy of row ``method``.
 """
 from __future__ import annotations
 
@@ -22,12 +24,34 @@ from ..codegen import source_stamp
 from . import loop, methods
 
 
+#: The loop's placeholders, each replaced by a piece of the method's text in that method's copy (:mod:`.tableau`).
+MARKERS = {"method_setup()": "setup", "method_trial()": "trial", "method_accept()": "accept"}
+
+
 def _columns() -> str:
-    """The table's columns the loop reads, row i for its branch ``method == i``."""
+    """The table's columns the loop reads, row i for its copy ``integrate_<name>``, and the imports the methods'
+    texts need."""
     rows = methods.METHODS
     orders = ", ".join(f"{float(m.order)!r}" for m in rows)
     betas = ", ".join(f"{float(m.pi_beta)!r}" for m in rows)
-    return f"ORDER = np.array([{orders}])\nPI_BETA = np.array([{betas}])\n\n\n"
+    kinds = ", ".join(str(int(m.step.dense_kind)) for m in rows)
+    imports = sorted({line for m in rows for line in m.step.imports.splitlines() if line.strip()})
+    return ("".join(f"{line}\n" for line in imports) + f"ORDER = np.array([{orders}])\nPI_BETA = np.array([{betas}])\n"
+            f"DENSE_KIND = np.array([{kinds}])\n\n\n")
+
+
+def _with_step(body: str, row: methods.Method) -> str:
+    """The loop's ``body`` with each placeholder line replaced by the method's text at that line's indentation."""
+    out = []
+    for line in body.splitlines(keepends=True):
+        code = line.split("#", 1)[0].strip()
+        if code in MARKERS:
+            indent = line[:len(line) - len(line.lstrip())]
+            piece = getattr(row.step, MARKERS[code])
+            out += [f"{indent}{text}\n" if text.strip() else "\n" for text in piece.splitlines()]
+        else:
+            out.append(line)
+    return "".join(out)
 
 
 @lru_cache(maxsize=1)
@@ -57,7 +81,7 @@ def _per_method(text: str) -> str:
     for i, row in enumerate(methods.METHODS):
         copies.append(f"{header}def integrate_{row.name}({rest}):\n"
                       f'    """The loop of the method {row.name} (row {i} of the table)."""\n'
-                      f"    method = {i}\n{body}")
+                      f"    method = {i}\n{_with_step(body, row)}")
     names = ", ".join(f"integrate_{row.name}" for row in methods.METHODS)
     dispatch = (f"\n\nINTEGRATORS = ({names},)\n\n\n"
                 f"def integrate({', '.join(params)}):\n"

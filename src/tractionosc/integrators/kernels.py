@@ -1,45 +1,15 @@
-"""The integration loop's coefficients and the helpers that call no model code (:mod:`.loop` is the loop).
+"""The integration loop's helpers that call no model code (:mod:`.loop` is the loop; the methods' coefficients are
+their files in :mod:`.steps`, the step-size control :mod:`.step_control`).
 
-Dense output: ``y(t0 + k·sample_dt)`` from Hairer's 4th-order continuous extension for DP5, from the cubic
-Hermite interpolant of the step's ends for RK4 and ROS2 (``kind`` 0 and 1); the loop locates events on it
-(Illinois method, ``|Δt| <= 1e-13·max(1, |t|)``).
-
-Sources: Hairer, Nørsett & Wanner, *Solving ODEs I* (2nd ed.), §II.4–II.6 (DOPRI5 tableau, error
-estimate, PI step control with β = 0.04, dense output); Verwer, Spee, Blom & Hundsdorfer, SIAM J.
-Sci. Comput. 20 (1999) 1456 (ROS2, γ = 1 + 1/√2, an L-stable W-method of order 2).
+Dense output: ``y(t0 + k·sample_dt)`` from Hairer's 4th-order continuous extension (``kind`` 0: DOPRI5's) or the
+cubic Hermite interpolant of the step's ends (``kind`` 1: RK4's, ROS2's; :mod:`.tableau`); the loop locates
+events on it (Illinois method, ``|Δt| <= 1e-13·max(1, |t|)``). A linear solve for the Rosenbrock method.
+Sources: Hairer, Nørsett & Wanner, *Solving ODEs I* (2nd ed.), §II.6 (dense output).
 """
 
 from __future__ import annotations
 
-import math
-
 import numba as nb
-
-# ---- Dormand–Prince 5(4) coefficients -------------------------------------------------------
-C2, C3, C4, C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
-A21 = 1.0 / 5.0
-A31, A32 = 3.0 / 40.0, 9.0 / 40.0
-A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
-A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
-A61, A62, A63, A64, A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0
-A71, A73, A74, A75, A76 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
-E1, E3, E4, E5, E6, E7 = 71.0 / 57600.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0
-D1, D3, D4 = -12715105075.0 / 11282082432.0, 87487479700.0 / 32700410799.0, -10690763975.0 / 1880347072.0
-D5, D6, D7 = 701980252875.0 / 199316789632.0, -1453857185.0 / 822651844.0, 69997945.0 / 29380423.0
-
-GAMMA_ROS2 = 1.0 + 1.0 / math.sqrt(2.0)
-SAFETY = 0.9
-FAC_MIN, FAC_MAX = 0.2, 10.0
-
-
-@nb.njit(cache=True, _nrt=False)
-def rms_norm(e, y0, y1, rtol, atol):
-    s = 0.0
-    n = e.shape[0]
-    for i in range(n):
-        sc = atol + rtol * max(abs(y0[i]), abs(y1[i]))
-        s += (e[i] / sc) ** 2
-    return math.sqrt(s / n)
 
 
 @nb.njit(cache=True, _nrt=False)

@@ -1,8 +1,8 @@
 """The integration loop, compiled inside each generated model module (:mod:`.assembly` writes its text).
 
 ``integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit)``, ``method`` the index of a row of
-:data:`.methods.METHODS` (its order and PI coefficient are the columns ``ORDER`` and ``PI_BETA`` that
-:mod:`.assembly` writes from the table), and four tuples:
+:data:`.methods.METHODS` (its order, PI coefficient and dense-output kind are the columns ``ORDER``, ``PI_BETA``
+and ``DENSE_KIND`` that :mod:`.assembly` writes from the table), and four tuples:
 
 * ``control = (rtol, atol, h_init, h_max, fixed_h, max_steps)``: ``h_init`` 0 for Hairer's starting step;
   ``fixed_h > 0`` switches step-size control off (a method without an error estimate needs it; the
@@ -22,8 +22,10 @@ functions of the module this text is appended to: numba resolves a compiled func
 module, and a function that takes compiled functions as arguments is not cached on disk. The steps call
 ``rhs_work(t, y, p, dy, ws)`` on one work array of ``work_size(p)`` floats allocated per run, so an evaluation
 allocates nothing (a symbolic model's ``rhs_work`` is its ``rhs``; the bus twin's holds its outputs, signals and
-scratch there). The methods' steps are branches of this one function, not functions of their own: a call per
-stage costs more than the stage does on a small model (``docs/decisions.md``, "Solvers as parts").
+scratch there). A method's step is not a function of its own — a call per stage costs more than the stage does
+on a small model (``docs/decisions.md``, "Solvers as parts") — but text: the placeholders ``method_setup()``,
+``method_trial()`` and ``method_accept()`` below are replaced in each method's copy by that method's work arrays,
+trial step and dense-output coefficients (:mod:`.tableau` names the variables they use and set).
 
 Sampled-data control (``ecu_dt > 0``): ``ecu(t_k, y, p, w)`` is called at every tick ``t_k = k·ecu_dt`` of the
 control unit's clock (counted from t = 0, so the clock runs on across calls that continue a run), exactly once,
@@ -44,10 +46,8 @@ import math
 import numba as nb
 import numpy as np
 
-from tractionosc.integrators.kernels import (A21, A31, A32, A41, A42, A43, A51, A52, A53, A54, A61, A62, A63, A64, A65,
-                                          A71, A73, A74, A75, A76, C2, C3, C4, C5, D1, D3, D4, D5, D6, D7, E1,
-                                          E3, E4, E5, E6, E7, FAC_MAX, FAC_MIN, GAMMA_ROS2, SAFETY, interpolate,
-                                          lu_solve_inplace, rms_norm, write_samples)
+from tractionosc.integrators.kernels import interpolate, write_samples
+from tractionosc.integrators.step_control import next_step, rejected_step, rms_norm
 
 
 @nb.njit(cache=True)
@@ -76,6 +76,20 @@ def initial_step(t0, y0, f0, p, rtol, atol, order, h_max, direction_span):
     else:
         h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1.0))
     return min(100.0 * h0, h1, h_max, direction_span)
+
+
+@nb.njit(cache=True, inline="always")
+def unit_tick(t_tick, y, p, w, held):
+    """The control unit's tick at ``t_tick`` on the state ``y`` (the states it holds changed in place, its memory
+    ``w`` too); whether it changed a held state. ``held``: a work array."""
+    n = y.shape[0]
+    for i in range(n):
+        held[i] = y[i]
+    ecu(t_tick, y, p, w)
+    for i in range(n):
+        if y[i] != held[i]:
+            return True
+    return False
 
 
 @nb.njit(cache=True, _nrt=False)
@@ -122,7 +136,8 @@ def events_in_step(kind, t, h, y0, f0, y1, f1, r1, r2, r3, r4, r5, p, g_old, g_n
 
 @nb.njit(cache=True)
 def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
-    """The loop; ``method`` 0 = DP5(4), 1 = RK4 (fixed step), 2 = ROS2. See the module docstring."""
+    """The loop; ``method`` the row of the table this copy runs (a constant in each copy). See the module
+    docstring."""
     rtol, atol, h_init, h_max, fixed_h, max_steps = control
     out_t, out_y, sample_t0, sample_dt, k0 = samples
     ev_dir, ev_term, ev_t, ev_i, ev_y = event_tables
@@ -151,12 +166,7 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
         h = initial_step(t, y, f0, p, rtol, atol, order, h_max, span)
         nfev += 1
     k1 = f0.copy()
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    k5 = np.empty(n)
-    k6 = np.empty(n)
-    k7 = np.empty(n)
+    f_end = np.empty(n)
     ytmp = np.empty(n)
     y1 = np.empty(n)
     err = np.empty(n)
@@ -165,8 +175,7 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
     r3 = np.empty(n)
     r4 = np.empty(n)
     r5 = np.empty(n)
-    J = np.empty((n, n))
-    W = np.empty((n, n))
+    method_setup()  # generated: the method's work arrays
     g_old = np.empty(n_ev)
     g_new = np.empty(n_ev)
     g_ev = np.empty(n_ev)
@@ -185,7 +194,7 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
     last_rejected = False
     status = 0
     steps = 0
-    kind = 0 if method == 0 else 1
+    kind = DENSE_KIND[method]
     tick = 0.0
     next_tick = math.inf
     eager = True
@@ -201,13 +210,7 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
             break
         steps += 1
         if t >= next_tick - 1e-12 * max(1.0, abs(t)):
-            for i in range(n):
-                held[i] = y[i]
-            ecu(next_tick, y, p, w)
-            eager = False
-            for i in range(n):
-                if y[i] != held[i]:
-                    eager = True
+            eager = unit_tick(next_tick, y, p, w, held)
             if eager:
                 rhs_work(t, y, p, k1, ws)
                 nfev += 1
@@ -230,68 +233,7 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
             status = -1
             break
         # ---- one trial step -------------------------------------------------------------
-        if method == 0:
-            for i in range(n):
-                ytmp[i] = y[i] + h * A21 * k1[i]
-            rhs_work(t + C2 * h, ytmp, p, k2, ws)
-            for i in range(n):
-                ytmp[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i])
-            rhs_work(t + C3 * h, ytmp, p, k3, ws)
-            for i in range(n):
-                ytmp[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i])
-            rhs_work(t + C4 * h, ytmp, p, k4, ws)
-            for i in range(n):
-                ytmp[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-            rhs_work(t + C5 * h, ytmp, p, k5, ws)
-            for i in range(n):
-                ytmp[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
-            rhs_work(t + h, ytmp, p, k6, ws)
-            for i in range(n):
-                y1[i] = y[i] + h * (A71 * k1[i] + A73 * k3[i] + A74 * k4[i] + A75 * k5[i] + A76 * k6[i])
-            rhs_work(t + h, y1, p, k7, ws)
-            nfev += 6
-            for i in range(n):
-                err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i])
-        elif method == 1:
-            for i in range(n):
-                ytmp[i] = y[i] + 0.5 * h * k1[i]
-            rhs_work(t + 0.5 * h, ytmp, p, k2, ws)
-            for i in range(n):
-                ytmp[i] = y[i] + 0.5 * h * k2[i]
-            rhs_work(t + 0.5 * h, ytmp, p, k3, ws)
-            for i in range(n):
-                ytmp[i] = y[i] + h * k3[i]
-            rhs_work(t + h, ytmp, p, k4, ws)
-            for i in range(n):
-                y1[i] = y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-                err[i] = 0.0
-            rhs_work(t + h, y1, p, k7, ws)
-            nfev += 4
-        else:
-            jac(t, y, p, J)
-            njac += 1
-            for a in range(n):
-                for b in range(n):
-                    W[a, b] = -GAMMA_ROS2 * h * J[a, b]
-                W[a, a] += 1.0
-            for i in range(n):
-                k2[i] = k1[i]
-            ok = lu_solve_inplace(W.copy(), k2)  # K1 = W^-1 f(y)
-            for i in range(n):
-                ytmp[i] = y[i] + h * k2[i]
-            rhs_work(t + h, ytmp, p, k3, ws)
-            for i in range(n):
-                k3[i] = k3[i] - 2.0 * k2[i]
-            ok2 = lu_solve_inplace(W.copy(), k3)  # K2 = W^-1 (f(y + h K1) - 2 K1)
-            nfev += 1
-            if not (ok and ok2):
-                status = -1
-                break
-            for i in range(n):
-                y1[i] = y[i] + 1.5 * h * k2[i] + 0.5 * h * k3[i]
-                err[i] = 0.5 * h * (k2[i] + k3[i])
-            rhs_work(t + h, y1, p, k7, ws)
-            nfev += 1
+        method_trial()  # generated: the trial step (y1, f_end, err; nfev, njac; status -1 and break on failure)
         finite = True
         for i in range(n):
             if not math.isfinite(y1[i]):
@@ -305,19 +247,12 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
             enorm = rms_norm(err, y, y1, rtol, atol) if finite else 1e10
         if enorm > 1.0:
             nreject += 1
-            fac = max(FAC_MIN, SAFETY * enorm ** (-1.0 / order))
-            h = h * fac
+            h = rejected_step(h, enorm, order)
             last_rejected = True
             continue
         # ---- accepted: dense output coefficients, events, samples -----------------------
         naccept += 1
-        if method == 0:
-            for i in range(n):
-                r1[i] = y[i]
-                r2[i] = y1[i] - y[i]
-                r3[i] = h * k1[i] - r2[i]
-                r4[i] = r2[i] - h * k7[i] - r3[i]
-                r5[i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i])
+        method_accept()  # generated: the dense output's coefficients, where its kind has them
         t_new = t + h
         if not eager and next_tick < t_new - 1e-12 * max(1.0, abs(t_new)):
             # lazy ticks inside the step, on its dense output; the first that changes a held state discards it
@@ -326,13 +261,8 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
                 w_saved[i] = w[i]
             changed = False
             while next_tick < t_new - 1e-12 * max(1.0, abs(t_new)):
-                interpolate(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, next_tick, ytmp)
-                for i in range(n):
-                    held[i] = ytmp[i]
-                ecu(next_tick, ytmp, p, w)
-                for i in range(n):
-                    if ytmp[i] != held[i]:
-                        changed = True
+                interpolate(kind, t, h, y, k1, y1, f_end, r1, r2, r3, r4, r5, next_tick, ytmp)
+                changed = unit_tick(next_tick, ytmp, p, w, held)
                 if changed:
                     break
                 tick += 1.0
@@ -349,9 +279,9 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
         stop = False
         if n_ev > 0:
             events(t_new, y1, p, g_new)
-            idx, te = events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir, y_ev, g_ev)
+            idx, te = events_in_step(kind, t, h, y, k1, y1, f_end, r1, r2, r3, r4, r5, p, g_old, g_new, ev_dir, y_ev, g_ev)
             while idx >= 0:
-                interpolate(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, te, ytmp)
+                interpolate(kind, t, h, y, k1, y1, f_end, r1, r2, r3, r4, r5, te, ytmp)
                 if n_events < ev_t.shape[0]:
                     ev_t[n_events] = te
                     ev_i[n_events] = idx
@@ -359,7 +289,7 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
                         ev_y[n_events, i] = ytmp[i]
                 n_events += 1
                 if ev_term[idx]:
-                    k = write_samples(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, te, sample_t0, sample_dt,
+                    k = write_samples(kind, t, h, y, k1, y1, f_end, r1, r2, r3, r4, r5, te, sample_t0, sample_dt,
                                        k, out_t, out_y)
                     t = te
                     for i in range(n):
@@ -368,7 +298,7 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
                     break
                 # non-terminal: mark it consumed and look for a later root of another event in this step
                 g_old[idx] = g_new[idx]
-                idx2, te2 = events_in_step(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, p, g_old,
+                idx2, te2 = events_in_step(kind, t, h, y, k1, y1, f_end, r1, r2, r3, r4, r5, p, g_old,
                                             g_new, ev_dir, y_ev, g_ev)
                 if idx2 >= 0 and te2 >= te:
                     idx, te = idx2, te2
@@ -377,12 +307,12 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
         if stop:
             status = 1
             break
-        k = write_samples(kind, t, h, y, k1, y1, k7, r1, r2, r3, r4, r5, t_new, sample_t0, sample_dt, k,
+        k = write_samples(kind, t, h, y, k1, y1, f_end, r1, r2, r3, r4, r5, t_new, sample_t0, sample_dt, k,
                            out_t, out_y)
         t = t_new
         for i in range(n):
             y[i] = y1[i]
-            k1[i] = k7[i]
+            k1[i] = f_end[i]
         for i in range(n_ev):
             g_old[i] = g_new[i]
         if not finite:
@@ -390,15 +320,7 @@ def integrate(method, t0, t_end, y0, p, control, samples, event_tables, unit):
             break
         # ---- next step size (PI control, Hairer II.4) ------------------------------------
         if fixed_h <= 0.0:
-            e = max(enorm, 1e-10)
-            if PI_BETA[method] > 0.0:
-                fac = SAFETY * e ** (-(1.0 / order - 0.75 * PI_BETA[method])) * err_old ** PI_BETA[method]
-            else:
-                fac = SAFETY * e ** (-1.0 / order)
-            fac = min(FAC_MAX, max(FAC_MIN, fac))
-            if last_rejected:
-                fac = min(fac, 1.0)
-            h = min(h * fac, h_max)
+            h = next_step(h, enorm, err_old, order, PI_BETA[method], last_rejected, h_max)
             err_old = max(enorm, 1e-4)
             last_rejected = False
     stats = np.array([nfev, naccept, nreject, njac], dtype=np.int64)

@@ -2,6 +2,6 @@
 
 from .engine import RunSettings, run, simulate
 from .results import write_netcdf
-from .solvers import SOLVERS, SolverError
+from .solvers import SolverError, solver_names
 
-__all__ = ["SOLVERS", "RunSettings", "SolverError", "run", "simulate", "write_netcdf"]
+__all__ = ["RunSettings", "SolverError", "run", "simulate", "solver_names", "write_netcdf"]

@@ -22,8 +22,10 @@ from ..io_utils import deferred_interrupts
 _NO_MEMORY = np.zeros(0)
 
 
-#: ``auto``, the compiled methods of the table, and SciPy's ``radau``
-SOLVERS = ("auto", *INDEX, "radau")
+def solver_names() -> tuple[str, ...]:
+    """``auto``, the compiled methods of the table (read when asked: a row added to it is a solver at once), and
+    SciPy's ``radau``."""
+    return ("auto", *INDEX, "radau")
 
 
 def fixed_step(name: str, step: float) -> float:
@@ -58,7 +60,7 @@ def run_segment(compiled, method: str, t0: float, t_end: float, y0: np.ndarray, 
     if method == "radau":
         if ecu_dt > 0.0:
             raise UserInputError("a sampled-data controller runs only with the compiled solvers", field="run.solver",
-                                 allowed="dopri5, rk4, ros2")
+                                 allowed=", ".join(INDEX))
         return _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, sample_dt, k0)
     # A signal handler that raises while numba-compiled code calls back into the interpreter crashes
     # it (SIGSEGV, or a SystemError): Ctrl-C and SIGTERM are held until the call returns, and callers
@@ -126,8 +128,9 @@ def _run_scipy(compiled, t0, t_end, y0, p, rtol, atol, max_step, out_t, out_y, s
 
 def check_solver(name: str, source: str | None = None) -> str:
     """``name`` if it is a solver, else a clear error."""
-    if name not in SOLVERS:
-        raise UserInputError(f"unknown solver {name!r}", source=source, field="run.solver", allowed=", ".join(SOLVERS))
+    if name not in solver_names():
+        raise UserInputError(f"unknown solver {name!r}", source=source, field="run.solver",
+                             allowed=", ".join(solver_names()))
     return name
 
 
