@@ -78,3 +78,19 @@ def friction_torque(p, brake, omega):
     if p[P.BLAW_ON] > 0.5:
         return -brake * characteristic(p, omega)
     return -brake * sat(omega / p[P.OMEGA_EPS])
+
+
+def pack_parameters(p, bp, brake_law) -> None:
+    """The brakes' entries of ``p``: each wheel's maximum, the actuator's lag, the holding band, and the
+    characteristic of eq. (20) with the corrected g₃, g₄ (erratum 1) where ``brake_law`` (a
+    :class:`~tractionosc.laws.BrakeTorque`) is given."""
+    br = bp.brake
+    p[P.TB_MAX:P.TB_MAX + 4] = [br.front_max_torque] * 2 + [br.rear_max_torque] * 2
+    p[P.TAU_B] = br.actuator_time_constant
+    p[P.OMEGA_EPS] = bp.numerics.brake_holding_speed
+    if brake_law is not None:
+        w1, w2 = brake_law.omega1, brake_law.omega2
+        g3 = (w1**2 + w2**2) / (3 * w1**2 * w2**2)
+        g4 = 1 / (5 * w1**2 * w2**2)
+        p[P.BLAW_ON], p[P.BLAW_W1], p[P.BLAW_W2], p[P.BLAW_G3], p[P.BLAW_G4] = 1.0, w1, w2, g3, g4
+        p[P.BLAW_NORM] = w1 * (1 - g3 * w1**2 + g4 * w1**4)

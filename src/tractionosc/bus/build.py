@@ -25,13 +25,11 @@ from ..laws.pacejka.steady_state import coefficient_set as ss_coefficient_set
 from ..laws.pacejka.tir import read_tir
 from ..data import tire_path
 from ..errors import UserInputError
-from ..params.schema import G, BusParameters
+from ..params.schema import BusParameters
+from . import brakes, chassis, drive, road_kernel, suspension, tire
 from . import road as road_mod
 from .tire_law import LawTable
-from .layout import CONTROLLER_COLS, MOTOR_COLS, PROFILE_COLS, WHEELS, Layout, M, P, S
-
-RHO_AIR = 1.2  # kg/m³
-
+from .layout import CONTROLLER_COLS, MOTOR_COLS, PROFILE_COLS, Layout, P, S
 
 @dataclass(frozen=True)
 class Geometry:
@@ -154,92 +152,23 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     tyre (:func:`tire_data`; its MF 5.2 coefficients are ``tables.mf``)."""
     from .controllers import BuildContext, kinds, memories, parameter_blocks
 
-    v, s, t, br, dr, nu = bp.vehicle, bp.suspension, bp.tire, bp.brake, bp.driver, bp.numerics
     geo = geometry(bp)
     lay = Layout.of(bp, [c.module for c in controllers])
     p = np.zeros(P.SIZE)
-    p[P.G] = G
-    per_tyre = np.repeat([2.0 if bp.dual_tires(axle) else 1.0 for axle in ("front", "rear")], 2)
-    hub_m = np.array([s.front_unsprung_mass, s.front_unsprung_mass, s.rear_axle_mass / 2, s.rear_axle_mass / 2])
-    p[P.MASS] = v.mass
-    p[P.MASS_BODY] = v.mass - hub_m.sum()
-    p[P.SPRUNG_MASS] = geo.sprung_mass
-    p[P.IZ], p[P.IY], p[P.IX] = v.yaw_inertia, v.pitch_inertia, v.roll_inertia
-    p[P.H_SPRUNG] = geo.h_sprung
-    p[P.RHO_CDA] = 0.5 * RHO_AIR * v.drag_coefficient * v.frontal_area
-    half_f, half_r = v.front_track / 2, v.rear_track / 2
-    p[P.WX:P.WX + 4] = [geo.a, geo.a, -geo.b, -geo.b]
-    p[P.WY:P.WY + 4] = [half_f, -half_f, half_r, -half_r]
-    p[P.SX:P.SX + 4] = [geo.a_s, geo.a_s, -geo.b_s, -geo.b_s]
-    p[P.SY:P.SY + 4] = [s.front_spring_track / 2, -s.front_spring_track / 2, s.rear_spring_track / 2,
-                        -s.rear_spring_track / 2]
-    p[P.K_SUSP:P.K_SUSP + 4] = [s.front_stiffness] * 2 + [s.rear_stiffness] * 2
-    p[P.C_SUSP:P.C_SUSP + 4] = [s.front_damping] * 2 + [s.rear_damping] * 2
-    fs0 = np.array([geo.sprung_front / 2] * 2 + [geo.sprung_rear / 2] * 2) * G
-    p[P.FS0:P.FS0 + 4] = fs0
-    p[P.BEAM:P.BEAM + 2] = [1.0 if beam else 0.0 for beam in lay.beam]
-    p[P.ARB:P.ARB + 2] = s.front_antiroll_stiffness, s.rear_antiroll_stiffness
-    # unsprung: an independent axle's corner mass, or a beam's whole mass and roll inertia
-    p[P.M_U] = 2 * s.front_unsprung_mass if lay.beam[0] else s.front_unsprung_mass
-    p[P.M_U + 1] = s.rear_axle_mass if lay.beam[1] else s.rear_axle_mass / 2
-    p[P.I_U:P.I_U + 2] = s.front_axle_roll_inertia or 0.0, s.rear_axle_roll_inertia
-    p[P.ROAD_AHEAD:P.ROAD_AHEAD + 4] = [v.wheelbase, v.wheelbase, 0.0, 0.0]
+    # each subsystem its own entries, in this order (the tyres' static loads read the springs' preloads and the
+    # corners' masses packed before them)
+    chassis.pack_parameters(p, bp, geo)
+    suspension.pack_parameters(p, bp, geo, lay)
+    tire.pack_parameters(p, bp, tyre)
+    brakes.pack_parameters(p, bp, tables.brake_law)
+    road_kernel.pack_parameters(p, bp)
+    # the layout's: which wheels steer, how many motors drive each, the vectors' sizes
     steered = (bp.axles.front.steered, bp.axles.rear.steered)
     p[P.STEERED:P.STEERED + 4] = [1.0 if steered[w // 2] else 0.0 for w in range(4)]
     p[P.DRIVEN:P.DRIVEN + 4] = [lay.motor_wheels.count(w) for w in range(4)]
-    p[P.N_TIRES:P.N_TIRES + 4] = per_tyre
-    p[P.KT:P.KT + 4] = t.vertical_stiffness * per_tyre
-    p[P.CT:P.CT + 4] = t.vertical_damping * per_tyre
-    p[P.FZ0:P.FZ0 + 4] = fs0 + np.array([s.front_unsprung_mass] * 2 + [s.rear_axle_mass / 2] * 2) * G
-    p[P.HUB_M:P.HUB_M + 4] = hub_m
-    p[P.HUB_K:P.HUB_K + 4] = t.longitudinal_stiffness * per_tyre
-    p[P.HUB_C:P.HUB_C + 4] = s.longitudinal_damping * per_tyre
-    p[P.J_WHEEL:P.J_WHEEL + 4] = [t.front_wheel_inertia] * 2 + [t.rear_wheel_inertia] * 2
-    p[P.R_ROLL] = t.rolling_radius
-    p[P.F_RR] = t.rolling_resistance
-    p[P.OMEGA_EPS] = nu.brake_holding_speed
-    p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if tyre.side == "LEFT" else [1.0, 0.0, 1.0, 0.0]
-    p[P.SIGMA_MIN], p[P.KAPPA_LIM], p[P.TANALPHA_LIM] = (nu.relaxation_length_floor, nu.slip_windup_limit,
-                                                         nu.slip_angle_windup_limit)
-    p[P.C_LOWSPEED:P.C_LOWSPEED + 4] = t.low_speed_damping * per_tyre
-    p[P.V_DAMP] = nu.low_speed_damping_window
     p[P.N_MOTORS] = lay.n_motors
     p[P.N_OUTPUTS] = lay.n_outputs
-    p[P.TB_MAX:P.TB_MAX + 4] = [br.front_max_torque] * 2 + [br.rear_max_torque] * 2
-    p[P.TAU_B] = br.actuator_time_constant
-    if tables.brake_law is not None:
-        law = tables.brake_law
-        w1, w2 = law.omega1, law.omega2
-        g3 = (w1**2 + w2**2) / (3 * w1**2 * w2**2)
-        g4 = 1 / (5 * w1**2 * w2**2)
-        p[P.BLAW_ON], p[P.BLAW_W1], p[P.BLAW_W2], p[P.BLAW_G3], p[P.BLAW_G4] = 1.0, w1, w2, g3, g4
-        p[P.BLAW_NORM] = w1 * (1 - g3 * w1**2 + g4 * w1**4)
-    p[P.V_LOW] = nu.slip_speed_floor
-    p[P.TAU_STEER] = dr.steer_time_constant  # the steering actuator's lag (the driver only commands)
-    p[P.WHEELBASE] = v.wheelbase
-    p[P.V_STOP], p[P.STOP_ON] = nu.standstill_speed, 1.0 if scenario.stop_at_standstill else 0.0
-    p[P.MF_COMBINED] = 1.0 if tyre.combined else 0.0
-    mech = bp.mechanisms
-    # the MF 5.2 kernel of formulas.py where it suffices (forces alone: the calibrated twin's path, unchanged);
-    # the steady-state lane kernels for an MF 6.x file or where the moments enter
-    p[P.LANES_ON] = 1.0 if (tyre.mf6 or mech.tyre_moments) else 0.0
-    p[P.LANES_MF6] = 1.0 if tyre.mf6 else 0.0
-    p[P.MOMENTS_ON] = 1.0 if mech.tyre_moments else 0.0
-    p[P.INFLATION] = tyre.pressure
-    p[P.ENV_HALF] = 0.5 * mech.enveloping_spacing if mech.enveloping else 0.0
-    p[P.TILT] = 1.0 if mech.tilted_contact else 0.0
-    p[P.AS_ON] = 1.0 if mech.anti_squat else 0.0
-    p[P.AS_BODY] = 1.0 if mech.drive_reaction == "body" else 0.0
-    p[P.AS_AHEAD], p[P.AS_HEIGHT] = mech.rear_instant_centre_ahead, mech.rear_instant_centre_height
-    p[P.RADIUS_ON] = 1.0 if mech.load_dependent_radius else 0.0
-    p[P.WINDUP_STATE] = lay.windup_index
-    p[P.WINDUP_I], p[P.WINDUP_K], p[P.WINDUP_C] = (mech.rear_axle_pitch_inertia, mech.windup_stiffness,
-                                                 mech.windup_damping)
-    p[P.R0] = t.unloaded_radius
-    p[P.BREFF], p[P.DREFF], p[P.FREFF] = tyre.radius[:3]
-    # the file's nominal deflection with the twin's own radial stiffness per tyre: ρ/ρ_Fz0 is then the spring's
-    # share of the load over FNOMIN, as in the file's fit
-    p[P.RHO_FZ0] = tyre.radius[3] / t.vertical_stiffness if tyre.radius[3] > 0 else 0.0
+    p[P.V_STOP], p[P.STOP_ON] = bp.numerics.standstill_speed, 1.0 if scenario.stop_at_standstill else 0.0
     blocks = []
     offset = P.SIZE
     rd = tables.road
@@ -256,7 +185,7 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     blocks.append(tables.profile.ravel())
     offset += tables.profile.size
     p[P.MOTOR_OFF] = offset
-    blocks.append(motor_table(bp))
+    blocks.append(drive.motor_table(bp))
     offset += lay.n_motors * MOTOR_COLS
     if tables.law is not None:
         law = tables.law
@@ -288,23 +217,6 @@ def parameter_vector(bp: BusParameters, tables: Tables, *, scenario, controllers
     p[P.LANES_OFF] = offset
     blocks.append(tyre.lanes if tyre.lanes is not None else np.zeros(0))
     return np.concatenate([p] + [np.asarray(b, float) for b in blocks])
-
-
-def motor_table(bp: BusParameters) -> np.ndarray:
-    """The rows of the motor table (columns ``M``), one per motor, its own values where it has them."""
-    rows = []
-    for spec in bp.motor_specs():
-        d, m = spec.drive, spec.motor
-        row = np.zeros(MOTOR_COLS)
-        row[M.WHEEL] = WHEELS.index(spec.wheel)
-        row[M.RATIO], row[M.J_ROTOR], row[M.C_SHAFT], row[M.D_SHAFT] = (d.gear_ratio, d.rotor_inertia,
-                                                                        d.shaft_stiffness, d.shaft_damping)
-        row[M.ETA_GEAR], row[M.P_EPS_GEAR] = d.gear_efficiency, bp.numerics.reducer_power_switch
-        row[M.T_PEAK], row[M.P_PEAK], row[M.W_MAX] = m.peak_torque, m.peak_power, m.max_speed
-        row[M.T_REGEN], row[M.P_REGEN], row[M.W_FADE] = m.regen_torque, m.regen_power, m.regen_fade_speed
-        row[M.TAU_I], row[M.KT_MOTOR] = m.current_loop_time_constant, m.torque_constant
-        rows.append(row)
-    return np.concatenate(rows)
 
 
 def initial_state(bp: BusParameters, speed: float, yaw: float = 0.0, controllers=(), p: np.ndarray | None = None

@@ -24,6 +24,9 @@ from __future__ import annotations
 import math
 
 import numba as nb
+import numpy as np
+
+from ..params.schema import G
 
 from .layout import P
 
@@ -86,3 +89,27 @@ def ackermann(p, delta):
     L = p[P.WHEELBASE]
     half = 0.5 * (p[P.WY + 0] - p[P.WY + 1])
     return math.atan2(L * tan_d, L - half * tan_d), math.atan2(L * tan_d, L + half * tan_d)
+
+
+RHO_AIR = 1.2  # kg/m³
+
+
+def pack_parameters(p, bp, geo) -> None:
+    """The chassis's entries of the parameter vector ``p`` (layout ``P``) from the vehicle ``bp`` and its geometry
+    ``geo`` (:func:`.build.geometry`): masses and inertias, the wheels' planar positions from the CG, the wheel
+    centres' masses (the unsprung mass of each corner: half a beam axle), drag, the steering's lag."""
+    v, s = bp.vehicle, bp.suspension
+    hub_m = np.array([s.front_unsprung_mass, s.front_unsprung_mass, s.rear_axle_mass / 2, s.rear_axle_mass / 2])
+    p[P.G] = G
+    p[P.MASS] = v.mass
+    p[P.MASS_BODY] = v.mass - hub_m.sum()
+    p[P.SPRUNG_MASS] = geo.sprung_mass
+    p[P.IZ], p[P.IY], p[P.IX] = v.yaw_inertia, v.pitch_inertia, v.roll_inertia
+    p[P.H_SPRUNG] = geo.h_sprung
+    p[P.RHO_CDA] = 0.5 * RHO_AIR * v.drag_coefficient * v.frontal_area
+    half_f, half_r = v.front_track / 2, v.rear_track / 2
+    p[P.WX:P.WX + 4] = [geo.a, geo.a, -geo.b, -geo.b]
+    p[P.WY:P.WY + 4] = [half_f, -half_f, half_r, -half_r]
+    p[P.HUB_M:P.HUB_M + 4] = hub_m
+    p[P.TAU_STEER] = bp.driver.steer_time_constant  # the steering actuator's lag (the driver only commands)
+    p[P.WHEELBASE] = v.wheelbase

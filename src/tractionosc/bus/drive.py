@@ -26,8 +26,9 @@ from __future__ import annotations
 import math
 
 import numba as nb
+import numpy as np
 
-from .layout import M
+from .layout import MOTOR_COLS, WHEELS, M
 
 
 @nb.njit(cache=False, inline='always')
@@ -86,3 +87,20 @@ def rates(p, m, twist, omega_m, torque, omega_w, torque_cmd):
     d_omega = (torque - f * t_shaft / p[m + M.RATIO]) / p[m + M.J_ROTOR]
     d_torque = (torque_cmd - torque) / p[m + M.TAU_I]
     return d_twist, d_omega, d_torque, t_shaft, loss
+
+
+def motor_table(bp) -> np.ndarray:
+    """The rows of the motor table (columns ``M``), one per motor, its own values where it has them."""
+    rows = []
+    for spec in bp.motor_specs():
+        d, m = spec.drive, spec.motor
+        row = np.zeros(MOTOR_COLS)
+        row[M.WHEEL] = WHEELS.index(spec.wheel)
+        row[M.RATIO], row[M.J_ROTOR], row[M.C_SHAFT], row[M.D_SHAFT] = (d.gear_ratio, d.rotor_inertia,
+                                                                        d.shaft_stiffness, d.shaft_damping)
+        row[M.ETA_GEAR], row[M.P_EPS_GEAR] = d.gear_efficiency, bp.numerics.reducer_power_switch
+        row[M.T_PEAK], row[M.P_PEAK], row[M.W_MAX] = m.peak_torque, m.peak_power, m.max_speed
+        row[M.T_REGEN], row[M.P_REGEN], row[M.W_FADE] = m.regen_torque, m.regen_power, m.regen_fade_speed
+        row[M.TAU_I], row[M.KT_MOTOR] = m.current_loop_time_constant, m.torque_constant
+        rows.append(row)
+    return np.concatenate(rows)

@@ -50,6 +50,16 @@ def named_indices(name: str, blocks: tuple[tuple[str, int], ...]) -> type[IntEnu
     return enum
 
 
+def block_ends(enum: type[IntEnum]) -> type[IntEnum]:
+    """The end (one past the last index) of each block of a :func:`named_indices` enum, by the same names: a block
+    is ``v[E.NAME:E_END.NAME]`` in compiled code, its length written once."""
+    ends, index = {}, 0
+    for key, count in enum.BLOCKS:
+        index += count
+        ends[key] = index
+    return IntEnum(f"{enum.__name__}_END", ends)
+
+
 # name, length, unit, description: the single source of the fixed state list
 STATE_BLOCKS: tuple[tuple[str, int, str, str], ...] = (
     ("X", 1, "m", "global x position of the centre of gravity"),

@@ -23,15 +23,49 @@ import numba as nb
 from ..laws.pacejka.mf6_lanes import LANE_WORK as LANE_WORK6
 from ..laws.pacejka.mf_kernel import LANE_WORK
 from . import brakes, chassis, drive, layout, suspension, tire
-from .layout import MOTOR_COMMAND, M, O, P, S, U
+from .layout import MOTOR_COMMAND, M, O, P, S, U, block_ends, named_indices
 from .road_kernel import effective_road
 
 
-#: the four-point kernels' work array (either kind), then the lane kernels' inputs (16), outputs (16), moments (8),
-#: relaxation (3)
-_WORK = max(LANE_WORK, LANE_WORK6)
+_WORK = max(LANE_WORK, LANE_WORK6)  # the four-point kernels' work array (either kind)
+
+#: The plant's work array, block by block (length; what it holds): per wheel unless said; each block a slice
+#: ``scratch[W.NAME:W_END.NAME]`` of the caller's array (the plant allocates nothing).
+SCRATCH_BLOCKS: tuple[tuple[str, int, str], ...] = (
+    ("MF_IN", 4, "the relaxation lengths' Magic Formula call: its inputs"),
+    ("MF_OUT", 2, "and its outputs"),
+    ("FXB", 4, "tyre force along the body's x (tilted contact included)"),
+    ("FYB", 4, "tyre force along the body's y"),
+    ("FHUB", 4, "wheel-centre compliance force"),
+    ("HUB_V", 4, "wheel-centre velocity relative to the body"),
+    ("FZ", 4, "vertical tyre force"),
+    ("FS", 4, "suspension spring force (with the links' force pair)"),
+    ("WHEEL_TORQUE", 4, "drive and brake torque on the wheel"),
+    ("F_TILT", 4, "the contact force's component along the road (tilted contact)"),
+    ("SPRING_RATE", 4, "the spring's extension rate (the links' force pair works on it)"),
+    ("F_ARB", 4, "anti-roll bar force at each corner"),
+    ("M_ARB_AXLE", 2, "anti-roll moment per axle"),
+    ("R_EFF", 4, "effective rolling radius (tire.radii)"),
+    ("R_ARM", 4, "loaded radius, the torque arm"),
+    ("LANES_IN", 16, "the four wheels' Magic Formula inputs (tire.forces4)"),
+    ("LANES_OUT", 8, "and forces"),
+    ("COS_W", 4, "steer rotation, from the first pass over the wheels to the second"),
+    ("SIN_W", 4, ""),
+    ("VX_W", 4, "contact velocity, wheel frame"),
+    ("VY_W", 4, ""),
+    ("SLIP_W", 4, "slip velocity omega r_e - v_x"),
+    ("DU_W", 4, "contact deflection rates"),
+    ("DV_W", 4, ""),
+    ("LANE_WORK", _WORK, "the four-point kernels' work array"),
+    ("L_IN", 16, "the steady-state lane kernels' inputs (tire.forces4_lanes)"),
+    ("L_OUT", 16, "and outputs"),
+    ("MOMENTS", 8, "M_z, M_y per wheel"),
+    ("RELAX_OUT", 3, "the relaxation lengths' lane kernel's outputs"),
+)
+W = named_indices("W", tuple((name, n) for name, n, _ in SCRATCH_BLOCKS))
+W_END = block_ends(W)
 #: Length of the work array :func:`plant_into` slices its per-wheel vectors from.
-SCRATCH = 112 + _WORK + 43
+SCRATCH = W.SIZE
 
 
 # Compiled without numba's reference counting (``_nrt=False``): every array here is a view of the caller's,
@@ -52,35 +86,35 @@ def plant_into(t, y, u, p, dy, out, scratch, outputs, tyres):
     vy = y[S.VY]
     r = y[S.YAW_RATE]
     n_m = layout.n_motors(p)
-    mf_in = scratch[0:4]
-    mf_out = scratch[4:6]
-    fxb = scratch[6:10]
-    fyb = scratch[10:14]
-    fhub = scratch[14:18]
-    hub_v = scratch[18:22]
-    fz = scratch[22:26]
-    fs = scratch[26:30]
-    wheel_torque = scratch[30:34]
-    f_tilt = scratch[34:38]  # the contact force's component along the road (tilted contact)
-    spring_rate = scratch[38:42]  # each corner's spring extension rate (the links' force pair works on it)
-    r_eff = scratch[52:56]  # effective rolling and loaded radius per wheel (tire.radii)
-    r_arm = scratch[56:60]
-    f_arb = scratch[46:50]
-    m_arb_axle = scratch[50:52]
-    lanes_in = scratch[60:76]  # the four wheels' Magic Formula inputs and forces (tire.forces4)
-    lanes_out = scratch[76:84]
-    cos_w = scratch[84:88]  # per wheel, from the first pass to the second
-    sin_w = scratch[88:92]
-    vx_w = scratch[92:96]
-    vy_w = scratch[96:100]
-    slip_w = scratch[100:104]
-    du_w = scratch[104:108]
-    dv_w = scratch[108:112]
-    lane_work = scratch[112:112 + _WORK]
-    l_in = scratch[112 + _WORK:128 + _WORK]  # the steady-state lane kernels' (tire.forces4_lanes)
-    l_out = scratch[128 + _WORK:144 + _WORK]
-    moments = scratch[144 + _WORK:152 + _WORK]  # M_z, M_y per wheel
-    relax_out = scratch[152 + _WORK:155 + _WORK]
+    mf_in = scratch[W.MF_IN:W_END.MF_IN]
+    mf_out = scratch[W.MF_OUT:W_END.MF_OUT]
+    fxb = scratch[W.FXB:W_END.FXB]
+    fyb = scratch[W.FYB:W_END.FYB]
+    fhub = scratch[W.FHUB:W_END.FHUB]
+    hub_v = scratch[W.HUB_V:W_END.HUB_V]
+    fz = scratch[W.FZ:W_END.FZ]
+    fs = scratch[W.FS:W_END.FS]
+    wheel_torque = scratch[W.WHEEL_TORQUE:W_END.WHEEL_TORQUE]
+    f_tilt = scratch[W.F_TILT:W_END.F_TILT]
+    spring_rate = scratch[W.SPRING_RATE:W_END.SPRING_RATE]
+    r_eff = scratch[W.R_EFF:W_END.R_EFF]
+    r_arm = scratch[W.R_ARM:W_END.R_ARM]
+    f_arb = scratch[W.F_ARB:W_END.F_ARB]
+    m_arb_axle = scratch[W.M_ARB_AXLE:W_END.M_ARB_AXLE]
+    lanes_in = scratch[W.LANES_IN:W_END.LANES_IN]
+    lanes_out = scratch[W.LANES_OUT:W_END.LANES_OUT]
+    cos_w = scratch[W.COS_W:W_END.COS_W]
+    sin_w = scratch[W.SIN_W:W_END.SIN_W]
+    vx_w = scratch[W.VX_W:W_END.VX_W]
+    vy_w = scratch[W.VY_W:W_END.VY_W]
+    slip_w = scratch[W.SLIP_W:W_END.SLIP_W]
+    du_w = scratch[W.DU_W:W_END.DU_W]
+    dv_w = scratch[W.DV_W:W_END.DV_W]
+    lane_work = scratch[W.LANE_WORK:W_END.LANE_WORK]
+    l_in = scratch[W.L_IN:W_END.L_IN]
+    l_out = scratch[W.L_OUT:W_END.L_OUT]
+    moments = scratch[W.MOMENTS:W_END.MOMENTS]
+    relax_out = scratch[W.RELAX_OUT:W_END.RELAX_OUT]
     mf_off = int(p[P.MF_OFF])
     coeffs = p[mf_off:]
     lane_coeffs = p[int(p[P.LANES_OFF]):]

@@ -39,3 +39,12 @@ def effective_road(p, track, s):
     zf, dzf = road_height(p, track, s + a)
     zb, dzb = road_height(p, track, s - a)
     return 0.5 * (zf + zb), 0.5 * (dzf + dzb), (zf - zb) / (2.0 * a)
+
+
+def pack_parameters(p, bp) -> None:
+    """The contact with the road in ``p``: how far ahead of the rear axle each wheel meets the profile, the
+    two-point follower's half spacing (0: the point follower) and whether the contact force is tilted."""
+    v, mech = bp.vehicle, bp.mechanisms
+    p[P.ROAD_AHEAD:P.ROAD_AHEAD + 4] = [v.wheelbase, v.wheelbase, 0.0, 0.0]
+    p[P.ENV_HALF] = 0.5 * mech.enveloping_spacing if mech.enveloping else 0.0
+    p[P.TILT] = 1.0 if mech.tilted_contact else 0.0

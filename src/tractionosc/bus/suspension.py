@@ -12,6 +12,9 @@ on the roll difference between body and axle, ``½ K (φ − φ_a)²``, with the
 from __future__ import annotations
 
 import numba as nb
+import numpy as np
+
+from ..params.schema import G
 
 from .layout import P, S
 
@@ -151,3 +154,28 @@ def link_force(p, w, fx, r_loaded, t_link):
     if tangent == 0.0 or p[P.WINDUP_STATE] < 0.5:
         return fx * tangent
     return (fx * (p[P.AS_HEIGHT] - r_loaded) - 0.5 * t_link) / p[P.AS_AHEAD]
+
+
+def pack_parameters(p, bp, geo, lay) -> None:
+    """The suspension's entries of ``p``: the spring points from the sprung CG, rates, dampers and static
+    preloads (each corner carries its axle's share of the sprung weight), each axle's kind (:class:`.layout.Layout`)
+    with its anti-roll bar and unsprung mass, and the rear links' anti-squat and the housing's wind-up."""
+    s, mech = bp.suspension, bp.mechanisms
+    p[P.SX:P.SX + 4] = [geo.a_s, geo.a_s, -geo.b_s, -geo.b_s]
+    p[P.SY:P.SY + 4] = [s.front_spring_track / 2, -s.front_spring_track / 2, s.rear_spring_track / 2,
+                        -s.rear_spring_track / 2]
+    p[P.K_SUSP:P.K_SUSP + 4] = [s.front_stiffness] * 2 + [s.rear_stiffness] * 2
+    p[P.C_SUSP:P.C_SUSP + 4] = [s.front_damping] * 2 + [s.rear_damping] * 2
+    p[P.FS0:P.FS0 + 4] = np.array([geo.sprung_front / 2] * 2 + [geo.sprung_rear / 2] * 2) * G
+    p[P.BEAM:P.BEAM + 2] = [1.0 if beam else 0.0 for beam in lay.beam]
+    p[P.ARB:P.ARB + 2] = s.front_antiroll_stiffness, s.rear_antiroll_stiffness
+    # unsprung: an independent axle's corner mass, or a beam's whole mass and roll inertia
+    p[P.M_U] = 2 * s.front_unsprung_mass if lay.beam[0] else s.front_unsprung_mass
+    p[P.M_U + 1] = s.rear_axle_mass if lay.beam[1] else s.rear_axle_mass / 2
+    p[P.I_U:P.I_U + 2] = s.front_axle_roll_inertia or 0.0, s.rear_axle_roll_inertia
+    p[P.AS_ON] = 1.0 if mech.anti_squat else 0.0
+    p[P.AS_BODY] = 1.0 if mech.drive_reaction == "body" else 0.0
+    p[P.AS_AHEAD], p[P.AS_HEIGHT] = mech.rear_instant_centre_ahead, mech.rear_instant_centre_height
+    p[P.WINDUP_STATE] = lay.windup_index
+    p[P.WINDUP_I], p[P.WINDUP_K], p[P.WINDUP_C] = (mech.rear_axle_pitch_inertia, mech.windup_stiffness,
+                                                 mech.windup_damping)

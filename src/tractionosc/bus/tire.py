@@ -29,6 +29,7 @@ import numba as nb
 from numba.core import types
 from numba.core.errors import TypingError
 from numba.extending import overload
+import numpy as np
 
 from ..laws.pacejka import mf6_lanes
 from ..laws.pacejka.mf6_lanes import mf6_relax
@@ -329,3 +330,42 @@ def radii(p, w, deflection):
     rho0 = p[P.RHO_FZ0]
     rd = rho / rho0 if rho0 > 0.0 else 0.0
     return r0 - rho0 * (p[P.DREFF] * math.atan(p[P.BREFF] * rd) + p[P.FREFF] * rd), r0 - rho
+
+
+def pack_parameters(p, bp, tyre) -> None:
+    """The tyres' and wheels' entries of ``p`` for the ``.tir`` file's data ``tyre`` (:func:`.build.tire_data`):
+    per wheel position its number of tyres (dual at an axle that has them), radial rate and damping, static load
+    (the spring's preload and the corner's unsprung weight: :func:`.chassis.pack_parameters` and
+    :func:`.suspension.pack_parameters` first), the wheel centre's longitudinal compliance, the wheel's inertia,
+    the mirrored side; the relaxation's and the slip's numerical floors; which kernel runs (MF 5.2 or the lanes)
+    and the load-dependent radii."""
+    t, s, nu, mech = bp.tire, bp.suspension, bp.numerics, bp.mechanisms
+    per_tyre = np.repeat([2.0 if bp.dual_tires(axle) else 1.0 for axle in ("front", "rear")], 2)
+    p[P.N_TIRES:P.N_TIRES + 4] = per_tyre
+    p[P.KT:P.KT + 4] = t.vertical_stiffness * per_tyre
+    p[P.CT:P.CT + 4] = t.vertical_damping * per_tyre
+    p[P.FZ0:P.FZ0 + 4] = p[P.FS0:P.FS0 + 4] + p[P.HUB_M:P.HUB_M + 4] * p[P.G]
+    p[P.HUB_K:P.HUB_K + 4] = t.longitudinal_stiffness * per_tyre
+    p[P.HUB_C:P.HUB_C + 4] = s.longitudinal_damping * per_tyre
+    p[P.J_WHEEL:P.J_WHEEL + 4] = [t.front_wheel_inertia] * 2 + [t.rear_wheel_inertia] * 2
+    p[P.R_ROLL] = t.rolling_radius
+    p[P.F_RR] = t.rolling_resistance
+    p[P.MIRROR:P.MIRROR + 4] = [0.0, 1.0, 0.0, 1.0] if tyre.side == "LEFT" else [1.0, 0.0, 1.0, 0.0]
+    p[P.SIGMA_MIN], p[P.KAPPA_LIM], p[P.TANALPHA_LIM] = (nu.relaxation_length_floor, nu.slip_windup_limit,
+                                                         nu.slip_angle_windup_limit)
+    p[P.C_LOWSPEED:P.C_LOWSPEED + 4] = t.low_speed_damping * per_tyre
+    p[P.V_DAMP] = nu.low_speed_damping_window
+    p[P.V_LOW] = nu.slip_speed_floor
+    p[P.MF_COMBINED] = 1.0 if tyre.combined else 0.0
+    # the MF 5.2 kernel of formulas.py where it suffices (forces alone: the calibrated twin's path, unchanged);
+    # the steady-state lane kernels for an MF 6.x file or where the moments enter
+    p[P.LANES_ON] = 1.0 if (tyre.mf6 or mech.tyre_moments) else 0.0
+    p[P.LANES_MF6] = 1.0 if tyre.mf6 else 0.0
+    p[P.MOMENTS_ON] = 1.0 if mech.tyre_moments else 0.0
+    p[P.INFLATION] = tyre.pressure
+    p[P.RADIUS_ON] = 1.0 if mech.load_dependent_radius else 0.0
+    p[P.R0] = t.unloaded_radius
+    p[P.BREFF], p[P.DREFF], p[P.FREFF] = tyre.radius[:3]
+    # the file's nominal deflection with the twin's own radial stiffness per tyre: ρ/ρ_Fz0 is then the spring's
+    # share of the load over FNOMIN, as in the file's fit
+    p[P.RHO_FZ0] = tyre.radius[3] / t.vertical_stiffness if tyre.radius[3] > 0 else 0.0
