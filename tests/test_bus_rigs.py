@@ -84,7 +84,7 @@ def test_drive_line_rings_as_the_two_inertia_oscillator(twin, wheel):
     err = res.relative_error()
     assert err["frequency_hz"] < 1e-4 and err["log_decrement"] < 1e-3
     if wheel == "free":  # the frequency the metric's band is built on (metrics.free_drive_line_frequency)
-        from tractionosc.studies.metrics import free_drive_line_frequency
+        from tractionosc.runs.metrics import free_drive_line_frequency
 
         delta = res.expected["log_decrement"]
         zeta = delta / math.hypot(2 * math.pi, delta)

@@ -273,7 +273,7 @@ def test_modal_table_names_the_rear_axle_hop():
 def test_a_spinning_wheel_frees_the_drive_line_mode():
     """Full spin (κ ≈ 2 at 2.5 s of max-accel-slip): the tyre no longer holds the wheel and the modal
     table shows the two-inertia drive line, f = sqrt(c_m (1/J_w + 1/(J_m i²)))/2π; gripping, it is lower."""
-    from tractionosc.studies.metrics import free_drive_line_frequency, grip_drive_line_frequency
+    from tractionosc.runs.metrics import free_drive_line_frequency, grip_drive_line_frequency
 
     rigid = BusTwin.from_scenario("max-accel-slip", overrides={"mechanisms.axle_windup": False})
     f_free = free_drive_line_frequency(rigid.p)

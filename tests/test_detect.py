@@ -307,7 +307,7 @@ def test_belt_onset_found_near_the_switch():
 
 @pytest.fixture(scope="module")
 def bus_run(tmp_path_factory):
-    from tractionosc.studies.runs import run_one
+    from tractionosc.runs.twin_run import run_one
     from tractionosc.simulate import write_netcdf
 
     run = run_one("turn-regen-ice")

@@ -16,8 +16,8 @@ ROOT = Path(tractionosc.__file__).parent
 REPORT_HELPERS = {"format_table", "format_optional", "driven_columns", "motor_of"}
 REPORT_TOOLS = ("tractionosc.io_utils", "tractionosc.errors")
 #: Packages whose work is running models: the report takes their results, not the packages.
-RUNNERS = ("simulate", "models", "integrators", "engine", "bus.twin", "bus.build", "bus.modes", "sweeps", "analysis",
-           "fatigue", "calibrate", "signals.detect", "signals.spectra")
+RUNNERS = ("simulate", "models", "integrators", "engine", "bus.twin", "bus.build", "bus.modes", "runs.twin_run", "sweeps",
+           "analysis", "fatigue", "calibrate", "signals.detect", "signals.spectra")
 
 
 def _module(path: Path, root: Path = ROOT) -> str:

@@ -79,7 +79,8 @@ def test_bad_targets_files_name_the_file_and_the_field(tmp_path, edit, needle):
 
 def test_features_are_the_numbers_of_the_papers_verdicts():
     """The target quantities and studies/paper.py's §6.2 checks measure the same thing (two implementations)."""
-    from tractionosc.studies import paper, runs
+    from tractionosc.runs import twin_run as runs
+    from tractionosc.studies import paper
 
     run = runs.run_one("straight-accel-dry", preset="ebus-18t")
     claim = paper.straight_accel_dry(run)
@@ -99,7 +100,7 @@ def test_calibrate_targets_recovers_a_frequency_made_by_the_twin(tmp_path):
     inertia does not move."""
     from tractionosc.params.schema import MECHANISMS_OFF
 
-    from tractionosc.studies import runs
+    from tractionosc.runs import twin_run as runs
     from tractionosc.studies.calibrate import calibrate_targets
 
     probe = FeatureTarget("p", "straight-accel-dry", "peak_frequency", "motor_torque.RL", 0, 1, 0.5, after=2.0)
@@ -138,7 +139,7 @@ def test_calibrated_preset_is_its_prior_with_the_fitted_values_only():
 
 
 def test_the_calibrated_bus_meets_the_papers_targets_better_than_its_prior():
-    from tractionosc.studies import runs
+    from tractionosc.runs import twin_run as runs
 
     tg = load_targets("klimov-2023")
     cost = {}

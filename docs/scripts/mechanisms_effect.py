@@ -10,7 +10,7 @@ import sys
 import numpy as np
 from scipy.signal import welch
 
-from tractionosc.studies.metrics import band_pass
+from tractionosc.runs.metrics import band_pass
 from tractionosc.studies.suppression import band_amplitude
 from tractionosc.bus.twin import BusTwin
 from tractionosc.params.schema import MECHANISMS_OFF

@@ -9,8 +9,8 @@ from pathlib import Path
 
 from ..bus.layout import WHEELS
 from ..studies.bus_study import SPECTRA_SCENARIO, BusStudy
-from ..studies.metrics import TORQUE_THRESHOLD
-from ..studies.runs import driven_columns, motor_of
+from ..runs.metrics import TORQUE_THRESHOLD
+from ..runs.columns import driven_columns, motor_of
 from .figures import pyplot, save_figure
 from .signal_figures import plot_psds
 

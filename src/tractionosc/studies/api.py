@@ -16,7 +16,7 @@ def scenario_zone_natures(id_or_path: str | Path, *, overrides: Mapping[str, Any
                           params_file: str | Path | None = None) -> list[dict]:
     """The §6.2 zones of a scenario's run, each with its nature and the evidence (:mod:`.zone_nature`: the
     signal's verdict, the closed-loop damping at the zone, the same run on a flat road)."""
-    from .runs import run_one
+    from ..runs.twin_run import run_one
     from .zone_nature import zone_natures
 
     run = run_one(id_or_path, overrides, params_file=params_file)

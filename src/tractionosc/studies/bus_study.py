@@ -10,7 +10,7 @@ from typing import Callable
 
 from .detector_checks import ZonePair, bus_metric_against_detector
 from .paper import Claim, claims, run_all, seed_study, welch_curves
-from .runs import Run
+from ..runs.twin_run import Run
 
 #: The default preset calibrated to the paper's reported measurements, shown beside it in the §6.2 table.
 CALIBRATED = "ebus-18t-calibrated"

@@ -59,7 +59,7 @@ def paper_calibration(targets: str = "klimov-2023", prior: str = "ebus-18t",
     """Each target of ``targets`` measured on ``prior`` and on ``calibrated``, and the values the calibration
     changed."""
     from ..params import load_parameters
-    from .runs import run_one
+    from ..runs.twin_run import run_one
     from .targets import evaluate, load_targets
 
     tg = load_targets(targets)

@@ -7,7 +7,7 @@ a recording.
 * :func:`belt_onset`: the Stribeck belt oscillator held at a stable belt speed, then switched at t₀
   into the falling branch, where its cycle grows (measurement noise added);
 * :func:`bus_metric_against_detector`: a bus twin run of a §6.1 scenario, its oscillation metric's
-  zones (1-s band RMS of the wheel torque above 300 N·m, :mod:`tractionosc.studies.metrics`) beside the
+  zones (1-s band RMS of the wheel torque above 300 N·m, :mod:`tractionosc.runs.metrics`) beside the
   zones of ``detect --min-amplitude`` on the same run file, with the metric's band and its level as
   an amplitude (√2 × 300 N·m) and no relative level — the same question asked two ways.
 """
@@ -104,9 +104,9 @@ class _Span:
 def bus_metric_against_detector(scenario: str = "turn-regen-ice", overrides=None,
                                 workdir: str | Path | None = None, run=None) -> list[ZonePair]:
     """Metric zones and detector zones of one run of ``scenario`` (see the module docstring); ``run``
-    (a :class:`tractionosc.studies.runs.Run`) reuses a run already made."""
-    from .metrics import TORQUE_THRESHOLD
-    from .runs import run_one
+    (a :class:`tractionosc.runs.twin_run.Run`) reuses a run already made."""
+    from ..runs.metrics import TORQUE_THRESHOLD
+    from ..runs.twin_run import run_one
     from ..signals.api import detect_file
     from ..simulate import write_netcdf
 

@@ -13,10 +13,11 @@ from typing import Callable
 import numpy as np
 
 from ..signals.spectra import coherence, dominant_frequency, welch
-from .metrics import SPEED_THRESHOLD
+from ..runs.metrics import SPEED_THRESHOLD
 from ..bus.layout import WHEELS
 from ..bus.modes import modes
-from .runs import Run, driven_columns, motor_of, run_one
+from ..runs.columns import driven_columns, motor_of
+from ..runs.twin_run import Run, run_one
 from ..bus.scenario import scenario_ids
 
 #: The paper's inner and outer rear wheels of its left turns (columns of the per-wheel arrays)

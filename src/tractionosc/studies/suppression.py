@@ -60,7 +60,7 @@ LINEARISE_AT = 5.0
 
 def band_amplitude(ds, band: tuple[float, float], after: float) -> np.ndarray:
     """√2 σ of each wheel's torque in ``band`` after ``after`` s (N·m, one per wheel)."""
-    from .metrics import band_pass
+    from ..runs.metrics import band_pass
 
     t = ds["time"].values
     fs = 1.0 / float(np.median(np.diff(t)))
@@ -122,7 +122,7 @@ def regen_zones_after(ds, settings, j: int, after: float, *, window: float = 1.0
     limiter's band; a zone counts when it is still open one window (1 s: the RMS's memory) after ``after``."""
     from scipy.ndimage import uniform_filter1d
 
-    from .metrics import band_pass
+    from ..runs.metrics import band_pass
 
     t = ds["time"].values
     fs = 1.0 / float(np.median(np.diff(t)))
@@ -177,7 +177,7 @@ def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None =
                params_file: str | None = None, t_end: float | None = None, baseline: Run | None = None,
                linearise: bool = True) -> tuple[list[dict[str, Any]], Run, Run]:
     """:func:`compare`'s rows and its two runs ``(rows, off, on)`` (the report draws them)."""
-    from .metrics import drive_band, oscillation_metric
+    from ..runs.metrics import drive_band, oscillation_metric
     from ..bus.modes import modes
 
     check_strategies([strategy])

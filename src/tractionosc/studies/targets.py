@@ -20,7 +20,7 @@ Quantities (the same numbers :mod:`tractionosc.studies.paper` computes for its �
 
 * ``peak_frequency`` — the dominant frequency (Hz) of the channel's Welch PSD (Δf 0.25 Hz) in ``band``;
 * ``band_rms_max`` / ``band_p2p_max`` — the largest 1 s band RMS / peak-to-peak of ``wheel_torque`` or
-  ``wheel_speed`` in the oscillation metric's band (:mod:`tractionosc.studies.metrics`); ``during = "turn"``
+  ``wheel_speed`` in the oscillation metric's band (:mod:`tractionosc.runs.metrics`); ``during = "turn"``
   keeps the samples with the road wheels steered beyond 0.05 rad (as the paper's turn claims do).
 
 Residual of a target: 0 inside its range; outside, the distance to the nearer end over ``tolerance`` (or
@@ -245,7 +245,7 @@ def series(ds, channel: str) -> np.ndarray:
 
 
 def feature(run, target: FeatureTarget) -> float:
-    """The value of ``target``'s quantity on ``run`` (a :class:`tractionosc.studies.runs.Run`)."""
+    """The value of ``target``'s quantity on ``run`` (a :class:`tractionosc.runs.twin_run.Run`)."""
     from ..signals.spectra import dominant_frequency
     from ..bus.layout import WHEELS
     from .paper import in_turn
@@ -284,7 +284,7 @@ def evaluate(targets: Targets, runs: Mapping[str, Any]) -> list[dict[str, Any]]:
 def scenario_features(args) -> list[float]:
     """One scenario's run and the values of the targets on it (a process-pool task: arguments in one tuple)."""
     sid, targets, overrides, params_file, preset = args
-    from .runs import run_one
+    from ..runs.twin_run import run_one
 
     run = run_one(sid, overrides, params_file=params_file, preset=preset)
     return [feature(run, tg) for tg in targets]

@@ -31,7 +31,7 @@ import numpy as np
 
 from ..signals.nature import classify
 from ..bus.layout import WHEELS
-from .metrics import band_pass
+from ..runs.metrics import band_pass
 from ..bus.modes import drive_damping, modes
 from ..bus.scenario import load_scenario
 
@@ -81,7 +81,7 @@ def zone_natures(sid, run, *, overrides=None, preset: str | None = None, params_
     """Rows ``{wheel, start_s, end_s, frequency_hz, nature, nature_evidence}`` for the zones of ``run`` (a
     :class:`.runs.Run` of scenario ``sid`` — an id or a file — with ``overrides``, ``preset`` and
     ``params_file``); ``smooth`` is the same run on a flat road, made here when not given."""
-    from .runs import run_one
+    from ..runs.twin_run import run_one
 
     if not run.metric.zones:
         return []

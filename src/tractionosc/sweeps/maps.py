@@ -82,7 +82,7 @@ def design_map(target: str, x: str, y: str, *, metric: str = "band_amplitude", s
     import xarray as xr
 
     from ..bus.layout import WHEELS
-    from ..studies.metrics import TORQUE_THRESHOLD
+    from ..runs.metrics import TORQUE_THRESHOLD
 
     if metric not in METRICS:
         raise UserInputError(f"unknown metric {metric!r}", field="--metric", allowed=", ".join(METRICS))

@@ -6,7 +6,7 @@ suppression strategies' gains included) or an oscillator run file (belt, tractio
 :mod:`.sweep_file` are read as such a study).
 
 A bus case reports, per driven wheel ``W``: ``band_amplitude_W`` (the largest 1 s band RMS of the wheel torque
-after the first second, N·m, in the band of the metric of :mod:`tractionosc.studies.metrics`) and ``zones_W`` (its
+after the first second, N·m, in the band of the metric of :mod:`tractionosc.runs.metrics`) and ``zones_W`` (its
 zones above 300 N·m for 0.5 s); ``damage_per_km_reducer_W`` and ``damage_per_km_shaft_W`` (Miner's damage per km
 of the run's ``[fatigue]`` components, :func:`tractionosc.fatigue.api.run_damage`; NaN on an undriven wheel);
 ``final_speed_kmh``; ``power_balance_residual``; and from the linearisation at
@@ -188,9 +188,9 @@ def evaluate_case(study: Study, index: int) -> dict[str, Any]:
 
 def _bus_row(study: Study, case: Mapping[str, Any]) -> dict[str, Any]:
     from ..bus.layout import WHEELS
-    from ..studies.metrics import drive_band, oscillation_metric
+    from ..runs.metrics import drive_band, oscillation_metric
     from ..bus.modes import drive_line_modes, modes
-    from ..studies.runs import driven_columns
+    from ..runs.columns import driven_columns
     from ..bus.twin import BusTwin
     from ..fatigue.api import RUN_COMPONENTS, run_damage
 

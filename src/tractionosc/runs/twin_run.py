@@ -1,28 +1,17 @@
 """A scenario run as the studies use it: the twin, its §9.1 dataset, its modal table and its oscillation metric.
 
-Shared by the paper's claims (:mod:`.paper`), the nature of its zones (:mod:`.zone_nature`), the targets, the
-detector checks and the report: each makes its runs here, none through another.
+Shared by the paper's claims (:mod:`tractionosc.studies.paper`), the nature of its zones
+(:mod:`tractionosc.studies.zone_nature`), the targets, the detector checks and the report's studies: each makes
+its runs here, none through another.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..bus.layout import WHEELS
 from .metrics import OscillationMetric, drive_band, oscillation_metric
 from ..bus.modes import modes
 from ..bus.twin import BusTwin
-
-
-def motor_of(ds, wheel: str) -> int:
-    """Column of the first motor that drives ``wheel`` in a run's per-motor arrays."""
-    return list(ds["motor_wheel"].values).index(wheel)
-
-
-def driven_columns(ds) -> list[int]:
-    """Wheel columns of the wheels that carry a motor in the run ``ds``."""
-    driven = set(ds["motor_wheel"].values)
-    return [i for i, w in enumerate(WHEELS) if w in driven]
 
 
 @dataclass
