@@ -12,6 +12,7 @@ import json
 import numpy as np
 import pytest
 
+from tractionosc.bus import controllers
 from tractionosc.bus.controllers import optional_names, parse_table, registry
 from tractionosc.bus.layout import MOTOR_COMMAND, S, U, signal
 from tractionosc.bus.scenario import load_scenario, parse_scenario
@@ -54,11 +55,16 @@ def _envelope(twin, j, omega_m, command):
 
 @pytest.mark.parametrize("name", sorted(registry()))
 def test_conformance(name):
+    check_conformance(name, CASES.get(name))
+
+
+def check_conformance(name, case):
     """Finite at standstill; the motor commands stay inside the envelope over random operating points (a sampled
     controller's unit ticking there); an optional controller with its pass-through settings changes nothing, and
-    switched off is not in the chain."""
-    sid, passive = CASES.get(name, ("straight-accel-dry", None))
-    twin = _twin(sid, {name: {}} if name in CASES else {})
+    switched off is not in the chain. ``case``: its line of :data:`CASES` (None for the driver and the
+    powertrain, which are always in the chain)."""
+    sid, passive = case if case is not None else ("straight-accel-dry", None)
+    twin = _twin(sid, {name: {}} if case is not None else {})
     assert name in twin.chain
     cm = twin.compiled()
     n = twin.layout.n_states
@@ -103,7 +109,7 @@ def test_conformance(name):
     off = _twin(sid, {name: False})
     assert name not in off.chain
     off_ds = off.run()
-    stateful = bool(registry()[name].STATES)
+    stateful = bool(controllers.registry()[name].STATES)  # the module's registry: a test may extend it
     if stateful:  # a run that ends at standstill (turn-regen-ice) may stop a sample earlier or later
         assert abs(quiet.sizes["time"] - off_ds.sizes["time"]) <= 2
     common = min(quiet.sizes["time"], off_ds.sizes["time"])

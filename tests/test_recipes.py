@@ -1,10 +1,10 @@
 """Issue 29, item 6: each recipe of docs/extending.md followed on a throwaway example, so that a recipe that goes
-stale fails here. The examples are registered for the test only (monkeypatch puts every table back).
+stale fails here. The examples are registered for the test only (monkeypatch puts every table back): a reader, a
+verb, a suppression strategy, an integration method (the page's own file) and a controller.
 
 Recipes followed elsewhere: a law — ``tests/test_law_contacts.py`` registers the page's ``UserCoulomb`` and the
-conformance test runs over every registered law; a controller — ``tests/test_bus_controllers.py`` refuses an
-optional controller without its conformance line; an integration method — ``tests/test_integrators.py`` runs
-every row of the table.
+conformance test runs over every registered law; ``tests/test_bus_controllers.py`` refuses an optional
+controller without its conformance line; ``tests/test_integrators.py`` runs every row of the table of methods.
 """
 
 from __future__ import annotations
@@ -168,3 +168,70 @@ def test_an_integration_method_is_one_file_and_one_row(method_from_the_page):
     assert list(ds.attrs["event_times"]) == pytest.approx([math.pi / 4], abs=1e-8)
     assert np.max(np.abs(ds.x.values - np.cos(2 * ds.time.values))) < 1e-7
     assert _files_touched("5. Adding an integration method") == 2
+
+
+# ---- a controller: one module, its schema, one test line -------------------------------------------------------
+PEDAL_CAP = '''"""A throwaway controller of the recipe: the motoring torque capped at a fraction of the pedal's."""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from pydantic import BaseModel
+
+from tractionosc.bus.layout import TRACTION_FACTOR, named_indices, n_motors, signal
+from tractionosc.params.fields import FROZEN
+
+
+class PedalCap(BaseModel):
+    model_config = FROZEN
+    fraction: float = 0.5
+
+
+NAME, ROLE, SECTION, Settings = "pedal_cap", "optional", None, PedalCap
+STATES = ()
+OUTPUTS = (("cap_factor", "", "1", "fraction of the motoring torque let through"),)
+Q = named_indices("PedalCapParameters", (("FRACTION", 1),))
+
+
+def parameter_block(settings, ctx):
+    q = np.zeros(Q.SIZE)
+    q[Q.FRACTION] = settings.fraction
+    return q
+
+
+@nb.njit(cache=False, inline="always")
+def control(t, y, p, c, x, o, u, dy, out):
+    f = p[c + Q.FRACTION]
+    for j in range(n_motors(p)):
+        k = signal(p, TRACTION_FACTOR, j)
+        u[k] = u[k] * f
+    out[o] = f
+'''
+
+
+@pytest.mark.slow
+def test_a_controller_is_one_module_and_passes_the_conformance(monkeypatch, tmp_path):
+    """The recipe's module, written outside the package and added to the registry: the one compiled chain runs
+    it (a module of its own name: the chain's compile cache keys on the module names it imports), and the
+    conformance test passes it with its one line — the driven wheels' torque changes with the cap on, and with
+    ``fraction = 1`` the run is bit for bit the run without it."""
+    import hashlib
+    import importlib
+
+    from tractionosc.bus import compiled, controllers
+
+    from .test_bus_controllers import check_conformance
+
+    name = f"pedal_cap_{hashlib.sha256(PEDAL_CAP.encode()).hexdigest()[:12]}"
+    (tmp_path / f"{name}.py").write_text(PEDAL_CAP, encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    module = importlib.import_module(name)
+    extended = {**controllers.registry(), module.NAME: module}
+    monkeypatch.setattr(controllers, "registry", lambda: extended)
+    compiled.compiled.cache_clear()
+    try:
+        assert "pedal_cap" in controllers.optional_names() and "pedal_cap" in controllers.kinds()
+        check_conformance("pedal_cap", ("straight-accel-dry", {"fraction": 1.0}))
+    finally:
+        compiled.compiled.cache_clear()
+    assert _files_touched("2. Adding a controller") == 2
