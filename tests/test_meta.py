@@ -122,11 +122,27 @@ def test_every_json_verb_prints_valid_json(cli, path, tmp_path):
 
 
 @pytest.mark.slow
-def test_reproduce_json(cli, tmp_path):
+def test_reproduce_json(cli, tmp_path, monkeypatch, reproduced):
+    """``reproduce --json`` prints the job's result; the job is the session's one run of it (``reproduced``, whose
+    report tests/test_reproduce.py reads), handed to the verb in place of a second run of several minutes: the
+    verb passes the folder and the processes asked for, and no progress display."""
+    from tractionosc import reproduce
+
+    done, _ = reproduced
+    asked = {}
+
+    def job(out, progress=None, processes=None):
+        asked.update(out=Path(out), progress=progress, processes=processes)
+        return done
+
+    monkeypatch.setattr(reproduce, "run_reproduce", job)
     args = [a.replace("{tmp}", str(tmp_path)) for a in JSON_RUNS[("reproduce",)]]
-    result = cli(*args, "--json")
+    result = cli(*args, "--processes", "1", "--json")
     assert result.code == 0, result.err
-    assert Path(json.loads(result.out)["summary"]).exists()
+    printed = json.loads(result.out)
+    assert printed["summary"] == str(done.summary) and Path(printed["summary"]).exists()
+    assert len(printed["figures"]) == len(done.figures) > 0
+    assert asked == {"out": tmp_path / "report", "progress": None, "processes": 1}
 
 
 def _modules():
