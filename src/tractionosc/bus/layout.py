@@ -57,7 +57,9 @@ def block_ends(enum: type[IntEnum]) -> type[IntEnum]:
     for key, count in enum.BLOCKS:
         index += count
         ends[key] = index
-    return IntEnum(f"{enum.__name__}_END", ends)
+    end = IntEnum(f"{enum.__name__}_END", ends)
+    end.__doc__ = f"One past the last index of each block of {enum.__name__}."
+    return end
 
 
 # name, length, unit, description: the single source of the fixed state list
