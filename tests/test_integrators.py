@@ -48,8 +48,9 @@ def test_the_loop_reads_the_tables_columns():
 
 def test_the_shipped_tableaux_meet_their_rows_order_conditions():
     """Butcher's order conditions against known orders: Dormand–Prince 5 with its embedded 4, classical RK4 4;
-    Heun's (explicit trapezoid) 2 and Kutta's 3 as references that are not methods of the table. A tableau whose
-    rows do not sum to its nodes is refused."""
+    Heun's (explicit trapezoid) 2 and Kutta's 3 as references that are not methods of the table; every row of the
+    table that is a tableau has the order and stages its conditions give. A tableau whose rows do not sum to its
+    nodes is refused."""
     from fractions import Fraction as F
 
     from tractionosc.integrators.steps import dopri5, rk4
@@ -58,7 +59,12 @@ def test_the_shipped_tableaux_meet_their_rows_order_conditions():
     dp = dopri5.TABLEAU
     assert (dp.order(), dp.order(dp.embedded_weights()), dp.fsal, dp.stages) == (5, 4, True, 5)
     assert (rk4.TABLEAU.order(), rk4.TABLEAU.fsal, rk4.TABLEAU.stages) == (4, False, 3)
-    assert (dopri5.METHOD.order, rk4.METHOD.order) == (5, 4)
+    import importlib
+
+    for row in METHODS:  # every row that is a tableau: its order column is what its conditions give
+        tableau = getattr(importlib.import_module(f"tractionosc.integrators.steps.{row.name}"), "TABLEAU", None)
+        if tableau is not None:
+            assert (tableau.order(), tableau.stages) == (row.order, row.stages), row.name
     heun = ExplicitTableau(c=(F(0), F(1)), a=((F(0), F(0)), (F(1), F(0))), b=(F(1, 2), F(1, 2)))
     kutta = ExplicitTableau(c=(F(0), F(1, 2), F(1)), a=((0, 0, 0), (F(1, 2), 0, 0), (-1, 2, 0)),
                             b=(F(1, 6), F(2, 3), F(1, 6)))

@@ -59,7 +59,11 @@ def loop_source() -> str:
     """The text appended to a generated model module. A stamp of the loop and of every module it imports heads
     it: numba's cache of a generated module does not notice changes in the modules it calls, so a changed
     helper must give the generated module a new name."""
-    header = f"# the integration loop, {source_stamp(loop.__name__)}\nimport numpy as np\n"
+    # the modules the methods' texts import are stamped too: a method's helper outside the loop's own imports
+    helpers = sorted({line.split()[1] for m in methods.METHODS for line in m.step.imports.splitlines()
+                      if line.startswith("from ")} - {loop.__name__})
+    stamp = " ".join(source_stamp(name) for name in (loop.__name__, *helpers))
+    header = f"# the integration loop, {stamp}\nimport numpy as np\n"
     return header + _columns() + _per_method(Path(loop.__file__).read_text(encoding="utf-8"))
 
 
