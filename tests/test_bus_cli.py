@@ -5,16 +5,21 @@ import json
 import pytest
 import xarray as xr
 
-from tractionosc.bus.scenario import scenario_ids
+from tractionosc.bus.scenario import paper_scenario_ids, scenario_ids
+
+PAPER = {"turn-accel-dry", "turn-accel-ice", "turn-regen-ice", "straight-accel-dry", "constant-pedal",
+         "accel-complex-brake", "max-accel-slip", "tcs-slip", "urban-route"}
+#: issue 25: where the drive has a torque reserve, and the tip-in / tip-out's steps
+SUPPRESSION = {"turn-part-pedal-dry", "straight-part-pedal", "tip-in-out-dry"}
 
 
 def test_scenarios_list_names_every_spec_scenario(cli):
     res = cli("scenarios", "list", "--json")
     assert res.code == 0
     ids = {row["id"] for row in json.loads(res.out)}
-    assert ids == {"turn-accel-dry", "turn-accel-ice", "turn-regen-ice", "straight-accel-dry", "constant-pedal",
-                   "accel-complex-brake", "max-accel-slip", "tcs-slip", "urban-route"}
+    assert ids == PAPER | SUPPRESSION
     assert set(scenario_ids()) == ids
+    assert set(paper_scenario_ids()) == PAPER  # the report's runs
     assert cli("scenarios", "list").code == 0
 
 

@@ -127,7 +127,7 @@ def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, d
                processes: int) -> ReproduceResult:
     from contextlib import nullcontext
 
-    from .bus.scenario import scenario_ids
+    from .bus.scenario import paper_scenario_ids
     from .io_utils import check_output_folder
     from .processes import SecondProcess
 
@@ -136,7 +136,7 @@ def _reproduce(outdir: str | Path, progress: Progress | None, specs: dict[str, d
     figdir = outdir / "figures"
     figdir.mkdir(parents=True, exist_ok=True)
     result = ReproduceResult(outdir=outdir)
-    total = len(LAWS) + len(shipped_tires()) + sum(label is not None for *_, label in SECTIONS) + 1 + len(scenario_ids())
+    total = len(LAWS) + len(shipped_tires()) + sum(label is not None for *_, label in SECTIONS) + 1 + len(paper_scenario_ids())
     done = 0
     ticking = threading.Lock()  # the second process's progress arrives on a thread of its own
 

@@ -105,6 +105,12 @@ def scenario_ids() -> list[str]:
     return sorted(p.name[:-5] for p in resources.files(SCENARIO_PACKAGE).iterdir() if p.name.endswith(".toml"))
 
 
+def paper_scenario_ids() -> list[str]:
+    """Ids of the shipped scenarios that reproduce a figure or table of the paper (``paper`` names it): the
+    report's §6.1 runs. The others (the part-pedal runs and the tip-in of issue 25) judge the strategies."""
+    return [sid for sid in scenario_ids() if load_scenario(sid).paper]
+
+
 def load_scenario(id_or_path: str | Path) -> Scenario:
     """A shipped scenario by id, or a scenario TOML file by path, parsed and checked."""
     name = str(id_or_path)

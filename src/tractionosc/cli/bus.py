@@ -97,15 +97,23 @@ def suppress(scenarios: Optional[List[str]] = typer.Argument(None, help="Bus sce
              t_end: Optional[float] = typer.Option(None, "--t-end", help="Override the end time (s)."),
              linearise: bool = typer.Option(True, "--linearise/--no-linearise", help="Add the linearised loop's "
                                             "drive-line damping and gain margin (5 s into each run)."),
+             natures: bool = typer.Option(True, "--natures/--no-natures", help="Add the figures by nature: the "
+                                          "zones' amplitude split into self-excited, forced and transient, the "
+                                          "least closed-loop drive-line and axle damping along each run, the ringing "
+                                          "after every torque step, the torque reserve taken and the headroom left "
+                                          "(each run also on a flat road)."),
              progress: bool = typer.Option(True, "--progress/--no-progress", help="Show a progress bar."),
              as_json: bool = typer.Option(False, "--json", help=JSON_HELP)) -> None:
     """Run each scenario with each suppression strategy off and on; print, per driven wheel, the 3-15 Hz band
     amplitude of the wheel torque off/on and its reduction, the oscillation zones, and the costs (final speed,
-    time to 30 km/h, stopping distance, energy, peak torque and torque rate)."""
+    time to 30 km/h, stopping distance, energy, peak torque and torque rate); then, by nature, the zones'
+    amplitude (self-excited, forced, transient), the damping along the run, the ringing after torque steps
+    (peak-to-peak, overshoot, 10 % settling time) and the torque reserve (docs/validation-suppression.md)."""
     from ..studies.api import suppress_scenarios
     from ..studies.suppression import STRATEGIES, table
 
-    kwargs = dict(overrides=key_values(set_, "--set"), params_file=params, t_end=t_end, linearise=linearise)
+    kwargs = dict(overrides=key_values(set_, "--set"), params_file=params, t_end=t_end, linearise=linearise,
+                  natures=natures)
     if progress and not as_json:
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 

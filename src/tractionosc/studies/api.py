@@ -25,10 +25,10 @@ def scenario_zone_natures(id_or_path: str | Path, *, overrides: Mapping[str, Any
 
 def suppress_scenarios(scenarios: list[str] | None = None, strategies: list[str] | None = None, *,
                        overrides: Mapping[str, Any] | None = None, params_file: str | Path | None = None,
-                       t_end: float | None = None, linearise: bool = True,
+                       t_end: float | None = None, linearise: bool = True, natures: bool = True,
                        progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
     """Each scenario (default: every shipped one) with each strategy (default: all) off and on: the rows of
-    :func:`.suppression.suppress`."""
+    :func:`.suppression.suppress` (``natures``: with the figures by nature, :func:`.suppression.by_nature`)."""
     from .suppression import STRATEGIES, check_strategies, suppress
 
     checks.positive_time(t_end)
@@ -39,4 +39,4 @@ def suppress_scenarios(scenarios: list[str] | None = None, strategies: list[str]
             raise UserInputError(f"no scenario named {sid!r}", field="SCENARIO",
                                  allowed="a scenario TOML file or one of " + ", ".join(scenario_ids()))
     return suppress(ids, chosen, overrides=overrides, params_file=str(params_file) if params_file else None,
-                    t_end=t_end, linearise=linearise, progress=progress)
+                    t_end=t_end, linearise=linearise, natures=natures, progress=progress)

@@ -18,7 +18,7 @@ from ..bus.layout import WHEELS
 from ..bus.modes import modes
 from ..runs.columns import driven_columns, motor_of
 from ..runs.twin_run import Run, run_one
-from ..bus.scenario import scenario_ids
+from ..bus.scenario import paper_scenario_ids
 
 #: The paper's inner and outer rear wheels of its left turns (columns of the per-wheel arrays)
 RL, RR = WHEELS.index("RL"), WHEELS.index("RR")
@@ -37,10 +37,10 @@ class Claim:
 
 def run_all(ids=None, progress: Callable[[str], None] | None = None, overrides=None, *,
             preset: str | None = None) -> dict[str, Run]:
-    """Run every scenario (or ``ids``) with ``overrides`` (``--set``), on ``preset`` instead of each scenario's if
+    """Run every scenario of the paper (or ``ids``) with ``overrides`` (``--set``), on ``preset`` instead of each scenario's if
     given; ``progress(id)`` is called after each."""
     runs = {}
-    for sid in ids or scenario_ids():
+    for sid in ids or paper_scenario_ids():
         runs[sid] = run_one(sid, overrides, preset=preset)
         if progress:
             progress(sid)

@@ -165,17 +165,19 @@ def check_strategies(names: Iterable[str]) -> list[str]:
 
 
 def compare(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None = None, params_file: str | None = None,
-            t_end: float | None = None, baseline: Run | None = None, linearise: bool = True) -> list[dict[str, Any]]:
+            t_end: float | None = None, baseline: Run | None = None, linearise: bool = True,
+            natures: bool = True) -> list[dict[str, Any]]:
     """The rows of ``strategy`` in scenario ``sid`` (one per driven wheel); ``overrides`` (``--set``) apply to both
     runs, the strategy's own on top; ``baseline`` reuses an off run made with the same overrides; ``linearise``
-    adds the linearised loop's figures (:func:`linearised`)."""
+    adds the linearised loop's figures (:func:`linearised`), ``natures`` the figures by nature
+    (:func:`by_nature`)."""
     return comparison(sid, strategy, overrides=overrides, params_file=params_file, t_end=t_end, baseline=baseline,
-                      linearise=linearise)[0]
+                      linearise=linearise, natures=natures)[0]
 
 
 def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None = None,
                params_file: str | None = None, t_end: float | None = None, baseline: Run | None = None,
-               linearise: bool = True) -> tuple[list[dict[str, Any]], Run, Run]:
+               linearise: bool = True, natures: bool = False) -> tuple[list[dict[str, Any]], Run, Run]:
     """:func:`compare`'s rows and its two runs ``(rows, off, on)`` (the report draws them)."""
     from ..runs.metrics import drive_band, oscillation_metric
     from ..bus.modes import modes
@@ -194,6 +196,8 @@ def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None =
         costs[k] = {"final_speed": float(r.ds["vx"].values[-1] * 3.6), "time_to_30": _time_to(r.ds, 30 / 3.6),
                     "battery_energy": battery_energy_kj(r.ds), **braking(r.ds)}
     linear = linearised(off, on, strategy) if linearise else {}
+    nature = {k: by_nature(sid, r, metric[k], {**user, **sets}, params_file, t_end)
+              for k, r, sets in (("off", off, off_set), ("on", on, on_set))} if natures else {}
     from ..fatigue.api import run_damage
 
     damage = {k: run_damage(r.ds, dict(r.twin.params.values.fatigue)) for k, r in (("off", off), ("on", on))}
@@ -226,8 +230,62 @@ def comparison(sid: str, strategy: str, *, overrides: Mapping[str, Any] | None =
             for k, r in (("off", off), ("on", on)):
                 row[f"regen_zones_after_{k}"] = regen_zones_after(r.ds, settings, j, first) if first is not None else 0
         row.update(linear)
+        for k in nature:
+            row.update({f"{key}_{k}": value for key, value in nature[k]["run"].items()})
+            row.update({f"{key}_{k}": value for key, value in nature[k]["wheels"][w].items()})
+            row.update({f"{key}_{k}": value for key, value in nature[k]["motors"][j].items()})
+        if nature:
+            row.update(ringing_summary(row))
         rows.append(row)
     return rows, off, on
+
+
+def by_nature(sid: str, run: Run, metric, overrides: Mapping[str, Any], params_file: str | None,
+              t_end: float | None) -> dict[str, Any]:
+    """One run's figures by nature (:mod:`.suppression_nature`): ``run`` (the least damping along it),
+    ``wheels`` (per driven wheel: the amplitude split by the nature of its zones, the record's verdict, the
+    ringing after each torque step) and ``motors`` (each motor's torque reserve)."""
+    from ..runs.metrics import band_pass
+    from ..runs.twin_run import Run as TwinRun
+    from . import suppression_nature as sn
+    from .zone_nature import zone_natures
+
+    ds = run.ds
+    flat = run.twin.scenario.road_profile == "flat"
+    smooth = run if flat else _run(sn.flat_scenario(sid), overrides, params_file, t_end)
+    zones = zone_natures(sid, TwinRun(run.twin, ds, metric, []), smooth=smooth)
+    damping = sn.least_damping(run.twin, float(ds.attrs["t_final"]))
+    t = ds["time"].values
+    x = band_pass(ds["wheel_torque"].values, metric.band, 1.0 / float(np.median(np.diff(t))))
+    driven = sorted(set(run.twin.layout.motor_wheels))
+    steps = sn.torque_steps(ds, driven)
+    wheels = {}
+    for w in driven:
+        record = sn.record_nature(ds, smooth.ds, metric.band, w, SETTLE, damping["least_drive_line_damping"])
+        wheels[w] = {**sn.nature_split(zones, x, t, w, SETTLE), "record_nature": record["nature"],
+                     "record_frequency": record["frequency_hz"], "rings": sn.ringing(ds, steps, w, BAND)}
+    motors = {j: sn.torque_reserve(run.twin, ds, j) for j in range(len(run.twin.layout.motor_wheels))}
+    return {"run": damping, "wheels": wheels, "motors": motors}
+
+
+def ringing_summary(row: dict[str, Any]) -> dict[str, Any]:
+    """The largest ringing of a row's steps off and on (peak-to-peak, settling time) and, step by step in
+    order, the share of the peak-to-peak the strategy removes (the off and on runs have the same driver's
+    steps; a re-grip is matched with the nearest of its kind)."""
+    out: dict[str, Any] = {}
+    for k in ("off", "on"):
+        rings = row.get(f"rings_{k}") or []
+        out[f"ring_peak_to_peak_{k}"] = max((r["peak_to_peak_Nm"] for r in rings), default=None)
+        settled = [r["settling_s"] for r in rings]
+        out[f"ring_settling_{k}"] = (None if any(s is None for s in settled) else max(settled, default=None))
+    reductions = []
+    for r in row.get("rings_off") or []:
+        same = [q for q in row.get("rings_on") or [] if q["kind"] == r["kind"]]
+        if same and r["peak_to_peak_Nm"] > 0:
+            q = min(same, key=lambda q: abs(q["t"] - r["t"]))
+            reductions.append(1.0 - q["peak_to_peak_Nm"] / r["peak_to_peak_Nm"])
+    out["ring_reduction_min"] = min(reductions, default=None)
+    return out
 
 
 def linearisation_time(*datasets) -> float:
@@ -255,7 +313,7 @@ def linearised(off: Run, on: Run, strategy: str) -> dict[str, Any]:
 
 def suppress(scenarios: Iterable[str], strategies: Iterable[str], *, overrides: Mapping[str, Any] | None = None,
              params_file: str | None = None, t_end: float | None = None, linearise: bool = True,
-             progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
+             natures: bool = True, progress: Callable[[str, str], None] | None = None) -> list[dict[str, Any]]:
     """Every scenario with every strategy off and on (:func:`compare`); ``progress(scenario, strategy)`` after each."""
     strategies = check_strategies(strategies)
     rows: list[dict[str, Any]] = []
@@ -265,7 +323,7 @@ def suppress(scenarios: Iterable[str], strategies: Iterable[str], *, overrides: 
             baseline = _run(sid, dict(overrides or {}), params_file, t_end)
         for strategy in strategies:
             rows += compare(sid, strategy, overrides=overrides, params_file=params_file, t_end=t_end,
-                            baseline=baseline, linearise=linearise)
+                            baseline=baseline, linearise=linearise, natures=natures)
             if progress:
                 progress(sid, strategy)
     return rows
@@ -299,6 +357,36 @@ def table(rows: list[dict[str, Any]]) -> list[str]:
         if r["strategy"] == "regen_limiter":
             lines[-1] += (f"  first zone {format_optional(r.get('first_confirmation'), '.2f')} s, regenerative-torque zones "
                           f"after it {r['regen_zones_after_off']}/{r['regen_zones_after_on']}")
+    if any("record_nature_off" in r for r in rows):
+        lines += [""] + nature_table(rows)
+    return lines
+
+
+def nature_table(rows: list[dict[str, Any]]) -> list[str]:
+    """The figures by nature (:func:`by_nature`) as text lines, off/on: zone amplitude per nature and the rest,
+    the record's verdict, the least drive-line and axle damping, the largest ringing after a step and its settling
+    time, the torque reserve taken (peak share) and the headroom left (least share)."""
+    short = {"self-excited": "self", "forced": "forced", "transient": "trans"}
+    lines = [f"{'scenario':<20} {'strategy':<16} {'wheel':<5} {'self-excited N*m':>16} {'forced N*m':>13} "
+             f"{'transient N*m':>13} {'outside N*m':>13} {'record':>13} {'drive zeta':>13} {'axle zeta':>13} "
+             f"{'ring p-p N*m':>13} {'settle s':>11} {'reserve %':>11} {'headroom %':>11}"]
+    for r in rows:
+        if "record_nature_off" not in r:
+            continue
+
+        def pair(key, spec, scale=1.0):
+            texts = [format_optional(None if v is None else v * scale, spec) for v in (r.get(f"{key}_off"), r.get(f"{key}_on"))]
+            # a rounded −0 is 0 (a motor a hair above its envelope while the current loop catches up)
+            return "/".join(t[1:] if t.startswith("-") and t.strip("-0.") == "" and t != "-" else t for t in texts)
+
+        lines.append(
+            f"{r['scenario']:<20} {r['strategy']:<16} {r['wheel']:<5} {pair('amplitude_self_excited', '.0f'):>16} "
+            f"{pair('amplitude_forced', '.0f'):>13} {pair('amplitude_transient', '.0f'):>13} "
+            f"{pair('amplitude_outside_zones', '.0f'):>13} "
+            f"{short[r['record_nature_off']] + '/' + short[r['record_nature_on']]:>13} "
+            f"{pair('least_drive_line_damping', '.3f'):>13} {pair('least_axle_damping', '.3f'):>13} "
+            f"{pair('ring_peak_to_peak', '.0f'):>13} {pair('ring_settling', '.2f'):>11} "
+            f"{pair('reserve_peak_share', '.1f', 100.0):>11} {pair('headroom_least_share', '.0f', 100.0):>11}")
     return lines
 
 

@@ -77,10 +77,41 @@ def verdict(signal_nature: str, damping: float | None, ratio: float, periods: fl
     return "forced"
 
 
+def interval_nature(ds, smooth_ds, band, w: int, start: float, end: float, damping: float | None,
+                    *, bands=None) -> dict:
+    """The verdict on wheel ``w``'s torque over ``[start, end]`` of run ``ds`` (module docstring): the signal's
+    nature at the interval's crossing frequency, ``damping`` (the least closed-loop drive-line damping ratio
+    there, found by the caller), and the same interval of ``smooth_ds``, the run on a flat road. ``bands`` are
+    the two runs' band-passed torques ``(t, x, fs, t_flat, x_flat)`` when the caller has them. Returns
+    ``{frequency_hz, nature, nature_evidence}``."""
+    if bands is None:
+        t, rough_x, fs = _band_passed(ds, band)
+        t_flat, flat_x, _ = _band_passed(smooth_ds, band)
+    else:
+        t, rough_x, fs, t_flat, flat_x = bands
+    f = crossing_frequency(rough_x[:, w], t, band, start, end)
+    a = int(np.searchsorted(t, start))
+    b = int(np.searchsorted(t, end, side="right"))
+    signal = classify(ds["wheel_torque"].values[:, w], fs, f, start=a, end=max(b, a + 1))
+    rough = _band_amplitude(rough_x[:, w], t, start, end)
+    flat_amp = _band_amplitude(flat_x[:, w], t_flat, start, end)
+    ratio = flat_amp / rough if rough > 0 else math.nan
+    evidence = {"signal": signal.nature, "signal_evidence": signal.evidence, "closed_loop_damping": damping,
+                "rough_road_amplitude_Nm": rough, "smooth_road_amplitude_Nm": flat_amp, "smooth_road_ratio": ratio,
+                "rule": "self-excited if a drive-line mode is undamped (zeta <= 0), or the signal's limit "
+                        f"cycle keeps >= {SURVIVES:g} of its amplitude on a flat road and outlasts a ring "
+                        f"({RING_PERIODS:g}/zeta periods); transient if it keeps its amplitude but is no longer, "
+                        "or the signal decays; else forced"}
+    periods = (end - start) * f
+    evidence["periods"] = periods
+    return {"frequency_hz": f, "nature": verdict(signal.nature, damping, ratio, periods), "nature_evidence": evidence}
+
+
 def zone_natures(sid, run, *, overrides=None, preset: str | None = None, params_file=None, smooth=None) -> list[dict]:
     """Rows ``{wheel, start_s, end_s, frequency_hz, nature, nature_evidence}`` for the zones of ``run`` (a
     :class:`.runs.Run` of scenario ``sid`` — an id or a file — with ``overrides``, ``preset`` and
-    ``params_file``); ``smooth`` is the same run on a flat road, made here when not given."""
+    ``params_file``); ``smooth`` is the same run on a flat road (anything with its dataset as ``ds``), made here
+    when not given."""
     from ..runs.twin_run import run_one
 
     if not run.metric.zones:
@@ -89,28 +120,10 @@ def zone_natures(sid, run, *, overrides=None, preset: str | None = None, params_
         smooth = run_one(dataclasses.replace(load_scenario(sid), road_profile="flat"), overrides, preset=preset,
                          params_file=params_file)
     band = run.metric.band
-    t, rough_x, fs = _band_passed(run.ds, band)
-    t_flat, flat_x, _ = _band_passed(smooth.ds, band)
+    bands = (*_band_passed(run.ds, band), *_band_passed(smooth.ds, band)[:2])
     rows = []
     for z in run.metric.zones:
-        w = WHEELS.index(z.wheel)
-        f = crossing_frequency(rough_x[:, w], t, band, z.start, z.end)
-        a = int(np.searchsorted(t, z.start))
-        b = int(np.searchsorted(t, z.end, side="right"))
-        signal = classify(run.ds["wheel_torque"].values[:, w], fs, f, start=a, end=max(b, a + 1))
         damping = drive_damping(modes(run.twin, 0.5 * (z.start + z.end), closed_loop=True))
-        rough = _band_amplitude(rough_x[:, w], t, z.start, z.end)
-        flat_amp = _band_amplitude(flat_x[:, w], t_flat, z.start, z.end)
-        ratio = flat_amp / rough if rough > 0 else math.nan
-        evidence = {"signal": signal.nature, "signal_evidence": signal.evidence, "closed_loop_damping": damping,
-                    "rough_road_amplitude_Nm": rough, "smooth_road_amplitude_Nm": flat_amp, "smooth_road_ratio": ratio,
-                    "rule": "self-excited if a drive-line mode is undamped (zeta <= 0), or the signal's limit "
-                            f"cycle keeps >= {SURVIVES:g} of its amplitude on a flat road and outlasts a ring "
-                            f"({RING_PERIODS:g}/zeta periods); transient if it keeps its amplitude but is no longer, "
-                            "or the signal decays; else forced"}
-        periods = (z.end - z.start) * f
-        evidence["periods"] = periods
-        rows.append({"wheel": z.wheel, "start_s": z.start, "end_s": z.end, "frequency_hz": f,
-                     "nature": verdict(signal.nature, damping, ratio, periods), "nature_evidence": evidence})
+        found = interval_nature(run.ds, smooth.ds, band, WHEELS.index(z.wheel), z.start, z.end, damping, bands=bands)
+        rows.append({"wheel": z.wheel, "start_s": z.start, "end_s": z.end, **found})
     return rows
-
