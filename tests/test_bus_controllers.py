@@ -25,6 +25,7 @@ CASES = {
     "speed_limiter": ("straight-accel-dry", {"max_speed": "60 m/s"}),  # the run stays below 59 m/s
     "active_damping": ("turn-accel-dry", {"gain": 0.0}),
     "regen_limiter": ("turn-regen-ice", {"min_amplitude": "1e6 rad/s"}),  # never confirms a zone
+    "driver_response": ("urban-route", {"response_time": 0.0}),  # no lag: the PI's pedals as they are
 }
 
 

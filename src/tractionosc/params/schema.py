@@ -335,6 +335,9 @@ class Driver(BaseModel):
     max_steer: float = quantity("angle", "largest road-wheel steer angle", gt=0, lt=1.2)
     lookahead_min: float = quantity("length", "pure-pursuit look-ahead at low speed", gt=0)
     lookahead_time: float = quantity("time", "pure-pursuit look-ahead time (look-ahead = time x speed)", ge=0)
+    response_time: float = quantity("time", "speed mode: first-order lag from the speed-following PI's pedal and "
+                                    "brake commands to the pedals (the driver's neuromuscular response; 0: none)",
+                                    default=0.2, ge=0, le=5)
 
 
 class FatigueComponent(BaseModel):

@@ -11,6 +11,8 @@ defines
   schema of its parameters (what its ``[controllers.NAME]`` table may give), or None;
 * ``STATES``, ``OUTPUTS`` — ``(name, per, unit, description)`` with ``per`` ``""`` (one value) or
   ``"motor"`` (one per motor);
+* ``auto(bp, scenario)`` — optional: True chooses the controller without a ``[controllers]`` line (the
+  driver's response lag chooses itself in speed mode);
 * ``parameter_block(settings, ctx)`` — its block of the parameter vector (a NumPy array);
 * ``control(t, y, p, c, x, o, u, dy, out)`` — numba-compiled: reads the state ``y`` (ideal sensors), the
   parameters (its own block at ``p[c:]``) and the signals so far; writes signals, the rates of its own states
@@ -129,10 +131,14 @@ def _settings(module: ModuleType, bp, table: Mapping[str, Any] | None, source: s
 def chain(bp, scenario) -> list[Choice]:
     """The controllers of a run in chain order: the driver, the optional ones the scenario's ``[controllers]``
     chooses (``name = true`` or a table of settings, which enables it unless the table says ``enabled = false``;
-    a controller whose preset section says ``enabled = true`` is chosen unless the table switches it off), the
-    powertrain."""
+    a controller whose preset section says ``enabled = true``, or whose module's ``auto(bp, scenario)`` says so —
+    those first —, is chosen unless the table switches it off), the powertrain."""
     reg = registry()
     table = dict(getattr(scenario, "controllers", {}) or {})
+    for name in reversed(optional_names()):  # those that choose themselves go first: they shape the driver's output
+        auto = getattr(reg[name], "auto", None)
+        if name not in table and auto is not None and auto(bp, scenario):
+            table = {name: {}, **table}
     for name in optional_names():
         section = reg[name].SECTION
         if name not in table and section and getattr(getattr(bp, section), "enabled", False):
