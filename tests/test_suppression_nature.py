@@ -9,6 +9,7 @@ import pytest
 import xarray as xr
 
 from tractionosc.studies import suppression_nature as sn
+from tractionosc.studies.torque_steps import torque_steps
 
 FS = 200.0
 
@@ -41,7 +42,7 @@ def test_a_second_order_ring_has_the_textbook_overshoot_and_settling_time(zeta):
     pedal = np.where(t < 2.0, 0.2, 0.8)
     torque = second_order_step(t, 2.0, 1000.0, 4000.0, zeta, f_n)
     ds = _dataset(t, torque, pedal)
-    steps = sn.torque_steps(ds, [2, 3])
+    steps = torque_steps(ds, [2, 3])
     assert [(s.kind, s.end) for s in steps] == [("tip-in", pytest.approx(2.0, abs=1 / FS))]
     (ring,) = sn.ringing(ds, steps, 2, (3.0, 15.0))
     assert ring["step_Nm"] == pytest.approx(4000.0, rel=1e-2)  # the final value: the mean of the window's second half
@@ -59,7 +60,7 @@ def test_more_damping_less_ringing_peak_to_peak():
     t = np.arange(0, 6, 1 / FS)
     pedal = np.where(t < 2.0, 0.2, 0.8)
     p2p = [sn.ringing(_dataset(t, second_order_step(t, 2.0, 0.0, 4000.0, z, 7.0), pedal),
-                      sn.torque_steps(_dataset(t, t * 0, pedal), [2]), 2, (3.0, 15.0))[0]["peak_to_peak_Nm"]
+                      torque_steps(_dataset(t, t * 0, pedal), [2]), 2, (3.0, 15.0))[0]["peak_to_peak_Nm"]
            for z in (0.05, 0.2, 0.7)]
     assert p2p[0] > p2p[1] > p2p[2]
 
@@ -71,7 +72,7 @@ def test_steps_are_pedal_ramps_and_re_grips():
     slip = np.zeros((t.size, 4))
     slip[(t > 1.5) & (t < 2.5), 3] = 0.4  # spins for 1 s, grips at 2.5 s
     slip[(t > 3.0) & (t < 3.1), 2] = 0.4  # 0.1 s of spin: no re-grip
-    steps = sn.torque_steps(_dataset(t, t * 0, pedal, brake, slip), [2, 3])
+    steps = torque_steps(_dataset(t, t * 0, pedal, brake, slip), [2, 3])
     assert [(s.kind, round(s.end, 2), s.wheel) for s in steps] == [
         ("tip-in", 1.1, None), ("re-grip", 2.5, 3), ("tip-out", 4.5, None), ("brake applied", 6.3, None)]
 
@@ -108,3 +109,17 @@ def test_the_tip_in_on_the_twin_reports_by_nature():
         assert row["reserve_peak_share_off"] < 0.01
         assert 0.0 < row["headroom_least_share_off"] < 0.25
         assert row["least_drive_line_damping_off"] > 0.0 and row["least_axle_damping_off"] > 0.0
+
+
+def test_a_ring_is_counted_from_the_re_grip_that_rang_it():
+    """max-accel-slip with active damping: the rear wheels re-grip at about 7 s after 6.5 s of spin; the zone
+    around it survives a flat road and its envelope looks like a limit cycle, but it lasts fewer periods after
+    the re-grip than a ring of the damped mode (zeta 0.19) — transient, not self-excited."""
+    from tractionosc.runs.twin_run import run_one
+    from tractionosc.studies.zone_nature import zone_natures
+
+    run = run_one("max-accel-slip", {"active_damping.enabled": True})
+    zones = zone_natures("max-accel-slip", run, overrides={"active_damping.enabled": True})
+    assert zones and {z["nature"] for z in zones} == {"transient"}
+    for z in zones:
+        assert z["start_s"] < z["nature_evidence"]["counted_from_s"] < z["end_s"]  # the re-grip, inside the zone

@@ -248,6 +248,7 @@ def by_nature(sid: str, run: Run, metric, overrides: Mapping[str, Any], params_f
     from ..runs.metrics import band_pass
     from ..runs.twin_run import Run as TwinRun
     from . import suppression_nature as sn
+    from .torque_steps import torque_steps
     from .zone_nature import zone_natures
 
     ds = run.ds
@@ -258,7 +259,7 @@ def by_nature(sid: str, run: Run, metric, overrides: Mapping[str, Any], params_f
     t = ds["time"].values
     x = band_pass(ds["wheel_torque"].values, metric.band, 1.0 / float(np.median(np.diff(t))))
     driven = sorted(set(run.twin.layout.motor_wheels))
-    steps = sn.torque_steps(ds, driven)
+    steps = torque_steps(ds, driven)
     wheels = {}
     for w in driven:
         record = sn.record_nature(ds, smooth.ds, metric.band, w, SETTLE, damping["least_drive_line_damping"])

@@ -13,10 +13,8 @@ module measures each of these on one run of a comparison (:func:`.suppression.co
 * **damping along the run** (:func:`least_damping`): the least damping ratio of the closed loop's drive-line and
   axle modes (:func:`.modes.damping_along`, plant and control unit linearised at the run's state) at
   ``points`` times spread over the run.
-* **ringing after torque steps** (:func:`torque_steps`, :func:`ringing`): a step is the end of a pedal ramp that
-  moves the pedal or the brake pedal by at least :data:`STEP_PEDAL` (tip-in, tip-out, brake applied, released),
-  or a re-grip — the wheel's slip falling below :data:`GRIP_SLIP` after at least :data:`SPIN_TIME` s above
-  :data:`SPIN_SLIP`. After each, over :data:`RING_WINDOW` s (cut at the next step and the run's end): the
+* **ringing after torque steps** (:func:`.torque_steps.torque_steps`, :func:`ringing`): after each step (a pedal
+  ramp's end, a re-grip), over :data:`RING_WINDOW` s (cut at the next step and the run's end): the
   peak-to-peak of the 3–15 Hz band-passed wheel torque (the band of :data:`.suppression.BAND`, zero-phase as
   everywhere); the step ``ΔT`` (mean wheel torque over the window's second half against the mean over
   :data:`BEFORE` s before the ramp began); the overshoot beyond the final value in the step's direction, as a
@@ -40,18 +38,14 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from ..bus.layout import WHEELS
+from .torque_steps import Step, ramps
 
 NATURES = ("self-excited", "forced", "transient")
-#: A pedal ramp that moves the pedal by at least this much is a torque step.
-STEP_PEDAL = 0.2
-#: A re-grip: slip above SPIN_SLIP for at least SPIN_TIME s, then below GRIP_SLIP.
-SPIN_SLIP, SPIN_TIME, GRIP_SLIP = 0.15, 0.2, 0.05
 #: Seconds after a step over which its ringing is measured, and before its ramp over which the torque before it is.
 RING_WINDOW, BEFORE = 1.0, 0.3
 #: The settling band, as a share of the step.
@@ -63,17 +57,6 @@ RESERVE_CUTOFF = 1.5
 RESERVE_AFTER_RAMP = 1.0
 #: How many times along a run the closed loop is linearised.
 DAMPING_POINTS = 6
-
-
-@dataclass(frozen=True)
-class Step:
-    """A torque step: the ramp's start and end (s), what made it, and the wheel for a re-grip (None: every
-    driven wheel)."""
-
-    start: float
-    end: float
-    kind: str
-    wheel: int | None = None
 
 
 def _fs(t: np.ndarray) -> float:
@@ -125,36 +108,6 @@ def least_damping(twin, t_final: float, points: int = DAMPING_POINTS) -> dict[st
         zeta, freq, at = min(found) if found else (None, None, None)
         out[f"least_{kind}_damping"], out[f"least_{kind}_frequency"], out[f"least_{kind}_at"] = zeta, freq, at
     return out
-
-
-def _ramps(signal: np.ndarray, t: np.ndarray) -> list[tuple[float, float, float]]:
-    """``(start, end, change)`` of each maximal run of samples where ``signal`` changes."""
-    moving = np.abs(np.diff(signal)) > 1e-9
-    edges = np.flatnonzero(np.diff(np.r_[0, moving.astype(int), 0]))
-    return [(float(t[a]), float(t[b]), float(signal[b] - signal[a])) for a, b in zip(edges[::2], edges[1::2])]
-
-
-def torque_steps(ds, driven: list[int]) -> list[Step]:
-    """The run's torque steps (module docstring), in time order."""
-    t = ds["time"].values
-    steps = []
-    for name, up, down in (("pedal", "tip-in", "tip-out"), ("brake_pedal", "brake applied", "brake released")):
-        for start, end, change in _ramps(ds[name].values, t):
-            if abs(change) >= STEP_PEDAL:
-                steps.append(Step(start, end, up if change > 0 else down))
-    slip = ds["slip"].values
-    fs = _fs(t)
-    for w in driven:
-        spinning = np.abs(slip[:, w]) > SPIN_SLIP
-        edges = np.flatnonzero(np.diff(np.r_[0, spinning.astype(int), 0]))
-        for a, b in zip(edges[::2], edges[1::2]):
-            if (b - a) / fs < SPIN_TIME:
-                continue
-            below = np.flatnonzero(np.abs(slip[b:, w]) < GRIP_SLIP)
-            if below.size:
-                at = float(t[b + below[0]])
-                steps.append(Step(at, at, "re-grip", w))
-    return sorted(steps, key=lambda s: s.end)
 
 
 def ringing(ds, steps: list[Step], w: int, band) -> list[dict[str, Any]]:
@@ -212,7 +165,7 @@ def torque_reserve(twin, ds, j: int) -> dict[str, float]:
     fs = _fs(t)
     smooth = sosfiltfilt(butter(2, RESERVE_CUTOFF, fs=fs, output="sos"), gap) if t.size > 15 else gap
     pressed = (pedal > 0.0) & (t >= t[0] + RESERVE_AFTER_RAMP)
-    for start, end, _ in _ramps(pedal, t):
+    for start, end, _ in ramps(pedal, t):
         pressed &= ~((t >= start) & (t <= end + RESERVE_AFTER_RAMP))
     reserve = np.maximum(smooth[pressed], 0.0)
     if not reserve.size:

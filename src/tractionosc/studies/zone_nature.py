@@ -16,8 +16,9 @@ For every §6.2 zone of a run (:func:`.metrics.oscillation_metric`) three pieces
 The verdict: ``self-excited`` when a drive-line mode is undamped at the zone (ζ ≤ 0), or when the
 oscillation survives the smooth road (ratio ≥ :data:`SURVIVES`), the signal says self-excited and it lasts
 longer than a ring of the damped mode could (:data:`RING_PERIODS` / ζ periods: a ring falls by e every
-1/(2πζ) periods, so from its peak to the zone's level in about 0.4/ζ) — a limit cycle of a mode that is damped in
-the small, hard excitation; ``transient`` when it survives the smooth road but is no longer than that (the
+1/(2πζ) periods, so from its peak to the zone's level in about 0.4/ζ; the periods are counted from the last torque
+step inside the zone, :mod:`.torque_steps`, a re-grip or a pedal ramp's end) — a limit cycle of a mode that is
+damped in the small, hard excitation; ``transient`` when it survives the smooth road but is no longer than that (the
 manoeuvre's own step, e.g. the torque reversal of a regenerative brake, rings the damped drive line), or when
 the signal decays; else ``forced`` (it goes with the road). The evidence holds every number.
 """
@@ -78,12 +79,14 @@ def verdict(signal_nature: str, damping: float | None, ratio: float, periods: fl
 
 
 def interval_nature(ds, smooth_ds, band, w: int, start: float, end: float, damping: float | None,
-                    *, bands=None) -> dict:
+                    *, bands=None, steps=None) -> dict:
     """The verdict on wheel ``w``'s torque over ``[start, end]`` of run ``ds`` (module docstring): the signal's
     nature at the interval's crossing frequency, ``damping`` (the least closed-loop drive-line damping ratio
     there, found by the caller), and the same interval of ``smooth_ds``, the run on a flat road. ``bands`` are
-    the two runs' band-passed torques ``(t, x, fs, t_flat, x_flat)`` when the caller has them. Returns
-    ``{frequency_hz, nature, nature_evidence}``."""
+    the two runs' band-passed torques ``(t, x, fs, t_flat, x_flat)`` when the caller has them; ``steps`` the
+    run's torque steps (:func:`.torque_steps.torque_steps`, found here when not given): a ring is counted from
+    the last step that ended inside the interval (a re-grip rings the drive line for as long as a ring lasts
+    after it, however long the slip before it). Returns ``{frequency_hz, nature, nature_evidence}``."""
     if bands is None:
         t, rough_x, fs = _band_passed(ds, band)
         t_flat, flat_x, _ = _band_passed(smooth_ds, band)
@@ -102,8 +105,14 @@ def interval_nature(ds, smooth_ds, band, w: int, start: float, end: float, dampi
                         f"cycle keeps >= {SURVIVES:g} of its amplitude on a flat road and outlasts a ring "
                         f"({RING_PERIODS:g}/zeta periods); transient if it keeps its amplitude but is no longer, "
                         "or the signal decays; else forced"}
-    periods = (end - start) * f
+    if steps is None:
+        from .torque_steps import torque_steps
+
+        steps = torque_steps(ds, [w])
+    since = max([start] + [s.end for s in steps if s.wheel in (None, w) and start < s.end < end])
+    periods = (end - since) * f
     evidence["periods"] = periods
+    evidence["counted_from_s"] = since
     return {"frequency_hz": f, "nature": verdict(signal.nature, damping, ratio, periods), "nature_evidence": evidence}
 
 
@@ -121,9 +130,13 @@ def zone_natures(sid, run, *, overrides=None, preset: str | None = None, params_
                          params_file=params_file)
     band = run.metric.band
     bands = (*_band_passed(run.ds, band), *_band_passed(smooth.ds, band)[:2])
+    from .torque_steps import torque_steps
+
+    steps = torque_steps(run.ds, sorted(set(run.twin.layout.motor_wheels)))
     rows = []
     for z in run.metric.zones:
         damping = drive_damping(modes(run.twin, 0.5 * (z.start + z.end), closed_loop=True))
-        found = interval_nature(run.ds, smooth.ds, band, WHEELS.index(z.wheel), z.start, z.end, damping, bands=bands)
+        found = interval_nature(run.ds, smooth.ds, band, WHEELS.index(z.wheel), z.start, z.end, damping,
+                                bands=bands, steps=steps)
         rows.append({"wheel": z.wheel, "start_s": z.start, "end_s": z.end, **found})
     return rows
