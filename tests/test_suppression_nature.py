@@ -123,3 +123,32 @@ def test_a_ring_is_counted_from_the_re_grip_that_rang_it():
     assert zones and {z["nature"] for z in zones} == {"transient"}
     for z in zones:
         assert z["start_s"] < z["nature_evidence"]["counted_from_s"] < z["end_s"]  # the re-grip, inside the zone
+
+
+@pytest.mark.parametrize("sid", ["straight-part-pedal", "turn-part-pedal-dry"])
+def test_the_inertia_decoupling_cuts_the_forced_response_where_the_drive_has_headroom(sid):
+    """Issue 25's part-pedal target (>= 80 % less 3-15 Hz wheel torque, <= 1 % final-speed loss), measured:
+    straight-part-pedal 86 / 87 %, turn-part-pedal-dry 86 / 78 % (the outer wheel short of it), -0.0 / -0.1 %;
+    active damping alone 57-59 % and 52-60 %."""
+    from tractionosc.studies.suppression import compare
+
+    rows = compare(sid, "inertia_decoupling", linearise=False, natures=False)
+    damper = compare(sid, "active_damping", linearise=False, natures=False)
+    assert min(r["reduction"] for r in rows) > max(r["reduction"] for r in damper)
+    assert max(r["reduction"] for r in rows) >= 0.80
+    if sid == "straight-part-pedal":
+        assert min(r["reduction"] for r in rows) >= 0.80
+    assert rows[0]["final_speed_on"] >= 0.99 * rows[0]["final_speed_off"]
+
+
+def test_the_decoupling_stands_down_where_the_tyre_does_not_hold_the_wheel():
+    """tcs-slip, 5 s in, the PI slip controller regulating on snow: with the decoupling in full whatever the slip
+    the closed loop's drive-line mode is undamped; the slip gate keeps it damped."""
+    from tractionosc.bus.modes import drive_damping, modes
+    from tractionosc.bus.twin import BusTwin
+
+    on = {"active_damping.enabled": True, "active_damping.inertia_compensation": True}
+    gated = BusTwin.from_scenario("tcs-slip", overrides=on)
+    ungated = BusTwin.from_scenario("tcs-slip", overrides={**on, "active_damping.feedforward_slip": 0.5})
+    assert drive_damping(modes(ungated, 5.0, closed_loop=True, top=8)) < 0.0
+    assert drive_damping(modes(gated, 5.0, closed_loop=True, top=8)) > 0.1

@@ -88,9 +88,10 @@ def nature(scenario: str = typer.Argument(..., help="Bus scenario id or scenario
 @app.command()
 def suppress(scenarios: Optional[List[str]] = typer.Argument(None, help="Bus scenario ids or files (default: every "
                                                                        "shipped scenario)."),
-             strategy: List[str] = typer.Option([], "--strategy", help="active_damping, regen_limiter or "
-                                                "traction_control (the PI slip controller against the threshold "
-                                                "map); repeatable (default: all)."),
+             strategy: List[str] = typer.Option([], "--strategy", help="active_damping, inertia_decoupling "
+                                                "(active damping with the rotor following the wheel), "
+                                                "regen_limiter or traction_control (the PI slip controller against "
+                                                "the threshold map); repeatable (default: all)."),
              set_: List[str] = typer.Option([], "--set", help="Override a parameter KEY=VALUE in both runs (units "
                                                               "allowed), repeatable."),
              params: Optional[Path] = typer.Option(None, "--params", help=PARAMS_HELP),

@@ -304,6 +304,22 @@ class ActiveDamping(BaseModel):
     band_low: float = quantity("frequency", "wheel_speed signal: low edge of its band-pass", default=2.0, gt=0)
     band_high: float = quantity("frequency", "wheel_speed signal: high edge of its band-pass", default=30.0, gt=0)
     max_torque: float = quantity("torque", "largest correction at the wheel (either sign)", default=3000.0, gt=0)
+    inertia_compensation: bool = Field(False, description="add the rotor-inertia decoupling J_r i dw_w/dt at the "
+                                       "rotor (the wheel-speed sensor differentiated in [feedforward_low, "
+                                       "feedforward_high]): the rotor follows the wheel's road-driven speed "
+                                       "changes, so the shaft does not carry them (issue 25)")
+    feedforward_low: float = quantity("frequency", "inertia compensation: low edge of the differentiated band (no "
+                                      "correction from the bus's own acceleration)", default=1.0, gt=0)
+    feedforward_high: float = quantity("frequency", "inertia compensation: high edge of the band", default=60.0,
+                                       gt=0)
+    feedforward_max: float = quantity("torque", "inertia compensation: largest correction, at the wheel (either "
+                                      "sign)", default=5000.0, gt=0)
+    feedforward_share: float = quantity("dimensionless", "inertia compensation: the share of the rotor's inertia "
+                                        "compensated (1: the rotor follows the wheel exactly)", default=1.0, gt=0,
+                                        le=1.5)
+    feedforward_slip: float = quantity("dimensionless", "inertia compensation: the wheel-sensor slip up to which it "
+                                       "acts in full, fading to none at twice it (at the tyre's friction limit a "
+                                       "wheel without its rotor's inertia is unstable)", default=0.02, gt=0, le=0.5)
 
 
 class RegenLimiter(BaseModel):

@@ -4,6 +4,8 @@ A *strategy* is a set of parameter overrides that switches it off and on (``STRA
 
 * ``active_damping`` — off: as shipped; on: ``active_damping.enabled = true``;
 * ``regen_limiter`` — off: as shipped; on: ``regen_limiter.enabled = true``;
+* ``inertia_decoupling`` — off: as shipped; on: active damping with its rotor-inertia decoupling
+  (``active_damping.inertia_compensation = true``, issue 25): the damper and the rotor following the wheel;
 * ``traction_control`` — the slip controller against the paper-era controller it replaces: off:
   ``traction_control.method = "threshold"`` (the static cut above the slip threshold), on: ``"pi"``; both with
   the traction control as the scenario has it (only ``tcs-slip`` and the scenarios the preset's ``enabled`` reaches).
@@ -46,6 +48,7 @@ STRATEGIES: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
     "active_damping": ({}, {"active_damping.enabled": True}),
     "regen_limiter": ({}, {"regen_limiter.enabled": True}),
     "traction_control": ({"traction_control.method": "threshold"}, {"traction_control.method": "pi"}),
+    "inertia_decoupling": ({}, {"active_damping.enabled": True, "active_damping.inertia_compensation": True}),
 }
 BAND = (3.0, 15.0)
 SLOW_BAND = (0.3, 15.0)

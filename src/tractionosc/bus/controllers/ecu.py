@@ -14,6 +14,8 @@ Sensors, all without noise (the twin's road gives the disturbance) and read at t
 * vehicle speed estimate — :func:`vehicle_speed_estimate`: the mean ``ω r_e`` of the undriven wheels (the
   paper's bus: the front wheels), or the body's speed where every wheel is driven (an ideal estimate; a real
   unit fuses wheel speeds and acceleration for it);
+* yaw rate — ``y[S.YAW_RATE]``, the stability control's gyro (ESC is mandatory on buses in the EU, UN R13),
+  which moves the speed estimate to each wheel (:func:`yaw_corrected_slip`);
 * never the true slip or tyre force.
 """
 
@@ -65,6 +67,23 @@ def vehicle_speed_estimate(p, y):
             v_ref += y[S.OMEGA + k]
             n_free += 1
     return p[P.R_ROLL] * v_ref / n_free if n_free > 0 else y[S.VX]
+
+
+@nb.njit(cache=False, inline='always')
+def sensor_slip(p, y, w):
+    """The slip of wheel ``w`` from its own wheel-speed sensor against the vehicle-speed estimate."""
+    v_ref = vehicle_speed_estimate(p, y)
+    return (y[S.OMEGA + w] * p[P.R_ROLL] - v_ref) / max(abs(v_ref), p[P.V_LOW])
+
+
+@nb.njit(cache=False, inline='always')
+def yaw_corrected_slip(p, y, w):
+    """The slip of wheel ``w`` from its wheel-speed sensor against the vehicle-speed estimate moved to the wheel by
+    the yaw-rate sensor, ``v̂_w = v̂ − ψ̇ y_w`` (``y_w`` the wheel's lateral position): in a 30 m turn the plain
+    :func:`sensor_slip` of a rear wheel is off by the track's share of the radius (−0.025 / +0.045 against a true
+    0.016 / 0.009 in ``turn-part-pedal-dry``), this by about 0.01."""
+    v_w = vehicle_speed_estimate(p, y) - y[S.YAW_RATE] * p[P.WY + w]
+    return (y[S.OMEGA + w] * p[P.R_ROLL] - v_w) / max(abs(v_w), p[P.V_LOW])
 
 
 @nb.njit(cache=False, inline='always')

@@ -33,7 +33,7 @@ import numba as nb
 import numpy as np
 
 from ...params.schema import TractionControl
-from ..layout import TRACTION_FACTOR, P, S, named_indices, motor_wheel, n_motors, signal
+from ..layout import TRACTION_FACTOR, P, named_indices, motor_wheel, n_motors, signal
 from . import ecu
 
 NAME = "traction_control"
@@ -88,11 +88,7 @@ def measured_slip(p, y, j):
     return (ecu.rotor_speed_at_wheel(p, y, j) * p[P.R_ROLL] - v_ref) / max(abs(v_ref), p[P.V_LOW])
 
 
-@nb.njit(cache=False, inline='always')
-def sensor_slip(p, y, w):
-    """The slip of wheel ``w`` from its own wheel-speed sensor against the vehicle-speed estimate."""
-    v_ref = ecu.vehicle_speed_estimate(p, y)
-    return (y[S.OMEGA + w] * p[P.R_ROLL] - v_ref) / max(abs(v_ref), p[P.V_LOW])
+sensor_slip = ecu.sensor_slip  # the wheel sensor's slip (the active damping's decoupling reads it too)
 
 
 @nb.njit(cache=False, inline='always')
