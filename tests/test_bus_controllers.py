@@ -26,6 +26,7 @@ CASES = {
     "active_damping": ("turn-accel-dry", {"gain": 0.0}),
     "regen_limiter": ("turn-regen-ice", {"min_amplitude": "1e6 rad/s"}),  # never confirms a zone
     "driver_response": ("urban-route", {"response_time": 0.0}),  # no lag: the PI's pedals as they are
+    "drivability_filter": ("straight-accel-dry", {"time_constant": 0.0}),  # the pedal as it is
 }
 
 

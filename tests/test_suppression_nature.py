@@ -152,3 +152,31 @@ def test_the_decoupling_stands_down_where_the_tyre_does_not_hold_the_wheel():
     ungated = BusTwin.from_scenario("tcs-slip", overrides={**on, "active_damping.feedforward_slip": 0.5})
     assert drive_damping(modes(ungated, 5.0, closed_loop=True, top=8)) < 0.0
     assert drive_damping(modes(gated, 5.0, closed_loop=True, top=8)) > 0.1
+
+
+def test_a_step_onto_a_falling_plateau_settles_as_on_a_flat_one():
+    """Above the power corner the torque after a tip-in falls with the speed it gives: the final value is a line,
+    so a ring on a falling plateau settles when the same ring on a flat one does."""
+    t = np.arange(0, 6, 1 / FS)
+    pedal = np.where(t < 2.0, 0.2, 0.8)
+    ring = second_order_step(t, 2.0, 1000.0, 4000.0, 0.3, 7.0)
+    drift = np.where(t >= 2.0, -900.0 * (t - 2.0), 0.0)  # -900 N*m/s: 9 % of the step in 0.4 s
+    flat = sn.ringing(_dataset(t, ring, pedal), torque_steps(_dataset(t, ring, pedal), [2]), 2, (3.0, 15.0))[0]
+    falling = sn.ringing(_dataset(t, ring + drift, pedal), torque_steps(_dataset(t, ring, pedal), [2]), 2,
+                         (3.0, 15.0))[0]
+    assert falling["settling_s"] == pytest.approx(flat["settling_s"], abs=2 / FS)
+    # the line is fitted to the low-passed torque, which the step's own kink reaches into: 5 % of the step here
+    assert falling["overshoot"] == pytest.approx(flat["overshoot"], abs=0.06)
+
+
+def test_the_combined_strategy_damps_the_tip_in_and_tip_out():
+    """Issue 25's transient target on tip-in-out-dry (>= 85 % less 3-15 Hz peak-to-peak after the step, settling
+    to 10 % in <= 0.3 s), measured 90 / 92 %, 0.22 / 0.22 s; the damper alone 68 / 73 %."""
+    from tractionosc.studies.suppression import compare
+
+    (row, _) = compare("tip-in-out-dry", "combined", linearise=False)
+    for off, on in zip(row["rings_off"], row["rings_on"]):
+        assert on["kind"] == off["kind"] and off["kind"] in ("tip-in", "tip-out")
+        assert on["peak_to_peak_Nm"] <= 0.15 * off["peak_to_peak_Nm"]
+        assert on["settling_s"] is not None and on["settling_s"] <= 0.3
+    assert row["time_to_30_on"] < row["time_to_30_off"] + 0.25  # the filter's cost in response

@@ -90,6 +90,7 @@ def suppress(scenarios: Optional[List[str]] = typer.Argument(None, help="Bus sce
                                                                        "shipped scenario)."),
              strategy: List[str] = typer.Option([], "--strategy", help="active_damping, inertia_decoupling "
                                                 "(active damping with the rotor following the wheel), "
+                                                "drivability_filter (the pedal shaped), combined (the three), "
                                                 "regen_limiter or traction_control (the PI slip controller against "
                                                 "the threshold map); repeatable (default: all)."),
              set_: List[str] = typer.Option([], "--set", help="Override a parameter KEY=VALUE in both runs (units "

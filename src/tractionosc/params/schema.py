@@ -322,6 +322,15 @@ class ActiveDamping(BaseModel):
                                        "wheel without its rotor's inertia is unstable)", default=0.02, gt=0, le=0.5)
 
 
+class DrivabilityFilter(BaseModel):
+    """The accelerator pedal's torque request shaped before the powertrain (issue 25): a critically damped
+    second-order filter, as a drivability filter in a production drive controller."""
+    model_config = FROZEN
+    enabled: bool = Field(False, description="drivability filter on")
+    time_constant: float = quantity("time", "each of the two first-order stages (10 % settling of a step at 3.89 "
+                                    "time constants; 0: no filter)", default=0.08, ge=0, le=2)
+
+
 class RegenLimiter(BaseModel):
     """Regeneration limited while the onset detector sees an oscillation zone (issue 11, the paper's
     recommendation for intensive braking)."""
@@ -507,6 +516,7 @@ class BusParameters(BaseModel):
     mechanisms: Mechanisms = Mechanisms()
     active_damping: ActiveDamping = ActiveDamping()
     regen_limiter: RegenLimiter = RegenLimiter()
+    drivability_filter: DrivabilityFilter = DrivabilityFilter()
     axles: Axles = Axles()
     numerics: Numerics = Numerics()
     motors: dict[str, MotorBlock] = Field(default_factory=_paper_motors,  # type: ignore[valid-type]

@@ -6,6 +6,9 @@ A *strategy* is a set of parameter overrides that switches it off and on (``STRA
 * ``regen_limiter`` — off: as shipped; on: ``regen_limiter.enabled = true``;
 * ``inertia_decoupling`` — off: as shipped; on: active damping with its rotor-inertia decoupling
   (``active_damping.inertia_compensation = true``, issue 25): the damper and the rotor following the wheel;
+* ``drivability_filter`` — off: as shipped; on: the accelerator pedal shaped by a critically damped
+  second-order filter (``drivability_filter.enabled = true``);
+* ``combined`` — the damper, the inertia decoupling and the drivability filter together;
 * ``traction_control`` — the slip controller against the paper-era controller it replaces: off:
   ``traction_control.method = "threshold"`` (the static cut above the slip threshold), on: ``"pi"``; both with
   the traction control as the scenario has it (only ``tcs-slip`` and the scenarios the preset's ``enabled`` reaches).
@@ -49,6 +52,9 @@ STRATEGIES: dict[str, tuple[dict[str, Any], dict[str, Any]]] = {
     "regen_limiter": ({}, {"regen_limiter.enabled": True}),
     "traction_control": ({"traction_control.method": "threshold"}, {"traction_control.method": "pi"}),
     "inertia_decoupling": ({}, {"active_damping.enabled": True, "active_damping.inertia_compensation": True}),
+    "drivability_filter": ({}, {"drivability_filter.enabled": True}),
+    "combined": ({}, {"active_damping.enabled": True, "active_damping.inertia_compensation": True,
+                      "drivability_filter.enabled": True}),
 }
 BAND = (3.0, 15.0)
 SLOW_BAND = (0.3, 15.0)

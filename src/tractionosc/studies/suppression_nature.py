@@ -16,10 +16,12 @@ module measures each of these on one run of a comparison (:func:`.suppression.co
 * **ringing after torque steps** (:func:`.torque_steps.torque_steps`, :func:`ringing`): after each step (a pedal
   ramp's end, a re-grip), over :data:`RING_WINDOW` s (cut at the next step and the run's end): the
   peak-to-peak of the 3–15 Hz band-passed wheel torque (the band of :data:`.suppression.BAND`, zero-phase as
-  everywhere); the step ``ΔT`` (mean wheel torque over the window's second half against the mean over
-  :data:`BEFORE` s before the ramp began); the overshoot beyond the final value in the step's direction, as a
-  share of ``|ΔT|``; and the settling time, from the ramp's end until the wheel torque stays within
-  :data:`SETTLE_SHARE` × ``|ΔT|`` of its final value (the control engineer's 10 % settling time; None when it
+  everywhere); the final value, a line fitted to the window's second half of the torque low-passed at
+  :data:`FINAL_CUTOFF` (above the motor's power corner the
+  torque after a tip-in falls with the speed it gives); the step ``ΔT`` (that line at the middle of the second
+  half against the mean over :data:`BEFORE` s before the ramp began); the overshoot beyond the final value in the
+  step's direction, as a share of ``|ΔT|``; and the settling time, from the ramp's end until the wheel torque
+  stays within :data:`SETTLE_SHARE` × ``|ΔT|`` of the final value (the control engineer's 10 % settling time; None when it
   does not settle inside the window — on a rough road the forced response can keep it outside). The band-passed
   measure holds the step's own spectrum as well as the drive line's ringing: a strategy lowers that part only by
   shaping the step (a slower torque rise), which the settling time and the acceleration show.
@@ -48,6 +50,8 @@ from .torque_steps import Step, ramps
 NATURES = ("self-excited", "forced", "transient")
 #: Seconds after a step over which its ringing is measured, and before its ramp over which the torque before it is.
 RING_WINDOW, BEFORE = 1.0, 0.3
+#: The final value's line is fitted to the torque low-passed at this cut-off (Hz), below the drive line's modes.
+FINAL_CUTOFF = 2.0
 #: The settling band, as a share of the step.
 SETTLE_SHARE = 0.1
 #: The reserve's low-pass cut-off (Hz), below the drive line's modes.
@@ -112,12 +116,15 @@ def least_damping(twin, t_final: float, points: int = DAMPING_POINTS) -> dict[st
 
 def ringing(ds, steps: list[Step], w: int, band) -> list[dict[str, Any]]:
     """The ringing of wheel ``w``'s torque after each of ``steps`` that concerns it (module docstring)."""
+    from scipy.signal import butter, sosfiltfilt
+
     from ..runs.metrics import band_pass
 
     t = ds["time"].values
     fs = _fs(t)
     torque = ds["wheel_torque"].values[:, w]
     x = band_pass(torque, band, fs)
+    slow = sosfiltfilt(butter(2, FINAL_CUTOFF, fs=fs, output="sos"), torque) if t.size > 15 else torque
     rows = []
     mine = [s for s in steps if s.wheel in (None, w)]
     for k, step in enumerate(mine):
@@ -129,12 +136,17 @@ def ringing(ds, steps: list[Step], w: int, band) -> list[dict[str, Any]]:
         if stop - step.end < 0.25 * RING_WINDOW or not before.any():
             continue
         late = window & (t >= step.end + 0.5 * (stop - step.end))
-        final, initial = float(torque[late].mean()), float(torque[before].mean())
-        delta = final - initial
+        # the value the torque settles to is a line, not a constant: above the power corner the motor's torque
+        # falls as the bus gathers speed (7 % in 0.4 s after the tip-in), as much as the 10 % band of the step
+        # (fitted to the torque low-passed below the drive line's modes, or a ring still alive biases it)
+        slope, level = np.polyfit(t[late] - step.end, slow[late], 1) if late.sum() > 2 else (0.0, slow[late].mean())
+        tw = t[window]
+        final = level + slope * (tw - step.end)
+        initial = float(torque[before].mean())
+        delta = float(level + slope * 0.5 * (stop - step.end)) - initial
         sign = 1.0 if delta >= 0 else -1.0
         overshoot = max(0.0, float((sign * (torque[window] - final)).max())) / abs(delta) if delta else math.nan
         outside = np.flatnonzero(np.abs(torque[window] - final) > SETTLE_SHARE * abs(delta))
-        tw = t[window]
         if not outside.size:
             settling = 0.0
         elif outside[-1] + 1 < tw.size and tw[-1] - tw[outside[-1]] >= 0.2 * (stop - step.end):
