@@ -8,9 +8,10 @@ def test_reproduce_writes_report(reproduced):
     text = result.summary.read_text()
     # laws and tyres (five shipped files: three Chrono, two synthetic MF 6 examples), engine and analysis, bus, the suppression section's before/after figures of the cases
     # that oscillate (≥ 300 N·m off: active damping in two scenarios, the slip controller, the regeneration
-    # limiter), and the design maps (two pairs of keys, active damping off and on), the calibration's spectra and
-    # the fatigue section's rainflow matrices and load duration distributions (three scenarios)
-    assert len(result.figures) == 20 + 8 + 2 + 6 + 4 + 1 + 3 and all(p.stat().st_size > 1000 for p in result.figures)
+    # limiter, the combined strategy's tip-in) and its trade-off front, the design maps (two pairs of keys, active
+    # damping off and on), the calibration's spectra and the fatigue section's rainflow matrices and load
+    # duration distributions (three scenarios)
+    assert len(result.figures) == 20 + 8 + 2 + 6 + 4 + 2 + 1 + 3 and all(p.stat().st_size > 1000 for p in result.figures)
     assert "| 1 | 0.6 | 1 | 1 | 0.2 | 8.06888787" in text  # simulated stick-slip period, exact 8.068887872
     assert "local max at V = 1.00000" in text and "local min at V = 2.00000" in text
     assert "numerical peak μ = 0.800000 at s = 0.10000" in text
@@ -40,6 +41,9 @@ def test_reproduce_writes_report(reproduced):
     assert off and abs(float(off.group(1).replace(",", "")) - 5683.7) < 57, off
     assert text.count("| current-loop lag x3 | `") == 5 + 1 + 2  # active damping, slip controller, limiter
     assert "figures/suppress-traction_control-tcs-slip.png" in text
+    # issue 25: the figures by nature of every case, the combined strategy's tip-in, the front over the gain
+    assert "### Judged by nature (issue 25)" in text and "figures/suppress-front.png" in text
+    assert "| `tip-in-out-dry` | combined | RL |" in text and "figures/suppress-combined-tip-in-out-dry.png" in text
     # the design maps: four, each cell simulated and linearised, and what they say computed from the counts
     assert "## Design maps (SPEC §8, issue 13)" in text and "figures/map-rear-load-mu-ad.png" in text
     assert "| drive.shaft_stiffness × road.mu | on |" in text and "Over the 36 cells: " in text

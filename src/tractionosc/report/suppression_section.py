@@ -93,6 +93,56 @@ def robustness_table(rows: list[dict[str, Any]]) -> list[str]:
     return out
 
 
+def front_figure(points: list[dict[str, Any]], path: Path) -> Path:
+    """The trade-off front: per scenario, the least 3–15 Hz reduction against the final speed's change and
+    against the torque held back, one line per strategy over the damper's gain (each point labelled in kN·m·s/rad)."""
+    plt = pyplot()
+    scenarios = list(dict.fromkeys(p["scenario"] for p in points))
+    fig, axes = plt.subplots(len(scenarios), 2, figsize=(12, 3.6 * len(scenarios)), squeeze=False)
+    for row, sid in zip(axes, scenarios):
+        for strategy in dict.fromkeys(p["strategy"] for p in points):
+            mine = [p for p in points if (p["scenario"], p["strategy"]) == (sid, strategy)]
+            red = [100 * p["reduction"] for p in mine]
+            for ax, key, scale in ((row[0], "speed_change", 1.0), (row[1], "reserve_share", 100.0)):
+                xs = [None if p[key] is None else scale * p[key] for p in mine]
+                if any(x is None for x in xs):
+                    continue
+                ax.plot(xs, red, "o-", label=strategy)
+                for x, y, p in zip(xs, red, mine):
+                    ax.annotate(f"{p['gain'] / 1e3:g}", (x, y), fontsize=7, xytext=(3, 3), textcoords="offset points")
+        row[0].set_xlabel("final speed change [%]")
+        row[1].set_xlabel("torque held back, peak [% of the motor's peak torque]")
+        for ax in row:
+            ax.set_ylabel(f"{sid}: least 3–15 Hz reduction [%]")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.suptitle("Reduction against cost over the damper's gain (labels: kN·m·s/rad)", fontsize=10)
+    fig.tight_layout()
+    return save_figure(fig, path)
+
+
+def nature_table_md(rows: list[dict[str, Any]]) -> list[str]:
+    """The figures by nature of the comparison rows as a Markdown table, off / on."""
+    def pair(r, key, spec, scale=1.0):
+        return " / ".join(_f(None if r.get(f"{key}_{k}") is None else scale * r[f"{key}_{k}"], spec)
+                          for k in ("off", "on"))
+
+    out = ["| scenario | strategy | wheel | self-excited / forced / transient zones' amplitude off → on [N·m] | "
+           "record | least drive-line ζ | least axle ζ | largest ring p-p [N·m] | 10 % settling [s] | "
+           "torque held back, peak [%] | headroom, least [%] |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if "record_nature_off" not in r:
+            continue
+        zones = ", ".join(f"{r[f'amplitude_{n}_off']:,.0f} → {r[f'amplitude_{n}_on']:,.0f}"
+                          for n in ("self_excited", "forced", "transient"))
+        out.append(f"| `{r['scenario']}` | {r['strategy']} | {r['wheel']} | {zones} | {r['record_nature_off']} / "
+                   f"{r['record_nature_on']} | {pair(r, 'least_drive_line_damping', '.3f')} | "
+                   f"{pair(r, 'least_axle_damping', '.3f')} | {pair(r, 'ring_peak_to_peak', ',.0f')} | "
+                   f"{pair(r, 'ring_settling', '.2f')} | {pair(r, 'reserve_peak_share', '.1f', 100.0)} | "
+                   f"{pair(r, 'headroom_least_share', '.0f', 100.0)} |")
+    return out
+
+
 def suppression_section(study: SuppressionStudy, figdir: Path) -> tuple[list[str], list[Path]]:
     """The suppression part of the report."""
     rows, robust = study.rows, study.robustness
@@ -116,4 +166,19 @@ def suppression_section(study: SuppressionStudy, figdir: Path) -> tuple[list[str
              "μ 0.3 / 0.9, tyre vertical and longitudinal stiffness ±30 %, current-loop lag ×3), in the scenarios "
              "its targets name:", "", *robustness_table(robust), "",
              *[f"![{p.stem}](figures/{p.name})" for p in figures], ""]
+    front_path = front_figure(study.front, figdir / "suppress-front.png")
+    figures.append(front_path)
+    lines += ["### Judged by nature (issue 25)", "",
+              "Per case, off / on: the §6.2 zones' amplitude split by their nature (self-excited, forced, transient: "
+              "the signal, the closed-loop damping at the zone, the same run on a flat road), the whole record's "
+              "verdict, the least damping ratio of the closed loop's drive-line and axle modes at six times along "
+              "the run, the largest peak-to-peak of the 3–15 Hz wheel torque within 1 s of a torque step (a pedal "
+              "ramp's end or a re-grip) and its 10 % settling time (— : none, or not within the second), the "
+              "torque the drive held back from the driver's demand and the headroom left below the envelope "
+              "(shares of the motor's peak torque). `inertia_decoupling`: the damper with the rotor following the "
+              "wheel (J_r i dω_w/dt at the rotor, gated by the yaw-corrected slip); `combined`: with the "
+              "drivability filter on the pedal as well.", "", *nature_table_md(rows), "",
+              "The trade-off over the damper's gain, with and without the decoupling, at part and at full pedal: "
+              "the least reduction over the driven wheels against the final speed's change and against the "
+              "torque held back.", "", f"![{front_path.stem}](figures/{front_path.name})", ""]
     return lines, figures

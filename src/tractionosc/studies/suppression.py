@@ -340,8 +340,12 @@ def suppress(scenarios: Iterable[str], strategies: Iterable[str], *, overrides: 
 
 
 def format_optional(value, spec: str, none: str = "-") -> str:
-    """``value`` formatted with ``spec``, or ``none`` where it is None (a stop that did not happen)."""
-    return none if value is None else format(value, spec)
+    """``value`` formatted with ``spec``, or ``none`` where it is None (a stop that did not happen); a value that
+    rounds to zero prints without a sign (a motor a hair above its envelope is no headroom of −0 %)."""
+    if value is None:
+        return none
+    text = format(value, spec)
+    return text[1:] if text.startswith("-") and not any(c in "123456789" for c in text) else text
 
 
 def table(rows: list[dict[str, Any]]) -> list[str]:
@@ -385,9 +389,8 @@ def nature_table(rows: list[dict[str, Any]]) -> list[str]:
             continue
 
         def pair(key, spec, scale=1.0):
-            texts = [format_optional(None if v is None else v * scale, spec) for v in (r.get(f"{key}_off"), r.get(f"{key}_on"))]
-            # a rounded −0 is 0 (a motor a hair above its envelope while the current loop catches up)
-            return "/".join(t[1:] if t.startswith("-") and t.strip("-0.") == "" and t != "-" else t for t in texts)
+            return "/".join(format_optional(None if v is None else v * scale, spec)
+                            for v in (r.get(f"{key}_off"), r.get(f"{key}_on")))
 
         lines.append(
             f"{r['scenario']:<20} {r['strategy']:<16} {r['wheel']:<5} {pair('amplitude_self_excited', '.0f'):>16} "
@@ -468,3 +471,38 @@ def robustness(strategy: str = "active_damping", scenarios: Iterable[str] | None
             if progress:
                 progress(name, sid)
     return rows
+
+
+#: The trade-off front (issue 25, item 4): where the damper's gain is scanned, with and without the decoupling.
+FRONT_SCENARIOS = ("straight-part-pedal", "straight-accel-dry")
+FRONT_STRATEGIES = ("active_damping", "inertia_decoupling")
+FRONT_GAINS = (2000.0, 5000.0, 8000.0, 12000.0, 20000.0)
+
+
+def front(scenarios: Iterable[str] = FRONT_SCENARIOS, strategies: Iterable[str] = FRONT_STRATEGIES,
+          gains: Iterable[float] = FRONT_GAINS, *, progress: Callable[[str, str], None] | None = None
+          ) -> list[dict[str, Any]]:
+    """Reduction against final-speed loss against torque reserve over the damper's gain (``active_damping.gain``,
+    N·m·s/rad at the wheel): per scenario, strategy and gain, the least 3–15 Hz reduction over the driven wheels,
+    the final speed's change (%, None for a run that ends at rest) and the largest torque held back with the
+    strategy on (share of the motor's peak torque, :func:`.suppression_nature.torque_reserve`)."""
+    from . import suppression_nature as sn
+
+    strategies = check_strategies(strategies)
+    points = []
+    for sid in scenarios:
+        baseline = _run(sid, {}, None, None)
+        for strategy in strategies:
+            for gain in gains:
+                rows, off, on = comparison(sid, strategy, overrides={"active_damping.gain": float(gain)},
+                                           baseline=baseline, linearise=False, natures=False)
+                v_off, v_on = rows[0]["final_speed_off"], rows[0]["final_speed_on"]
+                reserve = max(sn.torque_reserve(on.twin, on.ds, j)["reserve_peak_share"]
+                              for j in range(len(on.twin.layout.motor_wheels)))
+                points.append({"scenario": sid, "strategy": strategy, "gain": float(gain),
+                               "reduction": min(r["reduction"] for r in rows),
+                               "speed_change": 100.0 * (v_on / v_off - 1.0) if v_off > 1.0 else None,
+                               "reserve_share": reserve})
+            if progress:
+                progress(sid, strategy)
+    return points

@@ -175,10 +175,12 @@ def torque_reserve(twin, ds, j: int) -> dict[str, float]:
     limit = np.array([drive.traction_limit(p, m, float(w)) for w in omega])
     gap = pedal * limit - np.where(delivered * omega >= 0.0, delivered, 0.0)
     fs = _fs(t)
-    smooth = sosfiltfilt(butter(2, RESERVE_CUTOFF, fs=fs, output="sos"), gap) if t.size > 15 else gap
     pressed = (pedal > 0.0) & (t >= t[0] + RESERVE_AFTER_RAMP)
     for start, end, _ in ramps(pedal, t):
         pressed &= ~((t >= start) & (t <= end + RESERVE_AFTER_RAMP))
+    # the lag behind a moving pedal is zeroed before the low-pass, which would carry a tip-in's gap a second on
+    gap = np.where(pressed, gap, 0.0)
+    smooth = sosfiltfilt(butter(2, RESERVE_CUTOFF, fs=fs, output="sos"), gap) if t.size > 15 else gap
     reserve = np.maximum(smooth[pressed], 0.0)
     if not reserve.size:
         return {"reserve_mean": 0.0, "reserve_peak": 0.0, "reserve_peak_share": 0.0, "headroom_least_share": None,

@@ -1,6 +1,7 @@
-"""The suppression strategies as the report compares them (issue 11): each strategy off and on in the scenarios its
-targets name (the rows of :func:`.suppression.comparison`, with the driven wheels' torque and its spectrum off and
-on), and each strategy's robustness to model error (:func:`.suppression.robustness`)."""
+"""The suppression strategies as the report compares them (issues 11 and 25): each strategy off and on in the
+scenarios its targets name (the rows of :func:`.suppression.comparison` with the figures by nature, the driven
+wheels' torque and its spectrum off and on), each strategy's robustness to model error
+(:func:`.suppression.robustness`), and the trade-off front over the damper's gain (:func:`.suppression.front`)."""
 
 from __future__ import annotations
 
@@ -10,13 +11,15 @@ from typing import Any, Callable
 import numpy as np
 
 from ..bus.layout import WHEELS
-from .suppression import STRATEGY_SCENARIOS, comparison, robustness
+from .suppression import STRATEGY_SCENARIOS, comparison, front, robustness
 
 #: What the report compares: each strategy in the scenarios its targets name (``tractionosc suppress`` runs every
 #: strategy in every scenario).
 CASES = (("active_damping", "turn-accel-dry"), ("active_damping", "turn-accel-ice"), ("active_damping", "turn-regen-ice"),
          ("active_damping", "max-accel-slip"), ("active_damping", "tcs-slip"), ("traction_control", "tcs-slip"),
-         ("regen_limiter", "turn-regen-ice"), ("regen_limiter", "accel-complex-brake"))
+         ("regen_limiter", "turn-regen-ice"), ("regen_limiter", "accel-complex-brake"),
+         ("inertia_decoupling", "straight-part-pedal"), ("inertia_decoupling", "turn-part-pedal-dry"),
+         ("combined", "tip-in-out-dry"))
 #: The spectra leave out the first second of a run (the start transient) and average segments of 1,024 samples.
 SPECTRUM_AFTER = 1.0
 SEGMENT = 1024
@@ -43,9 +46,10 @@ class BeforeAfter:
 
 @dataclass(frozen=True)
 class SuppressionStudy:
-    rows: list[dict[str, Any]]  #: the comparison rows of every case of :data:`CASES`
+    rows: list[dict[str, Any]]  #: the comparison rows of every case of :data:`CASES`, with the figures by nature
     before_after: list[BeforeAfter]
     robustness: list[dict[str, Any]]  #: every strategy's :func:`.suppression.robustness` rows
+    front: list[dict[str, Any]]  #: :func:`.suppression.front`: reduction, speed loss and reserve over the gain
 
 
 def trace(ds, wheels: list[int]) -> Trace:
@@ -64,7 +68,7 @@ def suppression_study(progress: Callable[[str], None] | None = None) -> Suppress
     """Every case of :data:`CASES` and every strategy's robustness; ``progress(label)`` after each."""
     rows, pictures = [], []
     for strategy, sid in CASES:
-        found, off, on = comparison(sid, strategy)
+        found, off, on = comparison(sid, strategy, natures=True)
         rows += found
         driven = sorted(set(off.twin.layout.motor_wheels))
         pictures.append(BeforeAfter(strategy, sid, tuple(WHEELS[w] for w in driven), trace(off.ds, driven),
@@ -74,4 +78,5 @@ def suppression_study(progress: Callable[[str], None] | None = None) -> Suppress
     robust = []
     for strategy in STRATEGY_SCENARIOS:
         robust += robustness(strategy, progress=(lambda v, s: progress(f"robustness {v} {s}")) if progress else None)
-    return SuppressionStudy(rows, pictures, robust)
+    points = front(progress=(lambda s, name: progress(f"front {name} {s}")) if progress else None)
+    return SuppressionStudy(rows, pictures, robust, points)
