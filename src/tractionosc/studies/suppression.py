@@ -462,7 +462,8 @@ def robustness(strategy: str = "active_damping", scenarios: Iterable[str] | None
     for name in variations:
         for sid in scenarios:
             try:
-                found = compare(sid, strategy, overrides=variation_overrides(name, sid), linearise=False)
+                found = compare(sid, strategy, overrides=variation_overrides(name, sid), linearise=False,
+                                natures=False)
             except TractionoscError as exc:  # a run the twin refuses (too stiff, made energy): recorded, not lost
                 rows.append({"variation": name, "scenario": sid, "strategy": strategy, "error": str(exc)})
             else:
