@@ -22,9 +22,13 @@
   example (``bus_mf62.tir``), each with the tyre's moments off and on (``mechanisms.tyre_moments``), in
   interleaved rounds; each case's speed and its time relative to the PAC2002 run's.
 
+* **every strategy on** (issue 25): each scenario again with every suppression strategy on (:data:`EVERY_STRATEGY`:
+  the control unit ticking at 1 kHz, the drivability filter's states); its speed and its time against the run
+  without them.
+
 Targets (issue 10, item 7): ≥ 500× faster than real time after warm-up on one core for
 ``straight-accel-dry``, cold start < 30 s; (issue 5) ≥ 50× faster than the uncompiled baseline; (issue 26) the
-same ≥ 500× with an MF 6.2 file. The last lines print the ratios.
+same ≥ 500× with an MF 6.2 file; (issue 25) ≥ 100× with every strategy on. The last lines print the ratios.
 
 Run: ``python benchmarks/bus.py [--repeat N] [--baseline-seconds S] [--quick]``; ``--quick`` (the README's tour):
 one timed run per scenario, the cold start, the baseline and the ratios, without the mechanisms-off line and the
@@ -46,6 +50,11 @@ import time
 import numpy as np
 
 SCENARIOS = ("straight-accel-dry", "turn-accel-ice")
+#: Every suppression strategy on at once (issue 25's cost target: the control unit keeps the twin >= 100x real time):
+#: active damping with the inertia decoupling, the drivability filter, the PI slip controller, the regeneration limiter.
+EVERY_STRATEGY = {"active_damping.enabled": True, "active_damping.inertia_compensation": True,
+                  "drivability_filter.enabled": True, "traction_control.enabled": True,
+                  "regen_limiter.enabled": True}
 #: The twin before issue 24's mechanisms (the preset has them all on; its target, >= 500x real time on one core for
 #: straight-accel-dry, is the default's line): how much they cost.
 from tractionosc.params.schema import MECHANISMS_OFF
@@ -222,6 +231,10 @@ def main() -> None:
         target = 500 if sid == "straight-accel-dry" else 100
         print(f"  {sid}: {1.0 / per_s:.0f}x faster than real time (target >= {target}), "
               f"{base_per_s / per_s:.0f}x faster than the uncompiled baseline (target >= 50)")
+    for sid, per_s, *_ in rows:
+        on_per_s, _, _, on_stats, _ = warm(sid, args.repeat, EVERY_STRATEGY)
+        print(f"  {sid} with every suppression strategy on: {1.0 / on_per_s:.0f}x faster than real time (target "
+              f">= 100), {on_per_s / per_s:.2f}x the time without ({on_stats[1]} steps)")
     print(f"  cold start {cold['wall']:.1f} s (target < 30 s)")
     if not args.quick:
         mechanisms_and_tyres(args.repeat, rows[0][1])

@@ -5,8 +5,10 @@ twin before it was made of composable parts (issue 10). For the same parameters 
 must give the same §6.2 claims, modal table and power balance. The reference has the traction control of that
 time, the static torque cut above a slip threshold; issue 11 made a PI slip controller the default, so the
 pin runs with ``traction_control.method = "threshold"`` (the PI's own figures are asserted by
-``tests/test_suppression.py``), and with every mechanism of issue 24 off (:data:`MECHANISMS_OFF`: the preset has
-them on since; with them off the twin is the one pinned here). Tolerances, and why:
+``tests/test_suppression.py``), with every mechanism of issue 24 off (:data:`MECHANISMS_OFF`: the preset has
+them on since; with them off the twin is the one pinned here), and without the driver's pedal response lag in
+speed mode (``driver.response_time = 0``: issue 25 gave the speed-following driver of ``urban-route`` a 0.2 s
+lag, a change of the model, not of its structure). Tolerances, and why:
 
 * modal table at t = 0 (a linearisation, no integration): every oscillatory mode's frequency 1e-6 relative and
   damping ratio 1e-6 absolute, its dominant state the same up to the side (a left/right pair of equal
@@ -45,6 +47,8 @@ REFERENCE = json.loads((Path(__file__).parent / "reference" / "bus_regression.js
 pytestmark = pytest.mark.slow
 BALANCE_REL = {"turn-accel-ice": 5e-4, "turn-regen-ice": 1e-3}
 END_SCALE = {"vx": 10.0, "X": 10.0, "Y": 10.0, "yaw": 1.0, "wheel_speed": 20.0, "rotor_speed": 450.0}
+#: The twin the reference was made of (module docstring).
+PINNED = {"traction_control.method": "threshold", "driver.response_time": 0.0, **MECHANISMS_OFF}
 
 
 @pytest.fixture(scope="module")
@@ -55,7 +59,7 @@ def recorded():
                                                   Path(__file__).parent / "reference" / "make_bus_regression.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    return module.record(paper.run_all(overrides={"traction_control.method": "threshold", **MECHANISMS_OFF}))
+    return module.record(paper.run_all(overrides=PINNED))
 
 
 def _close(actual, expected, rel, where):

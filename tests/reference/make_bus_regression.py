@@ -61,5 +61,5 @@ def record(runs: dict) -> dict:
 
 
 if __name__ == "__main__":
-    OUT.write_text(json.dumps(record(paper.run_all(progress=print, overrides={"traction_control.method": "threshold", **MECHANISMS_OFF})), indent=1) + "\n")
+    OUT.write_text(json.dumps(record(paper.run_all(progress=print, overrides={"traction_control.method": "threshold", "driver.response_time": 0.0, **MECHANISMS_OFF})), indent=1) + "\n")
     print(f"wrote {OUT}")

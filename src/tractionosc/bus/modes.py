@@ -240,18 +240,20 @@ def gain_margin(twin: BusTwin, controller: str, at: float, *, limit: float = 100
 
 
 def modes(twin: BusTwin, at: float = 0.0, *, top: int = 3, closed_loop: bool = False,
-          sampled: bool | None = None) -> list[Mode]:
+          sampled: bool | None = None, state: tuple[np.ndarray, np.ndarray] | None = None) -> list[Mode]:
     """Modes of the linearised twin at time ``at``, oscillatory ones first by frequency, then real ones: of the
     open loop (the plant with the controllers' signals held) or of the closed loop (``closed_loop``): with
     sampled controllers in the chain the sampled-data loop's (see module docstring) unless ``sampled=False``
-    (their commands then held, the continuous controllers' loops closed)."""
+    (their commands then held, the continuous controllers' loops closed). ``state`` is the run's state and
+    control-unit memory at ``at`` (:func:`operating_state`) when the caller has them: the run up to ``at`` is
+    then not made again."""
     if closed_loop and (twin.ecu_dt > 0.0 if sampled is None else sampled):
-        y, w = operating_state(twin, at)
+        y, w = state if state is not None else operating_state(twin, at)
         M, names = tick_map(twin, at, y, w)
         result = _discrete_modes(M, names, twin.ecu_dt, top)
         result.sort(key=lambda m: (m.frequency_hz == 0.0, m.frequency_hz))
         return result
-    y = operating_point(twin, at)
+    y = state[0] if state is not None else operating_point(twin, at)
     A_full = jacobian(twin, at, y, closed_loop=closed_loop)
     names = twin.layout.state_names()[:A_full.shape[0]]
     keep = [i for i, n in enumerate(names) if n not in EXCLUDED]
@@ -334,8 +336,8 @@ def damping_along(twin: BusTwin, times, *, closed_loop: bool = True) -> list[dic
     end = float(twin.integrate()[0][-1])
     rows = []
     for at in (float(t) for t in times if 0.0 <= float(t) <= end):
-        y = operating_point(twin, at)
-        found = modes(twin, at, closed_loop=closed_loop)
+        y, memory = operating_state(twin, at)
+        found = modes(twin, at, closed_loop=closed_loop, state=(y, memory))
         out = twin.outputs(np.array([at]), y[None, :])[0]
         slips = [float(out[O.SLIP + w]) for w in sorted(set(twin.layout.motor_wheels))]
         vx = float(y[S.VX])
