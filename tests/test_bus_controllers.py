@@ -231,3 +231,20 @@ def test_damping_along_the_run_finds_the_loop_the_harmful_damper_destabilises():
     assert row["drive_line"]["damping_ratio"] > 0.02
     assert any(m.dominant_states[0].startswith("windup") for m in axle_modes(modes(calm, 5.0, closed_loop=True)))
     assert row["any"]["damping_ratio"] <= min(row["drive_line"]["damping_ratio"], row["axle"]["damping_ratio"])
+
+
+def test_the_drivers_pedal_lag_keeps_the_regenerative_braking_from_exciting_the_drive_lines():
+    """urban-route, 18 s: the speed-following PI brakes the bus from 20 km/h. Reading the body's speed at once, its
+    regenerative torque fed the rear drive lines' in-phase mode (closed-loop zeta 0.001 against 0.060 with the
+    pedals held); with the driver's 0.2 s response lag (issue 25) it is 0.061. The lag chooses itself in speed
+    mode only."""
+    from tractionosc.bus.modes import modes
+
+    def in_phase(twin):
+        return min(m.damping_ratio for m in modes(twin, 18.0, closed_loop=True, top=40) if 4.5 < m.frequency_hz < 5.5)
+
+    lagged = BusTwin.from_scenario("urban-route", t_end=25.0)
+    instant = BusTwin.from_scenario("urban-route", t_end=25.0, overrides={"driver.response_time": 0.0})
+    assert "driver_response" in lagged.chain and "driver_response" not in instant.chain
+    assert "driver_response" not in BusTwin.from_scenario("straight-accel-dry").chain  # profile mode
+    assert in_phase(instant) < 0.01 < 0.05 < in_phase(lagged)

@@ -48,6 +48,15 @@ def traction_limit(p, m, omega_m):
     return t
 
 
+@nb.njit(cache=True)
+def traction_limits(p, m, omega_m):
+    """:func:`traction_limit` at each of the rotor speeds ``omega_m`` (an array; the analyses of a run's samples)."""
+    out = np.empty(omega_m.size)
+    for k in range(omega_m.size):
+        out[k] = traction_limit(p, m, omega_m[k])
+    return out
+
+
 @nb.njit(cache=False, inline='always')
 def generating_limit(p, m, omega_m):
     """The machine's generating torque limit (N·m, ≥ 0): ``min(T_regen, P_regen/|ω_m|)``, without the low-speed

@@ -325,15 +325,16 @@ def _least(found: list[Mode]) -> dict[str, Any] | None:
     return {"damping_ratio": m.damping_ratio, "frequency_hz": m.frequency_hz, "dominant_states": m.dominant_states}
 
 
-def damping_along(twin: BusTwin, times, *, closed_loop: bool = True) -> list[dict[str, Any]]:
+def damping_along(twin: BusTwin, times, *, closed_loop: bool = True, end: float | None = None) -> list[dict[str, Any]]:
     """The least damping ratio along a run: at each of ``times`` (s) the modes of the loop there (:func:`modes`),
     and of them the least damped drive-line mode (:func:`drive_line_modes`), axle mode (:func:`axle_modes`) and
     oscillatory mode of any kind above 0.5 Hz, each with its frequency and dominant states, beside the speed and
-    the driven wheels' slip there. Times past the run's end (the bus came to rest) are left out. Each time is a
-    run from the start (the control unit's memory must be the run's own)."""
+    the driven wheels' slip there. Times past the run's end (``end``, s; the bus came to rest) are left out. Each
+    time is a run from the start (the control unit's memory must be the run's own)."""
     from .layout import O, S
 
-    end = float(twin.integrate()[0][-1])
+    if end is None:  # the run's end (the caller who has the run gives it)
+        end = float(twin.integrate()[0][-1])
     rows = []
     for at in (float(t) for t in times if 0.0 <= float(t) <= end):
         y, memory = operating_state(twin, at)

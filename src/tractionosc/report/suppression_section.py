@@ -117,7 +117,7 @@ def front_figure(points: list[dict[str, Any]], path: Path) -> Path:
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
     fig.suptitle("Reduction against cost over the damper's gain (labels: kN·m·s/rad)", fontsize=10)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.35 / fig.get_figheight()))  # the title above the top row, not on it
     return save_figure(fig, path)
 
 
@@ -169,7 +169,8 @@ def suppression_section(study: SuppressionStudy, figdir: Path) -> tuple[list[str
     front_path = front_figure(study.front, figdir / "suppress-front.png")
     figures.append(front_path)
     lines += ["### Judged by nature (issue 25)", "",
-              "Per case, off / on: the §6.2 zones' amplitude split by their nature (self-excited, forced, transient: "
+              "For six of the cases (`tractionosc suppress` gives them for every case), off / on: the §6.2 zones' "
+              "amplitude split by their nature (self-excited, forced, transient: "
               "the signal, the closed-loop damping at the zone, the same run on a flat road), the whole record's "
               "verdict, the least damping ratio of the closed loop's drive-line and axle modes at six times along "
               "the run, the largest peak-to-peak of the 3–15 Hz wheel torque within 1 s of a torque step (a pedal "

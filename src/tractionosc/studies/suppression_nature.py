@@ -105,7 +105,7 @@ def least_damping(twin, t_final: float, points: int = DAMPING_POINTS) -> dict[st
     from ..bus.modes import damping_along
 
     times = np.linspace(min(0.5, t_final), t_final, max(1, points)) if t_final > 0 else [0.0]
-    rows = damping_along(twin, times)
+    rows = damping_along(twin, times, end=t_final)
     out: dict[str, Any] = {}
     for kind in ("drive_line", "axle"):
         found = [(r[kind]["damping_ratio"], r[kind]["frequency_hz"], r["t"]) for r in rows if r[kind] is not None]
@@ -172,7 +172,7 @@ def torque_reserve(twin, ds, j: int) -> dict[str, float]:
     pedal = ds["pedal"].values
     omega = ds["rotor_speed"].values[:, j]
     delivered = ds["motor_torque"].values[:, j]
-    limit = np.array([drive.traction_limit(p, m, float(w)) for w in omega])
+    limit = drive.traction_limits(p, m, np.ascontiguousarray(omega, dtype=float))
     gap = pedal * limit - np.where(delivered * omega >= 0.0, delivered, 0.0)
     fs = _fs(t)
     pressed = (pedal > 0.0) & (t >= t[0] + RESERVE_AFTER_RAMP)

@@ -20,6 +20,12 @@ CASES = (("active_damping", "turn-accel-dry"), ("active_damping", "turn-accel-ic
          ("regen_limiter", "turn-regen-ice"), ("regen_limiter", "accel-complex-brake"),
          ("inertia_decoupling", "straight-part-pedal"), ("inertia_decoupling", "turn-part-pedal-dry"),
          ("combined", "tip-in-out-dry"))
+#: The cases whose figures by nature the report gives (each costs about 1.7 s more: the flat-road runs, the zones'
+#: and the run's linearisations; ``tractionosc suppress`` gives them for every case): the slip controller against
+#: the limit cycle it removes, the damper on a forced and on a transient oscillation, and issue 25's strategies.
+NATURE_CASES = (("traction_control", "tcs-slip"), ("active_damping", "turn-accel-dry"),
+                ("active_damping", "turn-regen-ice"), ("inertia_decoupling", "straight-part-pedal"),
+                ("inertia_decoupling", "turn-part-pedal-dry"), ("combined", "tip-in-out-dry"))
 #: The spectra leave out the first second of a run (the start transient) and average segments of 1,024 samples.
 SPECTRUM_AFTER = 1.0
 SEGMENT = 1024
@@ -46,7 +52,7 @@ class BeforeAfter:
 
 @dataclass(frozen=True)
 class SuppressionStudy:
-    rows: list[dict[str, Any]]  #: the comparison rows of every case of :data:`CASES`, with the figures by nature
+    rows: list[dict[str, Any]]  #: the comparison rows of every case of :data:`CASES` (:data:`NATURE_CASES` by nature)
     before_after: list[BeforeAfter]
     robustness: list[dict[str, Any]]  #: every strategy's :func:`.suppression.robustness` rows
     front: list[dict[str, Any]]  #: :func:`.suppression.front`: reduction, speed loss and reserve over the gain
@@ -68,7 +74,7 @@ def suppression_study(progress: Callable[[str], None] | None = None) -> Suppress
     """Every case of :data:`CASES` and every strategy's robustness; ``progress(label)`` after each."""
     rows, pictures = [], []
     for strategy, sid in CASES:
-        found, off, on = comparison(sid, strategy, natures=True)
+        found, off, on = comparison(sid, strategy, natures=(strategy, sid) in NATURE_CASES)
         rows += found
         driven = sorted(set(off.twin.layout.motor_wheels))
         pictures.append(BeforeAfter(strategy, sid, tuple(WHEELS[w] for w in driven), trace(off.ds, driven),
