@@ -271,7 +271,8 @@ def by_nature(sid: str, run: Run, metric, overrides: Mapping[str, Any], params_f
     steps = torque_steps(ds, driven)
     wheels = {}
     for w in driven:
-        record = sn.record_nature(ds, smooth.ds, metric.band, w, SETTLE, damping["least_drive_line_damping"])
+        record = sn.record_nature(ds, smooth.ds, metric.band, w, SETTLE, damping["least_drive_line_damping"],
+                                  steps=steps)
         wheels[w] = {**sn.nature_split(zones, x, t, w, SETTLE), "record_nature": record["nature"],
                      "record_frequency": record["frequency_hz"], "rings": sn.ringing(ds, steps, w, BAND)}
     motors = {j: sn.torque_reserve(run.twin, ds, j) for j in range(len(run.twin.layout.motor_wheels))}

@@ -91,12 +91,13 @@ def nature_split(zones: list[dict], x: np.ndarray, t: np.ndarray, w: int, settle
     return out
 
 
-def record_nature(ds, smooth_ds, band, w: int, settle: float, damping: float | None) -> dict[str, Any]:
-    """The verdict on wheel ``w``'s whole record after ``settle`` s (:func:`.zone_nature.interval_nature`)."""
+def record_nature(ds, smooth_ds, band, w: int, settle: float, damping: float | None, steps=None) -> dict[str, Any]:
+    """The verdict on wheel ``w``'s whole record after ``settle`` s (:func:`.zone_nature.interval_nature`; ``steps``
+    the run's torque steps when the caller has them)."""
     from .zone_nature import interval_nature
 
     t = ds["time"].values
-    return interval_nature(ds, smooth_ds, band, w, float(t[0] + settle), float(t[-1]), damping)
+    return interval_nature(ds, smooth_ds, band, w, float(t[0] + settle), float(t[-1]), damping, steps=steps)
 
 
 def least_damping(twin, t_final: float, points: int = DAMPING_POINTS) -> dict[str, Any]:
